@@ -1,0 +1,61 @@
+//! A finding about one place in one file.
+//!
+//! Loader errors and lint findings share this type, so every output format
+//! (text, JSON, SARIF, GitHub annotations) renders both the same way.
+
+use std::ops::Range;
+
+pub use crate::lint::codes::{Rule, Severity};
+use crate::source::{LineColumn, Source};
+
+#[derive(Debug, Clone)]
+pub struct Diagnostic {
+    pub rule: Rule,
+    pub severity: Severity,
+    /// One line naming the element, e.g. "joint 'elbow' has lower > upper".
+    pub message: String,
+    /// Byte range of the offending element or attribute in the source.
+    pub span: Range<usize>,
+    /// What to do about it, one line.
+    pub help: Option<String>,
+}
+
+impl Diagnostic {
+    pub fn new(rule: Rule, span: Range<usize>, message: impl Into<String>) -> Self {
+        Self {
+            rule,
+            severity: rule.default_severity(),
+            message: message.into(),
+            span,
+            help: None,
+        }
+    }
+
+    pub fn with_help(mut self, help: impl Into<String>) -> Self {
+        self.help = Some(help.into());
+        self
+    }
+
+    pub fn start(&self, source: &Source) -> LineColumn {
+        source.line_column(self.span.start)
+    }
+
+    /// `file:line:col: severity[CODE name]: message`, with the help on a
+    /// second line: the one-line form used for errors of commands other than
+    /// `validate`.
+    pub fn render_short(&self, source: &Source) -> String {
+        let mut s = format!(
+            "{}: {}[{}/{}]: {}",
+            source.locate(self.span.start),
+            self.severity,
+            self.rule.code(),
+            self.rule.name(),
+            self.message
+        );
+        if let Some(help) = &self.help {
+            s.push_str("\n  help: ");
+            s.push_str(help);
+        }
+        s
+    }
+}

@@ -1,0 +1,11 @@
+//! urdf-tool: audits robot descriptions (URDF).
+//!
+//! The library holds everything; `main.rs` only parses flags, calls into
+//! `cli`, and maps errors to exit codes (0 clean, 1 findings, 2 could not
+//! run).
+
+pub mod diagnostic;
+pub mod lint;
+pub mod model;
+pub mod source;
+pub mod xml;

@@ -1,0 +1,3 @@
+//! Lint rules over a document and its model.
+
+pub mod codes;

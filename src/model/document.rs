@@ -1,0 +1,493 @@
+//! A parsed URDF file: its text, its XML tree with spans, and urdf-rs's typed
+//! robot, checked against each other.
+//!
+//! Owns the checks that decide whether a file can be read at all (XML
+//! syntax, the `<robot>` root, required elements, numbers that do not parse,
+//! unknown joint types, unexpanded xacro). Those are fatal: they come back as
+//! located diagnostics and the caller exits 2. Everything a usable file can
+//! still get wrong is left to the model builder and the lint rules.
+
+use std::ops::Range;
+use std::path::Path;
+
+use crate::diagnostic::{Diagnostic, Rule};
+use crate::source::{Source, SourceError};
+use crate::xml::{self, Element, XmlLimits};
+
+/// A URDF file that parsed.
+#[derive(Debug, Clone)]
+pub struct Document {
+    pub source: Source,
+    /// The `<robot>` element.
+    pub root: Element,
+    /// urdf-rs's typed view; `robot.links[i]` is `self.link(i)`.
+    pub robot: urdf_rs::Robot,
+    link_children: Vec<usize>,
+    joint_children: Vec<usize>,
+}
+
+/// A file that could not be read as a URDF, with why, located.
+#[derive(Debug)]
+pub struct Unreadable {
+    pub source: Source,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    #[error(transparent)]
+    Source(#[from] SourceError),
+    #[error("{}", render_unreadable(.0))]
+    Invalid(Box<Unreadable>),
+}
+
+fn render_unreadable(u: &Unreadable) -> String {
+    u.diagnostics
+        .iter()
+        .map(|d| d.render_short(&u.source))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+pub const JOINT_TYPES: &[&str] = &[
+    "revolute",
+    "continuous",
+    "prismatic",
+    "fixed",
+    "floating",
+    "planar",
+];
+
+impl Document {
+    /// Reads and parses `path`.
+    pub fn load(path: &Path, max_file_size: u64) -> Result<Self, LoadError> {
+        let source = Source::read(path, max_file_size)?;
+        Self::parse(source).map_err(|u| LoadError::Invalid(Box::new(u)))
+    }
+
+    /// Parses a source already in memory.
+    pub fn parse(source: Source) -> Result<Self, Unreadable> {
+        let fail = |source: Source, diagnostics| Unreadable {
+            source,
+            diagnostics,
+        };
+        let root = match xml::parse(&source, XmlLimits::default()) {
+            Ok(root) => root,
+            Err(e) => {
+                let offset = offset_of(&source, e.at.line, e.at.column);
+                let d = if e.unknown_prefix.as_deref() == Some("xacro") {
+                    Diagnostic::new(
+                        Rule::XacroNotExpanded,
+                        offset..offset,
+                        "this is a xacro file: the `xacro:` prefix is used but not declared",
+                    )
+                    .with_help(XACRO_HELP)
+                } else {
+                    Diagnostic::new(Rule::XmlSyntax, offset..offset, e.message)
+                };
+                return Err(fail(source, vec![d]));
+            }
+        };
+        if root.name != "robot" {
+            let d = Diagnostic::new(
+                Rule::XmlSyntax,
+                root.name_range(),
+                format!("the root element is <{}>, not <robot>", root.name),
+            )
+            .with_help("a URDF file has a single <robot name=\"...\"> root element");
+            return Err(fail(source, vec![d]));
+        }
+        let mut diagnostics = Vec::new();
+        check_robot(&root, &mut diagnostics);
+        if !diagnostics.is_empty() {
+            return Err(fail(source, diagnostics));
+        }
+        let robot = match urdf_rs::read_from_string(source.text()) {
+            Ok(robot) => robot,
+            Err(e) => {
+                let d = Diagnostic::new(
+                    Rule::MalformedValue,
+                    root.name_range(),
+                    format!("urdf-rs could not read the robot: {e}"),
+                );
+                return Err(fail(source, vec![d]));
+            }
+        };
+        let link_children = child_indices(&root, "link");
+        let joint_children = child_indices(&root, "joint");
+        let doc = Self {
+            source,
+            root,
+            robot,
+            link_children,
+            joint_children,
+        };
+        if let Err(d) = doc.cross_check() {
+            return Err(fail(doc.source, vec![d]));
+        }
+        Ok(doc)
+    }
+
+    /// The `<link>` element of `robot.links[i]`.
+    pub fn link(&self, i: usize) -> &Element {
+        &self.root.children[self.link_children[i]]
+    }
+
+    /// The `<joint>` element of `robot.joints[i]`.
+    pub fn joint(&self, i: usize) -> &Element {
+        &self.root.children[self.joint_children[i]]
+    }
+
+    pub fn link_count(&self) -> usize {
+        self.link_children.len()
+    }
+
+    pub fn joint_count(&self) -> usize {
+        self.joint_children.len()
+    }
+
+    /// Both views must see the same links and joints in the same order; a
+    /// mismatch would make every span wrong, so it is fatal.
+    fn cross_check(&self) -> Result<(), Diagnostic> {
+        let mismatch = |span: Range<usize>, what: &str| {
+            Diagnostic::new(
+                Rule::XmlSyntax,
+                span,
+                format!("urdf-rs and the XML tree disagree about the {what}; refusing to guess"),
+            )
+        };
+        if self.robot.links.len() != self.link_count() {
+            return Err(mismatch(self.root.name_range(), "number of links"));
+        }
+        if self.robot.joints.len() != self.joint_count() {
+            return Err(mismatch(self.root.name_range(), "number of joints"));
+        }
+        for (i, link) in self.robot.links.iter().enumerate() {
+            let e = self.link(i);
+            if e.attr_value("name") != Some(link.name.as_str())
+                || e.children_named("collision").count() != link.collision.len()
+                || e.children_named("visual").count() != link.visual.len()
+            {
+                return Err(mismatch(e.name_range(), "contents of this link"));
+            }
+        }
+        for (i, joint) in self.robot.joints.iter().enumerate() {
+            let e = self.joint(i);
+            if e.attr_value("name") != Some(joint.name.as_str()) {
+                return Err(mismatch(e.name_range(), "name of this joint"));
+            }
+        }
+        Ok(())
+    }
+}
+
+pub const XACRO_HELP: &str =
+    "expand it first: `xacro robot.urdf.xacro > robot.urdf` (ROS 1: `rosrun xacro xacro ...`; ROS 2: `ros2 run xacro xacro ...`)";
+
+fn child_indices(root: &Element, name: &str) -> Vec<usize> {
+    root.children
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.name == name)
+        .map(|(i, _)| i)
+        .collect()
+}
+
+/// Byte offset of a 1-based line/column, for errors reported by position.
+fn offset_of(source: &Source, line: usize, column: usize) -> usize {
+    let text = source.text();
+    let mut offset = 0;
+    for _ in 1..line {
+        match text[offset..].find('\n') {
+            Some(i) => offset += i + 1,
+            None => return text.len(),
+        }
+    }
+    let line_text = &text[offset..];
+    let skip_bom = usize::from(line == 1 && line_text.starts_with('\u{feff}'));
+    line_text
+        .char_indices()
+        .nth(column.saturating_sub(1) + skip_bom)
+        .map_or(text.len(), |(i, _)| offset + i)
+}
+
+/// Parses a whitespace-separated list of exactly `n` numbers.
+pub fn parse_numbers(value: &str, n: usize) -> Result<Vec<f64>, String> {
+    let parts: Vec<&str> = value.split_whitespace().collect();
+    if parts.len() != n {
+        return Err(format!(
+            "expected {n} number{}, found {} component{}",
+            if n == 1 { "" } else { "s" },
+            parts.len(),
+            if parts.len() == 1 { "" } else { "s" }
+        ));
+    }
+    parts
+        .iter()
+        .map(|p| {
+            p.parse::<f64>().map_err(|_| {
+                if p.contains(',') {
+                    format!("`{p}` is not a number (use `.` as the decimal separator and spaces between components)")
+                } else {
+                    format!("`{p}` is not a number")
+                }
+            })
+        })
+        .collect()
+}
+
+fn looks_like_xacro(value: &str) -> bool {
+    value.contains("${") || value.contains("$(")
+}
+
+/// Checks one numeric attribute if present (or, with `required`, that it is).
+fn check_numbers(e: &Element, attr: &str, n: usize, required: bool, out: &mut Vec<Diagnostic>) {
+    match e.attr(attr) {
+        None if required => out.push(Diagnostic::new(
+            Rule::MissingElement,
+            e.name_range(),
+            format!("<{}> has no `{attr}` attribute", e.name),
+        )),
+        None => {}
+        Some(a) if looks_like_xacro(&a.value) => out.push(
+            Diagnostic::new(
+                Rule::XacroNotExpanded,
+                a.value_range.clone(),
+                format!("`{attr}` holds the xacro expression `{}`", a.value),
+            )
+            .with_help(XACRO_HELP),
+        ),
+        Some(a) => {
+            if let Err(why) = parse_numbers(&a.value, n) {
+                out.push(Diagnostic::new(
+                    Rule::MalformedValue,
+                    a.value_range.clone(),
+                    format!("<{} {attr}=\"{}\">: {why}", e.name, a.value),
+                ));
+            }
+        }
+    }
+}
+
+fn require_child<'a>(e: &'a Element, child: &str, out: &mut Vec<Diagnostic>) -> Option<&'a Element> {
+    let c = e.child(child);
+    if c.is_none() {
+        out.push(Diagnostic::new(
+            Rule::MissingElement,
+            e.name_range(),
+            format!("<{}{}> has no <{child}>", e.name, name_suffix(e)),
+        ));
+    }
+    c
+}
+
+fn require_attr<'a>(e: &'a Element, attr: &str, out: &mut Vec<Diagnostic>) -> Option<&'a str> {
+    let v = e.attr_value(attr);
+    if v.is_none() {
+        out.push(Diagnostic::new(
+            Rule::MissingElement,
+            e.name_range(),
+            format!("<{}{}> has no `{attr}` attribute", e.name, name_suffix(e)),
+        ));
+    }
+    v
+}
+
+fn name_suffix(e: &Element) -> String {
+    e.attr_value("name")
+        .map(|n| format!(" name=\"{n}\""))
+        .unwrap_or_default()
+}
+
+fn check_origin(parent: &Element, out: &mut Vec<Diagnostic>) {
+    if let Some(o) = parent.child("origin") {
+        check_numbers(o, "xyz", 3, false, out);
+        check_numbers(o, "rpy", 3, false, out);
+    }
+}
+
+fn check_geometry(owner: &Element, out: &mut Vec<Diagnostic>) {
+    let Some(g) = require_child(owner, "geometry", out) else {
+        return;
+    };
+    let Some(shape) = g.children.first() else {
+        out.push(Diagnostic::new(
+            Rule::MissingElement,
+            g.name_range(),
+            "<geometry> has no shape (box, cylinder, sphere or mesh)",
+        ));
+        return;
+    };
+    match shape.name.as_str() {
+        "box" => check_numbers(shape, "size", 3, true, out),
+        "cylinder" | "capsule" => {
+            check_numbers(shape, "radius", 1, true, out);
+            check_numbers(shape, "length", 1, true, out);
+        }
+        "sphere" => check_numbers(shape, "radius", 1, true, out),
+        "mesh" => {
+            require_attr(shape, "filename", out);
+            check_numbers(shape, "scale", 3, false, out);
+        }
+        other => out.push(Diagnostic::new(
+            Rule::MalformedValue,
+            shape.name_range(),
+            format!("<{other}> is not a URDF geometry (box, cylinder, sphere or mesh)"),
+        )),
+    }
+}
+
+/// The fatal checks: what urdfdom and urdf-rs would refuse to read.
+fn check_robot(root: &Element, out: &mut Vec<Diagnostic>) {
+    require_attr(root, "name", out);
+    for e in &root.children {
+        match e.name.as_str() {
+            "link" => check_link(e, out),
+            "joint" => check_joint(e, out),
+            "material" => {
+                require_attr(e, "name", out);
+                if let Some(c) = e.child("color") {
+                    check_numbers(c, "rgba", 4, true, out);
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+fn check_link(e: &Element, out: &mut Vec<Diagnostic>) {
+    require_attr(e, "name", out);
+    if let Some(inertial) = e.child("inertial") {
+        check_origin(inertial, out);
+        if let Some(mass) = require_child(inertial, "mass", out) {
+            check_numbers(mass, "value", 1, true, out);
+        }
+        if let Some(inertia) = require_child(inertial, "inertia", out) {
+            for a in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"] {
+                check_numbers(inertia, a, 1, true, out);
+            }
+        }
+    }
+    for v in e.children.iter().filter(|c| c.name == "visual" || c.name == "collision") {
+        check_origin(v, out);
+        check_geometry(v, out);
+        if let Some(m) = v.child("material") {
+            if let Some(c) = m.child("color") {
+                check_numbers(c, "rgba", 4, true, out);
+            }
+        }
+    }
+}
+
+fn check_joint(e: &Element, out: &mut Vec<Diagnostic>) {
+    require_attr(e, "name", out);
+    match e.attr("type") {
+        None => {
+            require_attr(e, "type", out);
+        }
+        Some(t) if looks_like_xacro(&t.value) => out.push(
+            Diagnostic::new(
+                Rule::XacroNotExpanded,
+                t.value_range.clone(),
+                format!("joint type holds the xacro expression `{}`", t.value),
+            )
+            .with_help(XACRO_HELP),
+        ),
+        Some(t) if !JOINT_TYPES.contains(&t.value.as_str()) => out.push(
+            Diagnostic::new(
+                Rule::UnknownJointType,
+                t.value_range.clone(),
+                format!(
+                    "joint{} has unknown type `{}`",
+                    name_suffix(e).replace(" name=", " "),
+                    t.value
+                ),
+            )
+            .with_help("URDF joint types are revolute, continuous, prismatic, fixed, floating and planar"),
+        ),
+        Some(_) => {}
+    }
+    for end in ["parent", "child"] {
+        if let Some(p) = require_child(e, end, out) {
+            require_attr(p, "link", out);
+        }
+    }
+    check_origin(e, out);
+    if let Some(axis) = e.child("axis") {
+        check_numbers(axis, "xyz", 3, true, out);
+    }
+    let moving_with_limit = matches!(e.attr_value("type"), Some("revolute" | "prismatic"));
+    if let Some(limit) = e.child("limit") {
+        for a in ["lower", "upper"] {
+            check_numbers(limit, a, 1, false, out);
+        }
+        for a in ["effort", "velocity"] {
+            check_numbers(limit, a, 1, moving_with_limit, out);
+        }
+    }
+    if let Some(mimic) = e.child("mimic") {
+        require_attr(mimic, "joint", out);
+        check_numbers(mimic, "multiplier", 1, false, out);
+        check_numbers(mimic, "offset", 1, false, out);
+    }
+    if let Some(d) = e.child("dynamics") {
+        check_numbers(d, "damping", 1, false, out);
+        check_numbers(d, "friction", 1, false, out);
+    }
+    if let Some(s) = e.child("safety_controller") {
+        for a in ["soft_lower_limit", "soft_upper_limit", "k_position"] {
+            check_numbers(s, a, 1, false, out);
+        }
+        check_numbers(s, "k_velocity", 1, true, out);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Document, Unreadable> {
+        Document::parse(Source::new(Path::new("t.urdf"), text.to_string()))
+    }
+
+    fn first_error(text: &str) -> (Rule, String, String) {
+        let u = parse(text).unwrap_err();
+        let d = &u.diagnostics[0];
+        (d.rule, u.source.line_column(d.span.start).to_string(), d.message.clone())
+    }
+
+    #[test]
+    fn malformed_rpy_is_located_on_the_value() {
+        let text = "<robot name=\"r\">\n<link name=\"a\"/><link name=\"b\"/>\n<joint name=\"j\" type=\"fixed\">\n  <origin rpy=\"1 0\"/>\n  <parent link=\"a\"/><child link=\"b\"/>\n</joint>\n</robot>";
+        let (rule, at, msg) = first_error(text);
+        assert_eq!(rule, Rule::MalformedValue);
+        assert_eq!(at, "4:16");
+        assert!(msg.contains("expected 3 numbers, found 2"), "{msg}");
+    }
+
+    #[test]
+    fn extra_component_is_malformed_even_where_urdf_rs_drops_it() {
+        let text = "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"fixed\"><origin xyz=\"1 0 0 x\"/><parent link=\"a\"/><child link=\"b\"/></joint></robot>";
+        assert_eq!(first_error(text).0, Rule::MalformedValue);
+    }
+
+    #[test]
+    fn unknown_joint_type_and_not_a_robot() {
+        let text = "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"hinge\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>";
+        assert_eq!(first_error(text).0, Rule::UnknownJointType);
+        assert_eq!(first_error("<sdf/>").0, Rule::XmlSyntax);
+        assert_eq!(first_error("<robot name='x'><link></robot>").0, Rule::XmlSyntax);
+    }
+
+    #[test]
+    fn undeclared_xacro_prefix_says_how_to_expand() {
+        let (rule, _, _) = first_error("<robot name=\"r\"><xacro:include filename=\"a\"/></robot>");
+        assert_eq!(rule, Rule::XacroNotExpanded);
+    }
+
+    #[test]
+    fn dynamics_with_damping_only_is_readable() {
+        let text = "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/><dynamics damping=\"0.1\"/></joint></robot>";
+        parse(text).unwrap();
+    }
+}

@@ -1,0 +1,197 @@
+//! The text of one input file and the mapping from byte offsets to
+//! `line:column` positions.
+//!
+//! Owns reading the file (once), UTF-8 decoding with a located error, and
+//! the byte-offset arithmetic every diagnostic uses. It knows nothing about
+//! XML or URDF.
+
+use std::fmt;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+/// A 1-based line and column. The column counts Unicode scalar values, so a
+/// tab or a multi-byte character is one column, as rustc and ruff count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub struct LineColumn {
+    pub line: usize,
+    pub column: usize,
+}
+
+impl fmt::Display for LineColumn {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}", self.line, self.column)
+    }
+}
+
+/// Why a file could not be read as text.
+#[derive(Debug, thiserror::Error)]
+pub enum SourceError {
+    #[error("{path}: cannot read file: {error}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        error: std::io::Error,
+    },
+    #[error("{path}: file is {size} bytes, above the limit of {limit} bytes (raise it with --max-file-size)")]
+    TooLarge { path: PathBuf, size: u64, limit: u64 },
+    #[error("{path}:{at}: file is not valid UTF-8 (invalid byte sequence here); URDF files must be UTF-8")]
+    NotUtf8 { path: PathBuf, at: LineColumn },
+}
+
+/// One input file's text, read once.
+#[derive(Debug, Clone)]
+pub struct Source {
+    path: PathBuf,
+    text: String,
+    /// Byte offset of the first character of each line.
+    line_starts: Vec<usize>,
+}
+
+/// Default limit on input size (64 MiB).
+pub const DEFAULT_MAX_FILE_SIZE: u64 = 64 * 1024 * 1024;
+
+impl Source {
+    /// Reads `path`, refusing files above `max_size` bytes.
+    pub fn read(path: &Path, max_size: u64) -> Result<Self, SourceError> {
+        let io = |error| SourceError::Io {
+            path: path.to_path_buf(),
+            error,
+        };
+        let size = std::fs::metadata(path).map_err(io)?.len();
+        if size > max_size {
+            return Err(SourceError::TooLarge {
+                path: path.to_path_buf(),
+                size,
+                limit: max_size,
+            });
+        }
+        let bytes = std::fs::read(path).map_err(io)?;
+        Self::from_bytes(path, bytes)
+    }
+
+    /// Builds a source from raw bytes, checking that they are UTF-8.
+    pub fn from_bytes(path: &Path, bytes: Vec<u8>) -> Result<Self, SourceError> {
+        match String::from_utf8(bytes) {
+            Ok(text) => Ok(Self::new(path, text)),
+            Err(err) => {
+                let valid = err.utf8_error().valid_up_to();
+                let bytes = err.into_bytes();
+                // The prefix up to `valid` is UTF-8 by definition.
+                let prefix = String::from_utf8_lossy(&bytes[..valid]).into_owned();
+                let at = Self::new(path, prefix).line_column(valid);
+                Err(SourceError::NotUtf8 {
+                    path: path.to_path_buf(),
+                    at,
+                })
+            }
+        }
+    }
+
+    pub fn new(path: &Path, text: String) -> Self {
+        let mut line_starts = vec![0];
+        line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        Self {
+            path: path.to_path_buf(),
+            text,
+            line_starts,
+        }
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// The 1-based line and column of byte offset `offset` (clamped to the
+    /// text; an offset inside a multi-byte character maps to that character).
+    pub fn line_column(&self, offset: usize) -> LineColumn {
+        let offset = offset.min(self.text.len());
+        let line_index = self.line_starts.partition_point(|&s| s <= offset) - 1;
+        let start = self.line_starts[line_index];
+        let mut column = 1;
+        for (i, _) in self.text[start..].char_indices() {
+            if start + i >= offset {
+                break;
+            }
+            column += 1;
+        }
+        // A leading byte-order mark is not a column a user can see.
+        if line_index == 0 && self.text.starts_with('\u{feff}') && offset > 0 {
+            column -= 1;
+        }
+        LineColumn {
+            line: line_index + 1,
+            column,
+        }
+    }
+
+    /// The text of the 1-based line `line`, without its line terminator.
+    pub fn line_text(&self, line: usize) -> &str {
+        let Some(&start) = self.line_starts.get(line.wrapping_sub(1)) else {
+            return "";
+        };
+        let end = self
+            .line_starts
+            .get(line)
+            .map_or(self.text.len(), |&next| next - 1);
+        let s = &self.text[start..end.max(start)];
+        let s = s.strip_suffix('\r').unwrap_or(s);
+        if line == 1 {
+            s.strip_prefix('\u{feff}').unwrap_or(s)
+        } else {
+            s
+        }
+    }
+
+    /// `path:line:column` of a byte offset, as diagnostics print it.
+    pub fn locate(&self, offset: usize) -> String {
+        format!("{}:{}", self.path.display(), self.line_column(offset))
+    }
+
+    /// The text of a byte range (clamped).
+    pub fn slice(&self, range: Range<usize>) -> &str {
+        let end = range.end.min(self.text.len());
+        self.text.get(range.start.min(end)..end).unwrap_or("")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn src(text: &str) -> Source {
+        Source::new(Path::new("t.urdf"), text.to_string())
+    }
+
+    #[test]
+    fn positions_count_characters_from_one() {
+        let s = src("ab\n\tcé\r\nxyz");
+        assert_eq!(s.line_column(0), LineColumn { line: 1, column: 1 });
+        assert_eq!(s.line_column(3), LineColumn { line: 2, column: 1 });
+        // tab is one column
+        assert_eq!(s.line_column(4), LineColumn { line: 2, column: 2 });
+        // after the two-byte é
+        assert_eq!(s.line_column(7), LineColumn { line: 2, column: 4 });
+        assert_eq!(s.line_column(9), LineColumn { line: 3, column: 1 });
+        assert_eq!(s.line_text(2), "\tcé");
+    }
+
+    #[test]
+    fn byte_order_mark_is_not_a_column() {
+        let s = src("\u{feff}<robot/>");
+        assert_eq!(s.line_column(3), LineColumn { line: 1, column: 1 });
+        assert_eq!(s.line_text(1), "<robot/>");
+    }
+
+    #[test]
+    fn invalid_utf8_is_located() {
+        let err = Source::from_bytes(Path::new("x.urdf"), b"<robot>\n  <a\xff/>".to_vec()).unwrap_err();
+        match err {
+            SourceError::NotUtf8 { at, .. } => assert_eq!(at, LineColumn { line: 2, column: 5 }),
+            other => panic!("unexpected {other}"),
+        }
+    }
+}
