@@ -6,6 +6,8 @@
 
 pub mod diagnostic;
 pub mod lint;
+pub mod kinematics;
 pub mod model;
+pub mod rng;
 pub mod source;
 pub mod xml;

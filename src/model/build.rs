@@ -326,7 +326,15 @@ impl Model {
         let mut link_in_body: Vec<Option<(usize, Transform)>> = vec![None; links.len()];
         link_in_body[root_link] = Some((0, Transform::identity()));
         let mut moving_joints = Vec::new();
-        let mut stack: Vec<usize> = child_joints[root_link].iter().rev().copied().collect();
+        // Children in joint-name order: urdfdom keeps joints in a map keyed by
+        // name and Pinocchio walks them so; matching it makes our coordinate
+        // order Pinocchio's.
+        let children_by_name = |l: usize| {
+            let mut c = child_joints[l].clone();
+            c.sort_by(|&a, &b| joints[b].name.cmp(&joints[a].name));
+            c
+        };
+        let mut stack: Vec<usize> = children_by_name(root_link);
         while let Some(j) = stack.pop() {
             let joint = &joints[j];
             let Some((parent_body, body_from_parent)) = link_in_body[joint.parent_link] else {
@@ -347,7 +355,7 @@ impl Model {
             } else {
                 link_in_body[child] = Some((parent_body, body_from_parent * joint.parent_from_joint));
             }
-            stack.extend(child_joints[child].iter().rev().copied());
+            stack.extend(children_by_name(child));
         }
         // Links that have a parent but are not reached: a loop detached from the root.
         if let Some(l) = (0..links.len()).find(|&l| link_in_body[l].is_none() && parent_joint[l].is_some()) {

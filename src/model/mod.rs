@@ -206,8 +206,8 @@ pub struct Model {
     pub parent_joint: Vec<Option<usize>>,
     /// For each link, the joints it is the parent of, in declaration order.
     pub child_joints: Vec<Vec<usize>>,
-    /// Moving joints in model order: depth first from the root, children in
-    /// declaration order (Pinocchio's order).
+    /// Moving joints in model order: depth first from the root, the child
+    /// joints of a link taken in name order (urdfdom's and so Pinocchio's).
     pub moving_joints: Vec<usize>,
     /// Joint index of each independent coordinate; `nq = coordinates.len()`.
     pub coordinates: Vec<usize>,
@@ -308,4 +308,32 @@ pub fn origin_transform(xyz: [f64; 3], rpy: [f64; 3]) -> Transform {
         nalgebra::Translation3::new(xyz[0], xyz[1], xyz[2]),
         nalgebra::Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]),
     )
+}
+
+/// Why a model could not be made from a file.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelError {
+    #[error(transparent)]
+    Load(#[from] LoadError),
+    #[error("{}", .diagnostics.iter().map(|d| d.render_short(text)).collect::<Vec<_>>().join("\n"))]
+    Build {
+        text: crate::source::Source,
+        diagnostics: Vec<Diagnostic>,
+    },
+}
+
+/// Reads `path` and builds its model.
+pub fn load(
+    path: &std::path::Path,
+    max_file_size: u64,
+    options: &BuildOptions,
+) -> Result<(Document, Model), ModelError> {
+    let doc = Document::load(path, max_file_size)?;
+    match Model::build(&doc, options) {
+        Ok(model) => Ok((doc, model)),
+        Err(diagnostics) => Err(ModelError::Build {
+            text: doc.source,
+            diagnostics,
+        }),
+    }
 }

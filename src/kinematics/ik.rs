@@ -1,0 +1,341 @@
+//! Inverse kinematics: damped least squares (Levenberg-Marquardt) on the
+//! pose error with adaptive damping, joint limits by projection, random
+//! restarts inside a time budget (TRAC-IK style), a null-space objective for
+//! redundant chains, locked joints and per-axis weights.
+//!
+//! The step is solved in task space, `dq = Jw^T (Jw Jw^T + lambda I)^-1 ew`,
+//! a 6x6 system whatever the chain's length, so a solve allocates nothing
+//! after the solver is made. Damping follows Sugihara (2011):
+//! `lambda = mu * E + bias`, with `E` the weighted squared error and `mu`
+//! raised on a rejected step and lowered on an accepted one.
+
+use std::time::{Duration, Instant};
+
+use nalgebra::{Matrix6, Matrix6xX, Vector3, Vector6};
+
+use super::{Chain, ChainData};
+use crate::model::Transform;
+use crate::rng::Rng;
+
+/// What the solver should reach and how hard it may try.
+#[derive(Debug, Clone)]
+pub struct IkOptions {
+    /// Position tolerance, m.
+    pub position_tolerance: f64,
+    /// Rotation tolerance, rad (angle of the residual rotation).
+    pub rotation_tolerance: f64,
+    /// Wall-clock budget for one target, restarts included.
+    pub timeout: Duration,
+    /// Upper bound on restarts (after the first attempt), whatever the time.
+    pub max_restarts: usize,
+    /// Iterations per attempt before a restart.
+    pub max_iterations: usize,
+    /// Weights of the position rows (x, y, z) and orientation rows.
+    pub position_weight: f64,
+    pub orientation_weight: f64,
+    /// Ignore orientation entirely.
+    pub position_only: bool,
+    /// Chain coordinates held at a value (index into chain `q`, value).
+    pub locked: Vec<(usize, f64)>,
+    /// Gain of the null-space pull toward the seed and away from limits
+    /// (redundant chains only; 0 disables it).
+    pub null_space_gain: f64,
+}
+
+impl Default for IkOptions {
+    fn default() -> Self {
+        Self {
+            position_tolerance: 1e-5,
+            rotation_tolerance: 1e-5,
+            timeout: Duration::from_millis(5),
+            max_restarts: usize::MAX,
+            max_iterations: 100,
+            position_weight: 1.0,
+            orientation_weight: 1.0,
+            position_only: false,
+            locked: Vec::new(),
+            null_space_gain: 0.05,
+        }
+    }
+}
+
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct IkResult {
+    /// Chain coordinates, rad or m.
+    pub q: Vec<f64>,
+    pub converged: bool,
+    /// |p_target - p(q)|, m, base frame.
+    pub position_error_m: f64,
+    /// Angle of R(q)^T R_target, rad.
+    pub rotation_error_rad: f64,
+    /// Iterations over all attempts.
+    pub iterations: usize,
+    pub restarts: usize,
+    pub time_us: f64,
+}
+
+/// A reusable solver for one chain; holds every buffer a solve needs.
+#[derive(Debug, Clone)]
+pub struct IkSolver<'c> {
+    chain: &'c Chain,
+    data: ChainData,
+    jacobian: Matrix6xX<f64>,
+    q: Vec<f64>,
+    q_trial: Vec<f64>,
+    q_best: Vec<f64>,
+    q_ref: Vec<f64>,
+    dq: Vec<f64>,
+    free: Vec<bool>,
+}
+
+/// Pose error `[p_target - p; log(R_target R^T)]`, base frame.
+fn pose_error(target: &Transform, current: &Transform) -> Vector6<f64> {
+    let dp = target.translation.vector - current.translation.vector;
+    let dr = (target.rotation * current.rotation.inverse()).scaled_axis();
+    Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
+}
+
+fn split_errors(e: &Vector6<f64>) -> (f64, f64) {
+    (
+        Vector3::new(e[0], e[1], e[2]).norm(),
+        Vector3::new(e[3], e[4], e[5]).norm(),
+    )
+}
+
+impl<'c> IkSolver<'c> {
+    pub fn new(chain: &'c Chain) -> Self {
+        let n = chain.dof();
+        Self {
+            chain,
+            data: ChainData::new(chain),
+            jacobian: Matrix6xX::zeros(n),
+            q: vec![0.0; n],
+            q_trial: vec![0.0; n],
+            q_best: vec![0.0; n],
+            q_ref: vec![0.0; n],
+            dq: vec![0.0; n],
+            free: vec![true; n],
+        }
+    }
+
+    fn project(&self, q: &mut [f64]) {
+        for i in 0..q.len() {
+            if !self.free[i] {
+                continue;
+            }
+            if self.chain.bounded[i] {
+                q[i] = q[i].clamp(self.chain.lower[i], self.chain.upper[i]);
+            } else {
+                q[i] = wrap_angle(q[i]);
+            }
+        }
+    }
+
+    fn weights(&self, options: &IkOptions) -> Vector6<f64> {
+        let wo = if options.position_only {
+            0.0
+        } else {
+            options.orientation_weight
+        };
+        let wp = options.position_weight;
+        Vector6::new(wp, wp, wp, wo, wo, wo)
+    }
+
+    fn converged(&self, e: &Vector6<f64>, options: &IkOptions) -> bool {
+        let (p, r) = split_errors(e);
+        p <= options.position_tolerance && (options.position_only || r <= options.rotation_tolerance)
+    }
+
+    /// Solves for `target` (`base_from_tip`) starting from `seed_q` (chain
+    /// coordinates), restarting from random configurations drawn from
+    /// `Rng::new(seed)` until it converges, the budget runs out or
+    /// `max_restarts` is reached. The best configuration found is returned.
+    pub fn solve(
+        &mut self,
+        target: &Transform,
+        seed_q: &[f64],
+        seed: u64,
+        options: &IkOptions,
+    ) -> IkResult {
+        let start = Instant::now();
+        let n = self.chain.dof();
+        let mut rng = Rng::new(seed);
+        self.free.iter_mut().for_each(|f| *f = true);
+        self.q.copy_from_slice(seed_q);
+        for &(i, v) in &options.locked {
+            if i < n {
+                self.free[i] = false;
+                self.q[i] = v;
+            }
+        }
+        let mut q = std::mem::take(&mut self.q);
+        self.project(&mut q);
+        self.q = q;
+        let weights = self.weights(options);
+        let mut best_cost = f64::INFINITY;
+        let mut best_error = Vector6::zeros();
+        let mut iterations = 0;
+        let mut restarts = 0;
+        let mut converged = false;
+        loop {
+            self.q_ref.copy_from_slice(&self.q);
+            let (cost, error, done, its) = self.attempt(target, &weights, options);
+            iterations += its;
+            if cost < best_cost {
+                best_cost = cost;
+                best_error = error;
+                self.q_best.copy_from_slice(&self.q);
+            }
+            if done {
+                converged = true;
+                break;
+            }
+            if restarts >= options.max_restarts || start.elapsed() >= options.timeout {
+                break;
+            }
+            restarts += 1;
+            for i in 0..n {
+                if self.free[i] {
+                    self.q[i] = rng.uniform(self.chain.lower[i], self.chain.upper[i]);
+                }
+            }
+        }
+        let (position_error_m, rotation_error_rad) = split_errors(&best_error);
+        IkResult {
+            q: self.q_best.clone(),
+            converged,
+            position_error_m,
+            rotation_error_rad,
+            iterations,
+            restarts,
+            time_us: start.elapsed().as_secs_f64() * 1e6,
+        }
+    }
+
+    /// One Levenberg-Marquardt descent from `self.q`. Returns the weighted
+    /// cost, the error, whether it converged, and the iterations used.
+    fn attempt(
+        &mut self,
+        target: &Transform,
+        weights: &Vector6<f64>,
+        options: &IkOptions,
+    ) -> (f64, Vector6<f64>, bool, usize) {
+        let n = self.chain.dof();
+        let redundant = n - self.free.iter().filter(|f| !**f).count()
+            > if options.position_only { 3 } else { 6 };
+        let pose = self.chain.jacobian(&mut self.data, &self.q, &mut self.jacobian);
+        let mut error = pose_error(target, &pose);
+        let mut cost = error.component_mul(weights).dot(&error);
+        let mut mu = 1.0;
+        let bias = 1e-10;
+        let mut stalled = 0;
+        for it in 0..options.max_iterations {
+            if self.converged(&error, options) {
+                return (cost, error, true, it);
+            }
+            for (i, free) in self.free.iter().enumerate() {
+                if !free {
+                    self.jacobian.column_mut(i).fill(0.0);
+                }
+            }
+            // Weighted Jacobian rows: Jw = W^(1/2) J, ew = W^(1/2) e.
+            let sqrt_w = weights.map(f64::sqrt);
+            let ew = error.component_mul(&sqrt_w);
+            let mut jjt = Matrix6::zeros();
+            for c in 0..n {
+                let col = self.jacobian.column(c).component_mul(&sqrt_w);
+                jjt += col * col.transpose();
+            }
+            let mut accepted = false;
+            for _ in 0..8 {
+                let lambda = mu * 0.5 * cost + bias;
+                let a = jjt + Matrix6::identity() * lambda;
+                let Some(chol) = a.cholesky() else {
+                    mu *= 10.0;
+                    continue;
+                };
+                let y = chol.solve(&ew);
+                for c in 0..n {
+                    let col = self.jacobian.column(c).component_mul(&sqrt_w);
+                    self.dq[c] = col.dot(&y);
+                }
+                if redundant && options.null_space_gain > 0.0 {
+                    self.add_null_space(&chol, &sqrt_w, options.null_space_gain);
+                }
+                for c in 0..n {
+                    self.q_trial[c] = self.q[c] + if self.free[c] { self.dq[c] } else { 0.0 };
+                }
+                let mut trial = std::mem::take(&mut self.q_trial);
+                self.project(&mut trial);
+                self.q_trial = trial;
+                let trial_pose = self.chain.forward(&self.q_trial);
+                let trial_error = pose_error(target, &trial_pose);
+                let trial_cost = trial_error.component_mul(weights).dot(&trial_error);
+                if trial_cost < cost {
+                    std::mem::swap(&mut self.q, &mut self.q_trial);
+                    stalled = if trial_cost > 0.999 * cost { stalled + 1 } else { 0 };
+                    cost = trial_cost;
+                    error = trial_error;
+                    mu = (mu * 0.3).max(1e-6);
+                    accepted = true;
+                    break;
+                }
+                mu *= 10.0;
+            }
+            if !accepted || stalled > 5 {
+                return (cost, error, self.converged(&error, options), it + 1);
+            }
+            let pose = self.chain.jacobian(&mut self.data, &self.q, &mut self.jacobian);
+            error = pose_error(target, &pose);
+        }
+        (
+            cost,
+            error,
+            self.converged(&error, options),
+            options.max_iterations,
+        )
+    }
+
+    /// Adds `(I - Jw^T A^-1 Jw) z` to `dq`, with `z` pulling toward the
+    /// attempt's start and away from the joint limits.
+    fn add_null_space(
+        &mut self,
+        chol: &nalgebra::Cholesky<f64, nalgebra::U6>,
+        sqrt_w: &Vector6<f64>,
+        gain: f64,
+    ) {
+        let n = self.chain.dof();
+        let mut jz = Vector6::zeros();
+        for c in 0..n {
+            if !self.free[c] {
+                self.q_trial[c] = 0.0;
+                continue;
+            }
+            let mut z = self.q_ref[c] - self.q[c];
+            if self.chain.bounded[c] {
+                let (l, u) = (self.chain.lower[c], self.chain.upper[c]);
+                let range = (u - l).max(1e-9);
+                z += (0.5 * (l + u) - self.q[c]) / range;
+            }
+            let z = gain * z;
+            // q_trial is free here: it holds z until the trial is formed.
+            self.q_trial[c] = z;
+            jz += self.jacobian.column(c).component_mul(sqrt_w) * z;
+        }
+        let y = chol.solve(&jz);
+        for c in 0..n {
+            let col = self.jacobian.column(c).component_mul(sqrt_w);
+            self.dq[c] += self.q_trial[c] - col.dot(&y);
+        }
+    }
+}
+
+/// Wraps an angle into [-pi, pi].
+pub fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    if (-PI..=PI).contains(&a) {
+        a
+    } else {
+        a - TAU * ((a + PI) / TAU).floor()
+    }
+}

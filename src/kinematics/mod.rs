@@ -1,0 +1,365 @@
+//! Forward kinematics and Jacobians over a base->tip [`Chain`], and of every
+//! link of the tree.
+//!
+//! A `Chain` is precomputed once from the model (fixed joints folded into
+//! the constant transforms between moving joints) and is immutable and
+//! `Send + Sync`; `ChainData` holds the per-thread buffers. Hot paths do not
+//! allocate. Inverse kinematics lives in [`ik`].
+
+pub mod ik;
+
+use nalgebra::{Matrix3, Matrix6xX, Rotation3, Translation3, Vector3};
+
+use crate::model::{Coordinate, JointType, Model, Transform};
+
+/// A joint axis, with the common axis-aligned cases kept apart for speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Axis {
+    /// +x, +y or +z (index 0, 1, 2); a negative axis negates the value.
+    Aligned(usize, f64),
+    General(Vector3<f64>),
+}
+
+impl Axis {
+    fn new(a: &Vector3<f64>) -> Self {
+        for k in 0..3 {
+            let others = (0..3).filter(|&i| i != k).all(|i| a[i] == 0.0);
+            if others && (a[k] == 1.0 || a[k] == -1.0) {
+                return Axis::Aligned(k, a[k]);
+            }
+        }
+        Axis::General(*a)
+    }
+
+    fn vector(&self) -> Vector3<f64> {
+        match *self {
+            Axis::Aligned(k, s) => {
+                let mut v = Vector3::zeros();
+                v[k] = s;
+                v
+            }
+            Axis::General(v) => v,
+        }
+    }
+}
+
+/// How a chain segment's joint value follows from the chain's coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Value {
+    Coordinate(usize),
+    Mimic {
+        leader: usize,
+        multiplier: f64,
+        offset: f64,
+    },
+}
+
+#[derive(Debug, Clone)]
+struct Segment {
+    /// From the previous segment's child frame (or the base frame) to this
+    /// joint's frame, fixed joints in between folded in.
+    prev_from_joint: Transform,
+    prismatic: bool,
+    axis: Axis,
+    value: Value,
+}
+
+/// Why a chain cannot be formed.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum ChainError {
+    #[error("no link named '{0}'")]
+    UnknownLink(String),
+    #[error("link '{0}' is not connected to the root link '{1}'")]
+    Detached(String, String),
+    #[error("link '{base}' is not an ancestor of link '{tip}': no base->tip chain")]
+    NotAncestor { base: String, tip: String },
+}
+
+/// The kinematic chain from a base link to a tip link.
+#[derive(Debug, Clone)]
+pub struct Chain {
+    pub base_link: usize,
+    pub tip_link: usize,
+    /// For each chain coordinate (entry of a chain `q`), the model's
+    /// independent coordinate index, in model order. These are the
+    /// independent joints that move the tip (mimic leaders included).
+    pub coordinates: Vec<usize>,
+    /// Joint index of each chain coordinate.
+    pub coordinate_joints: Vec<usize>,
+    /// Sampling range of each chain coordinate (rad or m): URDF limits,
+    /// [-pi, pi] for continuous joints.
+    pub lower: Vec<f64>,
+    pub upper: Vec<f64>,
+    /// False for continuous joints (their value wraps).
+    pub bounded: Vec<bool>,
+    /// Every URDF joint on the path base->tip, fixed ones included.
+    pub path_joints: Vec<usize>,
+    segments: Vec<Segment>,
+    last_from_tip: Transform,
+}
+
+/// Scratch buffers for one thread's chain computations.
+#[derive(Debug, Clone)]
+pub struct ChainData {
+    /// Joint frames (after motion) in the base frame, one per segment.
+    base_from_joint: Vec<Transform>,
+}
+
+impl ChainData {
+    pub fn new(chain: &Chain) -> Self {
+        Self {
+            base_from_joint: vec![Transform::identity(); chain.segments.len()],
+        }
+    }
+}
+
+impl Chain {
+    /// The chain from `base` to `tip` (link indices).
+    pub fn new(model: &Model, base: usize, tip: usize) -> Result<Self, ChainError> {
+        let name = |l: usize| model.links[l].name.clone();
+        let root = name(model.root_link);
+        for l in [base, tip] {
+            if model.link_in_body[l].is_none() {
+                return Err(ChainError::Detached(name(l), root));
+            }
+        }
+        let up = model.path_to_root(tip);
+        let Some(pos) = up.iter().position(|&l| l == base) else {
+            return Err(ChainError::NotAncestor {
+                base: name(base),
+                tip: name(tip),
+            });
+        };
+        // Joints from base to tip.
+        let path_joints: Vec<usize> = up[..pos]
+            .iter()
+            .rev()
+            .filter_map(|&l| model.parent_joint[l])
+            .collect();
+        let mut coordinates: Vec<usize> = Vec::new();
+        for &j in &path_joints {
+            match model.joints[j].coordinate {
+                Coordinate::Independent(k) | Coordinate::Mimic { leader: k, .. } => {
+                    coordinates.push(k)
+                }
+                Coordinate::None => {}
+            }
+        }
+        coordinates.sort_unstable();
+        coordinates.dedup();
+        let local = |k: usize| coordinates.binary_search(&k).unwrap_or(0);
+
+        let mut segments = Vec::new();
+        let mut pending = Transform::identity();
+        for &j in &path_joints {
+            let joint = &model.joints[j];
+            let value = match joint.coordinate {
+                Coordinate::None => {
+                    pending *= joint.parent_from_joint;
+                    continue;
+                }
+                Coordinate::Independent(k) => Value::Coordinate(local(k)),
+                Coordinate::Mimic {
+                    leader,
+                    multiplier,
+                    offset,
+                } => Value::Mimic {
+                    leader: local(leader),
+                    multiplier,
+                    offset,
+                },
+            };
+            segments.push(Segment {
+                prev_from_joint: pending * joint.parent_from_joint,
+                prismatic: joint.joint_type == JointType::Prismatic,
+                axis: Axis::new(&joint.axis),
+                value,
+            });
+            pending = Transform::identity();
+        }
+        let coordinate_joints: Vec<usize> =
+            coordinates.iter().map(|&k| model.coordinates[k]).collect();
+        let (lower, upper): (Vec<f64>, Vec<f64>) = coordinate_joints
+            .iter()
+            .map(|&j| model.joints[j].sample_range())
+            .unzip();
+        let bounded = coordinate_joints
+            .iter()
+            .map(|&j| model.joints[j].is_bounded())
+            .collect();
+        Ok(Self {
+            base_link: base,
+            tip_link: tip,
+            coordinates,
+            coordinate_joints,
+            lower,
+            upper,
+            bounded,
+            path_joints,
+            segments,
+            last_from_tip: pending,
+        })
+    }
+
+    /// Number of chain coordinates (the length of a chain `q`).
+    pub fn dof(&self) -> usize {
+        self.coordinates.len()
+    }
+
+    /// Names of the chain coordinates' joints.
+    pub fn coordinate_names<'m>(&self, model: &'m Model) -> Vec<&'m str> {
+        self.coordinate_joints
+            .iter()
+            .map(|&j| model.joints[j].name.as_str())
+            .collect()
+    }
+
+    #[inline]
+    fn segment_value(&self, s: &Segment, q: &[f64]) -> f64 {
+        match s.value {
+            Value::Coordinate(i) => q[i],
+            Value::Mimic {
+                leader,
+                multiplier,
+                offset,
+            } => multiplier * q[leader] + offset,
+        }
+    }
+
+    /// Pose of the tip link in the base frame, `base_from_tip`.
+    /// `q`: length `dof()`, rad or m.
+    pub fn forward(&self, q: &[f64]) -> Transform {
+        let mut base_from_current = Transform::identity();
+        for s in &self.segments {
+            let v = self.segment_value(s, q);
+            base_from_current = compose_motion(&(base_from_current * s.prev_from_joint), s, v);
+        }
+        base_from_current * self.last_from_tip
+    }
+
+    /// Tip pose and the 6 x dof geometric Jacobian in the base frame, rows
+    /// `[v; w]` (linear velocity of the tip origin, angular velocity), both
+    /// in base axes; mimic joints folded into their leader's column.
+    pub fn jacobian(
+        &self,
+        data: &mut ChainData,
+        q: &[f64],
+        jacobian: &mut Matrix6xX<f64>,
+    ) -> Transform {
+        let mut base_from_current = Transform::identity();
+        for (s, frame) in self.segments.iter().zip(data.base_from_joint.iter_mut()) {
+            let v = self.segment_value(s, q);
+            base_from_current = compose_motion(&(base_from_current * s.prev_from_joint), s, v);
+            *frame = base_from_current;
+        }
+        let base_from_tip = base_from_current * self.last_from_tip;
+        let p_tip = base_from_tip.translation.vector;
+        jacobian.fill(0.0);
+        for (s, frame) in self.segments.iter().zip(data.base_from_joint.iter()) {
+            let axis = frame.rotation * s.axis.vector();
+            let (column, scale) = match s.value {
+                Value::Coordinate(i) => (i, 1.0),
+                Value::Mimic {
+                    leader, multiplier, ..
+                } => (leader, multiplier),
+            };
+            let (lin, ang) = if s.prismatic {
+                (axis, Vector3::zeros())
+            } else {
+                (axis.cross(&(p_tip - frame.translation.vector)), axis)
+            };
+            let mut col = jacobian.column_mut(column);
+            for r in 0..3 {
+                col[r] += scale * lin[r];
+                col[r + 3] += scale * ang[r];
+            }
+        }
+        base_from_tip
+    }
+
+    /// The midpoint of each coordinate's sampling range.
+    pub fn midpoint(&self) -> Vec<f64> {
+        self.lower
+            .iter()
+            .zip(&self.upper)
+            .map(|(l, u)| 0.5 * (l + u))
+            .collect()
+    }
+}
+
+/// `base_from_joint * motion(value)` with the motion applied in place.
+#[inline]
+fn compose_motion(base_from_joint: &Transform, s: &Segment, value: f64) -> Transform {
+    let r = base_from_joint.rotation.matrix();
+    if s.prismatic {
+        let t = base_from_joint.translation.vector + r * (s.axis.vector() * value);
+        return Transform::from_parts(Translation3::from(t), base_from_joint.rotation);
+    }
+    let rot = match s.axis {
+        Axis::Aligned(k, sign) => {
+            let (sn, c) = (sign * value).sin_cos();
+            let (a, b) = ((k + 1) % 3, (k + 2) % 3);
+            let ca = r.column(a);
+            let cb = r.column(b);
+            let mut m = *r;
+            m.set_column(a, &(ca * c + cb * sn));
+            m.set_column(b, &(cb * c - ca * sn));
+            m
+        }
+        Axis::General(axis) => r * rodrigues(&axis, value),
+    };
+    Transform::from_parts(
+        base_from_joint.translation,
+        Rotation3::from_matrix_unchecked(rot),
+    )
+}
+
+/// Rotation by `angle` about the unit `axis`.
+fn rodrigues(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    let k = axis.cross_matrix();
+    Matrix3::identity() + k * s + k * k * (1.0 - c)
+}
+
+/// Poses of every body and link of the tree, world = root link frame.
+#[derive(Debug, Clone)]
+pub struct TreeData {
+    pub world_from_body: Vec<Transform>,
+    joint_values: Vec<f64>,
+}
+
+impl TreeData {
+    pub fn new(model: &Model) -> Self {
+        Self {
+            world_from_body: vec![Transform::identity(); model.bodies.len()],
+            joint_values: vec![0.0; model.joints.len()],
+        }
+    }
+
+    /// The joint values of the last [`forward_kinematics`] call, one per
+    /// URDF joint (rad or m; 0 for fixed joints).
+    pub fn joint_values(&self) -> &[f64] {
+        &self.joint_values
+    }
+}
+
+/// Places every body for the model coordinates `q` (length `model.nq()`).
+pub fn forward_kinematics(model: &Model, data: &mut TreeData, q: &[f64]) {
+    model.joint_values(q, &mut data.joint_values);
+    for (b, body) in model.bodies.iter().enumerate().skip(1) {
+        let (Some(parent), Some(j)) = (body.parent, body.joint) else {
+            continue;
+        };
+        let joint = &model.joints[j];
+        let parent_link = joint.parent_link;
+        let body_from_parent_link = model.link_in_body[parent_link].map_or(Transform::identity(), |(_, t)| t);
+        let world_from_joint = data.world_from_body[parent] * body_from_parent_link * joint.parent_from_joint;
+        data.world_from_body[b] = world_from_joint
+            * crate::model::joint_motion(joint.joint_type, &joint.axis, data.joint_values[j]);
+    }
+}
+
+/// Pose of `link` in the world (root link) frame after [`forward_kinematics`].
+pub fn world_from_link(model: &Model, data: &TreeData, link: usize) -> Option<Transform> {
+    model.link_in_body[link].map(|(b, body_from_link)| data.world_from_body[b] * body_from_link)
+}

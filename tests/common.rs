@@ -1,0 +1,46 @@
+//! Helpers shared by the integration tests.
+
+use std::path::{Path, PathBuf};
+
+use urdf_tool::model::{self, BuildOptions, Document, Model};
+
+pub const ROBOTS: &[&str] = &["ur5", "ur5e", "panda", "xarm7", "tiago"];
+
+/// `../shared/robots`, or None (with the reason printed) when it is absent.
+pub fn shared_robots() -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/robots");
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        eprintln!("skipped: {} is absent (the shared reference robots)", dir.display());
+        None
+    }
+}
+
+pub fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures").join(name)
+}
+
+pub fn load(path: &Path) -> (Document, Model) {
+    let options = BuildOptions {
+        packages: model::PackageResolver::new(&[], false),
+    };
+    model::load(path, u64::MAX, &options).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// A shared robot's URDF and its oracle.
+pub fn shared_robot(name: &str) -> Option<(PathBuf, serde_json::Value)> {
+    let dir = shared_robots()?.join(name);
+    let oracle: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("oracle.json")).unwrap()).unwrap();
+    let urdf = dir.join(oracle["urdf"].as_str().unwrap());
+    Some((urdf, oracle))
+}
+
+pub fn f64s(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+pub fn matrix(v: &serde_json::Value) -> Vec<Vec<f64>> {
+    v.as_array().unwrap().iter().map(f64s).collect()
+}

@@ -1,0 +1,5 @@
+//! The one integration-test binary (one link step on a 2-core machine).
+
+mod common;
+mod kinematics_oracle;
+mod kinematics_synthetic;
