@@ -4,6 +4,7 @@
 //! `cli`, and maps errors to exit codes (0 clean, 1 findings, 2 could not
 //! run).
 
+pub mod cli;
 pub mod diagnostic;
 pub mod lint;
 pub mod kinematics;

@@ -91,7 +91,7 @@ pub struct IkSolver<'c> {
 /// Pose error `[p_target - p; log(R_target R^T)]`, base frame.
 fn pose_error(target: &Transform, current: &Transform) -> Vector6<f64> {
     let dp = target.translation.vector - current.translation.vector;
-    let dr = (target.rotation * current.rotation.inverse()).scaled_axis();
+    let dr = super::log3(&(target.rotation * current.rotation.inverse()).into_inner());
     Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
 }
 

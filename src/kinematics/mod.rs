@@ -201,6 +201,30 @@ impl Chain {
         })
     }
 
+    /// The chain from `base` (default: the root link) to `tip` (default: the
+    /// leaf below `base` with the most moving joints on its path, then the
+    /// most joints, then the smallest name).
+    pub fn select(
+        model: &Model,
+        base: Option<&str>,
+        tip: Option<&str>,
+    ) -> Result<Self, ChainError> {
+        let find = |name: &str| {
+            model
+                .link_index(name)
+                .ok_or_else(|| ChainError::UnknownLink(name.to_string()))
+        };
+        let base = match base {
+            Some(b) => find(b)?,
+            None => model.root_link,
+        };
+        let tip = match tip {
+            Some(t) => find(t)?,
+            None => default_tip(model, base),
+        };
+        Self::new(model, base, tip)
+    }
+
     /// Number of chain coordinates (the length of a chain `q`).
     pub fn dof(&self) -> usize {
         self.coordinates.len()
@@ -287,6 +311,28 @@ impl Chain {
     }
 }
 
+/// The leaf below `base` ending the longest chain: most moving joints, then
+/// most joints, then the smallest link name. `base` itself if it is a leaf.
+pub fn default_tip(model: &Model, base: usize) -> usize {
+    let mut best = (0usize, 0usize, base);
+    let mut stack = vec![(base, 0usize, 0usize)];
+    while let Some((link, moving, depth)) = stack.pop() {
+        if model.child_joints[link].is_empty() {
+            let better = (moving, depth) > (best.0, best.1)
+                || ((moving, depth) == (best.0, best.1)
+                    && model.links[link].name < model.links[best.2].name);
+            if better || best.2 == base {
+                best = (moving, depth, link);
+            }
+        }
+        for &j in &model.child_joints[link] {
+            let m = usize::from(model.joints[j].joint_type.is_moving());
+            stack.push((model.joints[j].child_link, moving + m, depth + 1));
+        }
+    }
+    best.2
+}
+
 /// `base_from_joint * motion(value)` with the motion applied in place.
 #[inline]
 fn compose_motion(base_from_joint: &Transform, s: &Segment, value: f64) -> Transform {
@@ -362,4 +408,61 @@ pub fn forward_kinematics(model: &Model, data: &mut TreeData, q: &[f64]) {
 /// Pose of `link` in the world (root link) frame after [`forward_kinematics`].
 pub fn world_from_link(model: &Model, data: &TreeData, link: usize) -> Option<Transform> {
     model.link_in_body[link].map(|(b, body_from_link)| data.world_from_body[b] * body_from_link)
+}
+
+/// The rotation vector (axis times angle, rad) of a rotation matrix: the
+/// SO(3) logarithm, accurate for tiny angles (where `acos` of the trace
+/// loses half the digits) and near pi.
+pub fn log3(r: &Matrix3<f64>) -> Vector3<f64> {
+    let v = Vector3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    ) * 0.5;
+    let s = v.norm();
+    let c = ((r.trace() - 1.0) * 0.5).clamp(-1.0, 1.0);
+    let theta = s.atan2(c);
+    if c > -0.9 {
+        // sin(theta) = s is well conditioned here.
+        return if s < 1e-12 { v } else { v * (theta / s) };
+    }
+    // Near pi the axis comes from the symmetric part: (R + R^T)/2 - c I = (1 - c) a a^T.
+    let b = (r + r.transpose()) * 0.5 - Matrix3::identity() * c;
+    let k = (0..3)
+        .max_by(|&i, &j| b[(i, i)].total_cmp(&b[(j, j)]))
+        .unwrap_or(0);
+    let mut axis = b.column(k) / (b[(k, k)] * (1.0 - c)).max(f64::MIN_POSITIVE).sqrt();
+    if axis.dot(&v) < 0.0 {
+        axis = -axis;
+    }
+    axis.normalize() * theta
+}
+
+/// The angle of a rotation, rad, in [0, pi].
+pub fn rotation_angle(r: &Matrix3<f64>) -> f64 {
+    let s = Vector3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    )
+    .norm()
+        * 0.5;
+    s.atan2((r.trace() - 1.0) * 0.5)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log3_is_accurate_for_tiny_and_near_pi_angles() {
+        let axis = nalgebra::Unit::new_normalize(Vector3::new(0.3, -0.5, 0.8));
+        for angle in [0.0, 1e-12, 1e-9, 1e-6, 0.3, 2.0, 3.0, 3.14159, std::f64::consts::PI - 1e-9] {
+            let r = Rotation3::from_axis_angle(&axis, angle);
+            let w = log3(r.matrix());
+            let expected = axis.into_inner() * angle;
+            assert!((w - expected).norm() <= 1e-15_f64.max(angle * 1e-9), "angle {angle}: {w:?}");
+            assert!((rotation_angle(r.matrix()) - angle).abs() <= 1e-15_f64.max(angle * 1e-12));
+        }
+    }
 }

@@ -84,6 +84,7 @@ impl Document {
                     .with_help(XACRO_HELP)
                 } else {
                     Diagnostic::new(Rule::XmlSyntax, offset..offset, e.message)
+                        .with_help("the file must be well-formed XML with a <robot name=\"...\"> root element")
                 };
                 return Err(fail(source, vec![d]));
             }
@@ -243,11 +244,14 @@ fn looks_like_xacro(value: &str) -> bool {
 /// Checks one numeric attribute if present (or, with `required`, that it is).
 fn check_numbers(e: &Element, attr: &str, n: usize, required: bool, out: &mut Vec<Diagnostic>) {
     match e.attr(attr) {
-        None if required => out.push(Diagnostic::new(
-            Rule::MissingElement,
-            e.name_range(),
-            format!("<{}> has no `{attr}` attribute", e.name),
-        )),
+        None if required => out.push(
+            Diagnostic::new(
+                Rule::MissingElement,
+                e.name_range(),
+                format!("<{}> has no `{attr}` attribute", e.name),
+            )
+            .with_help(format!("add {attr}=\"...\" (see the URDF specification of <{}>)", e.name)),
+        ),
         None => {}
         Some(a) if looks_like_xacro(&a.value) => out.push(
             Diagnostic::new(
@@ -259,11 +263,18 @@ fn check_numbers(e: &Element, attr: &str, n: usize, required: bool, out: &mut Ve
         ),
         Some(a) => {
             if let Err(why) = parse_numbers(&a.value, n) {
-                out.push(Diagnostic::new(
-                    Rule::MalformedValue,
-                    a.value_range.clone(),
-                    format!("<{} {attr}=\"{}\">: {why}", e.name, a.value),
-                ));
+                out.push(
+                    Diagnostic::new(
+                        Rule::MalformedValue,
+                        a.value_range.clone(),
+                        format!("<{} {attr}=\"{}\">: {why}", e.name, a.value),
+                    )
+                    .with_help(format!(
+                        "write {n} decimal number{} separated by spaces, e.g. {attr}=\"{}\"",
+                        if n == 1 { "" } else { "s" },
+                        vec!["0"; n].join(" ")
+                    )),
+                );
             }
         }
     }
@@ -272,11 +283,14 @@ fn check_numbers(e: &Element, attr: &str, n: usize, required: bool, out: &mut Ve
 fn require_child<'a>(e: &'a Element, child: &str, out: &mut Vec<Diagnostic>) -> Option<&'a Element> {
     let c = e.child(child);
     if c.is_none() {
-        out.push(Diagnostic::new(
-            Rule::MissingElement,
-            e.name_range(),
-            format!("<{}{}> has no <{child}>", e.name, name_suffix(e)),
-        ));
+        out.push(
+            Diagnostic::new(
+                Rule::MissingElement,
+                e.name_range(),
+                format!("<{}{}> has no <{child}>", e.name, name_suffix(e)),
+            )
+            .with_help(format!("<{}> requires a <{child}> element", e.name)),
+        );
     }
     c
 }
@@ -284,11 +298,14 @@ fn require_child<'a>(e: &'a Element, child: &str, out: &mut Vec<Diagnostic>) -> 
 fn require_attr<'a>(e: &'a Element, attr: &str, out: &mut Vec<Diagnostic>) -> Option<&'a str> {
     let v = e.attr_value(attr);
     if v.is_none() {
-        out.push(Diagnostic::new(
-            Rule::MissingElement,
-            e.name_range(),
-            format!("<{}{}> has no `{attr}` attribute", e.name, name_suffix(e)),
-        ));
+        out.push(
+            Diagnostic::new(
+                Rule::MissingElement,
+                e.name_range(),
+                format!("<{}{}> has no `{attr}` attribute", e.name, name_suffix(e)),
+            )
+            .with_help(format!("<{}> requires {attr}=\"...\"", e.name)),
+        );
     }
     v
 }
@@ -398,8 +415,8 @@ fn check_joint(e: &Element, out: &mut Vec<Diagnostic>) {
                 Rule::UnknownJointType,
                 t.value_range.clone(),
                 format!(
-                    "joint{} has unknown type `{}`",
-                    name_suffix(e).replace(" name=", " "),
+                    "joint '{}' has unknown type `{}`",
+                    e.attr_value("name").unwrap_or("?"),
                     t.value
                 ),
             )

@@ -1,0 +1,140 @@
+//! Arguments and helpers shared by the subcommands.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, ValueEnum};
+
+use crate::kinematics::Chain;
+use crate::model::{self, BuildOptions, Document, Model, PackageResolver};
+use crate::source::DEFAULT_MAX_FILE_SIZE;
+
+/// The documented exit codes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Exit {
+    /// 0: ran, nothing to report.
+    Clean,
+    /// 1: ran, and found something (a finding, a target not reached).
+    Findings,
+    /// 2: could not run (bad input, unreadable file).
+    Failure,
+}
+
+impl From<Exit> for ExitCode {
+    fn from(e: Exit) -> Self {
+        ExitCode::from(match e {
+            Exit::Clean => 0,
+            Exit::Findings => 1,
+            Exit::Failure => 2,
+        })
+    }
+}
+
+/// An error that stops a command (exit 2). Located errors carry their
+/// `file:line:column` in the message.
+pub type Failure = anyhow::Error;
+
+/// How a robot file is found and read.
+#[derive(Debug, Clone, Args)]
+pub struct RobotArgs {
+    /// The URDF file.
+    #[arg(value_name = "ROBOT")]
+    pub robot: PathBuf,
+    /// A ROS package root (its package.xml names it) or a folder holding
+    /// package roots, for `package://NAME/...` mesh URIs. Repeatable; searched
+    /// before ROS_PACKAGE_PATH and AMENT_PREFIX_PATH.
+    #[arg(long = "package-path", value_name = "DIR")]
+    pub package_path: Vec<PathBuf>,
+    /// Refuse files larger than this many bytes.
+    #[arg(long, value_name = "BYTES", default_value_t = DEFAULT_MAX_FILE_SIZE)]
+    pub max_file_size: u64,
+}
+
+/// Which chain of the tree to use.
+#[derive(Debug, Clone, Args)]
+pub struct ChainArgs {
+    /// Base link of the chain [default: the root link].
+    #[arg(long, value_name = "LINK")]
+    pub base: Option<String>,
+    /// Tip link of the chain [default: the end of the longest chain].
+    #[arg(long, value_name = "LINK")]
+    pub tip: Option<String>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    Text,
+    Json,
+    Csv,
+}
+
+impl RobotArgs {
+    pub fn build_options(&self) -> BuildOptions {
+        BuildOptions {
+            packages: PackageResolver::new(&self.package_path, true),
+        }
+    }
+
+    /// Reads and builds the model; notes (joints treated as fixed, extra
+    /// roots) go to stderr.
+    pub fn load(&self, quiet: bool) -> Result<(Document, Model), Failure> {
+        let (doc, model) = model::load(&self.robot, self.max_file_size, &self.build_options())?;
+        if !quiet {
+            for note in &model.notes {
+                eprintln!("{}", note.render_short(&doc.source));
+            }
+        }
+        Ok((doc, model))
+    }
+}
+
+impl ChainArgs {
+    /// Selects the chain and says on stderr which base and tip were chosen.
+    pub fn select(&self, model: &Model, quiet: bool) -> Result<Chain, Failure> {
+        let chain = Chain::select(model, self.base.as_deref(), self.tip.as_deref())?;
+        if !quiet {
+            eprintln!("{}", describe_chain(model, &chain, self));
+        }
+        Ok(chain)
+    }
+}
+
+/// "chain: base -> tip (6 coordinates; tip: default, the longest chain)".
+pub fn describe_chain(model: &Model, chain: &Chain, args: &ChainArgs) -> String {
+    let how = |given: bool| if given { "given" } else { "default" };
+    format!(
+        "chain: {} -> {} ({} coordinate{}: {}; base {}, tip {}{})",
+        model.links[chain.base_link].name,
+        model.links[chain.tip_link].name,
+        chain.dof(),
+        if chain.dof() == 1 { "" } else { "s" },
+        chain.coordinate_names(model).join(", "),
+        how(args.base.is_some()),
+        how(args.tip.is_some()),
+        if args.tip.is_none() {
+            " = end of the longest chain"
+        } else {
+            ""
+        },
+    )
+}
+
+/// Writes `text` to stdout, ending with a newline.
+pub fn print(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    // A closed pipe (`| head`) is not an error worth a message.
+    let _ = out.write_all(text.as_bytes());
+    if !text.ends_with('\n') {
+        let _ = out.write_all(b"\n");
+    }
+}
+
+/// Units of a joint's position, velocity and effort.
+pub fn joint_units(angular: bool) -> (&'static str, &'static str, &'static str) {
+    if angular {
+        ("rad", "rad/s", "N·m")
+    } else {
+        ("m", "m/s", "N")
+    }
+}

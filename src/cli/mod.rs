@@ -1,0 +1,58 @@
+//! Command-line front end: clap argument types, one file per subcommand.
+//!
+//! Each subcommand turns its arguments into library calls and renders the
+//! result. Nothing here computes kinematics or checks URDFs itself.
+
+mod common;
+mod fk;
+mod ik;
+mod info;
+mod input;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+pub use common::{Exit, Failure};
+
+/// Audits robot descriptions (URDF): located checks, kinematics, workspace
+/// and acceptance reports.
+///
+/// Exit codes: 0 clean, 1 findings (or a target not reached), 2 could not run.
+#[derive(Debug, Parser)]
+#[command(name = "urdf-tool", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// The robot at a glance: root, chain, joints, limits, mass, meshes.
+    Info(info::InfoArgs),
+    /// Forward kinematics (and the Jacobian) of the base->tip chain.
+    Fk(fk::FkArgs),
+    /// Inverse kinematics of the base->tip chain for pose targets.
+    Ik(ik::IkArgs),
+}
+
+/// Runs the parsed command line and returns the process exit code.
+pub fn run(cli: Cli) -> ExitCode {
+    let result = match cli.command {
+        Command::Info(args) => info::run(args),
+        Command::Fk(args) => fk::run(args),
+        Command::Ik(args) => ik::run(args),
+    };
+    match result {
+        Ok(exit) => exit.into(),
+        Err(failure) => {
+            // Located errors print as diagnostics; the rest get a prefix.
+            if failure.downcast_ref::<crate::model::ModelError>().is_some() {
+                eprintln!("{failure}");
+            } else {
+                eprintln!("error: {failure:#}");
+            }
+            Exit::Failure.into()
+        }
+    }
+}

@@ -1,0 +1,196 @@
+//! The binary end to end: exit codes, located errors, output shapes.
+
+use assert_cmd::Command;
+
+use crate::common;
+
+fn tool() -> Command {
+    Command::cargo_bin("urdf-tool").unwrap()
+}
+
+/// Every loader error: exit 2, `file:line:col`, the rule name and a hint.
+#[test]
+fn loader_errors_are_located_with_exit_code_2() {
+    let cases = [
+        ("not_xml.urdf", "1:1", "xml-syntax"),
+        ("not_robot.urdf", "2:2", "xml-syntax"),
+        ("unclosed_tag.urdf", "3:1", "xml-syntax"),
+        ("malformed_rpy.urdf", "5:32", "malformed-value"),
+        ("non_numeric_mass.urdf", "4:20", "malformed-value"),
+        ("unknown_joint_type.urdf", "4:25", "unknown-joint-type"),
+        ("undefined_link.urdf", "5:18", "undefined-link"),
+        ("duplicate_name.urdf", "4:15", "duplicate-name"),
+        ("cycle.urdf", "4:3", "multiple-parents"),
+        ("missing_parent.urdf", "4:4", "missing-element"),
+        ("mimic_unknown.urdf", "8:19", "mimic-unknown-joint"),
+        ("xacro.urdf.xacro", "7:18", "xacro-not-expanded"),
+    ];
+    for (file, at, rule) in cases {
+        let path = common::fixture(&format!("load_errors/{file}"));
+        let out = tool().arg("info").arg(&path).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{file}: {stderr}");
+        let location = format!("{}:{at}:", path.display());
+        assert!(stderr.contains(&location), "{file}: expected {location} in\n{stderr}");
+        assert!(stderr.contains(rule), "{file}: expected {rule} in\n{stderr}");
+        assert!(stderr.contains("help: "), "{file}: every loader error carries a hint\n{stderr}");
+        assert!(!stderr.contains("panicked"), "{file}: {stderr}");
+    }
+}
+
+#[test]
+fn missing_file_is_exit_code_2() {
+    let out = tool().args(["info", "no/such/robot.urdf"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/robot.urdf"));
+}
+
+#[test]
+fn fk_json_has_the_documented_shape() {
+    let out = tool()
+        .args(["fk", "--q", "0.1,0.2,0.3,0.4,0.5,0.6", "--jacobian", "--format", "json"])
+        .arg(common::fixture("arm_6r.urdf"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["base"], "base_link");
+    assert_eq!(v["tip"], "tool0");
+    assert_eq!(v["joints"].as_array().unwrap().len(), 6);
+    let pose = &v["poses"][0];
+    assert_eq!(pose["translation"].as_array().unwrap().len(), 3);
+    assert_eq!(pose["rotation"].as_array().unwrap().len(), 3);
+    assert_eq!(pose["quaternion_xyzw"].as_array().unwrap().len(), 4);
+    let jac = pose["jacobian"].as_array().unwrap();
+    assert_eq!(jac.len(), 6);
+    assert!(jac.iter().all(|r| r.as_array().unwrap().len() == 6));
+    // The chain chosen is said on stderr.
+    assert!(String::from_utf8_lossy(&out.stderr).contains("chain: base_link -> tool0"));
+}
+
+#[test]
+fn fk_csv_input_checks_names_and_mimic_consistency() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = common::fixture("arm_7r_prismatic_mimic.urdf");
+    let good = dir.path().join("good.csv");
+    // Order free, extra columns ignored, the mimic column consistent.
+    std::fs::write(&good, "extra,j8,j7,j6,j5,slide,j3,j2,j1\n9,0.1,0.2,-0.05,0.3,0.1,0.5,0.6,0.7\n").unwrap();
+    let out = tool().arg("fk").arg(&urdf).arg("--input").arg(&good).args(["--format", "json"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "j8,j7,j6,j5,slide,j3,j2,j1\n0.1,0.2,0.3,0.3,0.1,0.5,0.6,0.7\n").unwrap();
+    let out = tool().arg("fk").arg(&urdf).arg("--input").arg(&bad).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("mimic joint 'j6'"));
+    let missing = dir.path().join("missing.csv");
+    std::fs::write(&missing, "j1,j2\n0,0\n").unwrap();
+    let out = tool().arg("fk").arg(&urdf).arg("--input").arg(&missing).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("missing.csv:2") && stderr.contains("j3"), "{stderr}");
+}
+
+#[test]
+fn ik_json_and_exit_codes() {
+    let urdf = common::fixture("arm_6r.urdf");
+    let fk = tool().arg("fk").arg(&urdf).args(["--q", "0.3,-0.4,0.9,0.2,0.7,-0.3", "--format", "csv", "-q"]).output().unwrap();
+    let csv = String::from_utf8(fk.stdout).unwrap();
+    let target: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+    let out = tool()
+        .arg("ik")
+        .arg(&urdf)
+        .args(["--target", &target.join(" "), "--format", "json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let r = &v["results"][0];
+    assert_eq!(r["converged"], true);
+    assert!(r["position_error_m"].as_f64().unwrap() <= 1e-5);
+    assert!(r["rotation_error_rad"].as_f64().unwrap() <= 1e-5);
+    for key in ["q", "iterations", "restarts", "time_us"] {
+        assert!(r.get(key).is_some(), "{key}");
+    }
+    // Out of reach: exit 1, not converged.
+    let out = tool()
+        .arg("ik")
+        .arg(&urdf)
+        .args(["--target", "5 0 0 0 0 0 1", "--format", "json", "--timeout-ms", "2"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["results"][0]["converged"], false);
+}
+
+#[test]
+fn ik_lock_freezes_a_joint() {
+    let urdf = common::fixture("arm_7r_prismatic_mimic.urdf");
+    let fk = tool().arg("fk").arg(&urdf).args(["--q", "0.3,-0.4,0.9,0.1,0.7,-0.3,0.25", "--format", "csv", "-q"]).output().unwrap();
+    let csv = String::from_utf8(fk.stdout).unwrap();
+    let target: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+    let out = tool()
+        .arg("ik")
+        .arg(&urdf)
+        .args(["--target", &target.join(" "), "--lock", "j8=0.25", "--format", "json", "--timeout-ms", "50"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let q = v["results"][0]["q"].as_array().unwrap();
+    assert_eq!(q[6].as_f64().unwrap(), 0.25);
+}
+
+#[test]
+fn package_uris_resolve_through_package_path() {
+    let Some(robots) = common::shared_robots() else { return };
+    let out = tool()
+        .arg("info")
+        .arg(robots.join("ur5e/ur5e.package.urdf"))
+        .arg("--package-path")
+        .arg(&robots)
+        .args(["--format", "json"])
+        .env_remove("ROS_PACKAGE_PATH")
+        .env_remove("AMENT_PREFIX_PATH")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let meshes = v["meshes"].as_array().unwrap();
+    assert_eq!(meshes.len(), 14);
+    assert!(meshes.iter().all(|m| m["status"] == "found"), "{meshes:?}");
+    // Through ROS_PACKAGE_PATH too.
+    let out = tool()
+        .arg("info")
+        .arg(robots.join("ur5e/ur5e.package.urdf"))
+        .args(["--format", "json"])
+        .env("ROS_PACKAGE_PATH", &robots)
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["meshes"].as_array().unwrap().iter().all(|m| m["status"] == "found"));
+}
+
+#[test]
+fn tiago_branching_tree_default_and_explicit_chains() {
+    let Some(robots) = common::shared_robots() else { return };
+    let out = tool()
+        .arg("info")
+        .arg(robots.join("tiago/tiago.urdf"))
+        .args(["--tip", "arm_tool_link", "--format", "json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["base"], "base_footprint");
+    assert_eq!(v["dof"], 8);
+    assert_eq!(v["independent_joints"].as_array().unwrap().len(), 12);
+    let out = tool()
+        .arg("fk")
+        .arg(robots.join("tiago/tiago.urdf"))
+        .args(["--base", "arm_tool_link", "--tip", "base_footprint", "--q", ""])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not an ancestor"));
+}
