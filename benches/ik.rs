@@ -30,10 +30,19 @@ fn main() {
         eprintln!("skipped: {} is absent", shared.display());
         return;
     }
-    let n: usize = std::env::var("IK_BENCH_TARGETS").ok().and_then(|s| s.parse().ok()).unwrap_or(1000);
+    let n: usize = std::env::var("IK_BENCH_TARGETS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1000);
     let options = IkOptions::default();
-    println!("robot  seed      targets  success   median_us  mean_us  p99_us  max_us");
+    println!(
+        "robot  seed      targets  success   median_us  mean_us  p99_us  max_us  mean_iterations  mean_restarts"
+    );
+    let only = std::env::var("IK_BENCH_ROBOT").ok();
     for (name, file, base, tip) in ROBOTS {
+        if only.as_deref().is_some_and(|o| o != *name) {
+            continue;
+        }
         let path = shared.join(name).join(file);
         let (_, model) = model::load(&path, u64::MAX, &BuildOptions::default()).unwrap();
         let chain = Chain::select(&model, Some(base), Some(tip)).unwrap();
@@ -41,12 +50,17 @@ fn main() {
         for mode in ["random", "midpoint"] {
             let mut times = Vec::with_capacity(n);
             let mut ok = 0;
+            let (mut iterations, mut restarts) = (0usize, 0usize);
             for i in 0..n {
                 let mut rng = Rng::stream(20261214, i as u64);
-                let q: Vec<f64> = (0..chain.dof()).map(|k| rng.uniform(chain.lower[k], chain.upper[k])).collect();
+                let q: Vec<f64> = (0..chain.dof())
+                    .map(|k| rng.uniform(chain.lower[k], chain.upper[k]))
+                    .collect();
                 let target = chain.forward(&q);
                 let seed_q: Vec<f64> = if mode == "random" {
-                    (0..chain.dof()).map(|k| rng.uniform(chain.lower[k], chain.upper[k])).collect()
+                    (0..chain.dof())
+                        .map(|k| rng.uniform(chain.lower[k], chain.upper[k]))
+                        .collect()
                 } else {
                     chain.midpoint()
                 };
@@ -57,21 +71,27 @@ fn main() {
                 // Independent check of the result with FK.
                 let reached = chain.forward(&r.q);
                 let dp = (reached.translation.vector - target.translation.vector).norm();
-                let dr = urdf_tool::kinematics::rotation_angle((reached.rotation.inverse() * target.rotation).matrix());
+                let dr = urdf_tool::kinematics::rotation_angle(
+                    (reached.rotation.inverse() * target.rotation).matrix(),
+                );
                 if r.converged && within && dp <= 1e-5 && dr <= 1e-5 {
                     ok += 1;
                 }
                 times.push(r.time_us);
+                iterations += r.iterations;
+                restarts += r.restarts;
             }
             let mean = times.iter().sum::<f64>() / n as f64;
             times.sort_by(f64::total_cmp);
             println!(
-                "{name:<6} {mode:<9} {n:>7}  {:>6.2} %  {:>9.1}  {:>7.1}  {:>6.0}  {:>6.0}",
+                "{name:<6} {mode:<9} {n:>7}  {:>6.2} %  {:>9.1}  {:>7.1}  {:>6.0}  {:>6.0}  {:>15.1}  {:>13.2}",
                 100.0 * ok as f64 / n as f64,
                 percentile(&times, 0.5),
                 mean,
                 percentile(&times, 0.99),
-                times[n - 1]
+                times[n - 1],
+                iterations as f64 / n as f64,
+                restarts as f64 / n as f64
             );
         }
     }

@@ -22,7 +22,11 @@ fn panda() -> Option<Chain> {
 fn configurations(chain: &Chain) -> Vec<Vec<f64>> {
     let mut rng = Rng::new(1);
     (0..256)
-        .map(|_| (0..chain.dof()).map(|k| rng.uniform(chain.lower[k], chain.upper[k])).collect())
+        .map(|_| {
+            (0..chain.dof())
+                .map(|k| rng.uniform(chain.lower[k], chain.upper[k]))
+                .collect()
+        })
         .collect()
 }
 

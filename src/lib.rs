@@ -6,8 +6,8 @@
 
 pub mod cli;
 pub mod diagnostic;
-pub mod lint;
 pub mod kinematics;
+pub mod lint;
 pub mod model;
 pub mod rng;
 pub mod source;

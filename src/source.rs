@@ -32,9 +32,17 @@ pub enum SourceError {
         #[source]
         error: std::io::Error,
     },
-    #[error("{path}: file is {size} bytes, above the limit of {limit} bytes (raise it with --max-file-size)")]
-    TooLarge { path: PathBuf, size: u64, limit: u64 },
-    #[error("{path}:{at}: file is not valid UTF-8 (invalid byte sequence here); URDF files must be UTF-8")]
+    #[error(
+        "{path}: file is {size} bytes, above the limit of {limit} bytes (raise it with --max-file-size)"
+    )]
+    TooLarge {
+        path: PathBuf,
+        size: u64,
+        limit: u64,
+    },
+    #[error(
+        "{path}:{at}: file is not valid UTF-8 (invalid byte sequence here); URDF files must be UTF-8"
+    )]
     NotUtf8 { path: PathBuf, at: LineColumn },
 }
 
@@ -188,7 +196,8 @@ mod tests {
 
     #[test]
     fn invalid_utf8_is_located() {
-        let err = Source::from_bytes(Path::new("x.urdf"), b"<robot>\n  <a\xff/>".to_vec()).unwrap_err();
+        let err =
+            Source::from_bytes(Path::new("x.urdf"), b"<robot>\n  <a\xff/>".to_vec()).unwrap_err();
         match err {
             SourceError::NotUtf8 { at, .. } => assert_eq!(at, LineColumn { line: 2, column: 5 }),
             other => panic!("unexpected {other}"),

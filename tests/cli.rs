@@ -31,16 +31,28 @@ fn loader_errors_are_located_with_exit_code_2() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{file}: {stderr}");
         let location = format!("{}:{at}:", path.display());
-        assert!(stderr.contains(&location), "{file}: expected {location} in\n{stderr}");
-        assert!(stderr.contains(rule), "{file}: expected {rule} in\n{stderr}");
-        assert!(stderr.contains("help: "), "{file}: every loader error carries a hint\n{stderr}");
+        assert!(
+            stderr.contains(&location),
+            "{file}: expected {location} in\n{stderr}"
+        );
+        assert!(
+            stderr.contains(rule),
+            "{file}: expected {rule} in\n{stderr}"
+        );
+        assert!(
+            stderr.contains("help: "),
+            "{file}: every loader error carries a hint\n{stderr}"
+        );
         assert!(!stderr.contains("panicked"), "{file}: {stderr}");
     }
 }
 
 #[test]
 fn missing_file_is_exit_code_2() {
-    let out = tool().args(["info", "no/such/robot.urdf"]).output().unwrap();
+    let out = tool()
+        .args(["info", "no/such/robot.urdf"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/robot.urdf"));
 }
@@ -48,7 +60,14 @@ fn missing_file_is_exit_code_2() {
 #[test]
 fn fk_json_has_the_documented_shape() {
     let out = tool()
-        .args(["fk", "--q", "0.1,0.2,0.3,0.4,0.5,0.6", "--jacobian", "--format", "json"])
+        .args([
+            "fk",
+            "--q",
+            "0.1,0.2,0.3,0.4,0.5,0.6",
+            "--jacobian",
+            "--format",
+            "json",
+        ])
         .arg(common::fixture("arm_6r.urdf"))
         .output()
         .unwrap();
@@ -74,26 +93,66 @@ fn fk_csv_input_checks_names_and_mimic_consistency() {
     let urdf = common::fixture("arm_7r_prismatic_mimic.urdf");
     let good = dir.path().join("good.csv");
     // Order free, extra columns ignored, the mimic column consistent.
-    std::fs::write(&good, "extra,j8,j7,j6,j5,slide,j3,j2,j1\n9,0.1,0.2,-0.05,0.3,0.1,0.5,0.6,0.7\n").unwrap();
-    let out = tool().arg("fk").arg(&urdf).arg("--input").arg(&good).args(["--format", "json"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    std::fs::write(
+        &good,
+        "extra,j8,j7,j6,j5,slide,j3,j2,j1\n9,0.1,0.2,-0.05,0.3,0.1,0.5,0.6,0.7\n",
+    )
+    .unwrap();
+    let out = tool()
+        .arg("fk")
+        .arg(&urdf)
+        .arg("--input")
+        .arg(&good)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let bad = dir.path().join("bad.csv");
-    std::fs::write(&bad, "j8,j7,j6,j5,slide,j3,j2,j1\n0.1,0.2,0.3,0.3,0.1,0.5,0.6,0.7\n").unwrap();
-    let out = tool().arg("fk").arg(&urdf).arg("--input").arg(&bad).output().unwrap();
+    std::fs::write(
+        &bad,
+        "j8,j7,j6,j5,slide,j3,j2,j1\n0.1,0.2,0.3,0.3,0.1,0.5,0.6,0.7\n",
+    )
+    .unwrap();
+    let out = tool()
+        .arg("fk")
+        .arg(&urdf)
+        .arg("--input")
+        .arg(&bad)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("mimic joint 'j6'"));
     let missing = dir.path().join("missing.csv");
     std::fs::write(&missing, "j1,j2\n0,0\n").unwrap();
-    let out = tool().arg("fk").arg(&urdf).arg("--input").arg(&missing).output().unwrap();
+    let out = tool()
+        .arg("fk")
+        .arg(&urdf)
+        .arg("--input")
+        .arg(&missing)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("missing.csv:2") && stderr.contains("j3"), "{stderr}");
+    assert!(
+        stderr.contains("missing.csv:2") && stderr.contains("j3"),
+        "{stderr}"
+    );
 }
 
 #[test]
 fn ik_json_and_exit_codes() {
     let urdf = common::fixture("arm_6r.urdf");
-    let fk = tool().arg("fk").arg(&urdf).args(["--q", "0.3,-0.4,0.9,0.2,0.7,-0.3", "--format", "csv", "-q"]).output().unwrap();
+    let fk = tool()
+        .arg("fk")
+        .arg(&urdf)
+        .args(["--q", "0.3,-0.4,0.9,0.2,0.7,-0.3", "--format", "csv", "-q"])
+        .output()
+        .unwrap();
     let csv = String::from_utf8(fk.stdout).unwrap();
     let target: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
     let out = tool()
@@ -102,7 +161,12 @@ fn ik_json_and_exit_codes() {
         .args(["--target", &target.join(" "), "--format", "json"])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let r = &v["results"][0];
     assert_eq!(r["converged"], true);
@@ -115,7 +179,14 @@ fn ik_json_and_exit_codes() {
     let out = tool()
         .arg("ik")
         .arg(&urdf)
-        .args(["--target", "5 0 0 0 0 0 1", "--format", "json", "--timeout-ms", "2"])
+        .args([
+            "--target",
+            "5 0 0 0 0 0 1",
+            "--format",
+            "json",
+            "--timeout-ms",
+            "2",
+        ])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
@@ -126,16 +197,41 @@ fn ik_json_and_exit_codes() {
 #[test]
 fn ik_lock_freezes_a_joint() {
     let urdf = common::fixture("arm_7r_prismatic_mimic.urdf");
-    let fk = tool().arg("fk").arg(&urdf).args(["--q", "0.3,-0.4,0.9,0.1,0.7,-0.3,0.25", "--format", "csv", "-q"]).output().unwrap();
+    let fk = tool()
+        .arg("fk")
+        .arg(&urdf)
+        .args([
+            "--q",
+            "0.3,-0.4,0.9,0.1,0.7,-0.3,0.25",
+            "--format",
+            "csv",
+            "-q",
+        ])
+        .output()
+        .unwrap();
     let csv = String::from_utf8(fk.stdout).unwrap();
     let target: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
     let out = tool()
         .arg("ik")
         .arg(&urdf)
-        .args(["--target", &target.join(" "), "--lock", "j8=0.25", "--format", "json", "--timeout-ms", "50"])
+        .args([
+            "--target",
+            &target.join(" "),
+            "--lock",
+            "j8=0.25",
+            "--format",
+            "json",
+            "--timeout-ms",
+            "50",
+        ])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let q = v["results"][0]["q"].as_array().unwrap();
     assert_eq!(q[6].as_f64().unwrap(), 0.25);
@@ -143,7 +239,9 @@ fn ik_lock_freezes_a_joint() {
 
 #[test]
 fn package_uris_resolve_through_package_path() {
-    let Some(robots) = common::shared_robots() else { return };
+    let Some(robots) = common::shared_robots() else {
+        return;
+    };
     let out = tool()
         .arg("info")
         .arg(robots.join("ur5e/ur5e.package.urdf"))
@@ -168,12 +266,20 @@ fn package_uris_resolve_through_package_path() {
         .output()
         .unwrap();
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert!(v["meshes"].as_array().unwrap().iter().all(|m| m["status"] == "found"));
+    assert!(
+        v["meshes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|m| m["status"] == "found")
+    );
 }
 
 #[test]
 fn tiago_branching_tree_default_and_explicit_chains() {
-    let Some(robots) = common::shared_robots() else { return };
+    let Some(robots) = common::shared_robots() else {
+        return;
+    };
     let out = tool()
         .arg("info")
         .arg(robots.join("tiago/tiago.urdf"))
@@ -188,7 +294,14 @@ fn tiago_branching_tree_default_and_explicit_chains() {
     let out = tool()
         .arg("fk")
         .arg(robots.join("tiago/tiago.urdf"))
-        .args(["--base", "arm_tool_link", "--tip", "base_footprint", "--q", ""])
+        .args([
+            "--base",
+            "arm_tool_link",
+            "--tip",
+            "base_footprint",
+            "--q",
+            "",
+        ])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));

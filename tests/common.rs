@@ -12,13 +12,18 @@ pub fn shared_robots() -> Option<PathBuf> {
     if dir.is_dir() {
         Some(dir)
     } else {
-        eprintln!("skipped: {} is absent (the shared reference robots)", dir.display());
+        eprintln!(
+            "skipped: {} is absent (the shared reference robots)",
+            dir.display()
+        );
         None
     }
 }
 
 pub fn fixture(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fixtures")
+        .join(name)
 }
 
 pub fn load(path: &Path) -> (Document, Model) {
@@ -38,7 +43,11 @@ pub fn shared_robot(name: &str) -> Option<(PathBuf, serde_json::Value)> {
 }
 
 pub fn f64s(v: &serde_json::Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
 }
 
 pub fn matrix(v: &serde_json::Value) -> Vec<Vec<f64>> {

@@ -32,7 +32,12 @@ fn fk_and_jacobian_match_pinocchio_on_every_shared_robot() {
         let columns: Vec<usize> = chain
             .coordinate_joints
             .iter()
-            .map(|&j| names.iter().position(|n| *n == model.joints[j].name).unwrap())
+            .map(|&j| {
+                names
+                    .iter()
+                    .position(|n| *n == model.joints[j].name)
+                    .unwrap()
+            })
             .collect();
         let mut worst = (0.0f64, 0.0f64);
         for sample in oracle["samples"].as_array().unwrap() {
@@ -45,8 +50,10 @@ fn fk_and_jacobian_match_pinocchio_on_every_shared_robot() {
             let r = matrix(&sample["tip_pose"]["rotation"]);
             for i in 0..3 {
                 worst.0 = worst.0.max((pose.translation.vector[i] - t[i]).abs());
-                for k in 0..3 {
-                    worst.0 = worst.0.max((pose.rotation.matrix()[(i, k)] - r[i][k]).abs());
+                for (k, expected) in r[i].iter().enumerate() {
+                    worst.0 = worst
+                        .0
+                        .max((pose.rotation.matrix()[(i, k)] - expected).abs());
                 }
             }
             // Oracle Jacobian columns are over all joints; fold mimic columns
@@ -56,11 +63,12 @@ fn fk_and_jacobian_match_pinocchio_on_every_shared_robot() {
                 for row in 0..6 {
                     let mut expected = j_all[row][columns[c]];
                     for (k, other) in model.joints.iter().enumerate() {
-                        if let Some((leader, m, _)) = &other.mimic {
-                            if *leader == model.joints[jj].name && chain.path_joints.contains(&k) {
-                                let col = names.iter().position(|n| *n == other.name).unwrap();
-                                expected += m * j_all[row][col];
-                            }
+                        if let Some((leader, m, _)) = &other.mimic
+                            && *leader == model.joints[jj].name
+                            && chain.path_joints.contains(&k)
+                        {
+                            let col = names.iter().position(|n| *n == other.name).unwrap();
+                            expected += m * j_all[row][col];
                         }
                     }
                     worst.1 = worst.1.max((jac[(row, c)] - expected).abs());
@@ -71,12 +79,18 @@ fn fk_and_jacobian_match_pinocchio_on_every_shared_robot() {
                 let j = model.joint_index(n).unwrap();
                 if !chain.coordinate_joints.contains(&j) && !chain.path_joints.contains(&j) {
                     for row in j_all.iter() {
-                        assert!(row[col].abs() < 1e-12, "{name}: joint {n} should not move the tip");
+                        assert!(
+                            row[col].abs() < 1e-12,
+                            "{name}: joint {n} should not move the tip"
+                        );
                     }
                 }
             }
         }
-        eprintln!("{name}: max pose error {:e}, max jacobian error {:e}", worst.0, worst.1);
+        eprintln!(
+            "{name}: max pose error {:e}, max jacobian error {:e}",
+            worst.0, worst.1
+        );
         assert!(worst.0 < 1e-9, "{name}: pose error {:e}", worst.0);
         assert!(worst.1 < 1e-9, "{name}: jacobian error {:e}", worst.1);
     }

@@ -8,7 +8,11 @@ use urdf_tool::kinematics::{Chain, ChainData};
 
 use crate::common;
 
-const FIXTURES: &[&str] = &["planar_2r.urdf", "arm_6r.urdf", "arm_7r_prismatic_mimic.urdf"];
+const FIXTURES: &[&str] = &[
+    "planar_2r.urdf",
+    "arm_6r.urdf",
+    "arm_7r_prismatic_mimic.urdf",
+];
 
 fn chain(file: &str) -> Chain {
     let (_, model) = common::load(&common::fixture(file));
@@ -23,7 +27,9 @@ fn jacobian_matches_central_finite_differences() {
         let mut jac = Matrix6xX::zeros(chain.dof());
         let mut rng = urdf_tool::rng::Rng::new(3);
         for _ in 0..50 {
-            let q: Vec<f64> = (0..chain.dof()).map(|k| rng.uniform(chain.lower[k], chain.upper[k])).collect();
+            let q: Vec<f64> = (0..chain.dof())
+                .map(|k| rng.uniform(chain.lower[k], chain.upper[k]))
+                .collect();
             chain.jacobian(&mut data, &q, &mut jac);
             let h = 1e-6;
             for c in 0..chain.dof() {
@@ -33,10 +39,23 @@ fn jacobian_matches_central_finite_differences() {
                 qm[c] -= h;
                 let (tp, tm) = (chain.forward(&qp), chain.forward(&qm));
                 let dv = (tp.translation.vector - tm.translation.vector) / (2.0 * h);
-                let dw = urdf_tool::kinematics::log3((tp.rotation * tm.rotation.inverse()).matrix()) / (2.0 * h);
+                let dw =
+                    urdf_tool::kinematics::log3((tp.rotation * tm.rotation.inverse()).matrix())
+                        / (2.0 * h);
                 for r in 0..3 {
-                    assert!((jac[(r, c)] - dv[r]).abs() < 1e-7, "{file}: J[{r},{c}] {} vs {}", jac[(r, c)], dv[r]);
-                    assert!((jac[(r + 3, c)] - dw[r]).abs() < 1e-7, "{file}: J[{},{c}] {} vs {}", r + 3, jac[(r + 3, c)], dw[r]);
+                    assert!(
+                        (jac[(r, c)] - dv[r]).abs() < 1e-7,
+                        "{file}: J[{r},{c}] {} vs {}",
+                        jac[(r, c)],
+                        dv[r]
+                    );
+                    assert!(
+                        (jac[(r + 3, c)] - dw[r]).abs() < 1e-7,
+                        "{file}: J[{},{c}] {} vs {}",
+                        r + 3,
+                        jac[(r + 3, c)],
+                        dw[r]
+                    );
                 }
             }
         }

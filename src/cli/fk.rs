@@ -20,7 +20,13 @@ pub struct FkArgs {
     chain: ChainArgs,
     /// Joint values of the chain's coordinates, in chain order (rad or m),
     /// comma or space separated.
-    #[arg(long, value_name = "V1,V2,..", allow_hyphen_values = true, conflicts_with = "input", required_unless_present = "input")]
+    #[arg(
+        long,
+        value_name = "V1,V2,..",
+        allow_hyphen_values = true,
+        conflicts_with = "input",
+        required_unless_present = "input"
+    )]
     q: Option<String>,
     /// CSV whose header names the joints, or JSON lines {"q": {"joint": value}}.
     #[arg(long, value_name = "FILE")]
@@ -85,12 +91,19 @@ fn render_text(out: &Output<'_>) -> String {
         let _ = writeln!(s, "pose {} of {} in {}:", i + 1, out.tip, out.base);
         let t = p.translation;
         let _ = writeln!(s, "  translation [m]: {:.9} {:.9} {:.9}", t[0], t[1], t[2]);
-        let _ = writeln!(s, "  rotation (rows; columns are the tip axes in base coordinates):");
+        let _ = writeln!(
+            s,
+            "  rotation (rows; columns are the tip axes in base coordinates):"
+        );
         for row in &p.rotation {
             let _ = writeln!(s, "    {:>13.9} {:>13.9} {:>13.9}", row[0], row[1], row[2]);
         }
         let q = p.quaternion_xyzw;
-        let _ = writeln!(s, "  quaternion xyzw: {:.9} {:.9} {:.9} {:.9}", q[0], q[1], q[2], q[3]);
+        let _ = writeln!(
+            s,
+            "  quaternion xyzw: {:.9} {:.9} {:.9} {:.9}",
+            q[0], q[1], q[2], q[3]
+        );
         if let Some(j) = &p.jacobian {
             let _ = writeln!(
                 s,

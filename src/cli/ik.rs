@@ -25,7 +25,12 @@ pub struct IkArgs {
     chain: ChainArgs,
     /// Target tip pose in the base frame: "x y z qx qy qz qw" (m; unit
     /// quaternion, normalised if not). Repeatable.
-    #[arg(long, value_name = "\"X Y Z QX QY QZ QW\"", allow_hyphen_values = true, required_unless_present = "input")]
+    #[arg(
+        long,
+        value_name = "\"X Y Z QX QY QZ QW\"",
+        allow_hyphen_values = true,
+        required_unless_present = "input"
+    )]
     target: Vec<String>,
     /// CSV with columns x,y,z,qx,qy,qz,qw (optional seed columns named by
     /// joint), or JSON lines {"xyz": [..], "quat_xyzw": [..], "seed": {"joint": v}}.
@@ -74,15 +79,21 @@ struct Target {
 
 fn pose_from(values: &[f64], at: &str) -> Result<Transform, Failure> {
     let [x, y, z, qx, qy, qz, qw] = values else {
-        bail!("{at}: a target is 7 numbers x y z qx qy qz qw, got {}", values.len());
+        bail!(
+            "{at}: a target is 7 numbers x y z qx qy qz qw, got {}",
+            values.len()
+        );
     };
     let q = Quaternion::new(*qw, *qx, *qy, *qz);
     let norm = q.norm();
-    if !(norm.is_finite() && norm > 1e-9) || !values.iter().all(|v| v.is_finite()) {
+    if !(norm.is_finite() && norm > 1e-9 && values.iter().all(|v| v.is_finite())) {
         bail!("{at}: the target must be finite with a non-zero quaternion");
     }
     let rotation = UnitQuaternion::from_quaternion(q).to_rotation_matrix();
-    Ok(Transform::from_parts(Translation3::new(*x, *y, *z), rotation))
+    Ok(Transform::from_parts(
+        Translation3::new(*x, *y, *z),
+        rotation,
+    ))
 }
 
 fn flatten_target(v: &serde_json::Value) -> Result<HashMap<String, f64>, String> {
@@ -104,7 +115,9 @@ fn flatten_target(v: &serde_json::Value) -> Result<HashMap<String, f64>, String>
     }
     if let Some(seed) = v.get("seed").and_then(|s| s.as_object()) {
         for (k, val) in seed {
-            let x = val.as_f64().ok_or_else(|| format!("seed value of `{k}` is not a number"))?;
+            let x = val
+                .as_f64()
+                .ok_or_else(|| format!("seed value of `{k}` is not a number"))?;
             out.insert(k.clone(), x);
         }
     }
@@ -168,12 +181,15 @@ fn options(args: &IkArgs, model: &Model, chain: &Chain) -> Result<IkOptions, Fai
             let (name, value) = l
                 .split_once('=')
                 .ok_or_else(|| anyhow!("--lock {l}: expected JOINT=VALUE"))?;
-            let i = names.iter().position(|n| *n == name.trim()).ok_or_else(|| {
-                anyhow!(
-                    "--lock {l}: '{name}' is not a coordinate of the chain ({})",
-                    names.join(", ")
-                )
-            })?;
+            let i = names
+                .iter()
+                .position(|n| *n == name.trim())
+                .ok_or_else(|| {
+                    anyhow!(
+                        "--lock {l}: '{name}' is not a coordinate of the chain ({})",
+                        names.join(", ")
+                    )
+                })?;
             let v = value
                 .trim()
                 .parse::<f64>()
@@ -211,7 +227,11 @@ fn render_text(out: &Output<'_>, targets: &[Target]) -> String {
             s,
             "{}: {} (position error {:.3e} m, rotation error {:.3e} rad, {} iterations, {} restarts, {:.0} us)",
             t.at,
-            if r.converged { "converged" } else { "NOT converged" },
+            if r.converged {
+                "converged"
+            } else {
+                "NOT converged"
+            },
             r.position_error_m,
             r.rotation_error_rad,
             r.iterations,
@@ -223,12 +243,18 @@ fn render_text(out: &Output<'_>, targets: &[Target]) -> String {
         }
     }
     let failed = out.results.iter().filter(|r| !r.converged).count();
-    let _ = writeln!(s, "{} of {} targets converged", out.results.len() - failed, out.results.len());
+    let _ = writeln!(
+        s,
+        "{} of {} targets converged",
+        out.results.len() - failed,
+        out.results.len()
+    );
     s
 }
 
 fn render_csv(out: &Output<'_>) -> String {
-    let mut s = String::from("converged,position_error_m,rotation_error_rad,iterations,restarts,time_us");
+    let mut s =
+        String::from("converged,position_error_m,rotation_error_rad,iterations,restarts,time_us");
     for j in &out.joints {
         let _ = write!(s, ",{j}");
     }
@@ -237,7 +263,12 @@ fn render_csv(out: &Output<'_>) -> String {
         let _ = write!(
             s,
             "{},{},{},{},{},{}",
-            r.converged, r.position_error_m, r.rotation_error_rad, r.iterations, r.restarts, r.time_us
+            r.converged,
+            r.position_error_m,
+            r.rotation_error_rad,
+            r.iterations,
+            r.restarts,
+            r.time_us
         );
         for v in &r.q {
             let _ = write!(s, ",{v}");
@@ -278,5 +309,9 @@ pub fn run(args: IkArgs) -> Result<Exit, Failure> {
         Format::Text => print(&render_text(&out, &targets)),
         Format::Csv => print(&render_csv(&out)),
     }
-    Ok(if all_converged { Exit::Clean } else { Exit::Findings })
+    Ok(if all_converged {
+        Exit::Clean
+    } else {
+        Exit::Findings
+    })
 }

@@ -166,7 +166,13 @@ fn render_text(info: &Info<'_>, model: &Model, chain: &Chain, args: &ChainArgs) 
     let _ = writeln!(s, "robot: {} ({})", info.robot, info.file);
     let _ = writeln!(s, "root link: {}", info.root);
     let _ = writeln!(s, "{}", describe_chain(model, chain, args));
-    let counts = |t: &str| model.joints.iter().filter(|j| j.joint_type.as_str() == t).count();
+    let counts = |t: &str| {
+        model
+            .joints
+            .iter()
+            .filter(|j| j.joint_type.as_str() == t)
+            .count()
+    };
     let _ = writeln!(
         s,
         "links: {}, joints: {} ({} revolute, {} continuous, {} prismatic, {} fixed, {} floating, {} planar)",
@@ -186,15 +192,23 @@ fn render_text(info: &Info<'_>, model: &Model, chain: &Chain, args: &ChainArgs) 
         info.independent_joints.join(", ")
     );
     let _ = writeln!(s, "total mass: {:.6} kg", info.total_mass_kg);
-    let _ = writeln!(s, "\njoints (limits in rad or m, effort in N·m or N, velocity in rad/s or m/s; * = on the chain):");
+    let _ = writeln!(
+        s,
+        "\njoints (limits in rad or m, effort in N·m or N, velocity in rad/s or m/s; * = on the chain):"
+    );
     let rows: Vec<[String; 8]> = info
         .joints
         .iter()
-        .map(|j| {
+        .enumerate()
+        .map(|(k, j)| {
             [
                 format!("{}{}", if j.in_chain { "*" } else { " " }, j.name),
                 j.joint_type.to_string(),
-                format!("{} {} {}", j.axis[0], j.axis[1], j.axis[2]),
+                if model.joints[k].joint_type.is_moving() {
+                    format!("{} {} {}", j.axis[0], j.axis[1], j.axis[2])
+                } else {
+                    "-".to_string()
+                },
                 fmt_opt(j.lower),
                 fmt_opt(j.upper),
                 fmt_opt(j.effort),
@@ -205,8 +219,10 @@ fn render_text(info: &Info<'_>, model: &Model, chain: &Chain, args: &ChainArgs) 
             ]
         })
         .collect();
-    let header = ["joint", "type", "axis", "lower", "upper", "effort", "velocity", "mimic"]
-        .map(str::to_string);
+    let header = [
+        "joint", "type", "axis", "lower", "upper", "effort", "velocity", "mimic",
+    ]
+    .map(str::to_string);
     s.push_str(&table(&header, &rows));
     let _ = writeln!(s, "\nmeshes: {}", info.meshes.len());
     for m in &info.meshes {
@@ -249,7 +265,11 @@ fn table<const N: usize>(header: &[String; N], rows: &[[String; N]]) -> String {
 
 pub fn run(args: InfoArgs) -> Result<Exit, Failure> {
     let (_, model) = args.robot.load(false)?;
-    let chain = Chain::select(&model, args.chain.base.as_deref(), args.chain.tip.as_deref())?;
+    let chain = Chain::select(
+        &model,
+        args.chain.base.as_deref(),
+        args.chain.tip.as_deref(),
+    )?;
     let info = collect(&model, &chain);
     match args.format {
         InfoFormat::Json => print(&serde_json::to_string_pretty(&info)?),

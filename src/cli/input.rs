@@ -36,13 +36,13 @@ fn is_json_lines(path: &Path, text: &str) -> bool {
     ) || text.trim_start().starts_with('{')
 }
 
+/// Turns one JSON-lines object into named numbers, or says why not.
+pub type Flatten = dyn Fn(&serde_json::Value) -> Result<HashMap<String, f64>, String>;
+
 /// Reads a CSV file whose header names the columns, or a JSON-lines file
 /// whose objects map names to numbers. `flatten` turns one JSON object into
 /// named numbers (the subcommand decides the object's shape).
-pub fn read_records(
-    path: &Path,
-    flatten: &dyn Fn(&serde_json::Value) -> Result<HashMap<String, f64>, String>,
-) -> Result<Vec<Record>, Failure> {
+pub fn read_records(path: &Path, flatten: &Flatten) -> Result<Vec<Record>, Failure> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| anyhow!("{}: cannot read: {e}", path.display()))?;
     let display = path.display();
@@ -52,11 +52,9 @@ pub fn read_records(
             if line.trim().is_empty() {
                 continue;
             }
-            let value: serde_json::Value = serde_json::from_str(line).map_err(|e| {
-                anyhow!("{display}:{}:{}: not valid JSON: {e}", i + 1, e.column())
-            })?;
-            let values = flatten(&value)
-                .map_err(|why| anyhow!("{display}:{}:1: {why}", i + 1))?;
+            let value: serde_json::Value = serde_json::from_str(line)
+                .map_err(|e| anyhow!("{display}:{}:{}: not valid JSON: {e}", i + 1, e.column()))?;
+            let values = flatten(&value).map_err(|why| anyhow!("{display}:{}:1: {why}", i + 1))?;
             records.push(Record {
                 at: format!("{display}:{}", i + 1),
                 values,
@@ -64,7 +62,10 @@ pub fn read_records(
         }
         return Ok(records);
     }
-    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
     let Some((_, header)) = lines.next() else {
         bail!("{display}: the file is empty (expected a header row naming the columns)");
     };

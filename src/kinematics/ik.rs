@@ -54,7 +54,7 @@ impl Default for IkOptions {
             orientation_weight: 1.0,
             position_only: false,
             locked: Vec::new(),
-            null_space_gain: 0.05,
+            null_space_gain: 0.15,
         }
     }
 }
@@ -80,12 +80,18 @@ pub struct IkSolver<'c> {
     chain: &'c Chain,
     data: ChainData,
     jacobian: Matrix6xX<f64>,
+    trial_jacobian: Matrix6xX<f64>,
     q: Vec<f64>,
     q_trial: Vec<f64>,
     q_best: Vec<f64>,
     q_ref: Vec<f64>,
     dq: Vec<f64>,
+    /// Null-space objective of the current step.
+    z: Vec<f64>,
+    /// Chain coordinates the user locked are false.
     free: Vec<bool>,
+    /// Coordinates left out of the current step (locked or at a limit).
+    blocked: Vec<bool>,
 }
 
 /// Pose error `[p_target - p; log(R_target R^T)]`, base frame.
@@ -109,25 +115,35 @@ impl<'c> IkSolver<'c> {
             chain,
             data: ChainData::new(chain),
             jacobian: Matrix6xX::zeros(n),
+            trial_jacobian: Matrix6xX::zeros(n),
             q: vec![0.0; n],
             q_trial: vec![0.0; n],
             q_best: vec![0.0; n],
             q_ref: vec![0.0; n],
             dq: vec![0.0; n],
+            z: vec![0.0; n],
             free: vec![true; n],
+            blocked: vec![false; n],
         }
     }
 
+    /// Column `c` of the Jacobian buffer as a fixed-size vector (the
+    /// fixed size lets the 6x6 products unroll).
+    #[inline]
+    fn column(&self, c: usize) -> Vector6<f64> {
+        self.jacobian.fixed_view::<6, 1>(0, c).into_owned()
+    }
+
     fn project(&self, q: &mut [f64]) {
-        for i in 0..q.len() {
+        for (i, v) in q.iter_mut().enumerate() {
             if !self.free[i] {
                 continue;
             }
-            if self.chain.bounded[i] {
-                q[i] = q[i].clamp(self.chain.lower[i], self.chain.upper[i]);
+            *v = if self.chain.bounded[i] {
+                v.clamp(self.chain.lower[i], self.chain.upper[i])
             } else {
-                q[i] = wrap_angle(q[i]);
-            }
+                wrap_angle(*v)
+            };
         }
     }
 
@@ -143,7 +159,8 @@ impl<'c> IkSolver<'c> {
 
     fn converged(&self, e: &Vector6<f64>, options: &IkOptions) -> bool {
         let (p, r) = split_errors(e);
-        p <= options.position_tolerance && (options.position_only || r <= options.rotation_tolerance)
+        p <= options.position_tolerance
+            && (options.position_only || r <= options.rotation_tolerance)
     }
 
     /// Solves for `target` (`base_from_tip`) starting from `seed_q` (chain
@@ -221,72 +238,59 @@ impl<'c> IkSolver<'c> {
         options: &IkOptions,
     ) -> (f64, Vector6<f64>, bool, usize) {
         let n = self.chain.dof();
-        let redundant = n - self.free.iter().filter(|f| !**f).count()
-            > if options.position_only { 3 } else { 6 };
-        let pose = self.chain.jacobian(&mut self.data, &self.q, &mut self.jacobian);
+        let task_rows = if options.position_only { 3 } else { 6 };
+        let redundant = self.free.iter().filter(|f| **f).count() > task_rows;
+        let sqrt_w = weights.map(f64::sqrt);
+        let pose = self
+            .chain
+            .jacobian(&mut self.data, &self.q, &mut self.jacobian);
         let mut error = pose_error(target, &pose);
         let mut cost = error.component_mul(weights).dot(&error);
         let mut mu = 1.0;
-        let bias = 1e-10;
         let mut stalled = 0;
         for it in 0..options.max_iterations {
             if self.converged(&error, options) {
                 return (cost, error, true, it);
             }
-            for (i, free) in self.free.iter().enumerate() {
-                if !free {
-                    self.jacobian.column_mut(i).fill(0.0);
-                }
-            }
-            // Weighted Jacobian rows: Jw = W^(1/2) J, ew = W^(1/2) e.
-            let sqrt_w = weights.map(f64::sqrt);
-            let ew = error.component_mul(&sqrt_w);
-            let mut jjt = Matrix6::zeros();
+            // Weighted Jacobian columns: Jw = W^(1/2) J.
             for c in 0..n {
-                let col = self.jacobian.column(c).component_mul(&sqrt_w);
-                jjt += col * col.transpose();
+                let col = self.column(c).component_mul(&sqrt_w);
+                self.jacobian.fixed_view_mut::<6, 1>(0, c).copy_from(&col);
             }
+            let ew = error.component_mul(&sqrt_w);
             let mut accepted = false;
             for _ in 0..8 {
-                let lambda = mu * 0.5 * cost + bias;
-                let a = jjt + Matrix6::identity() * lambda;
-                let Some(chol) = a.cholesky() else {
+                let lambda = mu * 0.5 * cost + 1e-10;
+                if !self.step(&ew, lambda, redundant, options) {
                     mu *= 10.0;
                     continue;
-                };
-                let y = chol.solve(&ew);
-                for c in 0..n {
-                    let col = self.jacobian.column(c).component_mul(&sqrt_w);
-                    self.dq[c] = col.dot(&y);
                 }
-                if redundant && options.null_space_gain > 0.0 {
-                    self.add_null_space(&chol, &sqrt_w, options.null_space_gain);
-                }
-                for c in 0..n {
-                    self.q_trial[c] = self.q[c] + if self.free[c] { self.dq[c] } else { 0.0 };
-                }
-                let mut trial = std::mem::take(&mut self.q_trial);
-                self.project(&mut trial);
-                self.q_trial = trial;
-                let trial_pose = self.chain.forward(&self.q_trial);
+                // The trial's Jacobian comes with its pose: if the step is
+                // accepted it is the next iteration's Jacobian.
+                let trial_pose =
+                    self.chain
+                        .jacobian(&mut self.data, &self.q_trial, &mut self.trial_jacobian);
                 let trial_error = pose_error(target, &trial_pose);
                 let trial_cost = trial_error.component_mul(weights).dot(&trial_error);
                 if trial_cost < cost {
                     std::mem::swap(&mut self.q, &mut self.q_trial);
-                    stalled = if trial_cost > 0.999 * cost { stalled + 1 } else { 0 };
+                    std::mem::swap(&mut self.jacobian, &mut self.trial_jacobian);
+                    stalled = if trial_cost > 0.999 * cost {
+                        stalled + 1
+                    } else {
+                        0
+                    };
                     cost = trial_cost;
                     error = trial_error;
-                    mu = (mu * 0.3).max(1e-6);
+                    mu = (mu * 0.5).max(1e-6);
                     accepted = true;
                     break;
                 }
                 mu *= 10.0;
             }
-            if !accepted || stalled > 5 {
+            if !accepted || stalled > 3 {
                 return (cost, error, self.converged(&error, options), it + 1);
             }
-            let pose = self.chain.jacobian(&mut self.data, &self.q, &mut self.jacobian);
-            error = pose_error(target, &pose);
         }
         (
             cost,
@@ -296,19 +300,75 @@ impl<'c> IkSolver<'c> {
         )
     }
 
-    /// Adds `(I - Jw^T A^-1 Jw) z` to `dq`, with `z` pulling toward the
-    /// attempt's start and away from the joint limits.
-    fn add_null_space(
+    /// Forms the trial configuration `q_trial = project(q + dq)` for damping
+    /// `lambda`, with the weighted Jacobian in `self.jacobian`. Joints that sit
+    /// on a limit and would be pushed past it are taken out of the step (an
+    /// active set), so the others make up for them instead of the step being
+    /// cut by the projection. False if the system is singular.
+    fn step(
         &mut self,
-        chol: &nalgebra::Cholesky<f64, nalgebra::U6>,
-        sqrt_w: &Vector6<f64>,
-        gain: f64,
-    ) {
+        ew: &Vector6<f64>,
+        lambda: f64,
+        redundant: bool,
+        options: &IkOptions,
+    ) -> bool {
+        let n = self.chain.dof();
+        self.blocked.copy_from_slice(&self.free);
+        self.blocked.iter_mut().for_each(|b| *b = !*b);
+        for _pass in 0..3 {
+            let mut a = Matrix6::identity() * lambda;
+            for c in (0..n).filter(|&c| !self.blocked[c]) {
+                let col = self.column(c);
+                a += col * col.transpose();
+            }
+            let Some(chol) = a.cholesky() else {
+                return false;
+            };
+            let y = chol.solve(ew);
+            for c in 0..n {
+                self.dq[c] = if self.blocked[c] {
+                    0.0
+                } else {
+                    self.column(c).dot(&y)
+                };
+            }
+            if redundant && options.null_space_gain > 0.0 {
+                self.add_null_space(&chol, options.null_space_gain);
+            }
+            let mut changed = false;
+            for c in 0..n {
+                if self.blocked[c] || !self.chain.bounded[c] {
+                    continue;
+                }
+                let at_lower = self.q[c] <= self.chain.lower[c] && self.dq[c] < 0.0;
+                let at_upper = self.q[c] >= self.chain.upper[c] && self.dq[c] > 0.0;
+                if at_lower || at_upper {
+                    self.blocked[c] = true;
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        for c in 0..n {
+            self.q_trial[c] = self.q[c] + self.dq[c];
+        }
+        let mut trial = std::mem::take(&mut self.q_trial);
+        self.project(&mut trial);
+        self.q_trial = trial;
+        true
+    }
+
+    /// Adds `(I - Jw^T A^-1 Jw) z` to `dq`, with `z` pulling toward the
+    /// attempt's start and away from the joint limits (`self.jacobian` holds
+    /// the weighted Jacobian).
+    fn add_null_space(&mut self, chol: &nalgebra::Cholesky<f64, nalgebra::U6>, gain: f64) {
         let n = self.chain.dof();
         let mut jz = Vector6::zeros();
         for c in 0..n {
-            if !self.free[c] {
-                self.q_trial[c] = 0.0;
+            self.z[c] = 0.0;
+            if self.blocked[c] {
                 continue;
             }
             let mut z = self.q_ref[c] - self.q[c];
@@ -317,15 +377,12 @@ impl<'c> IkSolver<'c> {
                 let range = (u - l).max(1e-9);
                 z += (0.5 * (l + u) - self.q[c]) / range;
             }
-            let z = gain * z;
-            // q_trial is free here: it holds z until the trial is formed.
-            self.q_trial[c] = z;
-            jz += self.jacobian.column(c).component_mul(sqrt_w) * z;
+            self.z[c] = gain * z;
+            jz += self.column(c) * self.z[c];
         }
         let y = chol.solve(&jz);
-        for c in 0..n {
-            let col = self.jacobian.column(c).component_mul(sqrt_w);
-            self.dq[c] += self.q_trial[c] - col.dot(&y);
+        for c in (0..n).filter(|&c| !self.blocked[c]) {
+            self.dq[c] += self.z[c] - self.column(c).dot(&y);
         }
     }
 }

@@ -343,7 +343,7 @@ fn compose_motion(base_from_joint: &Transform, s: &Segment, value: f64) -> Trans
     }
     let rot = match s.axis {
         Axis::Aligned(k, sign) => {
-            let (sn, c) = (sign * value).sin_cos();
+            let (sn, c) = libm::sincos(sign * value);
             let (a, b) = ((k + 1) % 3, (k + 2) % 3);
             let ca = r.column(a);
             let cb = r.column(b);
@@ -362,7 +362,7 @@ fn compose_motion(base_from_joint: &Transform, s: &Segment, value: f64) -> Trans
 
 /// Rotation by `angle` about the unit `axis`.
 fn rodrigues(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    let (s, c) = angle.sin_cos();
+    let (s, c) = libm::sincos(angle);
     let k = axis.cross_matrix();
     Matrix3::identity() + k * s + k * k * (1.0 - c)
 }
@@ -398,8 +398,10 @@ pub fn forward_kinematics(model: &Model, data: &mut TreeData, q: &[f64]) {
         };
         let joint = &model.joints[j];
         let parent_link = joint.parent_link;
-        let body_from_parent_link = model.link_in_body[parent_link].map_or(Transform::identity(), |(_, t)| t);
-        let world_from_joint = data.world_from_body[parent] * body_from_parent_link * joint.parent_from_joint;
+        let body_from_parent_link =
+            model.link_in_body[parent_link].map_or(Transform::identity(), |(_, t)| t);
+        let world_from_joint =
+            data.world_from_body[parent] * body_from_parent_link * joint.parent_from_joint;
         data.world_from_body[b] = world_from_joint
             * crate::model::joint_motion(joint.joint_type, &joint.axis, data.joint_values[j]);
     }
@@ -457,11 +459,24 @@ mod tests {
     #[test]
     fn log3_is_accurate_for_tiny_and_near_pi_angles() {
         let axis = nalgebra::Unit::new_normalize(Vector3::new(0.3, -0.5, 0.8));
-        for angle in [0.0, 1e-12, 1e-9, 1e-6, 0.3, 2.0, 3.0, 3.14159, std::f64::consts::PI - 1e-9] {
+        for angle in [
+            0.0,
+            1e-12,
+            1e-9,
+            1e-6,
+            0.3,
+            2.0,
+            3.0,
+            3.1,
+            std::f64::consts::PI - 1e-9,
+        ] {
             let r = Rotation3::from_axis_angle(&axis, angle);
             let w = log3(r.matrix());
             let expected = axis.into_inner() * angle;
-            assert!((w - expected).norm() <= 1e-15_f64.max(angle * 1e-9), "angle {angle}: {w:?}");
+            assert!(
+                (w - expected).norm() <= 1e-15_f64.max(angle * 1e-9),
+                "angle {angle}: {w:?}"
+            );
             assert!((rotation_angle(r.matrix()) - angle).abs() <= 1e-15_f64.max(angle * 1e-12));
         }
     }

@@ -116,7 +116,10 @@ impl Model {
                 ),
                 collisions: geometries(
                     "collision",
-                    l.collision.iter().map(|c| (&c.origin, &c.geometry)).collect(),
+                    l.collision
+                        .iter()
+                        .map(|c| (&c.origin, &c.geometry))
+                        .collect(),
                 ),
                 span: e.range.clone(),
             });
@@ -151,7 +154,10 @@ impl Model {
                         Diagnostic::new(
                             Rule::UndefinedLink,
                             attr_span(e.child(which), "link", e.name_range()),
-                            format!("joint '{}' names {which} link '{name}', which is not defined", j.name),
+                            format!(
+                                "joint '{}' names {which} link '{name}', which is not defined",
+                                j.name
+                            ),
                         )
                         .with_help("define the link with <link name=\"...\"> or correct the name"),
                     );
@@ -181,7 +187,9 @@ impl Model {
                             joint_type.as_str()
                         ),
                     )
-                    .with_help("model the free motion with prismatic and revolute joints if it matters"),
+                    .with_help(
+                        "model the free motion with prismatic and revolute joints if it matters",
+                    ),
                 );
             }
             let axis_written = Vector3::from(j.axis.xyz.0);
@@ -189,7 +197,8 @@ impl Model {
             if !origin_ok {
                 errors.push(Diagnostic::new(
                     Rule::NonFiniteValue,
-                    e.child("origin").map_or(e.name_range(), |o| o.range.clone()),
+                    e.child("origin")
+                        .map_or(e.name_range(), |o| o.range.clone()),
                     format!("joint '{}' has a non-finite origin", j.name),
                 ));
             }
@@ -199,9 +208,14 @@ impl Model {
                     Diagnostic::new(
                         Rule::ZeroJointAxis,
                         attr_span(e.child("axis"), "xyz", e.name_range()),
-                        format!("joint '{}' has axis ({} {} {}), which has no direction", j.name, axis_written.x, axis_written.y, axis_written.z),
+                        format!(
+                            "joint '{}' has axis ({} {} {}), which has no direction",
+                            j.name, axis_written.x, axis_written.y, axis_written.z
+                        ),
                     )
-                    .with_help("give the axis as a unit vector in the joint frame, e.g. xyz=\"0 0 1\""),
+                    .with_help(
+                        "give the axis as a unit vector in the joint frame, e.g. xyz=\"0 0 1\"",
+                    ),
                 );
             }
             let axis = if norm > 0.0 && norm.is_finite() {
@@ -265,7 +279,9 @@ impl Model {
         }
 
         // Roots: the largest tree wins, ties to the earlier declaration.
-        let roots: Vec<usize> = (0..links.len()).filter(|&l| parent_joint[l].is_none()).collect();
+        let roots: Vec<usize> = (0..links.len())
+            .filter(|&l| parent_joint[l].is_none())
+            .collect();
         let subtree_size = |root: usize| {
             let mut n = 0;
             let mut stack = vec![root];
@@ -353,18 +369,24 @@ impl Model {
                 });
                 link_in_body[child] = Some((bodies.len() - 1, Transform::identity()));
             } else {
-                link_in_body[child] = Some((parent_body, body_from_parent * joint.parent_from_joint));
+                link_in_body[child] =
+                    Some((parent_body, body_from_parent * joint.parent_from_joint));
             }
             stack.extend(children_by_name(child));
         }
         // Links that have a parent but are not reached: a loop detached from the root.
-        if let Some(l) = (0..links.len()).find(|&l| link_in_body[l].is_none() && parent_joint[l].is_some()) {
+        if let Some(l) =
+            (0..links.len()).find(|&l| link_in_body[l].is_none() && parent_joint[l].is_some())
+        {
             let j = parent_joint[l].unwrap_or(0);
             return Err(vec![
                 Diagnostic::new(
                     Rule::MultipleParents,
                     joints[j].span.clone(),
-                    format!("joint '{}' is part of a closed loop of joints not connected to the root", joints[j].name),
+                    format!(
+                        "joint '{}' is part of a closed loop of joints not connected to the root",
+                        joints[j].name
+                    ),
                 )
                 .with_help("a URDF is a tree; remove the joint that closes the loop"),
             ]);
@@ -387,10 +409,16 @@ impl Model {
 
         // Inertia lumped into bodies.
         for (l, link) in links.iter().enumerate() {
-            let (Some(inertial), Some((b, body_from_link))) = (link.inertial, link_in_body[l]) else {
+            let (Some(inertial), Some((b, body_from_link))) = (link.inertial, link_in_body[l])
+            else {
                 continue;
             };
-            add_inertia(&mut bodies[b], &(body_from_link * inertial.link_from_inertial), inertial.mass, &inertial.inertia);
+            add_inertia(
+                &mut bodies[b],
+                &(body_from_link * inertial.link_from_inertial),
+                inertial.mass,
+                &inertial.inertia,
+            );
         }
 
         Ok(Model {
@@ -441,11 +469,18 @@ fn resolve_mimic(
         let leader = match by_name.get(leader_name.as_str()) {
             Some(&l) if joints[l].joint_type.is_moving() => l,
             found => {
-                let why = if found.is_some() { "is not a moving joint" } else { "does not exist" };
+                let why = if found.is_some() {
+                    "is not a moving joint"
+                } else {
+                    "does not exist"
+                };
                 return Err(Diagnostic::new(
                     Rule::MimicUnknownJoint,
                     mimic_span(current),
-                    format!("joint '{}' mimics '{leader_name}', which {why}", joints[current].name),
+                    format!(
+                        "joint '{}' mimics '{leader_name}', which {why}",
+                        joints[current].name
+                    ),
                 )
                 .with_help("name a revolute, continuous or prismatic joint of this robot"));
             }
@@ -455,7 +490,11 @@ fn resolve_mimic(
             return Err(Diagnostic::new(
                 Rule::MimicCycle,
                 mimic_span(current),
-                format!("mimic joints form a cycle: {} -> {}", names.join(" -> "), joints[leader].name),
+                format!(
+                    "mimic joints form a cycle: {} -> {}",
+                    names.join(" -> "),
+                    joints[leader].name
+                ),
             )
             .with_help("one joint of the cycle must be independent (no <mimic>)"));
         }

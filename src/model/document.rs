@@ -83,8 +83,9 @@ impl Document {
                     )
                     .with_help(XACRO_HELP)
                 } else {
-                    Diagnostic::new(Rule::XmlSyntax, offset..offset, e.message)
-                        .with_help("the file must be well-formed XML with a <robot name=\"...\"> root element")
+                    Diagnostic::new(Rule::XmlSyntax, offset..offset, e.message).with_help(
+                        "the file must be well-formed XML with a <robot name=\"...\"> root element",
+                    )
                 };
                 return Err(fail(source, vec![d]));
             }
@@ -182,8 +183,7 @@ impl Document {
     }
 }
 
-pub const XACRO_HELP: &str =
-    "expand it first: `xacro robot.urdf.xacro > robot.urdf` (ROS 1: `rosrun xacro xacro ...`; ROS 2: `ros2 run xacro xacro ...`)";
+pub const XACRO_HELP: &str = "expand it first: `xacro robot.urdf.xacro > robot.urdf` (ROS 1: `rosrun xacro xacro ...`; ROS 2: `ros2 run xacro xacro ...`)";
 
 fn child_indices(root: &Element, name: &str) -> Vec<usize> {
     root.children
@@ -250,7 +250,10 @@ fn check_numbers(e: &Element, attr: &str, n: usize, required: bool, out: &mut Ve
                 e.name_range(),
                 format!("<{}> has no `{attr}` attribute", e.name),
             )
-            .with_help(format!("add {attr}=\"...\" (see the URDF specification of <{}>)", e.name)),
+            .with_help(format!(
+                "add {attr}=\"...\" (see the URDF specification of <{}>)",
+                e.name
+            )),
         ),
         None => {}
         Some(a) if looks_like_xacro(&a.value) => out.push(
@@ -280,7 +283,11 @@ fn check_numbers(e: &Element, attr: &str, n: usize, required: bool, out: &mut Ve
     }
 }
 
-fn require_child<'a>(e: &'a Element, child: &str, out: &mut Vec<Diagnostic>) -> Option<&'a Element> {
+fn require_child<'a>(
+    e: &'a Element,
+    child: &str,
+    out: &mut Vec<Diagnostic>,
+) -> Option<&'a Element> {
     let c = e.child(child);
     if c.is_none() {
         out.push(
@@ -385,13 +392,15 @@ fn check_link(e: &Element, out: &mut Vec<Diagnostic>) {
             }
         }
     }
-    for v in e.children.iter().filter(|c| c.name == "visual" || c.name == "collision") {
+    for v in e
+        .children
+        .iter()
+        .filter(|c| c.name == "visual" || c.name == "collision")
+    {
         check_origin(v, out);
         check_geometry(v, out);
-        if let Some(m) = v.child("material") {
-            if let Some(c) = m.child("color") {
-                check_numbers(c, "rgba", 4, true, out);
-            }
+        if let Some(c) = v.child("material").and_then(|m| m.child("color")) {
+            check_numbers(c, "rgba", 4, true, out);
         }
     }
 }
@@ -420,7 +429,9 @@ fn check_joint(e: &Element, out: &mut Vec<Diagnostic>) {
                     t.value
                 ),
             )
-            .with_help("URDF joint types are revolute, continuous, prismatic, fixed, floating and planar"),
+            .with_help(
+                "URDF joint types are revolute, continuous, prismatic, fixed, floating and planar",
+            ),
         ),
         Some(_) => {}
     }
@@ -470,7 +481,11 @@ mod tests {
     fn first_error(text: &str) -> (Rule, String, String) {
         let u = parse(text).unwrap_err();
         let d = &u.diagnostics[0];
-        (d.rule, u.source.line_column(d.span.start).to_string(), d.message.clone())
+        (
+            d.rule,
+            u.source.line_column(d.span.start).to_string(),
+            d.message.clone(),
+        )
     }
 
     #[test]
@@ -493,7 +508,10 @@ mod tests {
         let text = "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"hinge\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>";
         assert_eq!(first_error(text).0, Rule::UnknownJointType);
         assert_eq!(first_error("<sdf/>").0, Rule::XmlSyntax);
-        assert_eq!(first_error("<robot name='x'><link></robot>").0, Rule::XmlSyntax);
+        assert_eq!(
+            first_error("<robot name='x'><link></robot>").0,
+            Rule::XmlSyntax
+        );
     }
 
     #[test]

@@ -149,9 +149,17 @@ pub enum Shape {
     /// Full edge lengths, m.
     Box(Vector3<f64>),
     /// Along z of the geometry frame, m.
-    Cylinder { radius: f64, length: f64 },
-    Capsule { radius: f64, length: f64 },
-    Sphere { radius: f64 },
+    Cylinder {
+        radius: f64,
+        length: f64,
+    },
+    Capsule {
+        radius: f64,
+        length: f64,
+    },
+    Sphere {
+        radius: f64,
+    },
     Mesh {
         filename: String,
         scale: Vector3<f64>,

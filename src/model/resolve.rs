@@ -66,13 +66,12 @@ impl PackageResolver {
     fn scan(&mut self, dir: &Path, depth: usize) {
         let manifest = dir.join("package.xml");
         if manifest.is_file() {
-            let name = package_name(&manifest).or_else(|| {
-                dir.file_name()
-                    .and_then(|n| n.to_str())
-                    .map(str::to_string)
-            });
+            let name = package_name(&manifest)
+                .or_else(|| dir.file_name().and_then(|n| n.to_str()).map(str::to_string));
             if let Some(name) = name {
-                self.packages.entry(name).or_insert_with(|| dir.to_path_buf());
+                self.packages
+                    .entry(name)
+                    .or_insert_with(|| dir.to_path_buf());
             }
             return;
         }
@@ -161,13 +160,16 @@ mod tests {
             MeshResolution::Found(pkg.join("meshes/a.stl"))
         );
         let abs = format!("file://{}", pkg.join("meshes/a.stl").display());
-        assert!(matches!(r.resolve(&abs, Path::new("/")), MeshResolution::Found(_)));
+        assert!(matches!(
+            r.resolve(&abs, Path::new("/")),
+            MeshResolution::Found(_)
+        ));
         assert!(matches!(
             r.resolve("http://x/a.stl", Path::new("/")),
             MeshResolution::UnsupportedUri(_)
         ));
         // The root itself may be passed directly.
-        let r2 = PackageResolver::new(&[pkg.clone()], false);
+        let r2 = PackageResolver::new(std::slice::from_ref(&pkg), false);
         assert_eq!(r2.package_root("my_pkg"), Some(pkg.as_path()));
     }
 }
