@@ -8,6 +8,8 @@ mod fk;
 mod ik;
 mod info;
 mod input;
+mod rules;
+mod validate;
 
 use std::process::ExitCode;
 
@@ -34,6 +36,10 @@ pub enum Command {
     Fk(fk::FkArgs),
     /// Inverse kinematics of the base->tip chain for pose targets.
     Ik(ik::IkArgs),
+    /// Located checks of URDF files and the FK/IK round trip (exit 1 on findings).
+    Validate(validate::ValidateArgs),
+    /// List the rules, or explain one.
+    Rules(rules::RulesArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -42,6 +48,8 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Info(args) => info::run(args),
         Command::Fk(args) => fk::run(args),
         Command::Ik(args) => ik::run(args),
+        Command::Validate(args) => validate::run(args),
+        Command::Rules(args) => rules::run(args),
     };
     match result {
         Ok(exit) => exit.into(),

@@ -98,7 +98,7 @@ rules! {
     MimicRangeInconsistent = "U304", "mimic-range-inconsistent", Warning;
     MeshNotFound = "U401", "mesh-not-found", Error;
     UnresolvedPackage = "U402", "unresolved-package", Error;
-    UnsupportedMeshFormat = "U403", "unsupported-mesh-format", Error;
+    UnsupportedMeshFormat = "U403", "unsupported-mesh-format", Warning;
     MeshScaleSuspicious = "U404", "mesh-scale-suspicious", Warning;
     MissingCollision = "U405", "missing-collision", Warning;
     IkRoundTrip = "U501", "ik-round-trip", Error;

@@ -1,3 +1,112 @@
-//! Lint rules over a document and its model.
+//! Lint rules over a URDF document and its model.
+//!
+//! Owns the rule registry (one file per rule under `rules/`, one table in
+//! `registry.rs`), the context the checks read, and running them. Rendering
+//! diagnostics is `render`'s job; repairing them is `fix`'s.
 
 pub mod codes;
+mod registry;
+pub mod round_trip;
+mod rules;
+
+use std::path::PathBuf;
+
+pub use registry::{REGISTRY, spec};
+
+use crate::diagnostic::{Diagnostic, Rule, Severity};
+use crate::mesh::MeshCache;
+use crate::model::{Document, MeshResolution, Model, Shape};
+
+/// What a rule's check reads.
+pub struct Context<'a> {
+    pub doc: &'a Document,
+    /// None when the model could not be built (its errors are findings).
+    pub model: Option<&'a Model>,
+    pub meshes: &'a MeshCache,
+}
+
+/// How a rule is checked.
+#[derive(Clone, Copy)]
+pub enum Check {
+    /// Reported while the file is read or the model built (`model/`).
+    Loader,
+    /// A check over the document (runs even when the model cannot be built).
+    Document(fn(&Context<'_>, &mut Vec<Diagnostic>)),
+    /// A check that needs the model.
+    Model(fn(&Context<'_>, &Model, &mut Vec<Diagnostic>)),
+    /// The FK/IK round trip (`round_trip.rs`).
+    RoundTrip,
+}
+
+/// Everything known about a rule.
+pub struct RuleSpec {
+    pub rule: Rule,
+    /// One line: what the defect is.
+    pub summary: &'static str,
+    /// Why it matters and what to do, a paragraph or two.
+    pub explanation: &'static str,
+    /// A minimal URDF fragment that has the defect.
+    pub example: &'static str,
+    pub check: Check,
+}
+
+/// Options of a lint run.
+#[derive(Debug, Clone, Default)]
+pub struct LintOptions {
+    /// Rules not to report.
+    pub ignore: Vec<Rule>,
+}
+
+/// Runs every document and model rule; `build_errors` are the model
+/// builder's findings when it failed. Sorted by position, then code.
+pub fn check(
+    ctx: &Context<'_>,
+    build_errors: &[Diagnostic],
+    options: &LintOptions,
+) -> Vec<Diagnostic> {
+    let mut out: Vec<Diagnostic> = build_errors.to_vec();
+    for spec in REGISTRY {
+        match spec.check {
+            Check::Document(f) => f(ctx, &mut out),
+            Check::Model(f) => {
+                if let Some(model) = ctx.model {
+                    f(ctx, model, &mut out);
+                }
+            }
+            Check::Loader | Check::RoundTrip => {}
+        }
+    }
+    out.retain(|d| !options.ignore.contains(&d.rule));
+    out.sort_by(|a, b| (a.span.start, a.rule, &a.message).cmp(&(b.span.start, b.rule, &b.message)));
+    out.dedup_by(|a, b| a.span == b.span && a.rule == b.rule && a.message == b.message);
+    out
+}
+
+/// Every mesh file the model refers to that exists (collision meshes only
+/// when `collision_only`).
+pub fn mesh_paths(model: &Model, collision_only: bool) -> Vec<PathBuf> {
+    let mut paths = Vec::new();
+    for link in &model.links {
+        let visuals = if collision_only {
+            &[][..]
+        } else {
+            &link.visuals[..]
+        };
+        for g in link.collisions.iter().chain(visuals) {
+            if let Shape::Mesh {
+                resolution: MeshResolution::Found(p),
+                ..
+            } = &g.shape
+            {
+                paths.push(p.clone());
+            }
+        }
+    }
+    paths
+}
+
+/// Counts by severity.
+pub fn count(diagnostics: &[Diagnostic]) -> (usize, usize, usize) {
+    let n = |s: Severity| diagnostics.iter().filter(|d| d.severity == s).count();
+    (n(Severity::Error), n(Severity::Warning), n(Severity::Info))
+}

@@ -1,0 +1,60 @@
+//! `urdf-tool rules`: the rule table, or one rule explained.
+
+use std::fmt::Write;
+
+use anyhow::anyhow;
+use clap::Args;
+
+use super::common::{Exit, Failure, print};
+use crate::diagnostic::Rule;
+use crate::lint::{REGISTRY, spec};
+
+#[derive(Debug, Args)]
+pub struct RulesArgs {
+    /// A rule code (U101) or name (missing-inertial) to explain.
+    #[arg(value_name = "CODE-OR-NAME")]
+    rule: Option<String>,
+}
+
+pub fn run(args: RulesArgs) -> Result<Exit, Failure> {
+    let mut s = String::new();
+    match args.rule {
+        None => {
+            let width = REGISTRY
+                .iter()
+                .map(|r| r.rule.name().len())
+                .max()
+                .unwrap_or(0);
+            for r in REGISTRY {
+                let _ = writeln!(
+                    s,
+                    "{}  {:<width$}  {:<7}  {}",
+                    r.rule.code(),
+                    r.rule.name(),
+                    r.rule.default_severity(),
+                    r.summary
+                );
+            }
+        }
+        Some(name) => {
+            let rule = Rule::from_code_or_name(name.trim())
+                .ok_or_else(|| anyhow!("no rule `{name}` (`urdf-tool rules` lists them)"))?;
+            let r = spec(rule);
+            let _ = writeln!(
+                s,
+                "{} {} ({})\n",
+                rule.code(),
+                rule.name(),
+                rule.default_severity()
+            );
+            let _ = writeln!(s, "{}\n", r.summary);
+            let _ = writeln!(s, "{}\n", r.explanation);
+            let _ = writeln!(s, "Example:\n");
+            for line in r.example.lines() {
+                let _ = writeln!(s, "    {line}");
+            }
+        }
+    }
+    print(&s);
+    Ok(Exit::Clean)
+}

@@ -1,0 +1,172 @@
+//! `urdf-tool validate`: located checks and the FK/IK round trip.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Duration;
+
+use anyhow::{anyhow, bail};
+use clap::{Args, ValueEnum};
+
+use super::common::{Exit, Failure, print};
+use crate::diagnostic::{Rule, Severity};
+use crate::lint::LintOptions;
+use crate::lint::round_trip::RoundTripOptions;
+use crate::model::{BuildOptions, PackageResolver};
+use crate::render;
+use crate::source::DEFAULT_MAX_FILE_SIZE;
+use crate::validate::{ValidateOptions, collect_files, validate};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum OutputFormat {
+    Text,
+    Json,
+    Sarif,
+    Github,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum FailOn {
+    Error,
+    Warning,
+    Info,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Color {
+    Auto,
+    Always,
+    Never,
+}
+
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    /// URDF files, or folders searched recursively for *.urdf.
+    #[arg(value_name = "PATH", required = true)]
+    paths: Vec<PathBuf>,
+    /// A ROS package root, or a folder holding package roots (repeatable).
+    #[arg(long = "package-path", value_name = "DIR")]
+    package_path: Vec<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    format: OutputFormat,
+    /// Lowest severity that makes the exit code 1.
+    #[arg(long, value_enum, default_value = "error")]
+    fail_on: FailOn,
+    /// Rules not to report, by code or name (comma separated, repeatable).
+    #[arg(long, value_name = "RULES", value_delimiter = ',')]
+    ignore: Vec<String>,
+    /// Round-trip samples.
+    #[arg(long, default_value_t = 100)]
+    samples: usize,
+    /// Seed of the round-trip samples.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Round-trip position tolerance, m.
+    #[arg(long, default_value_t = 1e-5)]
+    pos_tol: f64,
+    /// Round-trip rotation tolerance, rad.
+    #[arg(long, default_value_t = 1e-5)]
+    rot_tol: f64,
+    /// IK budget per round-trip sample, ms.
+    #[arg(long, default_value_t = 5.0)]
+    timeout_ms: f64,
+    /// Fraction of round-trip samples that must pass (ik-round-trip below it).
+    #[arg(long, default_value_t = 1.0)]
+    min_success: f64,
+    /// Skip the FK/IK round trip.
+    #[arg(long)]
+    no_round_trip: bool,
+    /// Round trip on the chain to every leaf link, not just --tip.
+    #[arg(long)]
+    all_chains: bool,
+    /// Base link of the round-trip chain [default: the root].
+    #[arg(long, value_name = "LINK")]
+    base: Option<String>,
+    /// Tip link of the round-trip chain [default: the end of the longest chain].
+    #[arg(long, value_name = "LINK")]
+    tip: Option<String>,
+    /// Refuse files larger than this many bytes.
+    #[arg(long, value_name = "BYTES", default_value_t = DEFAULT_MAX_FILE_SIZE)]
+    max_file_size: u64,
+    /// Colour in text output.
+    #[arg(long, value_enum, default_value = "auto")]
+    color: Color,
+}
+
+pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
+    let ignore = args
+        .ignore
+        .iter()
+        .map(|r| {
+            Rule::from_code_or_name(r.trim())
+                .ok_or_else(|| anyhow!("--ignore {r}: no such rule (see `urdf-tool rules`)"))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    if !(0.0..=1.0).contains(&args.min_success) {
+        bail!("--min-success must be between 0 and 1");
+    }
+    if !(args.timeout_ms.is_finite() && args.timeout_ms >= 0.0) {
+        bail!("--timeout-ms must be a non-negative number of milliseconds");
+    }
+    let options = ValidateOptions {
+        build: BuildOptions {
+            packages: PackageResolver::new(&args.package_path, true),
+        },
+        max_file_size: args.max_file_size,
+        round_trip: (!args.no_round_trip).then(|| RoundTripOptions {
+            samples: args.samples,
+            seed: args.seed,
+            position_tolerance: args.pos_tol,
+            rotation_tolerance: args.rot_tol,
+            timeout: Duration::from_secs_f64(args.timeout_ms / 1000.0),
+        }),
+        min_success: args.min_success,
+        base: args.base.clone(),
+        tip: args.tip.clone(),
+        all_chains: args.all_chains,
+        lint: LintOptions { ignore },
+    };
+    let files = collect_files(&args.paths);
+    if files.is_empty() {
+        bail!(
+            "no *.urdf files under {}",
+            args.paths
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    let reports = validate(&files, &options);
+    let fixable = |_rule: Rule| false;
+    let text = match args.format {
+        OutputFormat::Text => {
+            let color = match args.color {
+                Color::Always => true,
+                Color::Never => false,
+                Color::Auto => {
+                    std::io::stdout().is_terminal() && std::env::var_os("NO_COLOR").is_none()
+                }
+            };
+            render::text::render(&reports, render::text::Style { color })
+        }
+        OutputFormat::Json => render::json::render(&reports, &fixable),
+        OutputFormat::Sarif => render::sarif::render(&reports),
+        OutputFormat::Github => render::github::render(&reports),
+    };
+    if !text.is_empty() {
+        print(&text);
+    }
+    let fail_on = match args.fail_on {
+        FailOn::Error => Severity::Error,
+        FailOn::Warning => Severity::Warning,
+        FailOn::Info => Severity::Info,
+    };
+    Ok(if reports.iter().any(|r| r.fatal) {
+        Exit::Failure
+    } else if reports.iter().any(|r| r.fails(fail_on)) {
+        Exit::Findings
+    } else {
+        Exit::Clean
+    })
+}

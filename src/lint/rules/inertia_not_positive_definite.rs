@@ -1,0 +1,63 @@
+//! `inertia-not-positive-definite`: a negative principal moment, or an all-zero tensor where it matters.
+
+use super::prelude::*;
+use super::{inertial_span, num, principal_moments};
+
+pub(crate) const SPEC: RuleSpec = RuleSpec {
+    rule: Rule::InertiaNotPositiveDefinite,
+    summary: "An inertia tensor has a negative principal moment, or is all zero on a link a joint moves directly.",
+    explanation: r#"The rotational inertia of a body is a symmetric positive-definite matrix: its
+eigenvalues (principal moments) are positive. A negative one (beyond rounding) comes from a
+sign error in an off-diagonal term or from copying a tensor about another point; physics
+engines reject it or explode. An all-zero tensor with positive mass on a link moved directly
+by a joint makes the body a point mass about that joint: the mass matrix can become singular.
+
+The check uses the eigenvalues of the tensor as written (in the `<inertial>` frame); a
+principal moment below -1e-9 times the largest is a finding."#,
+    example: r#"<inertia ixx="1e-4" ixy="2e-4" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/>"#,
+    check: Check::Model(check),
+};
+
+fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
+    for (l, link) in model.links.iter().enumerate() {
+        let Some(inertial) = link.inertial else {
+            continue;
+        };
+        let m = principal_moments(&inertial.inertia);
+        let largest = m[2].abs().max(m[0].abs());
+        let span = inertial_span(ctx.doc, l, "inertia");
+        if m[0] < -1e-9 * largest {
+            out.push(
+                Diagnostic::new(
+                    Rule::InertiaNotPositiveDefinite,
+                    span,
+                    format!(
+                        "link '{}': inertia has a negative principal moment (principal moments {}, {}, {} kg·m²)",
+                        link.name,
+                        num(m[0]),
+                        num(m[1]),
+                        num(m[2])
+                    ),
+                )
+                .with_help("recompute the tensor about the centre of mass; principal moments must be positive"),
+            );
+            continue;
+        }
+        let direct = model.link_in_body[l].is_some_and(|(b, _)| b > 0 && model.bodies[b].link == l);
+        if inertial.mass > 0.0 && largest == 0.0 && direct {
+            out.push(
+                Diagnostic::new(
+                    Rule::InertiaNotPositiveDefinite,
+                    span,
+                    format!(
+                        "link '{}' has mass {} kg but an all-zero inertia tensor, and joint '{}' moves it directly",
+                        link.name,
+                        num(inertial.mass),
+                        model.parent_joint[l].map_or("?", |j| model.joints[j].name.as_str())
+                    ),
+                )
+                .with_help("give the inertia of the link's shape (urdf-tool fix can compute it from the collision geometry)"),
+            );
+        }
+    }
+}

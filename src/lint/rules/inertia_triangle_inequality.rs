@@ -1,0 +1,44 @@
+//! `inertia-triangle-inequality`: principal moments no rigid body can have.
+
+use super::prelude::*;
+use super::{inertial_span, num, principal_moments};
+
+pub(crate) const SPEC: RuleSpec = RuleSpec {
+    rule: Rule::InertiaTriangleInequality,
+    summary: "The principal moments violate the triangle inequality (one exceeds the sum of the other two).",
+    explanation: r#"For any real mass distribution the principal moments satisfy
+I1 + I2 >= I3 for every ordering (equality only for a flat body). A tensor that breaks it is
+physically impossible even though it is positive definite; Drake and MuJoCo reject it, and it
+usually means one entry was typed with the wrong exponent. The check allows a relative
+rounding slack of 1e-6 of the largest moment."#,
+    example: r#"<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.1"/>"#,
+    check: Check::Model(check),
+};
+
+fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
+    for (l, link) in model.links.iter().enumerate() {
+        let Some(inertial) = link.inertial else {
+            continue;
+        };
+        let m = principal_moments(&inertial.inertia);
+        if m[0] < 0.0 {
+            continue; // inertia-not-positive-definite speaks for it
+        }
+        if m[0] + m[1] < m[2] * (1.0 - 1e-6) {
+            out.push(
+                Diagnostic::new(
+                    Rule::InertiaTriangleInequality,
+                    inertial_span(ctx.doc, l, "inertia"),
+                    format!(
+                        "link '{}': principal moments {} + {} < {} kg·m², which no rigid body has",
+                        link.name,
+                        num(m[0]),
+                        num(m[1]),
+                        num(m[2])
+                    ),
+                )
+                .with_help("check the exponents of the entries; the two smaller moments must add up to at least the largest"),
+            );
+        }
+    }
+}

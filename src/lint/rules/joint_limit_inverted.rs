@@ -1,0 +1,44 @@
+//! `joint-limit-inverted`: lower above upper.
+
+use super::prelude::*;
+use super::{limit_attr, limit_span, num};
+
+pub(crate) const SPEC: RuleSpec = RuleSpec {
+    rule: Rule::JointLimitInverted,
+    summary: "A joint's lower limit is above its upper limit.",
+    explanation: r#"With lower > upper no value satisfies the limits: samplers, planners and IK
+solvers either fail or clamp to an arbitrary end, and openrr/k panics. It is almost always the
+two values written in the wrong order."#,
+    example: r#"<limit lower="1.57" upper="-1.57" effort="10" velocity="1"/>"#,
+    check: Check::Document(check),
+};
+
+fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
+    for (j, joint) in ctx.doc.robot.joints.iter().enumerate() {
+        if joint.joint_type == urdf_rs::JointType::Fixed {
+            continue;
+        }
+        let (Some(_), Some(_)) = (
+            limit_attr(ctx.doc, j, "lower"),
+            limit_attr(ctx.doc, j, "upper"),
+        ) else {
+            continue;
+        };
+        let (lower, upper) = (joint.limit.lower, joint.limit.upper);
+        if lower > upper {
+            out.push(
+                Diagnostic::new(
+                    Rule::JointLimitInverted,
+                    limit_span(ctx.doc, j, "lower"),
+                    format!(
+                        "joint '{}': lower {} is above upper {}",
+                        joint.name,
+                        num(lower),
+                        num(upper)
+                    ),
+                )
+                .with_help("swap lower and upper"),
+            );
+        }
+    }
+}

@@ -1,0 +1,19 @@
+//! `malformed-value`: A numeric attribute does not hold the right count of numbers.
+//!
+//! Reported while the file is read or the model is built; this file holds its
+//! documentation.
+
+use super::prelude::*;
+
+pub(crate) const SPEC: RuleSpec = RuleSpec {
+    rule: Rule::MalformedValue,
+    summary: "A numeric attribute does not hold the right count of numbers.",
+    explanation: r#"`xyz`, `rpy`, `size`, `scale` and `axis` take three numbers separated by spaces; `mass`,
+`radius`, limits and inertia entries take one. A wrong count, a comma as a decimal
+separator (`1,5`), a hex literal or a unit suffix is silently misread by some parsers (urdf-rs
+drops unparsable components) and refused by others.
+
+The file cannot be read reliably, so the exit code is 2."#,
+    example: r#"<origin xyz="0 0 0.1" rpy="1 0"/>   <!-- rpy needs three numbers -->"#,
+    check: Check::Loader,
+};

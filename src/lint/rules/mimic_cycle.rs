@@ -1,0 +1,16 @@
+//! `mimic-cycle`: Mimic joints follow each other in a loop.
+//!
+//! Reported while the file is read or the model is built; this file holds its
+//! documentation.
+
+use super::prelude::*;
+
+pub(crate) const SPEC: RuleSpec = RuleSpec {
+    rule: Rule::MimicCycle,
+    summary: "Mimic joints follow each other in a loop.",
+    explanation: r#"A chain of `<mimic>` joints must end at an independent joint (one without `<mimic>`). In a
+loop no joint is independent, so no value can be given to any of them."#,
+    example: r#"<joint name="a">...<mimic joint="b"/></joint>
+<joint name="b">...<mimic joint="a"/></joint>"#,
+    check: Check::Loader,
+};

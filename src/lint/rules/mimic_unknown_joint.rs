@@ -1,0 +1,15 @@
+//! `mimic-unknown-joint`: A `<mimic>` names a joint that does not exist or does not move.
+//!
+//! Reported while the file is read or the model is built; this file holds its
+//! documentation.
+
+use super::prelude::*;
+
+pub(crate) const SPEC: RuleSpec = RuleSpec {
+    rule: Rule::MimicUnknownJoint,
+    summary: "A `<mimic>` names a joint that does not exist or does not move.",
+    explanation: r#"`<mimic joint="leader">` makes this joint follow `multiplier * leader + offset`. The leader
+must be a revolute, continuous or prismatic joint of the same robot, connected to the root."#,
+    example: r#"<mimic joint="finger_joint_1"/>   <!-- the joint is called finger_joint1 -->"#,
+    check: Check::Loader,
+};

@@ -1,0 +1,48 @@
+//! `non-positive-velocity`: a velocity limit of zero or below.
+
+use super::prelude::*;
+use super::{limit_attr, limit_span, num};
+
+pub(crate) const SPEC: RuleSpec = RuleSpec {
+    rule: Rule::NonPositiveVelocity,
+    summary: "A moving joint's velocity limit is zero or negative.",
+    explanation: r#"`velocity` is the joint's speed limit (rad/s or m/s). Zero forbids all motion,
+so trajectory generators produce nothing or divide by zero; a negative value is meaningless.
+Some simulation-only models write 0 to mean "unlimited", which most planners misread."#,
+    example: r#"<limit lower="-3" upper="3" effort="10" velocity="0"/>"#,
+    check: Check::Document(check),
+};
+
+fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
+    for (j, joint) in ctx.doc.robot.joints.iter().enumerate() {
+        if !matches!(
+            joint.joint_type,
+            urdf_rs::JointType::Revolute
+                | urdf_rs::JointType::Continuous
+                | urdf_rs::JointType::Prismatic
+        ) || limit_attr(ctx.doc, j, "velocity").is_none()
+        {
+            continue;
+        }
+        let v = joint.limit.velocity;
+        if v <= 0.0 {
+            let unit = if joint.joint_type == urdf_rs::JointType::Prismatic {
+                "m/s"
+            } else {
+                "rad/s"
+            };
+            out.push(
+                Diagnostic::new(
+                    Rule::NonPositiveVelocity,
+                    limit_span(ctx.doc, j, "velocity"),
+                    format!(
+                        "joint '{}': velocity limit {} {unit} is not positive",
+                        joint.name,
+                        num(v)
+                    ),
+                )
+                .with_help("give the joint's rated speed from its datasheet"),
+            );
+        }
+    }
+}

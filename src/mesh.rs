@@ -1,0 +1,231 @@
+//! Triangle meshes read from STL, OBJ and COLLADA files (through the
+//! `mesh-loader` crate), with the few measures the checks need: bounding box,
+//! closedness and enclosed volume.
+//!
+//! Owns mesh loading and its failure modes (unreadable, unparsable, empty,
+//! non-finite vertices, indices out of range); never panics on a bad file.
+//! It knows nothing of URDF frames: callers apply origins and scales.
+
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+/// Mesh formats we read, by file extension (any case).
+pub const SUPPORTED_EXTENSIONS: &[&str] = &["stl", "obj", "dae"];
+
+pub fn is_supported(path: &str) -> bool {
+    Path::new(path)
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| {
+            SUPPORTED_EXTENSIONS
+                .iter()
+                .any(|s| s.eq_ignore_ascii_case(e))
+        })
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MeshError {
+    #[error("cannot read or parse the mesh: {0}")]
+    Unreadable(String),
+    #[error("the mesh has no triangles")]
+    Empty,
+    #[error("the mesh has non-finite vertex coordinates")]
+    NonFinite,
+    #[error("a triangle refers to vertex {0}, beyond the {1} vertices")]
+    BadIndex(u32, usize),
+}
+
+/// A triangle soup in the mesh file's own units and frame.
+#[derive(Debug, Clone)]
+pub struct TriMesh {
+    pub vertices: Vec<Vector3<f64>>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl TriMesh {
+    /// Reads every mesh of the file into one.
+    pub fn load(path: &Path) -> Result<Self, MeshError> {
+        let bytes = std::fs::read(path).map_err(|e| MeshError::Unreadable(e.to_string()))?;
+        Self::from_bytes(&bytes, path)
+    }
+
+    pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, MeshError> {
+        let loader = mesh_loader::Loader::default().merge_meshes(true);
+        // mesh-loader returns errors for the inputs we have seen; a panic on
+        // some other malformed input must still not take the tool down.
+        let scene = std::panic::catch_unwind(|| loader.load_from_slice(bytes, path))
+            .map_err(|_| MeshError::Unreadable("the mesh parser failed on this file".into()))?
+            .map_err(|e| MeshError::Unreadable(e.to_string()))?;
+        let mut vertices = Vec::new();
+        let mut triangles = Vec::new();
+        for mesh in &scene.meshes {
+            let base = vertices.len() as u32;
+            for v in &mesh.vertices {
+                let v = Vector3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2]));
+                if !(v.x.is_finite() && v.y.is_finite() && v.z.is_finite()) {
+                    return Err(MeshError::NonFinite);
+                }
+                vertices.push(v);
+            }
+            for f in &mesh.faces {
+                for &i in f {
+                    if i as usize >= mesh.vertices.len() {
+                        return Err(MeshError::BadIndex(i, mesh.vertices.len()));
+                    }
+                }
+                triangles.push([base + f[0], base + f[1], base + f[2]]);
+            }
+        }
+        if triangles.is_empty() {
+            return Err(MeshError::Empty);
+        }
+        Ok(Self {
+            vertices,
+            triangles,
+        })
+    }
+
+    /// Axis-aligned bounding box (min, max) after scaling by `scale`.
+    pub fn bounds(&self, scale: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let mut lo = Vector3::repeat(f64::INFINITY);
+        let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+        for v in &self.vertices {
+            let p = v.component_mul(scale);
+            lo = lo.inf(&p);
+            hi = hi.sup(&p);
+        }
+        (lo, hi)
+    }
+
+    /// Whether every edge is shared by exactly two triangles that traverse
+    /// it in opposite directions (a closed, consistently wound surface).
+    /// Vertices at identical positions are merged first, since STL files
+    /// repeat each vertex per triangle.
+    pub fn is_closed(&self) -> bool {
+        let ids = self.welded_ids();
+        let mut directed: HashMap<(u32, u32), u32> = HashMap::new();
+        for t in &self.triangles {
+            let [a, b, c] = t.map(|i| ids[i as usize]);
+            if a == b || b == c || a == c {
+                continue;
+            }
+            for (p, q) in [(a, b), (b, c), (c, a)] {
+                *directed.entry((p, q)).or_default() += 1;
+            }
+        }
+        !directed.is_empty()
+            && directed
+                .iter()
+                .all(|(&(p, q), &n)| n == 1 && directed.get(&(q, p)) == Some(&1))
+    }
+
+    /// Enclosed volume of a closed mesh after scaling (divergence theorem;
+    /// positive for outward-facing triangles), in the mesh units cubed.
+    pub fn signed_volume(&self, scale: &Vector3<f64>) -> f64 {
+        self.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| self.vertices[i as usize].component_mul(scale));
+                a.dot(&b.cross(&c)) / 6.0
+            })
+            .sum()
+    }
+
+    fn welded_ids(&self) -> Vec<u32> {
+        let mut seen: HashMap<[u64; 3], u32> = HashMap::new();
+        self.vertices
+            .iter()
+            .map(|v| {
+                let key = [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
+                let next = seen.len() as u32;
+                *seen.entry(key).or_insert(next)
+            })
+            .collect()
+    }
+}
+
+/// Meshes loaded once per file, shared by all the checks of a run.
+#[derive(Debug, Default)]
+pub struct MeshCache {
+    meshes: HashMap<PathBuf, Result<Arc<TriMesh>, MeshError>>,
+}
+
+impl MeshCache {
+    /// Loads the distinct supported files among `paths`, in parallel.
+    pub fn load<'a>(paths: impl IntoIterator<Item = &'a Path>) -> Self {
+        let unique: HashSet<&Path> = paths
+            .into_iter()
+            .filter(|p| p.to_str().is_some_and(is_supported))
+            .collect();
+        let mut unique: Vec<&Path> = unique.into_iter().collect();
+        unique.sort();
+        let meshes = unique
+            .par_iter()
+            .map(|p| (p.to_path_buf(), TriMesh::load(p).map(Arc::new)))
+            .collect();
+        Self { meshes }
+    }
+
+    pub fn get(&self, path: &Path) -> Option<&Result<Arc<TriMesh>, MeshError>> {
+        self.meshes.get(path)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cube_stl() -> String {
+        // A unit cube from 12 outward-facing triangles.
+        let v = |x: f64, y: f64, z: f64| format!("vertex {x} {y} {z}");
+        let quads = [
+            [(0., 0., 0.), (0., 1., 0.), (1., 1., 0.), (1., 0., 0.)],
+            [(0., 0., 1.), (1., 0., 1.), (1., 1., 1.), (0., 1., 1.)],
+            [(0., 0., 0.), (1., 0., 0.), (1., 0., 1.), (0., 0., 1.)],
+            [(0., 1., 0.), (0., 1., 1.), (1., 1., 1.), (1., 1., 0.)],
+            [(0., 0., 0.), (0., 0., 1.), (0., 1., 1.), (0., 1., 0.)],
+            [(1., 0., 0.), (1., 1., 0.), (1., 1., 1.), (1., 0., 1.)],
+        ];
+        let mut s = String::from("solid cube\n");
+        for q in quads {
+            for t in [[q[0], q[1], q[2]], [q[0], q[2], q[3]]] {
+                s.push_str("facet normal 0 0 0\nouter loop\n");
+                for (x, y, z) in t {
+                    s.push_str(&v(x, y, z));
+                    s.push('\n');
+                }
+                s.push_str("endloop\nendfacet\n");
+            }
+        }
+        s.push_str("endsolid cube\n");
+        s
+    }
+
+    #[test]
+    fn cube_is_closed_with_unit_volume() {
+        let m = TriMesh::from_bytes(cube_stl().as_bytes(), Path::new("c.stl")).unwrap();
+        assert!(m.is_closed());
+        let v = m.signed_volume(&Vector3::new(2.0, 1.0, 1.0));
+        assert!((v - 2.0).abs() < 1e-12, "{v}");
+        let (lo, hi) = m.bounds(&Vector3::repeat(0.001));
+        assert!((hi - lo - Vector3::repeat(0.001)).norm() < 1e-12);
+        let mut open = m.clone();
+        open.triangles.pop();
+        assert!(!open.is_closed());
+    }
+
+    #[test]
+    fn garbage_is_an_error_not_a_panic() {
+        for bytes in [
+            &b"solid x\nfacet normal 0 0 0\nouter loop\nvertex 1 2"[..],
+            b"\x00\x01garbage",
+            b"",
+        ] {
+            assert!(TriMesh::from_bytes(bytes, Path::new("g.stl")).is_err());
+        }
+    }
+}

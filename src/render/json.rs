@@ -1,0 +1,135 @@
+//! `--format json`: the stable machine-readable schema (docs/validate.md).
+
+use serde::Serialize;
+
+use crate::lint::count;
+use crate::lint::round_trip::RoundTripReport;
+use crate::render::{display_path, span_positions};
+use crate::validate::FileReport;
+
+#[derive(Serialize)]
+struct JsonDiagnostic<'a> {
+    code: &'a str,
+    rule: &'a str,
+    severity: &'a str,
+    message: &'a str,
+    line: usize,
+    column: usize,
+    end_line: usize,
+    end_column: usize,
+    help: Option<&'a str>,
+    fixable: bool,
+}
+
+#[derive(Serialize)]
+struct JsonRoundTrip<'a> {
+    base: &'a str,
+    tip: &'a str,
+    samples: usize,
+    passed: usize,
+    max_position_error_m: f64,
+    median_position_error_m: f64,
+    max_rotation_error_rad: f64,
+    median_rotation_error_rad: f64,
+    median_ik_time_us: f64,
+    max_ik_time_us: f64,
+    joints: &'a [String],
+    worst_q: &'a [f64],
+    seed: u64,
+}
+
+impl<'a> From<&'a RoundTripReport> for JsonRoundTrip<'a> {
+    fn from(r: &'a RoundTripReport) -> Self {
+        Self {
+            base: &r.base,
+            tip: &r.tip,
+            samples: r.samples,
+            passed: r.passed,
+            max_position_error_m: r.max_position_error_m,
+            median_position_error_m: r.median_position_error_m,
+            max_rotation_error_rad: r.max_rotation_error_rad,
+            median_rotation_error_rad: r.median_rotation_error_rad,
+            median_ik_time_us: r.median_ik_time_us,
+            max_ik_time_us: r.max_ik_time_us,
+            joints: &r.joints,
+            worst_q: &r.worst_q,
+            seed: r.seed,
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct JsonFile<'a> {
+    path: String,
+    robot: Option<&'a str>,
+    error: Option<&'a str>,
+    diagnostics: Vec<JsonDiagnostic<'a>>,
+    round_trip: Option<JsonRoundTrip<'a>>,
+    round_trips: Vec<JsonRoundTrip<'a>>,
+}
+
+#[derive(Serialize)]
+struct Summary {
+    files: usize,
+    errors: usize,
+    warnings: usize,
+    infos: usize,
+}
+
+#[derive(Serialize)]
+struct Output<'a> {
+    files: Vec<JsonFile<'a>>,
+    summary: Summary,
+}
+
+pub fn render(reports: &[FileReport], fixable: &dyn Fn(crate::diagnostic::Rule) -> bool) -> String {
+    let mut summary = Summary {
+        files: reports.len(),
+        errors: 0,
+        warnings: 0,
+        infos: 0,
+    };
+    let files = reports
+        .iter()
+        .map(|r| {
+            let (e, w, i) = count(&r.diagnostics);
+            summary.errors += e + usize::from(r.error.is_some());
+            summary.warnings += w;
+            summary.infos += i;
+            let diagnostics = r
+                .source
+                .as_ref()
+                .map(|source| {
+                    r.diagnostics
+                        .iter()
+                        .map(|d| {
+                            let (start, end) = span_positions(d, source);
+                            JsonDiagnostic {
+                                code: d.rule.code(),
+                                rule: d.rule.name(),
+                                severity: d.severity.as_str(),
+                                message: &d.message,
+                                line: start.line,
+                                column: start.column,
+                                end_line: end.line,
+                                end_column: end.column,
+                                help: d.help.as_deref(),
+                                fixable: fixable(d.rule),
+                            }
+                        })
+                        .collect()
+                })
+                .unwrap_or_default();
+            JsonFile {
+                path: display_path(&r.path),
+                robot: r.robot.as_deref(),
+                error: r.error.as_deref(),
+                diagnostics,
+                round_trip: r.round_trips.first().map(JsonRoundTrip::from),
+                round_trips: r.round_trips.iter().map(JsonRoundTrip::from).collect(),
+            }
+        })
+        .collect();
+    let out = Output { files, summary };
+    serde_json::to_string_pretty(&out).unwrap_or_default()
+}

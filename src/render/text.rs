@@ -1,0 +1,165 @@
+//! Human-readable diagnostics, as rustc and ruff print them.
+
+use std::fmt::Write;
+
+use crate::diagnostic::{Diagnostic, Severity};
+use crate::lint::count;
+use crate::render::{display_path, span_positions};
+use crate::source::Source;
+use crate::validate::FileReport;
+
+/// ANSI styling, or none.
+#[derive(Debug, Clone, Copy)]
+pub struct Style {
+    pub color: bool,
+}
+
+impl Style {
+    fn paint(&self, code: &str, text: &str) -> String {
+        if self.color {
+            format!("\x1b[{code}m{text}\x1b[0m")
+        } else {
+            text.to_string()
+        }
+    }
+
+    fn severity(&self, s: Severity) -> String {
+        let code = match s {
+            Severity::Error => "1;31",
+            Severity::Warning => "1;33",
+            Severity::Info => "1;36",
+        };
+        self.paint(code, s.as_str())
+    }
+}
+
+/// One diagnostic as a block: header, location, source line with carets, help.
+pub fn render_diagnostic(out: &mut String, d: &Diagnostic, source: &Source, style: Style) {
+    let (start, end) = span_positions(d, source);
+    let _ = writeln!(
+        out,
+        "{}{}: {}",
+        style.severity(d.severity),
+        style.paint("1", &format!("[{}/{}]", d.rule.code(), d.rule.name())),
+        style.paint("1", &d.message)
+    );
+    let gutter = start.line.to_string().len();
+    let pad = " ".repeat(gutter);
+    let _ = writeln!(
+        out,
+        "{pad}{} {}:{start}",
+        style.paint("1;34", "-->"),
+        display_path(source.path())
+    );
+    let line = source.line_text(start.line);
+    // Tabs are shown as four spaces; carets follow.
+    let shown: String = line.replace('\t', "    ");
+    let width = |s: &str| {
+        s.chars()
+            .map(|c| if c == '\t' { 4 } else { 1 })
+            .sum::<usize>()
+    };
+    let before: String = line.chars().take(start.column.saturating_sub(1)).collect();
+    let caret_len = if end.line == start.line && end.column > start.column {
+        let inside: String = line
+            .chars()
+            .skip(start.column - 1)
+            .take(end.column - start.column)
+            .collect();
+        width(&inside).max(1)
+    } else {
+        (width(
+            &line
+                .chars()
+                .skip(start.column.saturating_sub(1))
+                .collect::<String>(),
+        ))
+        .max(1)
+    };
+    let bar = style.paint("1;34", "|");
+    let _ = writeln!(out, "{pad} {bar}");
+    let _ = writeln!(
+        out,
+        "{} {bar} {}",
+        style.paint("1;34", &start.line.to_string()),
+        shown.trim_end()
+    );
+    let _ = writeln!(
+        out,
+        "{pad} {bar} {}{}",
+        " ".repeat(width(&before)),
+        style.paint(
+            if d.severity == Severity::Error {
+                "1;31"
+            } else {
+                "1;33"
+            },
+            &"^".repeat(caret_len)
+        )
+    );
+    if let Some(help) = &d.help {
+        let _ = writeln!(
+            out,
+            "{pad} {} {}: {help}",
+            style.paint("1;34", "="),
+            style.paint("1", "help")
+        );
+    }
+    out.push('\n');
+}
+
+fn plural(n: usize, word: &str) -> String {
+    format!("{n} {word}{}", if n == 1 { "" } else { "s" })
+}
+
+/// Every report, then one summary line.
+pub fn render(reports: &[FileReport], style: Style) -> String {
+    let mut out = String::new();
+    let (mut errors, mut warnings, mut infos) = (0, 0, 0);
+    for r in reports {
+        if let Some(e) = &r.error {
+            let _ = writeln!(
+                out,
+                "{}: {}: {e}\n",
+                style.severity(Severity::Error),
+                display_path(&r.path)
+            );
+        }
+        if let Some(source) = &r.source {
+            for d in &r.diagnostics {
+                render_diagnostic(&mut out, d, source, style);
+            }
+        }
+        let (e, w, i) = count(&r.diagnostics);
+        errors += e + usize::from(r.error.is_some());
+        warnings += w;
+        infos += i;
+        for rt in &r.round_trips {
+            let _ = writeln!(
+                out,
+                "{}: round trip {} -> {}: {}/{} passed; position error max {:.2e} m (median {:.2e}), rotation error max {:.2e} rad (median {:.2e}); IK time median {:.0} us, max {:.0} us",
+                display_path(&r.path),
+                rt.base,
+                rt.tip,
+                rt.passed,
+                rt.samples,
+                rt.max_position_error_m,
+                rt.median_position_error_m,
+                rt.max_rotation_error_rad,
+                rt.median_rotation_error_rad,
+                rt.median_ik_time_us,
+                rt.max_ik_time_us
+            );
+        }
+    }
+    let _ = writeln!(
+        out,
+        "{}: {}, {}, {} in {}",
+        style.paint("1", "summary"),
+        plural(errors, "error"),
+        plural(warnings, "warning"),
+        plural(infos, "info"),
+        plural(reports.len(), "file")
+    );
+    out
+}

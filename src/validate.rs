@@ -1,0 +1,237 @@
+//! `validate` as a library call: read each file, build its model, run the
+//! rules and the round trip, and collect one report per file.
+//!
+//! Owns the per-file pipeline and the exit-code policy; rendering is in
+//! `render`, the rules in `lint`.
+
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+
+use crate::diagnostic::{Diagnostic, Rule, Severity};
+use crate::kinematics::{Chain, default_tip};
+use crate::lint::round_trip::{self, RoundTripOptions, RoundTripReport};
+use crate::lint::{self, Context, LintOptions};
+use crate::mesh::MeshCache;
+use crate::model::{BuildOptions, Document, LoadError, Model};
+use crate::source::Source;
+
+#[derive(Debug, Clone, Default)]
+pub struct ValidateOptions {
+    pub build: BuildOptions,
+    pub max_file_size: u64,
+    /// None: no round trip.
+    pub round_trip: Option<RoundTripOptions>,
+    /// Fraction of round-trip samples that must pass (0..1).
+    pub min_success: f64,
+    pub base: Option<String>,
+    pub tip: Option<String>,
+    /// Round trip on the chain to every leaf below the base.
+    pub all_chains: bool,
+    pub lint: LintOptions,
+}
+
+/// What `validate` found in one file.
+#[derive(Debug)]
+pub struct FileReport {
+    pub path: PathBuf,
+    /// The text, when the file could be read (diagnostics point into it).
+    pub source: Option<Source>,
+    pub robot: Option<String>,
+    pub diagnostics: Vec<Diagnostic>,
+    pub round_trips: Vec<RoundTripReport>,
+    /// The file could not be checked (unreadable, not a URDF, bad options):
+    /// exit code 2.
+    pub fatal: bool,
+    /// An error with no place in the file (I/O, size, a chain that does not exist).
+    pub error: Option<String>,
+}
+
+impl FileReport {
+    fn failed(
+        path: &Path,
+        source: Option<Source>,
+        diagnostics: Vec<Diagnostic>,
+        error: Option<String>,
+    ) -> Self {
+        Self {
+            path: path.to_path_buf(),
+            source,
+            robot: None,
+            diagnostics,
+            round_trips: Vec::new(),
+            fatal: true,
+            error,
+        }
+    }
+
+    /// Whether any finding reaches `fail_on`.
+    pub fn fails(&self, fail_on: Severity) -> bool {
+        self.diagnostics.iter().any(|d| d.severity >= fail_on)
+    }
+}
+
+/// The URDF files named by `paths`: files as given, folders searched
+/// recursively for `*.urdf` (sorted, so output order is stable).
+pub fn collect_files(paths: &[PathBuf]) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let mut found = Vec::new();
+            walk(p, &mut found);
+            found.sort();
+            out.extend(found);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    out
+}
+
+fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        let Ok(kind) = entry.file_type() else {
+            continue;
+        };
+        if kind.is_dir() {
+            walk(&path, out);
+        } else if path
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
+        {
+            out.push(path);
+        }
+    }
+}
+
+/// Validates every file, in parallel; reports come back in input order.
+pub fn validate(paths: &[PathBuf], options: &ValidateOptions) -> Vec<FileReport> {
+    paths
+        .par_iter()
+        .map(|p| validate_file(p, options))
+        .collect()
+}
+
+pub fn validate_file(path: &Path, options: &ValidateOptions) -> FileReport {
+    let doc = match Document::load(path, options.max_file_size) {
+        Ok(doc) => doc,
+        Err(LoadError::Source(e)) => {
+            return FileReport::failed(path, None, Vec::new(), Some(e.to_string()));
+        }
+        Err(LoadError::Invalid(u)) => {
+            let u = *u;
+            return FileReport::failed(path, Some(u.source), u.diagnostics, None);
+        }
+    };
+    let (model, build_errors) = match Model::build(&doc, &options.build) {
+        Ok(m) => (Some(m), Vec::new()),
+        Err(errors) => (None, errors),
+    };
+    let meshes = model
+        .as_ref()
+        .map(|m| MeshCache::load(lint::mesh_paths(m, true).iter().map(PathBuf::as_path)))
+        .unwrap_or_default();
+    let ctx = Context {
+        doc: &doc,
+        model: model.as_ref(),
+        meshes: &meshes,
+    };
+    let mut diagnostics = lint::check(&ctx, &build_errors, &options.lint);
+    let mut round_trips = Vec::new();
+    let mut error = None;
+    if let (Some(model), Some(rt)) = (&model, &options.round_trip) {
+        match chains(model, options) {
+            Ok(chains) => {
+                for chain in chains {
+                    let names = chain
+                        .coordinate_names(model)
+                        .iter()
+                        .map(|s| s.to_string())
+                        .collect();
+                    let base = &model.links[chain.base_link].name;
+                    let tip = &model.links[chain.tip_link].name;
+                    let report = round_trip::run(&chain, names, base, tip, rt);
+                    let rate = report.passed as f64 / report.samples.max(1) as f64;
+                    if rate < options.min_success
+                        && !options.lint.ignore.contains(&Rule::IkRoundTrip)
+                    {
+                        diagnostics.push(round_trip_finding(
+                            &doc,
+                            &chain,
+                            &report,
+                            options.min_success,
+                        ));
+                    }
+                    round_trips.push(report);
+                }
+            }
+            Err(e) => error = Some(e),
+        }
+    }
+    FileReport {
+        path: path.to_path_buf(),
+        robot: Some(doc.robot.name.clone()),
+        source: Some(doc.source),
+        diagnostics,
+        round_trips,
+        fatal: error.is_some(),
+        error,
+    }
+}
+
+fn chains(model: &Model, options: &ValidateOptions) -> Result<Vec<Chain>, String> {
+    let selected = Chain::select(model, options.base.as_deref(), options.tip.as_deref())
+        .map_err(|e| e.to_string())?;
+    if !options.all_chains {
+        return Ok(vec![selected]);
+    }
+    let base = selected.base_link;
+    let mut leaves: Vec<usize> = model
+        .leaves()
+        .into_iter()
+        .filter(|&l| model.path_to_root(l).contains(&base))
+        .collect();
+    if leaves.is_empty() {
+        leaves.push(default_tip(model, base));
+    }
+    leaves
+        .into_iter()
+        .map(|tip| Chain::new(model, base, tip).map_err(|e| e.to_string()))
+        .filter(|c| c.as_ref().map_or(true, |c| c.dof() > 0))
+        .collect()
+}
+
+fn round_trip_finding(
+    doc: &Document,
+    chain: &Chain,
+    r: &RoundTripReport,
+    min_success: f64,
+) -> Diagnostic {
+    let span = doc.link(chain.tip_link).attr("name").map_or_else(
+        || doc.link(chain.tip_link).name_range(),
+        |a| a.value_range.clone(),
+    );
+    let q: Vec<String> = r.worst_q.iter().map(|v| format!("{v:.6}")).collect();
+    Diagnostic::new(
+        Rule::IkRoundTrip,
+        span,
+        format!(
+            "round trip {} -> {}: {} of {} samples passed, below --min-success {:.1} %",
+            r.base,
+            r.tip,
+            r.passed,
+            r.samples,
+            100.0 * min_success
+        ),
+    )
+    .with_help(format!(
+        "worst sample q = [{}] ({}); try `urdf-tool fk --q` and `urdf-tool ik` on it",
+        q.join(", "),
+        r.joints.join(", ")
+    ))
+}
