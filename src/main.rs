@@ -5,5 +5,13 @@ use std::process::ExitCode;
 use clap::Parser;
 
 fn main() -> ExitCode {
-    urdf_tool::cli::run(urdf_tool::cli::Cli::parse())
+    let cli = urdf_tool::cli::Cli::parse();
+    // Bad input is reported, never a panic; should a bug panic anyway, exit 2
+    // ("could not run") rather than 101, so CI jobs read it correctly.
+    std::panic::catch_unwind(|| urdf_tool::cli::run(cli)).unwrap_or_else(|_| {
+        eprintln!(
+            "error: internal error in urdf-tool (a bug: please report it with the input file)"
+        );
+        ExitCode::from(2)
+    })
 }

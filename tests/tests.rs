@@ -4,3 +4,4 @@ mod cli;
 mod common;
 mod kinematics_oracle;
 mod kinematics_synthetic;
+mod lint;

@@ -140,7 +140,8 @@ impl<'c> IkSolver<'c> {
                 continue;
             }
             *v = if self.chain.bounded[i] {
-                v.clamp(self.chain.lower[i], self.chain.upper[i])
+                // Not `clamp`: it panics when a file's limits are inverted.
+                v.max(self.chain.lower[i]).min(self.chain.upper[i])
             } else {
                 wrap_angle(*v)
             };

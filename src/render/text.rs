@@ -60,7 +60,9 @@ pub fn render_diagnostic(out: &mut String, d: &Diagnostic, source: &Source, styl
             .sum::<usize>()
     };
     let before: String = line.chars().take(start.column.saturating_sub(1)).collect();
-    let caret_len = if end.line == start.line && end.column > start.column {
+    let caret_len = if d.span.is_empty() {
+        1
+    } else if end.line == start.line && end.column > start.column {
         let inside: String = line
             .chars()
             .skip(start.column - 1)
