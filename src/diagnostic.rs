@@ -18,6 +18,49 @@ pub struct Diagnostic {
     pub span: Range<usize>,
     /// What to do about it, one line.
     pub help: Option<String>,
+    /// A repair as edits to the original text, when the rule has one.
+    pub fix: Option<Fix>,
+}
+
+/// Whether a fix only repairs what is unambiguous (safe) or changes
+/// kinematics or invents data (unsafe: applied only with `--unsafe`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Safety {
+    Safe,
+    Unsafe,
+}
+
+/// Replace the bytes `range` of the original text with `content`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Edit {
+    pub range: Range<usize>,
+    pub content: String,
+}
+
+impl Edit {
+    pub fn replace(range: Range<usize>, content: impl Into<String>) -> Self {
+        Self {
+            range,
+            content: content.into(),
+        }
+    }
+
+    pub fn insert(at: usize, content: impl Into<String>) -> Self {
+        Self::replace(at..at, content)
+    }
+
+    pub fn delete(range: Range<usize>) -> Self {
+        Self::replace(range, "")
+    }
+}
+
+/// A repair: what it does, in one line, and its edits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fix {
+    pub title: String,
+    pub safety: Safety,
+    pub edits: Vec<Edit>,
 }
 
 impl Diagnostic {
@@ -28,7 +71,17 @@ impl Diagnostic {
             message: message.into(),
             span,
             help: None,
+            fix: None,
         }
+    }
+
+    pub fn with_fix(mut self, safety: Safety, title: impl Into<String>, edits: Vec<Edit>) -> Self {
+        self.fix = Some(Fix {
+            title: title.into(),
+            safety,
+            edits,
+        });
+        self
     }
 
     pub fn with_help(mut self, help: impl Into<String>) -> Self {

@@ -176,10 +176,10 @@ impl MeshCache {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn cube_stl() -> String {
+    pub(crate) fn cube_stl() -> String {
         // A unit cube from 12 outward-facing triangles.
         let v = |x: f64, y: f64, z: f64| format!("vertex {x} {y} {z}");
         let quads = [

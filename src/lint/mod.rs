@@ -5,6 +5,7 @@
 //! diagnostics is `render`'s job; repairing them is `fix`'s.
 
 pub mod codes;
+pub mod fix;
 mod registry;
 pub mod round_trip;
 mod rules;
