@@ -19,7 +19,7 @@ pub struct Diagnostic {
     /// What to do about it, one line.
     pub help: Option<String>,
     /// A repair as edits to the original text, when the rule has one.
-    pub fix: Option<Fix>,
+    pub fix: Option<Box<Fix>>,
 }
 
 /// Whether a fix only repairs what is unambiguous (safe) or changes
@@ -76,11 +76,11 @@ impl Diagnostic {
     }
 
     pub fn with_fix(mut self, safety: Safety, title: impl Into<String>, edits: Vec<Edit>) -> Self {
-        self.fix = Some(Fix {
+        self.fix = Some(Box::new(Fix {
             title: title.into(),
             safety,
             edits,
-        });
+        }));
         self
     }
 

@@ -7,7 +7,7 @@
 //! parts is done here in nalgebra, since parry's own composition goes
 //! through an eigen-decomposition that loses about eight digits.
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use parry3d_f64::mass_properties::MassProperties;
 use parry3d_f64::mass_properties::details::{
     tetrahedron_unit_inertia_tensor_wrt_point, trimesh_signed_volume_and_center_of_mass,
@@ -51,7 +51,8 @@ fn vec3(v: &Vector3<f64>) -> Vec3 {
 
 fn mat3(m: &parry3d_f64::math::Mat3) -> Matrix3<f64> {
     Matrix3::new(
-        m.x_axis.x, m.y_axis.x, m.z_axis.x, m.x_axis.y, m.y_axis.y, m.z_axis.y, m.x_axis.z, m.y_axis.z, m.z_axis.z,
+        m.x_axis.x, m.y_axis.x, m.z_axis.x, m.x_axis.y, m.y_axis.y, m.z_axis.y, m.x_axis.z,
+        m.y_axis.z, m.z_axis.z,
     )
 }
 
@@ -69,7 +70,9 @@ impl Part {
         let r = link_from_shape.rotation.matrix();
         Self {
             mass: mp.mass(),
-            com: (link_from_shape * nalgebra::Point3::new(mp.local_com.x, mp.local_com.y, mp.local_com.z)).coords,
+            com: (link_from_shape
+                * nalgebra::Point3::new(mp.local_com.x, mp.local_com.y, mp.local_com.z))
+            .coords,
             inertia: r * mat3(&mp.reconstruct_inertia_matrix()) * r.transpose(),
         }
     }
@@ -82,7 +85,8 @@ impl Part {
         for t in triangles {
             let [a, b, c] = t.map(|i| vertices[i as usize]);
             let tetra = parry3d_f64::shape::Tetrahedron::new(com, a, b, c);
-            unit += tetrahedron_unit_inertia_tensor_wrt_point(com, com, a, b, c) * tetra.signed_volume();
+            unit += tetrahedron_unit_inertia_tensor_wrt_point(com, com, a, b, c)
+                * tetra.signed_volume();
         }
         let sign = volume.signum();
         Self {
@@ -94,7 +98,11 @@ impl Part {
 }
 
 /// Mass properties of `link`'s collision shapes at `density` (kg/m³).
-pub fn from_collisions(link: &Link, meshes: &MeshCache, density: f64) -> Result<MassEstimate, InertiaError> {
+pub fn from_collisions(
+    link: &Link,
+    meshes: &MeshCache,
+    density: f64,
+) -> Result<MassEstimate, InertiaError> {
     if link.collisions.is_empty() {
         return Err(InertiaError::NoCollision);
     }
@@ -103,14 +111,22 @@ pub fn from_collisions(link: &Link, meshes: &MeshCache, density: f64) -> Result<
     for g in &link.collisions {
         let at = &g.link_from_geometry;
         let part = match &g.shape {
-            Shape::Box(s) => Part::primitive(&MassProperties::from_cuboid(density, vec3(&(s / 2.0))), at),
+            Shape::Box(s) => {
+                Part::primitive(&MassProperties::from_cuboid(density, vec3(&(s / 2.0))), at)
+            }
             Shape::Cylinder { radius, length } => {
                 // parry's cylinders lie along y, URDF's along z: turn y onto z.
                 let y_to_z = Transform::from_parts(
                     nalgebra::Translation3::identity(),
-                    nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
+                    nalgebra::Rotation3::from_axis_angle(
+                        &Vector3::x_axis(),
+                        std::f64::consts::FRAC_PI_2,
+                    ),
                 );
-                Part::primitive(&MassProperties::from_cylinder(density, length / 2.0, *radius), &(at * y_to_z))
+                Part::primitive(
+                    &MassProperties::from_cylinder(density, length / 2.0, *radius),
+                    &(at * y_to_z),
+                )
             }
             Shape::Capsule { radius, length } => Part::primitive(
                 &MassProperties::from_capsule(
@@ -121,7 +137,9 @@ pub fn from_collisions(link: &Link, meshes: &MeshCache, density: f64) -> Result<
                 ),
                 at,
             ),
-            Shape::Sphere { radius } => Part::primitive(&MassProperties::from_ball(density, *radius), at),
+            Shape::Sphere { radius } => {
+                Part::primitive(&MassProperties::from_ball(density, *radius), at)
+            }
             Shape::Mesh {
                 filename,
                 scale,
@@ -132,7 +150,9 @@ pub fn from_collisions(link: &Link, meshes: &MeshCache, density: f64) -> Result<
                 };
                 let mesh = match meshes.get(path) {
                     Some(Ok(m)) => m,
-                    Some(Err(e)) => return Err(InertiaError::Mesh(filename.clone(), e.to_string())),
+                    Some(Err(e)) => {
+                        return Err(InertiaError::Mesh(filename.clone(), e.to_string()));
+                    }
                     None => return Err(InertiaError::MeshMissing(filename.clone())),
                 };
                 let vertices: Vec<Vec3> = mesh
@@ -143,9 +163,13 @@ pub fn from_collisions(link: &Link, meshes: &MeshCache, density: f64) -> Result<
                 if mesh.is_closed() {
                     Part::mesh(&vertices, &mesh.triangles, density)
                 } else {
-                    notes.push(format!("mesh `{filename}` is not closed: its convex hull was used"));
-                    let (hull_vertices, hull_triangles) = try_convex_hull(&vertices)
-                        .map_err(|e| InertiaError::Mesh(filename.clone(), format!("no convex hull: {e:?}")))?;
+                    notes.push(format!(
+                        "mesh `{filename}` is not closed: its convex hull was used"
+                    ));
+                    let (hull_vertices, hull_triangles) =
+                        try_convex_hull(&vertices).map_err(|e| {
+                            InertiaError::Mesh(filename.clone(), format!("no convex hull: {e:?}"))
+                        })?;
                     Part::mesh(&hull_vertices, &hull_triangles, density)
                 }
             }
@@ -202,7 +226,15 @@ mod tests {
         let meshes = MeshCache::default();
         let rho = 2700.0;
         let (a, b, c) = (0.1, 0.2, 0.3);
-        let e = from_collisions(&link(vec![(Transform::identity(), Shape::Box(Vector3::new(a, b, c)))]), &meshes, rho).unwrap();
+        let e = from_collisions(
+            &link(vec![(
+                Transform::identity(),
+                Shape::Box(Vector3::new(a, b, c)),
+            )]),
+            &meshes,
+            rho,
+        )
+        .unwrap();
         let m = rho * a * b * c;
         assert!(close(e.mass, m));
         assert!(close(e.inertia[(0, 0)], m * (b * b + c * c) / 12.0));
@@ -210,16 +242,33 @@ mod tests {
         assert!(close(e.inertia[(2, 2)], m * (a * a + b * b) / 12.0));
 
         let (r, h) = (0.05, 0.4);
-        let e = from_collisions(&link(vec![(Transform::identity(), Shape::Cylinder { radius: r, length: h })]), &meshes, rho).unwrap();
+        let e = from_collisions(
+            &link(vec![(
+                Transform::identity(),
+                Shape::Cylinder {
+                    radius: r,
+                    length: h,
+                },
+            )]),
+            &meshes,
+            rho,
+        )
+        .unwrap();
         let m = rho * std::f64::consts::PI * r * r * h;
         assert!(close(e.mass, m));
         // Along z: izz = m r²/2, ixx = iyy = m (3r² + h²)/12.
         assert!(close(e.inertia[(2, 2)], m * r * r / 2.0), "{}", e.inertia);
-        assert!(close(e.inertia[(0, 0)], m * (3.0 * r * r + h * h) / 12.0), "{} vs {}", e.inertia, m * (3.0 * r * r + h * h) / 12.0);
+        assert!(
+            close(e.inertia[(0, 0)], m * (3.0 * r * r + h * h) / 12.0),
+            "{} vs {}",
+            e.inertia,
+            m * (3.0 * r * r + h * h) / 12.0
+        );
         assert!(close(e.inertia[(1, 1)], m * (3.0 * r * r + h * h) / 12.0));
 
         let at = origin_transform([0.1, 0.0, 0.2], [0.0, 0.0, 0.0]);
-        let e = from_collisions(&link(vec![(at, Shape::Sphere { radius: r })]), &meshes, rho).unwrap();
+        let e =
+            from_collisions(&link(vec![(at, Shape::Sphere { radius: r })]), &meshes, rho).unwrap();
         let m = rho * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
         assert!(close(e.mass, m));
         assert!(close(e.inertia[(0, 0)], 0.4 * m * r * r));
@@ -246,11 +295,17 @@ mod tests {
         };
         let boxed = Shape::Box(scale);
         let centre = at * nalgebra::Point3::from(scale / 2.0);
-        let box_at = Transform::from_parts(nalgebra::Translation3::from(centre.coords), at.rotation);
+        let box_at =
+            Transform::from_parts(nalgebra::Translation3::from(centre.coords), at.rotation);
         let a = from_collisions(&link(vec![(at, mesh)]), &meshes, 1000.0).unwrap();
         let b = from_collisions(&link(vec![(box_at, boxed)]), &meshes, 1000.0).unwrap();
         assert!(close(a.mass, b.mass), "{} {}", a.mass, b.mass);
         assert!((a.com - b.com).norm() < 1e-12);
-        assert!((a.inertia - b.inertia).norm() < 1e-12 * b.inertia.norm(), "{}\n{}", a.inertia, b.inertia);
+        assert!(
+            (a.inertia - b.inertia).norm() < 1e-12 * b.inertia.norm(),
+            "{}\n{}",
+            a.inertia,
+            b.inertia
+        );
     }
 }

@@ -4,8 +4,10 @@
 //! `cli`, and maps errors to exit codes (0 clean, 1 findings, 2 could not
 //! run).
 
+pub mod atomic;
 pub mod cli;
 pub mod diagnostic;
+pub mod fix;
 pub mod inertia;
 pub mod kinematics;
 pub mod lint;

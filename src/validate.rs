@@ -136,10 +136,12 @@ pub fn validate_file(path: &Path, options: &ValidateOptions) -> FileReport {
         .as_ref()
         .map(|m| MeshCache::load(lint::mesh_paths(m, true).iter().map(PathBuf::as_path)))
         .unwrap_or_default();
+    let fix_options = lint::FixOptions::default();
     let ctx = Context {
         doc: &doc,
         model: model.as_ref(),
         meshes: &meshes,
+        fix: &fix_options,
     };
     let mut diagnostics = lint::check(&ctx, &build_errors, &options.lint);
     let mut round_trips = Vec::new();

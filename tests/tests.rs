@@ -2,6 +2,7 @@
 
 mod cli;
 mod common;
+mod fix;
 mod kinematics_oracle;
 mod kinematics_synthetic;
 mod lint;

@@ -4,6 +4,7 @@
 //! result. Nothing here computes kinematics or checks URDFs itself.
 
 mod common;
+mod fix;
 mod fk;
 mod ik;
 mod info;
@@ -40,6 +41,8 @@ pub enum Command {
     Validate(validate::ValidateArgs),
     /// List the rules, or explain one.
     Rules(rules::RulesArgs),
+    /// Repair what the rules can: a diff by default (exit 1 if anything would change).
+    Fix(fix::FixArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -50,6 +53,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Ik(args) => ik::run(args),
         Command::Validate(args) => validate::run(args),
         Command::Rules(args) => rules::run(args),
+        Command::Fix(args) => fix::run(args),
     };
     match result {
         Ok(exit) => exit.into(),

@@ -6,7 +6,7 @@ use anyhow::anyhow;
 use clap::Args;
 
 use super::common::{Exit, Failure, print};
-use crate::diagnostic::Rule;
+use crate::diagnostic::{Rule, Safety};
 use crate::lint::{REGISTRY, spec};
 
 #[derive(Debug, Args)]
@@ -26,12 +26,18 @@ pub fn run(args: RulesArgs) -> Result<Exit, Failure> {
                 .max()
                 .unwrap_or(0);
             for r in REGISTRY {
+                let fix = match r.fix {
+                    Some((Safety::Safe, _)) => "fix",
+                    Some((Safety::Unsafe, _)) => "unsafe-fix",
+                    None => "-",
+                };
                 let _ = writeln!(
                     s,
-                    "{}  {:<width$}  {:<7}  {}",
+                    "{}  {:<width$}  {:<7}  {:<10}  {}",
                     r.rule.code(),
                     r.rule.name(),
                     r.rule.default_severity(),
+                    fix,
                     r.summary
                 );
             }
@@ -49,6 +55,19 @@ pub fn run(args: RulesArgs) -> Result<Exit, Failure> {
             );
             let _ = writeln!(s, "{}\n", r.summary);
             let _ = writeln!(s, "{}\n", r.explanation);
+            match r.fix {
+                Some((safety, what)) => {
+                    let kind = if safety == Safety::Safe {
+                        "Fix"
+                    } else {
+                        "Fix (unsafe: only with `fix --unsafe`)"
+                    };
+                    let _ = writeln!(s, "{kind}: {what}.\n");
+                }
+                None => {
+                    let _ = writeln!(s, "No automatic fix.\n");
+                }
+            }
             let _ = writeln!(s, "Example:\n");
             for line in r.example.lines() {
                 let _ = writeln!(s, "    {line}");

@@ -138,7 +138,7 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
         );
     }
     let reports = validate(&files, &options);
-    let fixable = |_rule: Rule| false;
+    let fixable = |rule: Rule| crate::lint::spec(rule).fix.is_some();
     let text = match args.format {
         OutputFormat::Text => {
             let color = match args.color {

@@ -24,7 +24,29 @@ pub struct Context<'a> {
     /// None when the model could not be built (its errors are findings).
     pub model: Option<&'a Model>,
     pub meshes: &'a MeshCache,
+    pub fix: &'a FixOptions,
 }
+
+/// What fixes may assume.
+#[derive(Debug, Clone)]
+pub struct FixOptions {
+    /// Density for masses computed from geometry, kg/m³.
+    pub density: f64,
+    /// Effort written for a zero effort limit (unsafe fix), N·m or N.
+    pub default_effort: Option<f64>,
+}
+
+impl Default for FixOptions {
+    fn default() -> Self {
+        Self {
+            density: DEFAULT_DENSITY,
+            default_effort: None,
+        }
+    }
+}
+
+/// Aluminium, kg/m³.
+pub const DEFAULT_DENSITY: f64 = 2700.0;
 
 /// How a rule is checked.
 #[derive(Clone, Copy)]
@@ -49,6 +71,8 @@ pub struct RuleSpec {
     /// A minimal URDF fragment that has the defect.
     pub example: &'static str,
     pub check: Check,
+    /// The fix the rule offers, if any: safe or unsafe, and what it does.
+    pub fix: Option<(crate::diagnostic::Safety, &'static str)>,
 }
 
 /// Options of a lint run.

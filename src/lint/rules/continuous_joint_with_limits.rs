@@ -14,6 +14,7 @@ them on continuous joints)."#,
   <limit lower="-6.28" upper="6.28" effort="10" velocity="1"/>
 </joint>"#,
     check: Check::Document(check),
+    fix: None,
 };
 
 fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {

@@ -13,4 +13,5 @@ refuses duplicates; tools that accept them silently keep one of the two definiti
     example: r#"<link name="arm"/>
 <link name="arm"/>"#,
     check: Check::Loader,
+    fix: None,
 };

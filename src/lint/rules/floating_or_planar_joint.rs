@@ -13,6 +13,7 @@ in a workspace study), model it with prismatic and revolute joints that have lim
   <parent link="world"/><child link="base_link"/>
 </joint>"#,
     check: Check::Document(check),
+    fix: None,
 };
 
 fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {

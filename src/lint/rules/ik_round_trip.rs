@@ -14,4 +14,5 @@ do what their names suggest. The report gives the worst sample's configuration t
 `urdf-tool ik`."#,
     example: r#"urdf-tool validate robot.urdf --samples 100 --min-success 1.0"#,
     check: Check::RoundTrip,
+    fix: None,
 };

@@ -24,6 +24,7 @@ boxes, cylinders, spheres, capsules and closed meshes; links with an open mesh a
   <collision><geometry><box size="0.1 0.1 0.4"/></geometry></collision>
 </link>"#,
     check: Check::Model(check),
+    fix: None,
 };
 
 /// Total collision volume of a link, m^3 (None when a mesh is open or unreadable).

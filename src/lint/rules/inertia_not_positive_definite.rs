@@ -2,6 +2,9 @@
 
 use super::prelude::*;
 use super::{inertial_span, num, principal_moments};
+use crate::diagnostic::Safety;
+use crate::inertia;
+use crate::lint::fix::{inertia_edits, inertial_edits, nearest_valid_inertia};
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::InertiaNotPositiveDefinite,
@@ -16,6 +19,10 @@ The check uses the eigenvalues of the tensor as written (in the `<inertial>` fra
 principal moment below -1e-9 times the largest is a finding."#,
     example: r#"<inertia ixx="1e-4" ixy="2e-4" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/>"#,
     check: Check::Model(check),
+    fix: Some((
+        Safety::Safe,
+        "negative moment: the nearest valid tensor with the same principal axes; all-zero tensor: the inertia and centre of mass of the collision geometry for the written mass",
+    )),
 };
 
 fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
@@ -26,38 +33,82 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
         let m = principal_moments(&inertial.inertia);
         let largest = m[2].abs().max(m[0].abs());
         let span = inertial_span(ctx.doc, l, "inertia");
+        let inertia_el = ctx
+            .doc
+            .link(l)
+            .child("inertial")
+            .and_then(|i| i.child("inertia"));
         if m[0] < -1e-9 * largest {
-            out.push(
-                Diagnostic::new(
-                    Rule::InertiaNotPositiveDefinite,
-                    span,
+            let mut d = Diagnostic::new(
+                Rule::InertiaNotPositiveDefinite,
+                span,
+                format!(
+                    "link '{}': inertia has a negative principal moment (principal moments {}, {}, {} kg·m²)",
+                    link.name,
+                    num(m[0]),
+                    num(m[1]),
+                    num(m[2])
+                ),
+            )
+            .with_help("recompute the tensor about the centre of mass; principal moments must be positive");
+            if let Some(e) = inertia_el {
+                let fixed = nearest_valid_inertia(&inertial.inertia);
+                let p = principal_moments(&fixed);
+                d = d.with_fix(
+                    Safety::Safe,
                     format!(
-                        "link '{}': inertia has a negative principal moment (principal moments {}, {}, {} kg·m²)",
-                        link.name,
+                        "nearest valid tensor, same principal axes: moments {}, {}, {} -> {}, {}, {} kg·m²",
                         num(m[0]),
                         num(m[1]),
-                        num(m[2])
+                        num(m[2]),
+                        num(p[0]),
+                        num(p[1]),
+                        num(p[2])
                     ),
-                )
-                .with_help("recompute the tensor about the centre of mass; principal moments must be positive"),
-            );
+                    inertia_edits(e, &fixed),
+                );
+            }
+            out.push(d);
             continue;
         }
         let direct = model.link_in_body[l].is_some_and(|(b, _)| b > 0 && model.bodies[b].link == l);
         if inertial.mass > 0.0 && largest == 0.0 && direct {
-            out.push(
-                Diagnostic::new(
-                    Rule::InertiaNotPositiveDefinite,
-                    span,
-                    format!(
-                        "link '{}' has mass {} kg but an all-zero inertia tensor, and joint '{}' moves it directly",
-                        link.name,
-                        num(inertial.mass),
-                        model.parent_joint[l].map_or("?", |j| model.joints[j].name.as_str())
-                    ),
-                )
-                .with_help("give the inertia of the link's shape (urdf-tool fix can compute it from the collision geometry)"),
-            );
+            let mut d = Diagnostic::new(
+                Rule::InertiaNotPositiveDefinite,
+                span,
+                format!(
+                    "link '{}' has mass {} kg but an all-zero inertia tensor, and joint '{}' moves it directly",
+                    link.name,
+                    num(inertial.mass),
+                    model.parent_joint[l].map_or("?", |j| model.joints[j].name.as_str())
+                ),
+            )
+            .with_help("give the inertia of the link's shape (urdf-tool fix can compute it from the collision geometry)");
+            let inertial_el = ctx.doc.link(l).child("inertial");
+            match (inertia::from_collisions(link, ctx.meshes, 1.0), inertial_el) {
+                (Ok(unit), Some(e)) => {
+                    // Keep the written mass: the shape gives the distribution.
+                    let tensor = unit.inertia * (inertial.mass / unit.mass);
+                    let mut title = format!(
+                        "inertia and centre of mass of the collision geometry for the written {} kg",
+                        num(inertial.mass)
+                    );
+                    for n in &unit.notes {
+                        title.push_str("; ");
+                        title.push_str(n);
+                    }
+                    d = d.with_fix(
+                        Safety::Safe,
+                        title,
+                        inertial_edits(ctx.doc.source.text(), e, &unit.com, &tensor),
+                    );
+                }
+                (Err(e), _) => {
+                    d.help = Some(format!("no fix: {e}; give the inertia of the link's shape"))
+                }
+                _ => {}
+            }
+            out.push(d);
         }
     }
 }

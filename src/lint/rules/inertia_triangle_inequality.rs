@@ -2,6 +2,8 @@
 
 use super::prelude::*;
 use super::{inertial_span, num, principal_moments};
+use crate::diagnostic::Safety;
+use crate::lint::fix::{inertia_edits, nearest_valid_inertia};
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::InertiaTriangleInequality,
@@ -13,6 +15,10 @@ usually means one entry was typed with the wrong exponent. The check allows a re
 rounding slack of 1e-6 of the largest moment."#,
     example: r#"<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.1"/>"#,
     check: Check::Model(check),
+    fix: Some((
+        Safety::Safe,
+        "the nearest valid tensor with the same principal axes",
+    )),
 };
 
 fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
@@ -24,21 +30,43 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
         if m[0] < 0.0 {
             continue; // inertia-not-positive-definite speaks for it
         }
-        if m[0] + m[1] < m[2] * (1.0 - 1e-6) {
-            out.push(
-                Diagnostic::new(
-                    Rule::InertiaTriangleInequality,
-                    inertial_span(ctx.doc, l, "inertia"),
-                    format!(
-                        "link '{}': principal moments {} + {} < {} kg·m², which no rigid body has",
-                        link.name,
-                        num(m[0]),
-                        num(m[1]),
-                        num(m[2])
-                    ),
-                )
-                .with_help("check the exponents of the entries; the two smaller moments must add up to at least the largest"),
+        if m[0] + m[1] >= m[2] * (1.0 - 1e-6) {
+            continue;
+        }
+        let mut d = Diagnostic::new(
+            Rule::InertiaTriangleInequality,
+            inertial_span(ctx.doc, l, "inertia"),
+            format!(
+                "link '{}': principal moments {} + {} < {} kg·m², which no rigid body has",
+                link.name,
+                num(m[0]),
+                num(m[1]),
+                num(m[2])
+            ),
+        )
+        .with_help("check the exponents of the entries; the two smaller moments must add up to at least the largest");
+        if let Some(e) = ctx
+            .doc
+            .link(l)
+            .child("inertial")
+            .and_then(|i| i.child("inertia"))
+        {
+            let fixed = nearest_valid_inertia(&inertial.inertia);
+            let p = principal_moments(&fixed);
+            d = d.with_fix(
+                Safety::Safe,
+                format!(
+                    "nearest valid tensor, same principal axes: moments {}, {}, {} -> {}, {}, {} kg·m²",
+                    num(m[0]),
+                    num(m[1]),
+                    num(m[2]),
+                    num(p[0]),
+                    num(p[1]),
+                    num(p[2])
+                ),
+                inertia_edits(e, &fixed),
             );
         }
+        out.push(d);
     }
 }

@@ -2,6 +2,7 @@
 
 use super::prelude::*;
 use super::{limit_attr, limit_span, num};
+use crate::diagnostic::{Edit, Safety};
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::JointLimitInverted,
@@ -11,6 +12,7 @@ solvers either fail or clamp to an arbitrary end, and openrr/k panics. It is alm
 two values written in the wrong order."#,
     example: r#"<limit lower="1.57" upper="-1.57" effort="10" velocity="1"/>"#,
     check: Check::Document(check),
+    fix: Some((Safety::Safe, "swaps lower and upper")),
 };
 
 fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
@@ -18,7 +20,7 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
         if joint.joint_type == urdf_rs::JointType::Fixed {
             continue;
         }
-        let (Some(_), Some(_)) = (
+        let (Some(lo), Some(hi)) = (
             limit_attr(ctx.doc, j, "lower"),
             limit_attr(ctx.doc, j, "upper"),
         ) else {
@@ -26,6 +28,8 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
         };
         let (lower, upper) = (joint.limit.lower, joint.limit.upper);
         if lower > upper {
+            let text =
+                |a: &crate::xml::Attribute| ctx.doc.source.slice(a.value_range.clone()).to_string();
             out.push(
                 Diagnostic::new(
                     Rule::JointLimitInverted,
@@ -37,7 +41,15 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
                         num(upper)
                     ),
                 )
-                .with_help("swap lower and upper"),
+                .with_help("swap lower and upper")
+                .with_fix(
+                    Safety::Safe,
+                    "swap lower and upper",
+                    vec![
+                        Edit::replace(lo.value_range.clone(), text(hi)),
+                        Edit::replace(hi.value_range.clone(), text(lo)),
+                    ],
+                ),
             );
         }
     }

@@ -16,4 +16,5 @@ drops unparsable components) and refused by others.
 The file cannot be read reliably, so the exit code is 2."#,
     example: r#"<origin xyz="0 0 0.1" rpy="1 0"/>   <!-- rpy needs three numbers -->"#,
     check: Check::Loader,
+    fix: None,
 };

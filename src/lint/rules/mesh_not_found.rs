@@ -13,6 +13,7 @@ absolute paths, and `package://NAME/` from the package root (`--package-path`,
 that part and, for collision meshes, collides with nothing there."#,
     example: r#"<mesh filename="meshes/forearm.STL"/>   <!-- the file is meshes/forearm.stl -->"#,
     check: Check::Model(check),
+    fix: None,
 };
 
 fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {

@@ -2,7 +2,9 @@
 
 use super::prelude::*;
 use super::{name_span, num};
+use crate::diagnostic::Safety;
 use crate::kinematics::{TreeData, forward_kinematics, world_from_link};
+use crate::lint::fix::{format_vector, set_attr};
 use crate::model::{MeshResolution, Shape};
 
 /// A mesh whose extent exceeds this many times the robot's size is suspicious.
@@ -19,6 +21,10 @@ the robot (the spread of its link origins at the zero configuration, at least 0.
 above 20 times that."#,
     example: r#"<mesh filename="meshes/upper_arm.stl"/>   <!-- exported in mm, needs scale="0.001 0.001 0.001" -->"#,
     check: Check::Model(check),
+    fix: Some((
+        Safety::Unsafe,
+        "a mesh in millimetres gets scale=\"0.001 0.001 0.001\"",
+    )),
 };
 
 /// The spread of the link origins at q = 0, m (at least 0.1 m).
@@ -66,23 +72,30 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
                 .and_then(|m| m.attr("scale").or_else(|| m.attr("filename")))
                 .map_or_else(|| name_span(ctx.doc.link(l)), |a| a.value_range.clone());
             let millimetres = extent / 1000.0 <= FACTOR * size;
-            out.push(
-                Diagnostic::new(
-                    Rule::MeshScaleSuspicious,
-                    span,
-                    format!(
-                        "collision mesh `{filename}` of link '{}' spans {} m, the robot spans {} m",
-                        link.name,
-                        num(extent),
-                        num(size)
-                    ),
-                )
-                .with_help(if millimetres {
-                    "the mesh looks like millimetres: add scale=\"0.001 0.001 0.001\" (urdf-tool fix --unsafe does)"
-                } else {
-                    "check the mesh's units and the scale attribute"
-                }),
-            );
+            let mut d = Diagnostic::new(
+                Rule::MeshScaleSuspicious,
+                span,
+                format!(
+                    "collision mesh `{filename}` of link '{}' spans {} m, the robot spans {} m",
+                    link.name,
+                    num(extent),
+                    num(size)
+                ),
+            )
+            .with_help(if millimetres {
+                "the mesh looks like millimetres: add scale=\"0.001 0.001 0.001\" (urdf-tool fix --unsafe does)"
+            } else {
+                "check the mesh's units and the scale attribute"
+            });
+            if let (true, Some(m)) = (millimetres, mesh_el) {
+                let scaled = format_vector([scale.x * 1e-3, scale.y * 1e-3, scale.z * 1e-3]);
+                d = d.with_fix(
+                    Safety::Unsafe,
+                    format!("scale the mesh from millimetres to metres: scale=\"{scaled}\""),
+                    vec![set_attr(m, "scale", &scaled)],
+                );
+            }
+            out.push(d);
         }
     }
 }

@@ -13,4 +13,5 @@ loop no joint is independent, so no value can be given to any of them."#,
     example: r#"<joint name="a">...<mimic joint="b"/></joint>
 <joint name="b">...<mimic joint="a"/></joint>"#,
     check: Check::Loader,
+    fix: None,
 };

@@ -15,6 +15,7 @@ simulators either clamp (breaking the coupling) or fault."#,
   <mimic joint="finger1" multiplier="2"/>   <!-- finger1 goes to 0.04, finger2 to 0.08 -->
 </joint>"#,
     check: Check::Model(check),
+    fix: None,
 };
 
 fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {

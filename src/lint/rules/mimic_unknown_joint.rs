@@ -12,4 +12,5 @@ pub(crate) const SPEC: RuleSpec = RuleSpec {
 must be a revolute, continuous or prismatic joint of the same robot, connected to the root."#,
     example: r#"<mimic joint="finger_joint_1"/>   <!-- the joint is called finger_joint1 -->"#,
     check: Check::Loader,
+    fix: None,
 };

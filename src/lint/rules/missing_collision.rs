@@ -14,6 +14,7 @@ primitive that encloses it)."#,
   <visual><geometry><mesh filename="gripper.dae"/></geometry></visual>
 </link>"#,
     check: Check::Model(check),
+    fix: None,
 };
 
 fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {

@@ -18,4 +18,5 @@ The file cannot be read, so the exit code is 2."#,
   <child link="b"/>   <!-- no <parent> -->
 </joint>"#,
     check: Check::Loader,
+    fix: None,
 };

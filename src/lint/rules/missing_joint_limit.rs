@@ -14,6 +14,7 @@ planner, sampler and IK solver. If the joint really turns without end, make it `
   <limit effort="30" velocity="2"/>   <!-- no lower/upper: the range is [0, 0] -->
 </joint>"#,
     check: Check::Document(check),
+    fix: None,
 };
 
 fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {

@@ -14,4 +14,5 @@ with one joint cut and a constraint in the controller or simulator instead."#,
     example: r#"<joint name="a_b" type="fixed"><parent link="a"/><child link="b"/></joint>
 <joint name="c_b" type="fixed"><parent link="c"/><child link="b"/></joint>"#,
     check: Check::Loader,
+    fix: None,
 };

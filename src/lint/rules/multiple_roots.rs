@@ -13,6 +13,7 @@ to the link declared first) and reports the others."#,
     example: r#"<link name="base_link"/>
 <link name="camera_link"/>   <!-- no joint attaches it -->"#,
     check: Check::Model(check),
+    fix: None,
 };
 
 fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {

@@ -12,6 +12,7 @@ meaningfully infinite: an unlimited joint is `continuous` (or has no `<limit>` b
 `upper="inf"`."#,
     example: r#"<mass value="nan"/>"#,
     check: Check::Document(check),
+    fix: None,
 };
 
 /// Numeric attributes of URDF elements, by element name.

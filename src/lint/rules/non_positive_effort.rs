@@ -2,6 +2,8 @@
 
 use super::prelude::*;
 use super::{limit_attr, limit_span, num};
+use crate::diagnostic::{Edit, Safety};
+use crate::lint::fix::format_number;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::NonPositiveEffort,
@@ -12,6 +14,10 @@ driver ships `effort="-1"` as "unknown", which Pinocchio refuses). Torque margin
 planning and controllers all divide by it."#,
     example: r#"<limit lower="-3" upper="3" effort="-1" velocity="1"/>"#,
     check: Check::Document(check),
+    fix: Some((
+        Safety::Safe,
+        "negative: its magnitude; zero: --default-effort (unsafe)",
+    )),
 };
 
 fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
@@ -26,24 +32,43 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
             continue;
         }
         let effort = joint.limit.effort;
-        if effort <= 0.0 {
-            let unit = if joint.joint_type == urdf_rs::JointType::Prismatic {
-                "N"
-            } else {
-                "N·m"
-            };
-            out.push(
-                Diagnostic::new(
-                    Rule::NonPositiveEffort,
-                    limit_span(ctx.doc, j, "effort"),
-                    format!(
-                        "joint '{}': effort limit {} {unit} is not positive",
-                        joint.name,
-                        num(effort)
-                    ),
-                )
-                .with_help("give the actuator's rated torque or force from its datasheet"),
+        if effort > 0.0 {
+            continue;
+        }
+        let unit = if joint.joint_type == urdf_rs::JointType::Prismatic {
+            "N"
+        } else {
+            "N·m"
+        };
+        let span = limit_span(ctx.doc, j, "effort");
+        let mut d = Diagnostic::new(
+            Rule::NonPositiveEffort,
+            span.clone(),
+            format!(
+                "joint '{}': effort limit {} {unit} is not positive",
+                joint.name,
+                num(effort)
+            ),
+        )
+        .with_help("give the actuator's rated torque or force from its datasheet");
+        let written = ctx.doc.source.slice(span.clone()).trim();
+        if effort < 0.0 {
+            let positive = written
+                .strip_prefix('-')
+                .map_or_else(|| format_number(-effort), str::to_string);
+            d = d.with_fix(
+                Safety::Safe,
+                format!("write the magnitude {positive}"),
+                vec![Edit::replace(span, positive)],
+            );
+        } else if let Some(default) = ctx.fix.default_effort {
+            let value = format_number(default);
+            d = d.with_fix(
+                Safety::Unsafe,
+                format!("write --default-effort {value} {unit}"),
+                vec![Edit::replace(span, value)],
             );
         }
+        out.push(d);
     }
 }

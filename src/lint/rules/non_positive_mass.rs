@@ -11,6 +11,7 @@ something heavier (`tool0`, `flange`, sensor frames), but when it is the only ma
 that a joint moves, that body is massless and the dynamics are singular."#,
     example: r#"<inertial><mass value="-1.2"/>...</inertial>"#,
     check: Check::Model(check),
+    fix: None,
 };
 
 fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {

@@ -11,6 +11,7 @@ so trajectory generators produce nothing or divide by zero; a negative value is 
 Some simulation-only models write 0 to mean "unlimited", which most planners misread."#,
     example: r#"<limit lower="-3" upper="3" effort="10" velocity="0"/>"#,
     check: Check::Document(check),
+    fix: None,
 };
 
 fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {

@@ -1,6 +1,8 @@
 //! `non-unit-joint-axis`: an axis that is not a unit vector.
 
 use super::prelude::*;
+use crate::diagnostic::{Edit, Safety};
+use crate::lint::fix::format_vector;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::NonUnitJointAxis,
@@ -10,6 +12,7 @@ they do otherwise: some normalise (urdf-tool does), some scale the joint value b
 (a revolute joint then turns faster than its value says), some assert. Write the unit vector."#,
     example: r#"<axis xyz="0 0 2"/>"#,
     check: Check::Document(check),
+    fix: Some((Safety::Safe, "normalises the axis")),
 };
 
 fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
@@ -26,6 +29,7 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
         let a = joint.axis.xyz.0;
         let norm = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
         if norm > 0.0 && norm.is_finite() && (norm - 1.0).abs() > 1e-6 {
+            let unit = format_vector([a[0] / norm, a[1] / norm, a[2] / norm]);
             out.push(
                 Diagnostic::new(
                     Rule::NonUnitJointAxis,
@@ -35,12 +39,12 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
                         joint.name, a[0], a[1], a[2]
                     ),
                 )
-                .with_help(format!(
-                    "write the unit vector xyz=\"{} {} {}\"",
-                    a[0] / norm,
-                    a[1] / norm,
-                    a[2] / norm
-                )),
+                .with_help(format!("write the unit vector xyz=\"{unit}\""))
+                .with_fix(
+                    Safety::Safe,
+                    "normalise the axis",
+                    vec![Edit::replace(attr.value_range.clone(), unit)],
+                ),
             );
         }
     }

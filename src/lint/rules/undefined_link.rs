@@ -16,4 +16,5 @@ kinematic checks and the round trip are skipped."#,
   <child link="tol0"/>   <!-- typo -->
 </joint>"#,
     check: Check::Loader,
+    fix: None,
 };

@@ -14,4 +14,5 @@ pub(crate) const SPEC: RuleSpec = RuleSpec {
 The file cannot be read, so the exit code is 2."#,
     example: r#"<joint name="j" type="hinge">...</joint>"#,
     check: Check::Loader,
+    fix: None,
 };

@@ -13,6 +13,7 @@ pub(crate) const SPEC: RuleSpec = RuleSpec {
 `AMENT_PREFIX_PATH/share/NAME`. Pass the folder that holds the package with `--package-path`."#,
     example: r#"<mesh filename="package://ur_description/meshes/ur5e/collision/base.stl"/>"#,
     check: Check::Model(check),
+    fix: None,
 };
 
 fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {

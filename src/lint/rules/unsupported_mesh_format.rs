@@ -15,6 +15,7 @@ file that does not parse as its format is reported with the parser's message. Co
 (e.g. with meshlab or trimesh) if those checks matter."#,
     example: r#"<mesh filename="meshes/base.ply"/>"#,
     check: Check::Model(check),
+    fix: None,
 };
 
 fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {

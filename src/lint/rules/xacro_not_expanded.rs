@@ -20,6 +20,7 @@ sits in a numeric attribute the file cannot be read and the exit code is 2."#,
   <origin xyz="0 0 ${len}"/>
 </robot>"#,
     check: Check::Document(check),
+    fix: None,
 };
 
 fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {

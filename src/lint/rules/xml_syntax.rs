@@ -17,4 +17,5 @@ The file cannot be read at all, so nothing else is checked and the exit code is 
   <link name="a">
 </robot>   <!-- <link> is never closed -->"#,
     check: Check::Loader,
+    fix: None,
 };

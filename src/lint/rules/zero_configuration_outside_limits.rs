@@ -12,6 +12,7 @@ spawn, IK seeds, collision-matrix sampling. When a range excludes zero (Franka's
 Often it is intended; then this warning documents it. Otherwise check the zero reference."#,
     example: r#"<limit lower="-3.0718" upper="-0.0698" effort="87" velocity="2.175"/>"#,
     check: Check::Document(check),
+    fix: None,
 };
 
 fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {

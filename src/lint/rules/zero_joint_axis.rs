@@ -12,4 +12,5 @@ pub(crate) const SPEC: RuleSpec = RuleSpec {
 cannot move. The model cannot be built."#,
     example: r#"<axis xyz="0 0 0"/>"#,
     check: Check::Loader,
+    fix: None,
 };

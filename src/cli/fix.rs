@@ -1,0 +1,228 @@
+//! `urdf-tool fix`: repairs as byte edits; a diff by default (exit 1 when
+//! anything would change), `-o OUT` or `--in-place` to write.
+
+use std::fmt::Write;
+use std::path::PathBuf;
+
+use anyhow::{anyhow, bail};
+use clap::{Args, ValueEnum};
+use serde::Serialize;
+
+use super::common::{Exit, Failure, print};
+use crate::diagnostic::Rule;
+use crate::fix::{Applied, FixRun, STRIPPABLE, Unfixed, fix};
+use crate::lint::{DEFAULT_DENSITY, FixOptions};
+use crate::model::{BuildOptions, PackageResolver};
+use crate::source::{DEFAULT_MAX_FILE_SIZE, Source};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum FixFormat {
+    Text,
+    Json,
+}
+
+#[derive(Debug, Args)]
+pub struct FixArgs {
+    /// The URDF file to repair.
+    #[arg(value_name = "ROBOT")]
+    robot: PathBuf,
+    /// Write the repaired file here (refused if it exists, unless --force).
+    #[arg(short, long, value_name = "OUT", conflicts_with = "in_place")]
+    output: Option<PathBuf>,
+    /// Rewrite ROBOT itself (atomically; a ROBOT.bak copy unless --no-backup).
+    #[arg(long)]
+    in_place: bool,
+    /// With --in-place: keep no ROBOT.bak copy.
+    #[arg(long, requires = "in_place")]
+    no_backup: bool,
+    /// Overwrite an existing -o OUT.
+    #[arg(long)]
+    force: bool,
+    /// Only these rules, by code or name (comma separated, repeatable).
+    #[arg(long, value_name = "RULES", value_delimiter = ',')]
+    select: Vec<String>,
+    /// Not these rules.
+    #[arg(long, value_name = "RULES", value_delimiter = ',')]
+    ignore: Vec<String>,
+    /// Also apply fixes that change kinematics or invent data (listed as
+    /// unsafe-fix by `urdf-tool rules`).
+    #[arg(long = "unsafe")]
+    unsafe_fixes: bool,
+    /// Density for masses computed from collision geometry, kg/m³.
+    #[arg(long, default_value_t = DEFAULT_DENSITY)]
+    density: f64,
+    /// Effort limit written for a zero effort (with --unsafe), N·m or N.
+    #[arg(long, value_name = "EFFORT")]
+    default_effort: Option<f64>,
+    /// Remove these blocks: gazebo, transmission, ros2_control (comma separated).
+    #[arg(long, value_name = "BLOCKS", value_delimiter = ',')]
+    strip: Vec<String>,
+    /// A ROS package root, or a folder holding package roots (repeatable).
+    #[arg(long = "package-path", value_name = "DIR")]
+    package_path: Vec<PathBuf>,
+    #[arg(long, value_enum, default_value = "text")]
+    format: FixFormat,
+    /// Refuse files larger than this many bytes.
+    #[arg(long, value_name = "BYTES", default_value_t = DEFAULT_MAX_FILE_SIZE)]
+    max_file_size: u64,
+}
+
+fn rules(list: &[String], flag: &str) -> Result<Vec<Rule>, Failure> {
+    list.iter()
+        .map(|r| {
+            Rule::from_code_or_name(r.trim())
+                .ok_or_else(|| anyhow!("{flag} {r}: no such rule (see `urdf-tool rules`)"))
+        })
+        .collect()
+}
+
+#[derive(Serialize)]
+struct JsonOutput<'a> {
+    path: String,
+    changed: bool,
+    written: Option<String>,
+    density_kg_m3: f64,
+    applied: &'a [Applied],
+    unfixed: &'a [Unfixed],
+}
+
+pub fn run(args: FixArgs) -> Result<Exit, Failure> {
+    for s in &args.strip {
+        if !STRIPPABLE.contains(&s.as_str()) {
+            bail!(
+                "--strip {s}: only {} can be stripped",
+                STRIPPABLE.join(", ")
+            );
+        }
+    }
+    if !(args.density.is_finite() && args.density > 0.0) {
+        bail!("--density must be a positive number of kg/m³");
+    }
+    let run = FixRun {
+        build: BuildOptions {
+            packages: PackageResolver::new(&args.package_path, true),
+        },
+        fix: FixOptions {
+            density: args.density,
+            default_effort: args.default_effort,
+        },
+        select: (!args.select.is_empty())
+            .then(|| rules(&args.select, "--select"))
+            .transpose()?,
+        ignore: rules(&args.ignore, "--ignore")?,
+        unsafe_fixes: args.unsafe_fixes,
+        strip: args.strip.clone(),
+    };
+    let source = Source::read(&args.robot, args.max_file_size)?;
+    let outcome = fix(&source, &run).map_err(|u| {
+        let rendered: Vec<String> = u
+            .diagnostics
+            .iter()
+            .map(|d| d.render_short(&u.source))
+            .collect();
+        anyhow!(
+            "cannot fix a file that cannot be read:\n{}",
+            rendered.join("\n")
+        )
+    })?;
+    let target = if args.in_place {
+        Some(args.robot.clone())
+    } else {
+        args.output.clone()
+    };
+    if let Some(out) = &target {
+        if !args.in_place && out.exists() && !args.force {
+            bail!("{} exists; pass --force to overwrite it", out.display());
+        }
+        if args.in_place && !args.no_backup && outcome.changed() {
+            let mut backup = args.robot.clone().into_os_string();
+            backup.push(".bak");
+            crate::atomic::write(&PathBuf::from(backup), outcome.original.as_bytes())?;
+        }
+        if outcome.changed() || !args.in_place {
+            crate::atomic::write(out, outcome.fixed.as_bytes()).map_err(|e| {
+                anyhow!("cannot write {}: {e} (nothing was changed)", out.display())
+            })?;
+        }
+    }
+    match args.format {
+        FixFormat::Json => {
+            let json = JsonOutput {
+                path: args.robot.display().to_string(),
+                changed: outcome.changed(),
+                written: target.as_ref().map(|p| p.display().to_string()),
+                density_kg_m3: args.density,
+                applied: &outcome.applied,
+                unfixed: &outcome.unfixed,
+            };
+            print(&serde_json::to_string_pretty(&json)?);
+        }
+        FixFormat::Text => {
+            if target.is_none() && outcome.changed() {
+                let name = args.robot.display().to_string();
+                let diff = similar::TextDiff::from_lines(&outcome.original, &outcome.fixed);
+                print(
+                    &diff
+                        .unified_diff()
+                        .context_radius(3)
+                        .header(&name, &format!("{name} (fixed)"))
+                        .to_string(),
+                );
+            }
+            eprint!(
+                "{}",
+                summary(
+                    &outcome.applied,
+                    &outcome.unfixed,
+                    target.as_ref(),
+                    outcome.changed()
+                )
+            );
+        }
+    }
+    Ok(if target.is_none() && outcome.changed() {
+        Exit::Findings
+    } else {
+        Exit::Clean
+    })
+}
+
+fn summary(
+    applied: &[Applied],
+    unfixed: &[Unfixed],
+    target: Option<&PathBuf>,
+    changed: bool,
+) -> String {
+    let mut s = String::new();
+    for a in applied {
+        let _ = writeln!(
+            s,
+            "fixed {}:{} [{}/{}] {}: {}",
+            a.line, a.column, a.code, a.rule, a.element, a.title
+        );
+    }
+    for u in unfixed {
+        let _ = writeln!(
+            s,
+            "left  {}:{} [{}/{}] {} ({})",
+            u.line, u.column, u.code, u.rule, u.message, u.reason
+        );
+    }
+    let verb = match (target, changed) {
+        (Some(p), true) => format!("wrote {}", p.display()),
+        (Some(_), false) => "nothing to change".to_string(),
+        (None, true) => {
+            "would change the file (diff above); write it with -o OUT or --in-place".to_string()
+        }
+        (None, false) => "nothing to change".to_string(),
+    };
+    let _ = writeln!(
+        s,
+        "{} fix{} applied, {} finding{} left; {verb}",
+        applied.len(),
+        if applied.len() == 1 { "" } else { "es" },
+        unfixed.len(),
+        if unfixed.len() == 1 { "" } else { "s" }
+    );
+    s
+}

@@ -1,0 +1,279 @@
+//! `fix` as a library call: lint, apply the compatible fixes as byte edits,
+//! lint the result again, repeat until nothing more applies.
+//!
+//! Owns which fixes are taken (selection, `--unsafe`, `--strip`) and the
+//! record of what was done; the fixes themselves live with their rules.
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::diagnostic::{Diagnostic, Edit, Rule, Safety};
+use crate::lint::fix::{apply, compatible, element_path, removal_range};
+use crate::lint::{self, Context, LintOptions};
+use crate::mesh::MeshCache;
+use crate::model::{BuildOptions, Document, Model, Unreadable};
+use crate::source::Source;
+
+/// Blocks `--strip` may remove.
+pub const STRIPPABLE: &[&str] = &["gazebo", "transmission", "ros2_control"];
+
+#[derive(Debug, Clone, Default)]
+pub struct FixRun {
+    pub build: BuildOptions,
+    pub fix: lint::FixOptions,
+    /// Only these rules (None: all).
+    pub select: Option<Vec<Rule>>,
+    pub ignore: Vec<Rule>,
+    /// Apply fixes marked unsafe too.
+    pub unsafe_fixes: bool,
+    /// Top-level elements to remove (`gazebo`, `transmission`, `ros2_control`).
+    pub strip: Vec<String>,
+}
+
+/// One fix that was applied.
+#[derive(Debug, Clone, Serialize)]
+pub struct Applied {
+    pub code: &'static str,
+    pub rule: &'static str,
+    pub safety: Safety,
+    /// Where it was, in the text it was applied to (1-based).
+    pub line: usize,
+    pub column: usize,
+    /// `joint[elbow]/limit`.
+    pub element: String,
+    /// What the fix did.
+    pub title: String,
+    /// The text of the edited region before and after.
+    pub before: String,
+    pub after: String,
+}
+
+/// A finding left as it was, and why.
+#[derive(Debug, Clone, Serialize)]
+pub struct Unfixed {
+    pub code: &'static str,
+    pub rule: &'static str,
+    pub line: usize,
+    pub column: usize,
+    pub message: String,
+    pub reason: String,
+}
+
+#[derive(Debug)]
+pub struct Outcome {
+    pub path: PathBuf,
+    pub original: String,
+    pub fixed: String,
+    pub applied: Vec<Applied>,
+    pub unfixed: Vec<Unfixed>,
+    /// Every edit applied in the first pass, in original-text offsets.
+    pub first_pass_edits: Vec<Edit>,
+    /// Passes that applied edits (later passes apply fixes that overlapped).
+    pub passes: usize,
+}
+
+impl Outcome {
+    pub fn changed(&self) -> bool {
+        self.original != self.fixed
+    }
+}
+
+const MAX_PASSES: usize = 8;
+
+fn selected(run: &FixRun, rule: Rule) -> bool {
+    run.select.as_ref().is_none_or(|s| s.contains(&rule)) && !run.ignore.contains(&rule)
+}
+
+/// Lints `text` and returns its findings.
+fn lint_text(
+    path: &Path,
+    text: &str,
+    run: &FixRun,
+    meshes: &mut Option<MeshCache>,
+) -> Result<Vec<Diagnostic>, Box<Unreadable>> {
+    let doc = Document::parse(Source::new(path, text.to_string())).map_err(Box::new)?;
+    let (model, build_errors) = match Model::build(&doc, &run.build) {
+        Ok(m) => (Some(m), Vec::new()),
+        Err(e) => (None, e),
+    };
+    let meshes = meshes.get_or_insert_with(|| {
+        model
+            .as_ref()
+            .map(|m| MeshCache::load(lint::mesh_paths(m, true).iter().map(PathBuf::as_path)))
+            .unwrap_or_default()
+    });
+    let ctx = Context {
+        doc: &doc,
+        model: model.as_ref(),
+        meshes,
+        fix: &run.fix,
+    };
+    Ok(lint::check(&ctx, &build_errors, &LintOptions::default()))
+}
+
+/// Deletions of the top-level blocks named in `run.strip`.
+fn strip_edits(
+    path: &Path,
+    text: &str,
+    run: &FixRun,
+) -> Result<Vec<(String, Edit)>, Box<Unreadable>> {
+    if run.strip.is_empty() {
+        return Ok(Vec::new());
+    }
+    let doc = Document::parse(Source::new(path, text.to_string())).map_err(Box::new)?;
+    Ok(doc
+        .root
+        .children
+        .iter()
+        .filter(|e| run.strip.contains(&e.name))
+        .map(|e| {
+            (
+                e.name.clone(),
+                Edit::delete(removal_range(text, e.range.clone())),
+            )
+        })
+        .collect())
+}
+
+/// Repairs `source`; fails only when the file cannot be read as a URDF.
+pub fn fix(source: &Source, run: &FixRun) -> Result<Outcome, Box<Unreadable>> {
+    let path = source.path().to_path_buf();
+    let original = source.text().to_string();
+    let mut text = original.clone();
+    let mut meshes = None;
+    let mut applied = Vec::new();
+    let mut first_pass_edits = Vec::new();
+    let mut passes = 0;
+    for pass in 0..MAX_PASSES {
+        let diagnostics = lint_text(&path, &text, run, &mut meshes)?;
+        let current = Source::new(&path, text.clone());
+        let candidates = diagnostics.iter().filter(|d| {
+            d.fix
+                .as_ref()
+                .is_some_and(|f| f.safety == Safety::Safe || run.unsafe_fixes)
+                && selected(run, d.rule)
+        });
+        let chosen = compatible(candidates);
+        let mut edits: Vec<&Edit> = chosen
+            .iter()
+            .flat_map(|d| d.fix.iter().flat_map(|f| &f.edits))
+            .collect();
+        let stripped = if pass == 0 {
+            strip_edits(&path, &text, run)?
+        } else {
+            Vec::new()
+        };
+        // A strip never overlaps a fix of the robot's links and joints; if it
+        // touches one anyway, the fix waits for the next pass.
+        let strip_ranges: Vec<_> = stripped.iter().map(|(_, e)| e.range.clone()).collect();
+        edits.retain(|e| {
+            !strip_ranges
+                .iter()
+                .any(|r| r.start < e.range.end && e.range.start < r.end)
+        });
+        edits.extend(stripped.iter().map(|(_, e)| e));
+        if edits.is_empty() {
+            break;
+        }
+        for d in &chosen {
+            let Some(fix) = &d.fix else { continue };
+            if fix.edits.iter().any(|e| !edits.contains(&e)) {
+                continue;
+            }
+            applied.push(record(&current, d.rule, fix.safety, &fix.title, &fix.edits));
+        }
+        for (name, e) in &stripped {
+            let doc_root = crate::xml::parse(&current, Default::default()).ok();
+            let element =
+                doc_root.map_or_else(|| name.clone(), |r| element_path(&r, e.range.start + 1));
+            let at = current.line_column(e.range.start);
+            applied.push(Applied {
+                code: "strip",
+                rule: "strip",
+                safety: Safety::Safe,
+                line: at.line,
+                column: at.column,
+                element,
+                title: format!("remove the <{name}> block (--strip)"),
+                before: text[e.range.clone()].to_string(),
+                after: String::new(),
+            });
+        }
+        if pass == 0 {
+            first_pass_edits = edits.iter().map(|e| (*e).clone()).collect();
+        }
+        text = apply(&text, &edits);
+        passes += 1;
+    }
+    let remaining = lint_text(&path, &text, run, &mut meshes)?;
+    let final_source = Source::new(&path, text.clone());
+    let unfixed = remaining
+        .iter()
+        .filter(|d| selected(run, d.rule))
+        .map(|d| {
+            let at = final_source.line_column(d.span.start);
+            let reason = match &d.fix {
+                Some(f) if f.safety == Safety::Unsafe && !run.unsafe_fixes => {
+                    format!("unsafe fix, not applied without --unsafe: {}", f.title)
+                }
+                Some(_) => "its fix could not be applied with the others".to_string(),
+                None => d
+                    .help
+                    .as_deref()
+                    .filter(|h| h.starts_with("no fix"))
+                    .map_or_else(
+                        || "no automatic fix for this rule".to_string(),
+                        str::to_string,
+                    ),
+            };
+            Unfixed {
+                code: d.rule.code(),
+                rule: d.rule.name(),
+                line: at.line,
+                column: at.column,
+                message: d.message.clone(),
+                reason,
+            }
+        })
+        .collect();
+    Ok(Outcome {
+        path,
+        original,
+        fixed: text,
+        applied,
+        unfixed,
+        first_pass_edits,
+        passes,
+    })
+}
+
+fn record(source: &Source, rule: Rule, safety: Safety, title: &str, edits: &[Edit]) -> Applied {
+    let start = edits.iter().map(|e| e.range.start).min().unwrap_or(0);
+    let end = edits.iter().map(|e| e.range.end).max().unwrap_or(start);
+    let shifted: Vec<Edit> = edits
+        .iter()
+        .map(|e| {
+            Edit::replace(
+                e.range.start - start..e.range.end - start,
+                e.content.clone(),
+            )
+        })
+        .collect();
+    let before = source.slice(start..end).to_string();
+    let after = apply(&before, &shifted.iter().collect::<Vec<_>>());
+    let at = source.line_column(start);
+    let element = crate::xml::parse(source, Default::default())
+        .map_or_else(|_| String::new(), |root| element_path(&root, start));
+    Applied {
+        code: rule.code(),
+        rule: rule.name(),
+        safety,
+        line: at.line,
+        column: at.column,
+        element,
+        title: title.to_string(),
+        before,
+        after,
+    }
+}

@@ -1,0 +1,340 @@
+//! fix: per-fix diffs, byte-for-byte preservation outside the edits,
+//! idempotence, and files never lost.
+
+use std::path::Path;
+
+use assert_cmd::Command;
+use urdf_tool::diagnostic::Safety;
+use urdf_tool::fix::{FixRun, fix};
+use urdf_tool::lint::REGISTRY;
+use urdf_tool::source::Source;
+
+use crate::common;
+
+fn tool() -> Command {
+    let mut c = Command::cargo_bin("urdf-tool").unwrap();
+    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c
+}
+
+fn run(unsafe_fixes: bool) -> FixRun {
+    FixRun {
+        unsafe_fixes,
+        ..FixRun::default()
+    }
+}
+
+fn fixed(path: &Path, run: &FixRun) -> urdf_tool::fix::Outcome {
+    let source = Source::read(path, u64::MAX).unwrap();
+    fix(&source, run).unwrap_or_else(|u| panic!("{}: {:?}", path.display(), u.diagnostics))
+}
+
+/// Applying the fix to its own output changes nothing.
+fn assert_idempotent(path: &Path, outcome: &urdf_tool::fix::Outcome, run: &FixRun) {
+    let again = fix(&Source::new(path, outcome.fixed.clone()), run).unwrap();
+    assert_eq!(
+        again.fixed,
+        outcome.fixed,
+        "{}: fixing the fixed file changed it",
+        path.display()
+    );
+    assert!(
+        again.applied.is_empty(),
+        "{}: {:?}",
+        path.display(),
+        again.applied
+    );
+}
+
+/// Every byte outside the first pass's edits is in the output, in order and
+/// unchanged (checked segment by segment, independently of `apply`).
+fn assert_only_edits_changed(original: &str, outcome: &urdf_tool::fix::Outcome) {
+    let mut edits = outcome.first_pass_edits.clone();
+    edits.sort_by_key(|e| e.range.start);
+    let mut at_original = 0;
+    let mut at_fixed = 0;
+    for e in &edits {
+        let keep = &original[at_original..e.range.start];
+        assert_eq!(
+            &outcome.fixed[at_fixed..at_fixed + keep.len()],
+            keep,
+            "text outside the edits changed"
+        );
+        at_fixed += keep.len() + e.content.len();
+        at_original = e.range.end;
+    }
+    if outcome.passes == 1 {
+        assert_eq!(
+            &outcome.fixed[at_fixed..],
+            &original[at_original..],
+            "text after the last edit changed"
+        );
+    }
+}
+
+#[test]
+fn every_fix_has_a_fixture_and_a_stable_diff() {
+    for spec in REGISTRY.iter().filter(|s| s.fix.is_some()) {
+        let rule = spec.rule;
+        let file = format!("fixtures/rules/{}.urdf", rule.name());
+        let mut cmd = tool();
+        cmd.arg("fix").arg(&file);
+        if spec.fix.is_some_and(|(s, _)| s == Safety::Unsafe) {
+            cmd.arg("--unsafe");
+        }
+        let out = cmd.output().unwrap();
+        let stdout = String::from_utf8(out.stdout).unwrap();
+        let stderr = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(1),
+            "{file}: a fix applies\n{stdout}{stderr}"
+        );
+        assert!(
+            stderr.contains(&format!("[{}/{}]", rule.code(), rule.name())),
+            "{file}\n{stderr}"
+        );
+        insta::assert_snapshot!(
+            format!("fix_{}", rule.name()),
+            format!("{stdout}\n{stderr}")
+        );
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(&file);
+        let r = run(true);
+        let outcome = fixed(&path, &r);
+        assert_idempotent(&path, &outcome, &r);
+        assert_only_edits_changed(&outcome.original, &outcome);
+    }
+}
+
+#[test]
+fn unsafe_fixes_wait_for_the_flag() {
+    let out = tool()
+        .args(["fix", "fixtures/rules/mimic-zero-multiplier.urdf"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "nothing safe to change");
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        stderr.contains("unsafe fix, not applied without --unsafe"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn foreign_content_and_line_endings_survive() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/fix/foreign_content.urdf");
+    let original = std::fs::read_to_string(&path).unwrap();
+    let r = run(false);
+    let outcome = fixed(&path, &r);
+    assert_eq!(outcome.applied.len(), 3, "{:?}", outcome.applied);
+    assert_only_edits_changed(&original, &outcome);
+    for kept in [
+        "drake:custom=\"kept\"",
+        "<drake:rotor_inertia value=\"0.01\"/>",
+        "<gazebo reference=\"link1\">",
+        "<ros2_control",
+        "<transmission name=\"t1\">",
+        "<!-- link1 has no inertial",
+    ] {
+        assert!(outcome.fixed.contains(kept), "{kept} was lost");
+    }
+    assert!(
+        !outcome.fixed.replace("\r\n", "").contains('\n'),
+        "a bare LF was written into a CRLF file"
+    );
+    assert!(
+        outcome.fixed.contains("\t\t<inertial>\r\n\t\t\t<origin"),
+        "indentation not followed"
+    );
+    assert_idempotent(&path, &outcome, &r);
+    // --strip removes exactly those blocks, whole lines.
+    let stripped = fix(
+        &Source::new(&path, original.clone()),
+        &FixRun {
+            strip: vec!["gazebo".into(), "ros2_control".into()],
+            ..FixRun::default()
+        },
+    )
+    .unwrap();
+    assert!(!stripped.fixed.contains("<gazebo") && !stripped.fixed.contains("<ros2_control"));
+    assert!(stripped.fixed.contains("<transmission"));
+    assert!(
+        stripped.fixed.contains("\t</transmission>\r\n</robot>"),
+        "{}",
+        stripped.fixed
+    );
+}
+
+#[test]
+fn shared_robots_are_fixed_in_place_only_and_idempotently() {
+    let Some(robots) = common::shared_robots() else {
+        return;
+    };
+    for file in [
+        "ur5/ur5.urdf",
+        "ur5e/ur5e.urdf",
+        "panda/panda.urdf",
+        "xarm7/xarm7.urdf",
+        "tiago/tiago.urdf",
+    ] {
+        let path = robots.join(file);
+        let original = std::fs::read_to_string(&path).unwrap();
+        let r = run(false);
+        let outcome = fixed(&path, &r);
+        assert_only_edits_changed(&original, &outcome);
+        assert_idempotent(&path, &outcome, &r);
+        // What a safe fix covers is gone from the output.
+        for u in &outcome.unfixed {
+            let spec = REGISTRY.iter().find(|s| s.rule.code() == u.code).unwrap();
+            assert!(
+                spec.fix.is_none()
+                    || u.reason.starts_with("no fix")
+                    || u.reason.starts_with("unsafe"),
+                "{file}: {} left: {}",
+                u.rule,
+                u.reason
+            );
+        }
+    }
+    // TIAGo's antenna tensors are the only safe repairs on the shared robots.
+    let outcome = fixed(&robots.join("tiago/tiago.urdf"), &run(false));
+    let fixed_rules: Vec<&str> = outcome.applied.iter().map(|a| a.rule).collect();
+    assert_eq!(
+        fixed_rules,
+        [
+            "inertia-not-positive-definite",
+            "inertia-not-positive-definite"
+        ]
+    );
+}
+
+#[test]
+fn writing_is_atomic_and_never_overwrites_unasked() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = dir.path().join("robot.urdf");
+    let fixture =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/rules/joint-limit-inverted.urdf");
+    let original = std::fs::read_to_string(&fixture).unwrap();
+    std::fs::write(&robot, &original).unwrap();
+    let out_path = dir.path().join("out.urdf");
+    std::fs::write(&out_path, "existing").unwrap();
+    let out = tool()
+        .arg("fix")
+        .arg(&robot)
+        .arg("-o")
+        .arg(&out_path)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "an existing OUT needs --force");
+    assert_eq!(std::fs::read_to_string(&out_path).unwrap(), "existing");
+    let out = tool()
+        .arg("fix")
+        .arg(&robot)
+        .arg("-o")
+        .arg(&out_path)
+        .arg("--force")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(
+        std::fs::read_to_string(&out_path)
+            .unwrap()
+            .contains("lower=\"-1.5\" upper=\"1.5\"")
+    );
+    assert_eq!(
+        std::fs::read_to_string(&robot).unwrap(),
+        original,
+        "the input is untouched without --in-place"
+    );
+    let out = tool()
+        .arg("fix")
+        .arg(&robot)
+        .arg("-o")
+        .arg(&out_path)
+        .arg("--in-place")
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "-o and --in-place together are refused"
+    );
+    let out = tool()
+        .arg("fix")
+        .arg(&robot)
+        .arg("--in-place")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("robot.urdf.bak")).unwrap(),
+        original
+    );
+    assert!(
+        std::fs::read_to_string(&robot)
+            .unwrap()
+            .contains("lower=\"-1.5\" upper=\"1.5\"")
+    );
+    // A read-only folder: the write fails, the original is intact, exit 2.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let ro = dir.path().join("ro");
+        std::fs::create_dir(&ro).unwrap();
+        let locked = ro.join("robot.urdf");
+        std::fs::write(&locked, &original).unwrap();
+        std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o555)).unwrap();
+        let out = tool()
+            .arg("fix")
+            .arg(&locked)
+            .args(["--in-place", "--no-backup"])
+            .output()
+            .unwrap();
+        let writable = std::fs::metadata(&ro).unwrap().permissions().mode() & 0o200 != 0;
+        std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o755)).unwrap();
+        // root may write anyway; then the fix simply succeeded.
+        if out.status.code() == Some(2) {
+            assert_eq!(std::fs::read_to_string(&locked).unwrap(), original);
+            assert_eq!(
+                std::fs::read_dir(&ro).unwrap().count(),
+                1,
+                "no temporary file left"
+            );
+        } else {
+            assert!(writable || out.status.code() == Some(0));
+        }
+    }
+}
+
+#[test]
+fn json_lists_applied_fixes() {
+    let out = tool()
+        .args([
+            "fix",
+            "fixtures/fix/foreign_content.urdf",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["changed"], true);
+    assert_eq!(v["density_kg_m3"], 2700.0);
+    let applied = v["applied"].as_array().unwrap();
+    assert_eq!(applied.len(), 3);
+    for a in applied {
+        for key in [
+            "code", "rule", "line", "element", "before", "after", "title", "safety",
+        ] {
+            assert!(a.get(key).is_some(), "{key}");
+        }
+    }
+    let limit = applied
+        .iter()
+        .find(|a| a["rule"] == "joint-limit-inverted")
+        .unwrap();
+    assert_eq!(limit["element"], "joint[joint1]/limit");
+    assert_eq!(limit["before"], "-2.5\" lower=\"2.5");
+    assert_eq!(limit["after"], "2.5\" lower=\"-2.5");
+}
