@@ -37,6 +37,45 @@ pub enum MeshError {
     NonFinite,
     #[error("a triangle refers to vertex {0}, beyond the {1} vertices")]
     BadIndex(u32, usize),
+    #[error("the file is {0} bytes, above the mesh size limit of {1} bytes")]
+    TooLarge(u64, u64),
+    #[error(
+        "the file declares {0} array elements in {1} bytes of text: refusing to allocate for it"
+    )]
+    ImplausibleCount(u64, usize),
+}
+
+/// Mesh files above this size are refused (256 MiB).
+pub const MAX_MESH_FILE_SIZE: u64 = 256 * 1024 * 1024;
+
+/// COLLADA arrays declare their length (`count="N"`) and parsers allocate
+/// for it up front; a count that cannot fit in the file is refused before
+/// any parser sees it.
+fn check_declared_counts(bytes: &[u8]) -> Result<(), MeshError> {
+    let Ok(text) = std::str::from_utf8(bytes) else {
+        return Ok(()); // binary formats size their buffers from the data
+    };
+    if !text.trim_start().starts_with('<') {
+        return Ok(());
+    }
+    let mut rest = text;
+    while let Some(i) = rest.find("count=") {
+        rest = &rest[i + 6..];
+        let digits: String = rest
+            .trim_start_matches(['"', '\''])
+            .chars()
+            .take_while(|c| c.is_ascii_digit())
+            .collect();
+        // Every declared element needs at least one byte of text; so does
+        // every element a parser would multiply it into (strides <= 16).
+        match digits.parse::<u64>() {
+            Ok(n) if n.saturating_mul(2) <= bytes.len() as u64 => {}
+            Ok(n) => return Err(MeshError::ImplausibleCount(n, bytes.len())),
+            Err(_) if digits.is_empty() => {}
+            Err(_) => return Err(MeshError::ImplausibleCount(u64::MAX, bytes.len())),
+        }
+    }
+    Ok(())
 }
 
 /// A triangle soup in the mesh file's own units and frame.
@@ -49,11 +88,18 @@ pub struct TriMesh {
 impl TriMesh {
     /// Reads every mesh of the file into one.
     pub fn load(path: &Path) -> Result<Self, MeshError> {
+        let size = std::fs::metadata(path)
+            .map_err(|e| MeshError::Unreadable(e.to_string()))?
+            .len();
+        if size > MAX_MESH_FILE_SIZE {
+            return Err(MeshError::TooLarge(size, MAX_MESH_FILE_SIZE));
+        }
         let bytes = std::fs::read(path).map_err(|e| MeshError::Unreadable(e.to_string()))?;
         Self::from_bytes(&bytes, path)
     }
 
     pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, MeshError> {
+        check_declared_counts(bytes)?;
         let loader = mesh_loader::Loader::default().merge_meshes(true);
         // mesh-loader returns errors for the inputs we have seen; a panic on
         // some other malformed input must still not take the tool down.
@@ -216,6 +262,17 @@ pub(crate) mod tests {
         let mut open = m.clone();
         open.triangles.pop();
         assert!(!open.is_closed());
+    }
+
+    #[test]
+    fn collada_counts_beyond_the_file_are_refused_before_parsing() {
+        let dae = r#"<?xml version="1.0"?><COLLADA><library_geometries><geometry><mesh>
+            <source id="p"><float_array id="pa" count="4000000000">0 0 0</float_array></source>
+            </mesh></geometry></library_geometries></COLLADA>"#;
+        assert!(matches!(
+            TriMesh::from_bytes(dae.as_bytes(), Path::new("huge.dae")),
+            Err(MeshError::ImplausibleCount(4_000_000_000, _))
+        ));
     }
 
     #[test]

@@ -50,9 +50,14 @@ fn every_rule_has_a_fixture_that_triggers_it_with_a_stable_rendering() {
             stdout.contains(&tag),
             "{file}: expected {tag}\n{stdout}{stderr}"
         );
+        // A fixture may trip other rules too (a mesh outside the repository
+        // is also not found): the exit code follows the worst finding.
         let expected = if FATAL.contains(&rule) {
             2
-        } else if rule.default_severity() == Severity::Error {
+        } else if rule.default_severity() == Severity::Error
+            || stdout.contains("\nerror[")
+            || stdout.starts_with("error[")
+        {
             1
         } else {
             0

@@ -48,6 +48,9 @@ pub struct RobotArgs {
     /// Refuse files larger than this many bytes.
     #[arg(long, value_name = "BYTES", default_value_t = DEFAULT_MAX_FILE_SIZE)]
     pub max_file_size: u64,
+    /// Read no mesh outside this folder (for CI on untrusted files).
+    #[arg(long, value_name = "DIR")]
+    pub sandbox: Option<PathBuf>,
 }
 
 /// Which chain of the tree to use.
@@ -71,7 +74,8 @@ pub enum Format {
 impl RobotArgs {
     pub fn build_options(&self) -> BuildOptions {
         BuildOptions {
-            packages: PackageResolver::new(&self.package_path, true),
+            packages: PackageResolver::new(&self.package_path, true)
+                .with_sandbox(self.sandbox.as_deref()),
         }
     }
 

@@ -60,6 +60,9 @@ pub struct FixArgs {
     /// A ROS package root, or a folder holding package roots (repeatable).
     #[arg(long = "package-path", value_name = "DIR")]
     package_path: Vec<PathBuf>,
+    /// Read no mesh outside this folder (for CI on untrusted files).
+    #[arg(long, value_name = "DIR")]
+    sandbox: Option<PathBuf>,
     #[arg(long, value_enum, default_value = "text")]
     format: FixFormat,
     /// Refuse files larger than this many bytes.
@@ -100,7 +103,8 @@ pub fn run(args: FixArgs) -> Result<Exit, Failure> {
     }
     let run = FixRun {
         build: BuildOptions {
-            packages: PackageResolver::new(&args.package_path, true),
+            packages: PackageResolver::new(&args.package_path, true)
+                .with_sandbox(args.sandbox.as_deref()),
         },
         fix: FixOptions {
             density: args.density,

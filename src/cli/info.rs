@@ -128,6 +128,7 @@ fn collect<'a>(model: &'a Model, chain: &Chain) -> Info<'a> {
                         MeshResolution::NotFound(p) => ("not-found", Some(p)),
                         MeshResolution::UnresolvedPackage(_) => ("unresolved-package", None),
                         MeshResolution::UnsupportedUri(_) => ("unsupported-uri", None),
+                        MeshResolution::OutsideSandbox(p) => ("outside-sandbox", Some(p)),
                     };
                     meshes.push(MeshRow {
                         link: &link.name,

@@ -46,6 +46,9 @@ pub struct ValidateArgs {
     /// A ROS package root, or a folder holding package roots (repeatable).
     #[arg(long = "package-path", value_name = "DIR")]
     package_path: Vec<PathBuf>,
+    /// Read no mesh outside this folder (for CI on untrusted files).
+    #[arg(long, value_name = "DIR")]
+    sandbox: Option<PathBuf>,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     format: OutputFormat,
@@ -110,7 +113,8 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
     }
     let options = ValidateOptions {
         build: BuildOptions {
-            packages: PackageResolver::new(&args.package_path, true),
+            packages: PackageResolver::new(&args.package_path, true)
+                .with_sandbox(args.sandbox.as_deref()),
         },
         max_file_size: args.max_file_size,
         round_trip: (!args.no_round_trip).then(|| RoundTripOptions {

@@ -101,6 +101,7 @@ rules! {
     UnsupportedMeshFormat = "U403", "unsupported-mesh-format", Warning;
     MeshScaleSuspicious = "U404", "mesh-scale-suspicious", Warning;
     MissingCollision = "U405", "missing-collision", Warning;
+    MeshOutsideRoot = "U406", "mesh-outside-root", Warning;
     IkRoundTrip = "U501", "ik-round-trip", Error;
 }
 

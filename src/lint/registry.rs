@@ -39,6 +39,7 @@ pub static REGISTRY: &[&RuleSpec] = &[
     &unsupported_mesh_format::SPEC,
     &mesh_scale_suspicious::SPEC,
     &missing_collision::SPEC,
+    &mesh_outside_root::SPEC,
     &ik_round_trip::SPEC,
 ];
 

@@ -19,6 +19,8 @@ pub enum MeshResolution {
     UnresolvedPackage(String),
     /// A scheme we do not read (`http://`, `model://`, ...).
     UnsupportedUri(String),
+    /// The path lies outside `--sandbox`: not looked at.
+    OutsideSandbox(PathBuf),
 }
 
 impl MeshResolution {
@@ -34,6 +36,29 @@ impl MeshResolution {
 #[derive(Debug, Clone, Default)]
 pub struct PackageResolver {
     packages: BTreeMap<String, PathBuf>,
+    /// When set, no file outside this folder (canonical) is read.
+    sandbox: Option<PathBuf>,
+}
+
+/// `a/b/../c` -> `a/c`, without touching the file system. A path that
+/// climbs above its start keeps its leading `..`.
+pub fn normalize(path: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out: Vec<Component<'_>> = Vec::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => match out.last() {
+                Some(Component::Normal(_)) => {
+                    out.pop();
+                }
+                Some(Component::RootDir | Component::Prefix(_)) => {}
+                _ => out.push(c),
+            },
+            _ => out.push(c),
+        }
+    }
+    out.iter().collect()
 }
 
 impl PackageResolver {
@@ -92,6 +117,33 @@ impl PackageResolver {
         }
     }
 
+    /// Refuses to read anything outside `dir` (for CI on untrusted input).
+    pub fn with_sandbox(mut self, dir: Option<&Path>) -> Self {
+        self.sandbox = dir.map(|d| d.canonicalize().unwrap_or_else(|_| normalize(&absolute(d))));
+        self
+    }
+
+    pub fn sandbox(&self) -> Option<&Path> {
+        self.sandbox.as_deref()
+    }
+
+    /// Whether `path` is inside the sandbox (always, without one). Checked
+    /// lexically first, so nothing outside is ever touched, then on the
+    /// canonical path, so symbolic links cannot lead out.
+    pub fn allows(&self, path: &Path) -> bool {
+        let Some(sandbox) = &self.sandbox else {
+            return true;
+        };
+        let lexical = normalize(&absolute(path));
+        if !lexical.starts_with(sandbox) {
+            return false;
+        }
+        match path.canonicalize() {
+            Ok(real) => real.starts_with(sandbox),
+            Err(_) => true, // does not exist: nothing to read
+        }
+    }
+
     pub fn package_root(&self, name: &str) -> Option<&Path> {
         self.packages.get(name).map(PathBuf::as_path)
     }
@@ -111,11 +163,23 @@ impl PackageResolver {
         } else {
             urdf_dir.join(uri)
         };
+        if !self.allows(&path) {
+            return MeshResolution::OutsideSandbox(path);
+        }
         if path.is_file() {
             MeshResolution::Found(path)
         } else {
             MeshResolution::NotFound(path)
         }
+    }
+}
+
+/// `path` made absolute against the current folder (lexically).
+fn absolute(path: &Path) -> PathBuf {
+    if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        std::env::current_dir().map_or_else(|_| path.to_path_buf(), |d| d.join(path))
     }
 }
 
@@ -171,5 +235,43 @@ mod tests {
         // The root itself may be passed directly.
         let r2 = PackageResolver::new(std::slice::from_ref(&pkg), false);
         assert_eq!(r2.package_root("my_pkg"), Some(pkg.as_path()));
+    }
+
+    #[test]
+    fn the_sandbox_reads_nothing_outside() {
+        let dir = tempfile::tempdir().unwrap();
+        let inside = dir.path().join("repo");
+        std::fs::create_dir_all(inside.join("meshes")).unwrap();
+        std::fs::write(inside.join("meshes/a.stl"), b"solid").unwrap();
+        std::fs::write(dir.path().join("secret.stl"), b"solid").unwrap();
+        #[cfg(unix)]
+        std::os::unix::fs::symlink(
+            dir.path().join("secret.stl"),
+            inside.join("meshes/link.stl"),
+        )
+        .unwrap();
+        let r = PackageResolver::new(&[], false).with_sandbox(Some(&inside));
+        assert!(matches!(
+            r.resolve("meshes/a.stl", &inside),
+            MeshResolution::Found(_)
+        ));
+        assert!(matches!(
+            r.resolve("../secret.stl", &inside),
+            MeshResolution::OutsideSandbox(_)
+        ));
+        let abs = format!("file://{}", dir.path().join("secret.stl").display());
+        assert!(matches!(
+            r.resolve(&abs, &inside),
+            MeshResolution::OutsideSandbox(_)
+        ));
+        #[cfg(unix)]
+        assert!(matches!(
+            r.resolve("meshes/link.stl", &inside),
+            MeshResolution::OutsideSandbox(_)
+        ));
+        assert_eq!(
+            normalize(Path::new("a/b/../../../c")),
+            PathBuf::from("../c")
+        );
     }
 }

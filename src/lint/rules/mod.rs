@@ -19,6 +19,7 @@ pub(crate) mod inertia_triangle_inequality;
 pub(crate) mod joint_limit_inverted;
 pub(crate) mod malformed_value;
 pub(crate) mod mesh_not_found;
+pub(crate) mod mesh_outside_root;
 pub(crate) mod mesh_scale_suspicious;
 pub(crate) mod mimic_cycle;
 pub(crate) mod mimic_range_inconsistent;

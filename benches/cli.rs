@@ -1,0 +1,127 @@
+//! Whole-process wall times of the release binary (`cargo bench --bench cli`):
+//! validate on panda with meshes and the 100-sample round trip, validate on
+//! 20 robot files in one call (with CPU time, to show both cores working),
+//! and fix on every shared robot. Each command runs RUNS times; the median
+//! is printed. `/usr/bin/time` supplies the CPU times where present.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+const RUNS: usize = 21;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Median wall time in ms, and median user+system CPU time in ms when
+/// `/usr/bin/time` is available.
+fn measure(args: &[&str]) -> (f64, Option<f64>) {
+    let exe = env!("CARGO_BIN_EXE_urdf-tool");
+    let timer = Path::new("/usr/bin/time").is_file();
+    let mut walls = Vec::new();
+    let mut cpus = Vec::new();
+    for _ in 0..RUNS {
+        let mut cmd = if timer {
+            let mut c = Command::new("/usr/bin/time");
+            c.args(["-f", "%U %S", exe]);
+            c
+        } else {
+            Command::new(exe)
+        };
+        cmd.args(args);
+        let start = Instant::now();
+        let out = cmd.output().expect("run urdf-tool");
+        walls.push(start.elapsed().as_secs_f64() * 1e3);
+        assert!(
+            out.status.code().is_some_and(|c| c <= 1),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        if timer {
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            if let Some(last) = stderr.lines().last() {
+                let t: Vec<f64> = last
+                    .split_whitespace()
+                    .filter_map(|x| x.parse().ok())
+                    .collect();
+                if t.len() == 2 {
+                    cpus.push((t[0] + t[1]) * 1e3);
+                }
+            }
+        }
+    }
+    let cpu = (cpus.len() == RUNS).then(|| median(cpus));
+    (median(walls), cpu)
+}
+
+fn report(name: &str, args: &[&str]) {
+    let (wall, cpu) = measure(args);
+    match cpu {
+        Some(cpu) => println!(
+            "{name:<44} median wall {wall:>8.1} ms   cpu {cpu:>8.1} ms   cpu/wall {:.2}",
+            cpu / wall
+        ),
+        None => println!("{name:<44} median wall {wall:>8.1} ms"),
+    }
+}
+
+fn main() {
+    let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/robots");
+    if !shared.is_dir() {
+        eprintln!("skipped: {} is absent", shared.display());
+        return;
+    }
+    println!("{RUNS} runs each, release build, whole process");
+    let panda = shared.join("panda/panda.urdf");
+    let panda = panda.to_str().unwrap();
+    report(
+        "validate panda (meshes, 100-sample round trip)",
+        &["validate", panda, "--format", "json"],
+    );
+    report(
+        "validate panda --no-round-trip",
+        &["validate", panda, "--no-round-trip", "--format", "json"],
+    );
+    // 20 robot files: the five shared robots, four times each, in their own folders
+    // (the same files under different names keep the work identical).
+    let dir = tempfile::tempdir().unwrap();
+    let mut files: Vec<PathBuf> = Vec::new();
+    for copy in 0..4 {
+        for (name, file) in [
+            ("ur5", "ur5.urdf"),
+            ("ur5e", "ur5e.urdf"),
+            ("panda", "panda.urdf"),
+            ("xarm7", "xarm7.urdf"),
+            ("tiago", "tiago.urdf"),
+        ] {
+            // shared/ is read-only: copy the text beside a link to the meshes.
+            let folder = dir.path().join(format!("{name}{copy}"));
+            std::fs::create_dir_all(&folder).unwrap();
+            let text = std::fs::read_to_string(shared.join(name).join(file)).unwrap();
+            std::os::unix::fs::symlink(shared.join(name).join("meshes"), folder.join("meshes"))
+                .unwrap();
+            let path = folder.join(file);
+            std::fs::write(&path, text).unwrap();
+            files.push(path);
+        }
+    }
+    let mut args = vec!["validate", "--format", "json"];
+    let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+    args.extend(names.iter().map(String::as_str));
+    report("validate 20 robot files in one call", &args);
+    for name in [
+        "ur5/ur5.urdf",
+        "ur5e/ur5e.urdf",
+        "panda/panda.urdf",
+        "xarm7/xarm7.urdf",
+        "tiago/tiago.urdf",
+    ] {
+        let path = shared.join(name);
+        report(
+            &format!("fix {name}"),
+            &["fix", path.to_str().unwrap(), "--format", "json"],
+        );
+    }
+}
