@@ -121,12 +121,17 @@ pub fn parse(source: &Source, limits: XmlLimits) -> Result<Element, XmlError> {
             ),
             other => strip_position(&other.to_string()),
         };
-        XmlError {
-            message,
-            at: LineColumn {
+        // roxmltree reports a DTD at the document start; point at it instead.
+        let at = match (&e, source.text().find("<!DOCTYPE")) {
+            (roxmltree::Error::DtdDetected, Some(offset)) => source.line_column(offset),
+            _ => LineColumn {
                 line: pos.row as usize,
                 column: pos.col as usize,
             },
+        };
+        XmlError {
+            message,
+            at,
             unknown_prefix,
         }
     })?;

@@ -6,3 +6,4 @@ mod fix;
 mod kinematics_oracle;
 mod kinematics_synthetic;
 mod lint;
+mod robustness;

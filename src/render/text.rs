@@ -120,12 +120,14 @@ pub fn render(reports: &[FileReport], style: Style) -> String {
     let (mut errors, mut warnings, mut infos) = (0, 0, 0);
     for r in reports {
         if let Some(e) = &r.error {
-            let _ = writeln!(
-                out,
-                "{}: {}: {e}\n",
-                style.severity(Severity::Error),
-                display_path(&r.path)
-            );
+            let path = display_path(&r.path);
+            // I/O errors already name the file.
+            let place = if e.starts_with(&path) {
+                String::new()
+            } else {
+                format!("{path}: ")
+            };
+            let _ = writeln!(out, "{}: {place}{e}\n", style.severity(Severity::Error));
         }
         if let Some(source) = &r.source {
             for d in &r.diagnostics {

@@ -28,12 +28,15 @@ shapes) or from the CAD model."#,
 };
 
 fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
-    for body in model.bodies.iter().skip(1) {
-        let members: Vec<usize> = (0..model.links.len())
-            .filter(|&l| {
-                model.link_in_body[l].is_some_and(|(b, _)| model.bodies[b].link == body.link)
-            })
-            .collect();
+    // Links of each body, in declaration order.
+    let mut members: Vec<Vec<usize>> = vec![Vec::new(); model.bodies.len()];
+    for (l, placed) in model.link_in_body.iter().enumerate() {
+        if let Some((b, _)) = placed {
+            members[*b].push(l);
+        }
+    }
+    for (b, body) in model.bodies.iter().enumerate().skip(1) {
+        let members = &members[b];
         let any_inertial = members.iter().any(|&l| model.links[l].inertial.is_some());
         if body.mass > 0.0 || any_inertial {
             continue;

@@ -1,0 +1,303 @@
+//! Hostile and broken input: located errors with the documented exit codes,
+//! nothing read outside --sandbox, bounded work, and mutated URDFs that
+//! never panic.
+
+use std::path::Path;
+
+use assert_cmd::Command;
+use proptest::prelude::*;
+use urdf_tool::lint::{self, Context, FixOptions, LintOptions};
+use urdf_tool::mesh::MeshCache;
+use urdf_tool::model::{BuildOptions, Document, Model};
+use urdf_tool::source::Source;
+
+fn validate(args: &[&str]) -> (Option<i32>, String) {
+    let out = Command::cargo_bin("urdf-tool")
+        .unwrap()
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .arg("validate")
+        .args(["--color", "never"])
+        .args(args)
+        .output()
+        .unwrap();
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        !text.contains("panicked") && !text.contains("internal error"),
+        "{text}"
+    );
+    (out.status.code(), text)
+}
+
+#[test]
+fn hostile_files_are_located_errors() {
+    let cases: &[(&str, i32, &str, &str)] = &[
+        (
+            "billion_laughs.urdf",
+            2,
+            "billion_laughs.urdf:2:1",
+            "<!DOCTYPE> declaration is not allowed",
+        ),
+        (
+            "external_entity.urdf",
+            2,
+            "external_entity.urdf:2:1",
+            "external entities are refused",
+        ),
+        (
+            "deep_nesting.urdf",
+            2,
+            "deep_nesting.urdf:4:766",
+            "nested more than 256 levels",
+        ),
+        ("non_utf8.urdf", 2, "non_utf8.urdf:3:18", "not valid UTF-8"),
+        // BOM, CRLF and tabs: the column counts characters after the BOM.
+        (
+            "bom_crlf_tabs.urdf",
+            1,
+            "bom_crlf_tabs.urdf:6:39",
+            "non-positive-effort",
+        ),
+        (
+            "hex_number.urdf",
+            2,
+            "hex_number.urdf:1:55",
+            "`0x10` is not a number",
+        ),
+        (
+            "locale_number.urdf",
+            2,
+            "locale_number.urdf:1:91",
+            "use `.` as the decimal separator",
+        ),
+    ];
+    for (file, code, at, what) in cases {
+        let path = format!("fixtures/hostile/{file}");
+        let (exit, text) = validate(&[&path, "--samples", "5"]);
+        assert_eq!(exit, Some(*code), "{file}\n{text}");
+        assert!(text.contains(at), "{file}: expected {at}\n{text}");
+        assert!(text.contains(what), "{file}: expected {what}\n{text}");
+    }
+}
+
+#[test]
+fn broken_meshes_are_diagnostics_on_their_mesh_element() {
+    let (exit, text) = validate(&["fixtures/hostile/bad_meshes.urdf", "--no-round-trip"]);
+    assert_eq!(exit, Some(0), "{text}");
+    for (line, what) in [
+        (7, "not valid ASCII STL and size is invalid as binary STL"),
+        (11, "garbage.obj"),
+        (15, "never closed"),
+        (19, "declares 3000000000 array elements"),
+        (23, "non-finite vertex coordinates"),
+    ] {
+        let at = format!("bad_meshes.urdf:{line}:42");
+        assert!(text.contains(&at), "expected a finding at {at}\n{text}");
+        assert!(text.contains(what), "expected {what}\n{text}");
+    }
+    assert!(
+        text.contains("`file:///etc/passwd` is an absolute path on one machine"),
+        "{text}"
+    );
+}
+
+#[test]
+fn the_sandbox_keeps_meshes_outside_unread() {
+    let (_, text) = validate(&[
+        "fixtures/hostile/bad_meshes.urdf",
+        "--no-round-trip",
+        "--sandbox",
+        "fixtures",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&text[..text.rfind('}').unwrap() + 1]).unwrap();
+    let messages: Vec<&str> = v["files"][0]["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d["message"].as_str().unwrap())
+        .collect();
+    assert!(
+        messages
+            .iter()
+            .any(|m| m.contains("/etc/passwd is outside --sandbox and was not read")),
+        "{messages:?}"
+    );
+    assert!(
+        !messages
+            .iter()
+            .any(|m| m.contains("is not STL, OBJ or COLLADA")),
+        "the file outside was looked at: {messages:?}"
+    );
+}
+
+#[test]
+fn files_above_the_size_limit_are_refused() {
+    let (exit, text) = validate(&["fixtures/arm_6r.urdf", "--max-file-size", "100"]);
+    assert_eq!(exit, Some(2));
+    assert!(text.contains("above the limit of 100 bytes"), "{text}");
+}
+
+#[test]
+fn extreme_numbers_are_handled() {
+    let (exit, text) = validate(&["fixtures/hostile/extreme_numbers.urdf", "--samples", "5"]);
+    // 1e300 m of travel cannot be solved in the IK budget: a finding, not a crash.
+    assert_eq!(exit, Some(1), "{text}");
+    assert!(text.contains("ik-round-trip"), "{text}");
+}
+
+#[test]
+fn a_ten_thousand_joint_chain_is_handled() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("long.urdf");
+    let mut s = String::from("<robot name=\"long\">\n<link name=\"l0\"/>\n");
+    for i in 1..=10_000 {
+        s.push_str(&format!(
+            "<link name=\"l{i}\"><inertial><mass value=\"0.1\"/><inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" izz=\"1e-4\"/></inertial></link>\n<joint name=\"j{i}\" type=\"revolute\"><origin xyz=\"0 0 0.01\"/><parent link=\"l{}\"/><child link=\"l{i}\"/><axis xyz=\"0 1 0\"/><limit lower=\"-0.1\" upper=\"0.1\" effort=\"1\" velocity=\"1\"/></joint>\n",
+            i - 1
+        ));
+    }
+    s.push_str("</robot>\n");
+    std::fs::write(&path, s).unwrap();
+    let (exit, text) = validate(&[
+        path.to_str().unwrap(),
+        "--samples",
+        "2",
+        "--timeout-ms",
+        "1",
+    ]);
+    assert!(exit == Some(0) || exit == Some(1), "{text}");
+    assert!(text.contains("round trip l0 -> l10000"), "{text}");
+}
+
+/// Reads, builds and lints `text` in process; every diagnostic must point
+/// into the text.
+fn check_text(text: &str) {
+    let source = Source::new(Path::new("mutated.urdf"), text.to_string());
+    let doc = match Document::parse(source) {
+        Ok(doc) => doc,
+        Err(u) => {
+            assert!(!u.diagnostics.is_empty());
+            for d in &u.diagnostics {
+                assert!(d.span.start <= text.len(), "{d:?}");
+                let at = u.source.line_column(d.span.start);
+                assert!(at.line >= 1 && at.column >= 1);
+            }
+            return;
+        }
+    };
+    let (model, errors) = match Model::build(&doc, &BuildOptions::default()) {
+        Ok(m) => (Some(m), Vec::new()),
+        Err(e) => (None, e),
+    };
+    let meshes = MeshCache::default();
+    let fix = FixOptions::default();
+    let ctx = Context {
+        doc: &doc,
+        model: model.as_ref(),
+        meshes: &meshes,
+        fix: &fix,
+    };
+    for d in lint::check(&ctx, &errors, &LintOptions::default()) {
+        assert!(
+            d.span.start <= d.span.end && d.span.end <= text.len(),
+            "{d:?}"
+        );
+    }
+    if let Some(model) = &model
+        && let Ok(chain) = urdf_tool::kinematics::Chain::select(model, None, None)
+    {
+        let _ = chain.forward(&chain.midpoint());
+    }
+}
+
+fn seeds() -> Vec<String> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut v: Vec<String> = [
+        "fixtures/arm_6r.urdf",
+        "fixtures/arm_7r_prismatic_mimic.urdf",
+        "fixtures/fix/foreign_content.urdf",
+    ]
+    .iter()
+    .map(|f| std::fs::read_to_string(root.join(f)).unwrap())
+    .collect();
+    let panda = root.join("../shared/robots/panda/panda.urdf");
+    if let Ok(t) = std::fs::read_to_string(panda) {
+        v.push(t);
+    }
+    v
+}
+
+/// Byte offsets of attribute values and of numbers in `text`.
+fn attribute_spans(text: &str) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let bytes = text.as_bytes();
+    let mut i = 0;
+    while let Some(q) = text[i..].find("=\"") {
+        let start = i + q;
+        let name_start = text[..start]
+            .rfind(|c: char| c.is_whitespace())
+            .map_or(start, |w| w + 1);
+        if let Some(end) = text[start + 2..].find('"') {
+            out.push((name_start, start + 2 + end + 1));
+            i = start + 2 + end + 1;
+        } else {
+            break;
+        }
+        if i >= bytes.len() {
+            break;
+        }
+    }
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    #[test]
+    fn mutated_urdfs_never_panic(which in 0usize..4, kind in 0usize..4, a in any::<prop::sample::Index>(), b in any::<prop::sample::Index>()) {
+        let seeds = seeds();
+        let text = &seeds[which % seeds.len()];
+        let spans = attribute_spans(text);
+        let mutated = match kind {
+            // Delete an attribute.
+            0 => {
+                let (s, e) = spans[a.index(spans.len())];
+                format!("{}{}", &text[..s], &text[e..])
+            }
+            // Swap the values of two attributes.
+            1 => {
+                let (s1, e1) = spans[a.index(spans.len())];
+                let (s2, e2) = spans[b.index(spans.len())];
+                let ((s1, e1), (s2, e2)) = if s1 <= s2 { ((s1, e1), (s2, e2)) } else { ((s2, e2), (s1, e1)) };
+                if e1 > s2 { text.clone() } else {
+                    let v1 = &text[s1..e1];
+                    let v2 = &text[s2..e2];
+                    let v1 = &v1[v1.find('=').unwrap_or(0)..];
+                    let v2 = &v2[v2.find('=').unwrap_or(0)..];
+                    let n1 = &text[s1..e1][..text[s1..e1].find('=').unwrap_or(0)];
+                    let n2 = &text[s2..e2][..text[s2..e2].find('=').unwrap_or(0)];
+                    format!("{}{n1}{v2}{}{n2}{v1}{}", &text[..s1], &text[e1..s2], &text[e2..])
+                }
+            }
+            // Truncate.
+            2 => {
+                let mut cut = a.index(text.len());
+                while !text.is_char_boundary(cut) { cut -= 1; }
+                text[..cut].to_string()
+            }
+            // Replace a value with garbage numbers.
+            _ => {
+                let (s, e) = spans[a.index(spans.len())];
+                let name = &text[s..e][..text[s..e].find('=').unwrap_or(0)];
+                let garbage = ["nan", "-inf", "1e400", "-0", "0x1F", "1,5", "", "  ", "1 2 3 4 5", "${x}"][b.index(10)];
+                format!("{}{name}=\"{garbage}\"{}", &text[..s], &text[e..])
+            }
+        };
+        check_text(&mutated);
+    }
+}
