@@ -56,6 +56,41 @@ fn measure(args: &[&str]) -> (f64, Option<f64>) {
     (median(walls), cpu)
 }
 
+/// Median peak resident memory in KiB (`/usr/bin/time -f %M`).
+fn peak_memory_kib(args: &[&str]) -> Option<u64> {
+    let mut peaks: Vec<u64> = (0..5)
+        .filter_map(|_| {
+            let out = Command::new("/usr/bin/time")
+                .args(["-f", "%M", env!("CARGO_BIN_EXE_urdf-tool")])
+                .args(args)
+                .output()
+                .ok()?;
+            String::from_utf8_lossy(&out.stderr).lines().last()?.trim().parse().ok()
+        })
+        .collect();
+    peaks.sort_unstable();
+    peaks.get(peaks.len() / 2).copied()
+}
+
+/// A synthetic robot of `links` links (a binary tree of revolute joints,
+/// each link with inertia and a cylinder collision).
+fn synthetic_urdf(links: usize) -> String {
+    let mut s = String::from("<?xml version=\"1.0\"?>\n<robot name=\"synthetic\">\n");
+    for i in 0..links {
+        s.push_str(&format!(
+            "  <link name=\"link_{i}\">\n    <inertial>\n      <origin xyz=\"0 0 0.05\" rpy=\"0 0 0\"/>\n      <mass value=\"0.5\"/>\n      <inertia ixx=\"0.0004\" ixy=\"0\" ixz=\"0\" iyy=\"0.0004\" iyz=\"0\" izz=\"0.0002\"/>\n    </inertial>\n    <collision>\n      <origin xyz=\"0 0 0.05\" rpy=\"0 0 0\"/>\n      <geometry><cylinder radius=\"0.02\" length=\"0.1\"/></geometry>\n    </collision>\n  </link>\n"
+        ));
+        if i > 0 {
+            s.push_str(&format!(
+                "  <joint name=\"joint_{i}\" type=\"revolute\">\n    <origin xyz=\"0 0.01 0.1\" rpy=\"0 0 0.3\"/>\n    <parent link=\"link_{}\"/>\n    <child link=\"link_{i}\"/>\n    <axis xyz=\"0 1 0\"/>\n    <limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"1\"/>\n    <dynamics damping=\"0.1\" friction=\"0\"/>\n  </joint>\n",
+                (i - 1) / 2
+            ));
+        }
+    }
+    s.push_str("</robot>\n");
+    s
+}
+
 fn report(name: &str, args: &[&str]) {
     let (wall, cpu) = measure(args);
     match cpu {

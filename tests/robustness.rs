@@ -136,6 +136,19 @@ fn the_sandbox_keeps_meshes_outside_unread() {
 }
 
 #[test]
+fn inputs_that_once_crashed_stay_fixed() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/regressions");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let (exit, text) = validate(&[path.to_str().unwrap(), "--samples", "5"]);
+        assert!(matches!(exit, Some(0..=2)), "{}: {text}", path.display());
+        n += 1;
+    }
+    assert!(n > 0, "no regression inputs under {}", dir.display());
+}
+
+#[test]
 fn files_above_the_size_limit_are_refused() {
     let (exit, text) = validate(&["fixtures/arm_6r.urdf", "--max-file-size", "100"]);
     assert_eq!(exit, Some(2));
