@@ -65,7 +65,12 @@ fn peak_memory_kib(args: &[&str]) -> Option<u64> {
                 .args(args)
                 .output()
                 .ok()?;
-            String::from_utf8_lossy(&out.stderr).lines().last()?.trim().parse().ok()
+            String::from_utf8_lossy(&out.stderr)
+                .lines()
+                .last()?
+                .trim()
+                .parse()
+                .ok()
         })
         .collect();
     peaks.sort_unstable();

@@ -3,7 +3,34 @@
 //! flushed to disk, then renamed over the target.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// Temporary files being written, removed by [`remove_in_flight`] when the
+/// process is interrupted (SIGINT, SIGTERM) before they are renamed.
+static IN_FLIGHT: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Removes every temporary file still being written; called from the
+/// interrupt handler, so an interrupted run leaves nothing behind.
+pub fn remove_in_flight() {
+    let files = IN_FLIGHT
+        .lock()
+        .map(|mut v| std::mem::take(&mut *v))
+        .unwrap_or_default();
+    for f in files {
+        let _ = std::fs::remove_file(f);
+    }
+}
+
+fn track(path: &Path, on: bool) {
+    if let Ok(mut v) = IN_FLIGHT.lock() {
+        if on {
+            v.push(path.to_path_buf());
+        } else {
+            v.retain(|p| p != path);
+        }
+    }
+}
 
 /// Writes `bytes` to `path` atomically, keeping the permissions of an
 /// existing file.
@@ -30,13 +57,19 @@ pub fn write_with(
         ))
         .suffix(".tmp")
         .tempfile_in(dir)?;
-    fill(tmp.as_file_mut())?;
-    tmp.as_file_mut().flush()?;
-    tmp.as_file().sync_all()?;
-    if let Ok(meta) = std::fs::metadata(path) {
-        std::fs::set_permissions(tmp.path(), meta.permissions())?;
-    }
-    tmp.persist(path).map_err(|e| e.error)?;
+    let tmp_path = tmp.path().to_path_buf();
+    track(&tmp_path, true);
+    let result = (|| {
+        fill(tmp.as_file_mut())?;
+        tmp.as_file_mut().flush()?;
+        tmp.as_file().sync_all()?;
+        if let Ok(meta) = std::fs::metadata(path) {
+            std::fs::set_permissions(tmp.path(), meta.permissions())?;
+        }
+        tmp.persist(path).map_err(|e| e.error)
+    })();
+    track(&tmp_path, false);
+    result?;
     // Make the rename itself durable.
     if let Ok(d) = std::fs::File::open(dir) {
         let _ = d.sync_all();

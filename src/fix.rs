@@ -155,38 +155,49 @@ pub fn fix(source: &Source, run: &FixRun) -> Result<Outcome, Box<Unreadable>> {
                 && selected(run, d.rule)
         });
         let chosen = compatible(candidates);
-        let mut edits: Vec<&Edit> = chosen
-            .iter()
-            .flat_map(|d| d.fix.iter().flat_map(|f| &f.edits))
-            .collect();
         let stripped = if pass == 0 {
             strip_edits(&path, &text, run)?
         } else {
             Vec::new()
         };
-        // A strip never overlaps a fix of the robot's links and joints; if it
-        // touches one anyway, the fix waits for the next pass.
+        // A fix that touches a stripped block waits for the next pass.
         let strip_ranges: Vec<_> = stripped.iter().map(|(_, e)| e.range.clone()).collect();
-        edits.retain(|e| {
-            !strip_ranges
-                .iter()
-                .any(|r| r.start < e.range.end && e.range.start < r.end)
-        });
+        let chosen: Vec<&Diagnostic> = chosen
+            .into_iter()
+            .filter(|d| {
+                d.fix.as_ref().is_some_and(|f| {
+                    f.edits.iter().all(|e| {
+                        !strip_ranges
+                            .iter()
+                            .any(|r| r.start < e.range.end && e.range.start < r.end)
+                    })
+                })
+            })
+            .collect();
+        let mut edits: Vec<&Edit> = chosen
+            .iter()
+            .flat_map(|d| d.fix.iter().flat_map(|f| &f.edits))
+            .collect();
         edits.extend(stripped.iter().map(|(_, e)| e));
         if edits.is_empty() {
             break;
         }
+        let root = crate::xml::parse(&current, Default::default()).ok();
         for d in &chosen {
             let Some(fix) = &d.fix else { continue };
-            if fix.edits.iter().any(|e| !edits.contains(&e)) {
-                continue;
-            }
-            applied.push(record(&current, d.rule, fix.safety, &fix.title, &fix.edits));
+            applied.push(record(
+                &current,
+                root.as_ref(),
+                d.rule,
+                fix.safety,
+                &fix.title,
+                &fix.edits,
+            ));
         }
         for (name, e) in &stripped {
-            let doc_root = crate::xml::parse(&current, Default::default()).ok();
-            let element =
-                doc_root.map_or_else(|| name.clone(), |r| element_path(&r, e.range.start + 1));
+            let element = root
+                .as_ref()
+                .map_or_else(|| name.clone(), |r| element_path(r, e.range.start + 1));
             let at = current.line_column(e.range.start);
             applied.push(Applied {
                 code: "strip",
@@ -248,7 +259,14 @@ pub fn fix(source: &Source, run: &FixRun) -> Result<Outcome, Box<Unreadable>> {
     })
 }
 
-fn record(source: &Source, rule: Rule, safety: Safety, title: &str, edits: &[Edit]) -> Applied {
+fn record(
+    source: &Source,
+    root: Option<&crate::xml::Element>,
+    rule: Rule,
+    safety: Safety,
+    title: &str,
+    edits: &[Edit],
+) -> Applied {
     let start = edits.iter().map(|e| e.range.start).min().unwrap_or(0);
     let end = edits.iter().map(|e| e.range.end).max().unwrap_or(start);
     let shifted: Vec<Edit> = edits
@@ -263,8 +281,7 @@ fn record(source: &Source, rule: Rule, safety: Safety, title: &str, edits: &[Edi
     let before = source.slice(start..end).to_string();
     let after = apply(&before, &shifted.iter().collect::<Vec<_>>());
     let at = source.line_column(start);
-    let element = crate::xml::parse(source, Default::default())
-        .map_or_else(|_| String::new(), |root| element_path(&root, start));
+    let element = root.map_or_else(String::new, |root| element_path(root, start));
     Applied {
         code: rule.code(),
         rule: rule.name(),

@@ -6,6 +6,12 @@ use clap::Parser;
 
 fn main() -> ExitCode {
     let cli = urdf_tool::cli::Cli::parse();
+    // Interrupted mid-write: drop the temporary file (the target is never
+    // touched before its atomic rename) and exit as shells expect.
+    let _ = ctrlc::set_handler(|| {
+        urdf_tool::atomic::remove_in_flight();
+        std::process::exit(130);
+    });
     // Bad input is reported, never a panic; should a bug panic anyway, exit 2
     // ("could not run") rather than 101, so CI jobs read it correctly.
     std::panic::catch_unwind(|| urdf_tool::cli::run(cli)).unwrap_or_else(|_| {

@@ -338,3 +338,61 @@ fn json_lists_applied_fixes() {
     assert_eq!(limit["before"], "-2.5\" lower=\"2.5");
     assert_eq!(limit["after"], "2.5\" lower=\"-2.5");
 }
+
+/// SIGINT at any moment of `fix --in-place`: the file is the original or the
+/// complete repair, never a mix, and no temporary file is left behind.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_in_place_fix_leaves_a_whole_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = dir.path().join("big.urdf");
+    // Many inverted limits, so the fix has real work and a large file to write.
+    let mut s = String::from("<robot name=\"big\">\n<link name=\"l0\"/>\n");
+    for i in 1..=6000 {
+        s.push_str(&format!(
+            "<link name=\"l{i}\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial></link>\n<joint name=\"j{i}\" type=\"revolute\"><parent link=\"l{}\"/><child link=\"l{i}\"/><axis xyz=\"0 0 1\"/><limit lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"/></joint>\n",
+            i - 1
+        ));
+    }
+    s.push_str("</robot>\n");
+    let mut outcomes = (0, 0);
+    for delay_ms in [0u64, 20, 100, 300, 600, 900, 1100, 1300, 1600, 2500] {
+        std::fs::write(&robot, &s).unwrap();
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_urdf-tool"))
+            .arg("fix")
+            .arg(&robot)
+            .args(["--in-place", "--no-backup"])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+        let _ = std::process::Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status();
+        let _ = child.wait();
+        let now = std::fs::read_to_string(&robot).unwrap();
+        // Swapping "1" and "-1" keeps the length: a whole fix has none left.
+        let whole_fix = !now.contains("lower=\"1\" upper=\"-1\"")
+            && now.ends_with("</robot>\n")
+            && now.len() == s.len();
+        assert!(
+            now == s || whole_fix,
+            "after SIGINT at {delay_ms} ms the file is neither the original nor the whole fix"
+        );
+        if now == s {
+            outcomes.0 += 1;
+        } else {
+            outcomes.1 += 1;
+        }
+        let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(leftovers.len(), 1, "left behind: {leftovers:?}");
+    }
+    eprintln!(
+        "interrupted fix: {} runs left the original, {} the whole fix",
+        outcomes.0, outcomes.1
+    );
+}

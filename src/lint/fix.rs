@@ -47,23 +47,25 @@ fn overlaps(a: &Range<usize>, b: &Range<usize>) -> bool {
 pub fn compatible<'a>(
     diagnostics: impl IntoIterator<Item = &'a Diagnostic>,
 ) -> Vec<&'a Diagnostic> {
-    let mut taken: Vec<Range<usize>> = Vec::new();
+    // Taken ranges by start: a new range can only meet its neighbours.
+    let mut taken: std::collections::BTreeMap<usize, usize> = std::collections::BTreeMap::new();
+    let clashes = |taken: &std::collections::BTreeMap<usize, usize>, r: &Range<usize>| {
+        let before = taken.range(..=r.start).next_back().map(|(&s, &e)| s..e);
+        let after = taken.range(r.start..).next().map(|(&s, &e)| s..e);
+        before.is_some_and(|b| overlaps(&b, r)) || after.is_some_and(|a| overlaps(&a, r))
+    };
     let mut out = Vec::new();
     for d in diagnostics {
         let Some(fix) = &d.fix else { continue };
-        let clash = fix
-            .edits
-            .iter()
-            .any(|e| taken.iter().any(|t| overlaps(t, &e.range)))
-            || fix.edits.iter().enumerate().any(|(i, a)| {
-                fix.edits[i + 1..]
-                    .iter()
-                    .any(|b| overlaps(&a.range, &b.range))
-            });
-        if clash {
+        let mut own: Vec<&Range<usize>> = fix.edits.iter().map(|e| &e.range).collect();
+        own.sort_by_key(|r| (r.start, r.end));
+        let self_clash = own.windows(2).any(|w| overlaps(w[0], w[1]));
+        if self_clash || own.iter().any(|r| clashes(&taken, r)) {
             continue;
         }
-        taken.extend(fix.edits.iter().map(|e| e.range.clone()));
+        for r in own {
+            taken.insert(r.start, r.end);
+        }
         out.push(d);
     }
     out
