@@ -151,6 +151,22 @@ fn main() {
     let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
     args.extend(names.iter().map(String::as_str));
     report("validate 20 robot files in one call", &args);
+    let big = dir.path().join("synthetic_2000.urdf");
+    let text = synthetic_urdf(2000);
+    std::fs::write(&big, &text).unwrap();
+    let big = big.to_str().unwrap();
+    let args = ["validate", big, "--no-round-trip", "--format", "json"];
+    report(
+        &format!("validate --no-round-trip, 2000 links, {} bytes", text.len()),
+        &args,
+    );
+    if let Some(kib) = peak_memory_kib(&args) {
+        println!(
+            "{:<44} median peak RSS {kib} KiB ({:.1}x the file)",
+            "  peak memory of that run",
+            kib as f64 * 1024.0 / text.len() as f64
+        );
+    }
     for name in [
         "ur5/ur5.urdf",
         "ur5e/ur5e.urdf",
