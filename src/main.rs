@@ -6,6 +6,14 @@ use clap::Parser;
 
 fn main() -> ExitCode {
     let cli = urdf_tool::cli::Cli::parse();
+    // A mesh parser panic becomes a diagnostic on its <mesh>; say nothing
+    // else about it.
+    let report = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if !urdf_tool::mesh::parsing_mesh() {
+            report(info);
+        }
+    }));
     // Interrupted mid-write: drop the temporary file (the target is never
     // touched before its atomic rename) and exit as shells expect.
     let _ = ctrlc::set_handler(|| {

@@ -45,6 +45,17 @@ pub enum MeshError {
     ImplausibleCount(u64, usize),
 }
 
+thread_local! {
+    static PARSING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Whether this thread is inside the mesh parser: a panic hook uses it to
+/// stay quiet about a parser panic that [`TriMesh::from_bytes`] turns into
+/// an error.
+pub fn parsing_mesh() -> bool {
+    PARSING.with(|p| p.get())
+}
+
 /// Mesh files above this size are refused (256 MiB).
 pub const MAX_MESH_FILE_SIZE: u64 = 256 * 1024 * 1024;
 
@@ -103,8 +114,15 @@ impl TriMesh {
         let loader = mesh_loader::Loader::default().merge_meshes(true);
         // mesh-loader returns errors for the inputs we have seen; a panic on
         // some other malformed input must still not take the tool down.
-        let scene = std::panic::catch_unwind(|| loader.load_from_slice(bytes, path))
-            .map_err(|_| MeshError::Unreadable("the mesh parser failed on this file".into()))?
+        PARSING.with(|p| p.set(true));
+        let parsed = std::panic::catch_unwind(|| loader.load_from_slice(bytes, path));
+        PARSING.with(|p| p.set(false));
+        let scene = parsed
+            .map_err(|_| {
+                MeshError::Unreadable(
+                    "the mesh parser failed on this file (mesh-loader panicked)".into(),
+                )
+            })?
             .map_err(|e| MeshError::Unreadable(e.to_string()))?;
         let mut vertices = Vec::new();
         let mut triangles = Vec::new();

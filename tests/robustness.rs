@@ -141,11 +141,29 @@ fn inputs_that_once_crashed_stay_fixed() {
     let mut n = 0;
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "urdf") {
+            continue;
+        }
         let (exit, text) = validate(&[path.to_str().unwrap(), "--samples", "5"]);
         assert!(matches!(exit, Some(0..=2)), "{}: {text}", path.display());
+        assert!(!text.contains("panicked at"), "{}: {text}", path.display());
         n += 1;
     }
     assert!(n > 0, "no regression inputs under {}", dir.display());
+}
+
+#[test]
+fn a_mesh_parser_panic_is_a_diagnostic_on_the_mesh() {
+    let (exit, text) = validate(&[
+        "fixtures/regressions/collada_index_out_of_bounds.urdf",
+        "--no-round-trip",
+    ]);
+    assert_eq!(exit, Some(0), "{text}");
+    assert!(
+        text.contains("collada_index_out_of_bounds.urdf:8:42"),
+        "{text}"
+    );
+    assert!(text.contains("mesh-loader panicked"), "{text}");
 }
 
 #[test]
