@@ -120,7 +120,7 @@ impl TriMesh {
         let scene = parsed
             .map_err(|_| {
                 MeshError::Unreadable(
-                    "the mesh parser failed on this file (mesh-loader panicked)".into(),
+                    "the mesh parser (mesh-loader) failed on this file".into(),
                 )
             })?
             .map_err(|e| MeshError::Unreadable(e.to_string()))?;

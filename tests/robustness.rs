@@ -163,7 +163,7 @@ fn a_mesh_parser_panic_is_a_diagnostic_on_the_mesh() {
         text.contains("collada_index_out_of_bounds.urdf:8:42"),
         "{text}"
     );
-    assert!(text.contains("mesh-loader panicked"), "{text}");
+    assert!(text.contains("the mesh parser (mesh-loader) failed on this file"), "{text}");
 }
 
 #[test]
