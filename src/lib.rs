@@ -6,6 +6,7 @@
 
 pub mod cli;
 pub mod diagnostic;
+pub mod dynamics;
 pub mod kinematics;
 pub mod lint;
 pub mod mesh;

@@ -2,6 +2,7 @@
 
 mod cli;
 mod common;
+mod dynamics_oracle;
 mod kinematics_oracle;
 mod kinematics_synthetic;
 mod lint;

@@ -1,0 +1,249 @@
+//! RNEA, gravity and the mass matrix against Pinocchio's numbers in
+//! `../shared/robots/*/oracle.json`, and the algorithms against each other.
+
+use nalgebra::DMatrix;
+use urdf_tool::dynamics::{Dynamics, DynamicsData, DynamicsOptions};
+use urdf_tool::model::Model;
+use urdf_tool::rng::Rng;
+
+use crate::common::{self, f64s, matrix};
+
+fn max_abs(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// The independent coordinates of an oracle vector over all joints.
+fn independent(model: &Model, names: &[String], all: &[f64]) -> Vec<f64> {
+    model
+        .coordinates
+        .iter()
+        .map(|&j| {
+            all[names
+                .iter()
+                .position(|n| *n == model.joints[j].name)
+                .unwrap()]
+        })
+        .collect()
+}
+
+#[test]
+fn rnea_gravity_and_mass_matrix_match_pinocchio_on_every_shared_robot() {
+    for name in common::ROBOTS {
+        let Some((urdf, oracle)) = common::shared_robot(name) else {
+            return;
+        };
+        let (_, model) = common::load(&urdf);
+        let names: Vec<String> = oracle["joint_names"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|n| n.as_str().unwrap().to_string())
+            .collect();
+        let moving: Vec<&str> = model
+            .moving_joints
+            .iter()
+            .map(|&j| model.joints[j].name.as_str())
+            .collect();
+        assert_eq!(moving, names, "{name}: joint order");
+        let dynamics = Dynamics::new(&model, &DynamicsOptions::default()).unwrap();
+        let mut data = DynamicsData::new(&dynamics);
+        let zero = vec![0.0; dynamics.nv];
+        let (mut g_err, mut tau_err, mut m_rel, mut m_abs, mut reduced_err) =
+            (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        let mut reduced_checked = 0;
+        for sample in oracle["samples"].as_array().unwrap() {
+            let q = f64s(&sample["q"]);
+            let v = f64s(&sample["v"]);
+            let a = f64s(&sample["a"]);
+            let g = dynamics.rnea_joints(&mut data, &q, &zero, &zero).to_vec();
+            g_err = g_err.max(max_abs(&g, &f64s(&sample["gravity"])));
+            let tau = dynamics.rnea_joints(&mut data, &q, &v, &a).to_vec();
+            tau_err = tau_err.max(max_abs(&tau, &f64s(&sample["tau"])));
+            let expected_m = matrix(&sample["mass_matrix"]);
+            let scale = expected_m
+                .iter()
+                .flatten()
+                .map(|x| x.abs())
+                .fold(0.0, f64::max);
+            let m = dynamics.mass_matrix_joints(&mut data, &q);
+            for (r, row) in expected_m.iter().enumerate() {
+                for (c, e) in row.iter().enumerate() {
+                    m_abs = m_abs.max((m[(r, c)] - e).abs());
+                    m_rel = m_rel.max((m[(r, c)] - e).abs() / scale);
+                }
+            }
+            // Mimic robots: forces over the independent joints.
+            if let Some(expected) = sample.get("gravity_reduced") {
+                let qi = independent(&model, &names, &q);
+                let vi = independent(&model, &names, &v);
+                let ai = independent(&model, &names, &a);
+                let gr = dynamics.gravity(&mut data, &qi).to_vec();
+                reduced_err = reduced_err.max(max_abs(&gr, &f64s(expected)));
+                let tr = dynamics.rnea(&mut data, &qi, &vi, &ai).to_vec();
+                reduced_err = reduced_err.max(max_abs(&tr, &f64s(&sample["tau_reduced"])));
+                reduced_checked += 1;
+            }
+        }
+        eprintln!(
+            "{name}: max |g| error {g_err:e} N·m, max |tau| error {tau_err:e} N·m, max M error {m_abs:e} ({m_rel:e} relative to max |M|), reduced forces error {reduced_err:e} N·m over {reduced_checked} samples"
+        );
+        assert!(g_err < 1e-8, "{name}: gravity error {g_err:e}");
+        assert!(tau_err < 1e-8, "{name}: tau error {tau_err:e}");
+        assert!(m_rel < 1e-9, "{name}: mass matrix error {m_rel:e}");
+        assert!(reduced_err < 1e-8, "{name}: reduced error {reduced_err:e}");
+        if *name == "panda" {
+            assert_eq!(reduced_checked, oracle["samples"].as_array().unwrap().len());
+        }
+    }
+}
+
+/// Random (q, qd, qdd) over the coordinates of a model, within the sampling ranges.
+fn random_state(model: &Model, rng: &mut Rng) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let q = model
+        .coordinates
+        .iter()
+        .map(|&j| {
+            let (lo, hi) = model.joints[j].sample_range();
+            rng.uniform(lo, hi)
+        })
+        .collect();
+    let qd = (0..model.nq()).map(|_| rng.uniform(-2.0, 2.0)).collect();
+    let qdd = (0..model.nq()).map(|_| rng.uniform(-5.0, 5.0)).collect();
+    (q, qd, qdd)
+}
+
+fn models() -> Vec<(String, Model)> {
+    let mut out = vec![
+        (
+            "arm_6r".to_string(),
+            common::load(&common::fixture("arm_6r.urdf")).1,
+        ),
+        (
+            "arm_7r_prismatic_mimic".to_string(),
+            common::load(&common::fixture("arm_7r_prismatic_mimic.urdf")).1,
+        ),
+    ];
+    if common::shared_robots().is_some() {
+        for name in common::ROBOTS {
+            let (urdf, _) = common::shared_robot(name).unwrap();
+            out.push((name.to_string(), common::load(&urdf).1));
+        }
+    }
+    out
+}
+
+/// M(q) is symmetric positive definite, and RNEA = M qdd + C qd + g with
+/// C qd + g = RNEA(q, qd, 0), over independent coordinates (mimic reduced).
+#[test]
+fn mass_matrix_is_spd_and_consistent_with_rnea() {
+    for (name, model) in models() {
+        let dynamics = Dynamics::new(&model, &DynamicsOptions::default()).unwrap();
+        let mut data = DynamicsData::new(&dynamics);
+        for i in 0..50 {
+            let mut rng = Rng::stream(5, i);
+            let (q, qd, qdd) = random_state(&model, &mut rng);
+            let tau = dynamics.rnea(&mut data, &q, &qd, &qdd).to_vec();
+            let bias = dynamics
+                .rnea(&mut data, &q, &qd, &vec![0.0; model.nq()])
+                .to_vec();
+            let m: DMatrix<f64> = dynamics.mass_matrix(&mut data, &q).clone();
+            let scale = m.abs().max().max(1e-12);
+            assert!(
+                (&m - m.transpose()).abs().max() <= 1e-12 * scale,
+                "{name}: M not symmetric"
+            );
+            let eigen = m.clone().symmetric_eigen();
+            assert!(
+                eigen.eigenvalues.min() > 0.0,
+                "{name}: M not positive definite: {}",
+                eigen.eigenvalues
+            );
+            let mqdd = &m * nalgebra::DVector::from_column_slice(&qdd);
+            for k in 0..model.nq() {
+                let expected = mqdd[k] + bias[k];
+                assert!(
+                    (tau[k] - expected).abs() <= 1e-9 * (1.0 + tau[k].abs()),
+                    "{name}: coordinate {k}: rnea {} vs M qdd + C qd + g {expected}",
+                    tau[k]
+                );
+            }
+            // Columns of M are RNEA with a unit acceleration and no gravity
+            // or velocity.
+            let no_gravity = Dynamics::new(
+                &model,
+                &DynamicsOptions {
+                    gravity: nalgebra::Vector3::zeros(),
+                    payload: None,
+                },
+            )
+            .unwrap();
+            let mut e = vec![0.0; model.nq()];
+            let zero = vec![0.0; model.nq()];
+            for c in 0..model.nq() {
+                e.fill(0.0);
+                e[c] = 1.0;
+                let column = no_gravity.rnea(&mut data, &q, &zero, &e).to_vec();
+                for r in 0..model.nq() {
+                    assert!(
+                        (column[r] - m[(r, c)]).abs() <= 1e-10 * scale,
+                        "{name}: M column {c}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// A payload adds J_p^T (-m g) to the gravity torques, J_p the linear
+/// Jacobian of the payload's centre of mass.
+#[test]
+fn payload_adds_the_jacobian_transpose_of_its_weight() {
+    use urdf_tool::dynamics::Payload;
+    use urdf_tool::kinematics::{Chain, ChainData};
+    let (_, model) = common::load(&common::fixture("arm_6r.urdf"));
+    let chain = Chain::select(&model, None, None).unwrap();
+    let com = nalgebra::Vector3::new(0.02, -0.03, 0.1);
+    let mass = 2.5;
+    let payload = Payload {
+        link: chain.tip_link,
+        mass,
+        com,
+        inertia: nalgebra::Matrix3::from_diagonal_element(0.01),
+    };
+    let options = DynamicsOptions::default();
+    let bare = Dynamics::new(&model, &options).unwrap();
+    let loaded = Dynamics::new(
+        &model,
+        &DynamicsOptions {
+            payload: Some(payload),
+            ..options.clone()
+        },
+    )
+    .unwrap();
+    let mut data = DynamicsData::new(&bare);
+    let mut chain_data = ChainData::new(&chain);
+    let mut jac = nalgebra::Matrix6xX::zeros(chain.dof());
+    for i in 0..20 {
+        let (q, _, _) = random_state(&model, &mut Rng::stream(9, i));
+        let without = bare.gravity(&mut data, &q).to_vec();
+        let with = loaded.gravity(&mut data, &q).to_vec();
+        let chain_q: Vec<f64> = chain.coordinates.iter().map(|&k| q[k]).collect();
+        let base_from_tip = chain.jacobian(&mut chain_data, &chain_q, &mut jac);
+        let r = base_from_tip.rotation * com;
+        let weight = -options.gravity * mass;
+        for (c, &k) in chain.coordinates.iter().enumerate() {
+            let lin = jac.fixed_view::<3, 1>(0, c).into_owned();
+            let ang = jac.fixed_view::<3, 1>(3, c).into_owned();
+            let expected = (lin + ang.cross(&r)).dot(&weight);
+            assert!(
+                (with[k] - without[k] - expected).abs() < 1e-10,
+                "coordinate {k}: {} vs {expected}",
+                with[k] - without[k]
+            );
+        }
+    }
+}
