@@ -5,6 +5,7 @@
 //! run).
 
 pub mod cli;
+pub mod collision;
 pub mod diagnostic;
 pub mod dynamics;
 pub mod kinematics;

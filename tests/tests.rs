@@ -1,6 +1,7 @@
 //! The one integration-test binary (one link step on a 2-core machine).
 
 mod cli;
+mod collision;
 mod common;
 mod dynamics_oracle;
 mod kinematics_oracle;

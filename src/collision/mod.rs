@@ -1,0 +1,669 @@
+//! The collision model: parry shapes from the URDF's `<collision>` elements
+//! and from a scene file, placed by forward kinematics, and the queries at
+//! one configuration: in collision, the minimum (signed) distance with its
+//! pair and witness points, and every pair closer than a margin.
+//!
+//! Owns the shapes and the pair lists; [`acm`] decides which link pairs are
+//! never checked (adjacent links, pairs always or never in collision), and
+//! [`scene`] reads obstacle files. Meshes are convex hulls unless
+//! [`MeshMode::TriangleMesh`] is asked for. parry's glam types never leave
+//! this module: [`shapes`] is the one conversion boundary, and results are
+//! nalgebra vectors in the world (root link) frame, metres.
+//!
+//! [`CollisionModel`] is immutable during queries and `Send + Sync`;
+//! [`CollisionData`] holds one thread's buffers (poses, candidate lists), so
+//! the distance queries allocate nothing.
+
+pub mod acm;
+pub mod scene;
+pub mod shapes;
+
+use nalgebra::Vector3;
+use parry3d_f64::math::{Pose, Vector};
+use parry3d_f64::query::{self, ClosestPoints};
+use parry3d_f64::shape::SharedShape;
+
+use crate::kinematics::{TreeData, forward_kinematics};
+use crate::mesh::MeshCache;
+use crate::model::{MeshResolution, Model, Shape};
+pub use shapes::{MeshMode, Primitive, ShapeError};
+
+/// Who owns a collision object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Owner {
+    /// A robot link (index into `model.links`).
+    Link(usize),
+    /// A scene obstacle (index into the scene's obstacles).
+    Obstacle(usize),
+}
+
+/// A conservative bound of a shape, in the shape frame.
+#[derive(Debug, Clone, Copy)]
+enum Bound {
+    Sphere {
+        center: Vector,
+        radius: f64,
+    },
+    /// The half-space `p · normal <= 0`.
+    HalfSpace {
+        normal: Vector,
+    },
+}
+
+struct Object {
+    owner: Owner,
+    /// Index of the geometry in its link's `<collision>` list or the
+    /// obstacle (always 0).
+    geometry: usize,
+    /// The body moving the object; None for scene obstacles.
+    body: Option<usize>,
+    /// Shape pose in the body frame (or in the world for obstacles).
+    body_from_shape: Pose,
+    shape: SharedShape,
+    bound: Bound,
+}
+
+impl std::fmt::Debug for Object {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Object")
+            .field("owner", &self.owner)
+            .field("geometry", &self.geometry)
+            .field("body", &self.body)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Two objects to check.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct ObjectPair {
+    a: u32,
+    b: u32,
+    /// Self pairs: the index of their link pair in
+    /// [`CollisionModel::link_pairs`] order (0 for scene pairs).
+    link_pair: u32,
+}
+
+#[derive(Debug, Clone, Default)]
+pub struct CollisionOptions {
+    pub meshes: MeshMode,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CollisionError {
+    #[error("link '{link}', <collision> {index}: {error}")]
+    Geometry {
+        link: String,
+        index: usize,
+        error: ShapeError,
+    },
+    #[error("link '{link}', <collision> {index}: mesh '{uri}' {why}")]
+    MeshNotFound {
+        link: String,
+        index: usize,
+        uri: String,
+        why: String,
+    },
+    #[error("obstacle '{name}': {error}")]
+    Obstacle { name: String, error: ShapeError },
+    #[error("obstacle '{obstacle}' ignores link '{link}', which the robot does not have")]
+    UnknownIgnoredLink { obstacle: String, link: String },
+}
+
+/// The collision shapes of a robot (and scene), with the pairs to check.
+#[derive(Debug)]
+pub struct CollisionModel {
+    objects: Vec<Object>,
+    /// Every pair of objects on two different links with geometry, in link
+    /// pair order; `self_enabled` says which are checked.
+    self_pairs: Vec<ObjectPair>,
+    self_enabled: Vec<bool>,
+    scene_pairs: Vec<ObjectPair>,
+    /// Pairs checked by the queries: enabled self pairs, then scene pairs.
+    active: Vec<ObjectPair>,
+    /// Links with at least one collision object, in link order.
+    pub links_with_geometry: Vec<usize>,
+    /// Names of the scene obstacles.
+    pub obstacle_names: Vec<String>,
+    pub mesh_mode: MeshMode,
+    /// Things worth telling the user (flat meshes kept as triangles).
+    pub notes: Vec<String>,
+}
+
+/// One thread's buffers for queries.
+#[derive(Debug, Clone)]
+pub struct CollisionData {
+    tree: TreeData,
+    world_from_shape: Vec<Pose>,
+    /// (lower bound on the distance, index into `active`), reused per query.
+    candidates: Vec<(f64, u32)>,
+}
+
+/// The distance between two objects at one configuration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Proximity {
+    pub a: Owner,
+    pub b: Owner,
+    /// Geometry index within each owner (the n-th `<collision>` of a link).
+    pub geometry_a: usize,
+    pub geometry_b: usize,
+    /// Signed distance, m: the gap when apart, minus the penetration depth
+    /// when overlapping.
+    pub distance: f64,
+    /// Witness points on each object, world frame, m (the deepest points
+    /// when overlapping).
+    pub point_a: Vector3<f64>,
+    pub point_b: Vector3<f64>,
+}
+
+impl Proximity {
+    pub fn in_collision(&self) -> bool {
+        self.distance <= 0.0
+    }
+}
+
+/// Which pairs a query looks at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Pairs {
+    /// Robot links against each other (the enabled pairs only).
+    SelfOnly,
+    /// Robot links against scene obstacles.
+    SceneOnly,
+    /// Both.
+    All,
+}
+
+impl CollisionModel {
+    /// Builds the shapes of every link's `<collision>` elements (meshes
+    /// loaded once, in parallel) and of the scene's obstacles. Every pair of
+    /// distinct links is enabled until [`CollisionModel::disable`] is given
+    /// a matrix.
+    pub fn new(
+        model: &Model,
+        scene: Option<&scene::Scene>,
+        options: &CollisionOptions,
+    ) -> Result<Self, CollisionError> {
+        let mesh_paths: Vec<&std::path::Path> = model
+            .links
+            .iter()
+            .flat_map(|l| &l.collisions)
+            .filter_map(|g| match &g.shape {
+                Shape::Mesh {
+                    resolution: MeshResolution::Found(p),
+                    ..
+                } => Some(p.as_path()),
+                _ => None,
+            })
+            .chain(scene.into_iter().flat_map(|s| {
+                s.obstacles.iter().filter_map(|o| match &o.primitive {
+                    Primitive::Mesh { path, .. } => Some(path.as_path()),
+                    _ => None,
+                })
+            }))
+            .collect();
+        let cache = MeshCache::load(mesh_paths);
+        let mut objects = Vec::new();
+        let mut notes = Vec::new();
+        for (l, link) in model.links.iter().enumerate() {
+            let Some((body, body_from_link)) = model.link_in_body[l] else {
+                continue;
+            };
+            for (index, g) in link.collisions.iter().enumerate() {
+                let primitive = match &g.shape {
+                    Shape::Box(size) => Primitive::Box(*size),
+                    Shape::Sphere { radius } => Primitive::Sphere(*radius),
+                    Shape::Cylinder { radius, length } => Primitive::Cylinder {
+                        radius: *radius,
+                        length: *length,
+                    },
+                    Shape::Capsule { radius, length } => Primitive::Capsule {
+                        radius: *radius,
+                        length: *length,
+                    },
+                    Shape::Mesh {
+                        filename,
+                        scale,
+                        resolution,
+                    } => match resolution {
+                        MeshResolution::Found(path) => Primitive::Mesh {
+                            path: path.clone(),
+                            scale: *scale,
+                        },
+                        other @ (MeshResolution::NotFound(_)
+                        | MeshResolution::UnresolvedPackage(_)
+                        | MeshResolution::UnsupportedUri(_)) => {
+                            return Err(CollisionError::MeshNotFound {
+                                link: link.name.clone(),
+                                index,
+                                uri: filename.clone(),
+                                why: match other {
+                                    MeshResolution::NotFound(p) => {
+                                        format!("resolves to {}, which does not exist", p.display())
+                                    }
+                                    MeshResolution::UnresolvedPackage(name) => format!(
+                                        "names package '{name}', which was not found (give --package-path)"
+                                    ),
+                                    _ => "uses a URI scheme that is not read".to_string(),
+                                },
+                            });
+                        }
+                    },
+                };
+                let built = shapes::build(&primitive, options.meshes, &cache).map_err(|error| {
+                    CollisionError::Geometry {
+                        link: link.name.clone(),
+                        index,
+                        error,
+                    }
+                })?;
+                if built.flat_mesh_kept {
+                    notes.push(format!(
+                        "link '{}', <collision> {index}: the mesh is flat (no volume), kept as triangles instead of a convex hull",
+                        link.name
+                    ));
+                }
+                let body_from_shape = shapes::pose(&(body_from_link * g.link_from_geometry))
+                    * built.geometry_from_shape;
+                objects.push(Object {
+                    owner: Owner::Link(l),
+                    geometry: index,
+                    body: Some(body),
+                    body_from_shape,
+                    bound: bound_of(&built.shape),
+                    shape: built.shape,
+                });
+            }
+        }
+        let links_with_geometry: Vec<usize> = {
+            let mut v: Vec<usize> = objects
+                .iter()
+                .filter_map(|o| match o.owner {
+                    Owner::Link(l) => Some(l),
+                    Owner::Obstacle(_) => None,
+                })
+                .collect();
+            v.dedup();
+            v
+        };
+        let robot_objects = objects.len();
+        // Link pair (i, j), i < j positions in links_with_geometry, has index
+        // i * n - i * (i + 1) / 2 + (j - i - 1): link_pairs()'s order.
+        let n = links_with_geometry.len();
+        let position = |o: &Object| match o.owner {
+            Owner::Link(l) => links_with_geometry.binary_search(&l).unwrap_or(0),
+            Owner::Obstacle(_) => 0,
+        };
+        let mut self_pairs = Vec::new();
+        for a in 0..robot_objects {
+            for b in a + 1..robot_objects {
+                let (i, j) = (position(&objects[a]), position(&objects[b]));
+                if i != j {
+                    let (i, j) = (i.min(j), i.max(j));
+                    self_pairs.push(ObjectPair {
+                        a: a as u32,
+                        b: b as u32,
+                        link_pair: (i * n - i * (i + 1) / 2 + (j - i - 1)) as u32,
+                    });
+                }
+            }
+        }
+        let mut obstacle_names = Vec::new();
+        let mut scene_pairs = Vec::new();
+        if let Some(scene) = scene {
+            for (i, obstacle) in scene.obstacles.iter().enumerate() {
+                let built = shapes::build(&obstacle.primitive, options.meshes, &cache).map_err(
+                    |error| CollisionError::Obstacle {
+                        name: obstacle.name.clone(),
+                        error,
+                    },
+                )?;
+                let mut ignored = Vec::new();
+                for name in &obstacle.ignore_links {
+                    match model.link_index(name) {
+                        Some(l) => ignored.push(l),
+                        None => {
+                            return Err(CollisionError::UnknownIgnoredLink {
+                                obstacle: obstacle.name.clone(),
+                                link: name.clone(),
+                            });
+                        }
+                    }
+                }
+                let index = objects.len() as u32;
+                objects.push(Object {
+                    owner: Owner::Obstacle(i),
+                    geometry: 0,
+                    body: None,
+                    body_from_shape: shapes::pose(&obstacle.world_from_obstacle)
+                        * built.geometry_from_shape,
+                    bound: bound_of(&built.shape),
+                    shape: built.shape,
+                });
+                for (a, o) in objects[..robot_objects].iter().enumerate() {
+                    if matches!(o.owner, Owner::Link(l) if !ignored.contains(&l)) {
+                        scene_pairs.push(ObjectPair {
+                            a: a as u32,
+                            b: index,
+                            link_pair: 0,
+                        });
+                    }
+                }
+                obstacle_names.push(obstacle.name.clone());
+            }
+        }
+        let mut cm = Self {
+            objects,
+            self_enabled: vec![true; self_pairs.len()],
+            self_pairs,
+            scene_pairs,
+            active: Vec::new(),
+            links_with_geometry,
+            obstacle_names,
+            mesh_mode: options.meshes,
+            notes,
+        };
+        cm.rebuild_active();
+        Ok(cm)
+    }
+
+    fn rebuild_active(&mut self) {
+        self.active = self
+            .self_pairs
+            .iter()
+            .zip(&self.self_enabled)
+            .filter(|(_, e)| **e)
+            .map(|(p, _)| *p)
+            .chain(self.scene_pairs.iter().copied())
+            .collect();
+    }
+
+    /// Stops checking the given link pairs against each other (any order
+    /// within a pair); all other pairs of links are checked.
+    pub fn disable(&mut self, link_pairs: &[(usize, usize)]) {
+        let key = |a: usize, b: usize| (a.min(b), a.max(b));
+        let disabled: std::collections::HashSet<(usize, usize)> =
+            link_pairs.iter().map(|&(a, b)| key(a, b)).collect();
+        for (p, enabled) in self.self_pairs.iter().zip(self.self_enabled.iter_mut()) {
+            let (Owner::Link(a), Owner::Link(b)) = (
+                self.objects[p.a as usize].owner,
+                self.objects[p.b as usize].owner,
+            ) else {
+                continue;
+            };
+            *enabled = !disabled.contains(&key(a, b));
+        }
+        self.rebuild_active();
+    }
+
+    /// Every pair of distinct links that both have geometry, `(a, b)` with
+    /// `a < b` in link order.
+    pub fn link_pairs(&self) -> Vec<(usize, usize)> {
+        let links = &self.links_with_geometry;
+        let mut out = Vec::new();
+        for (i, &a) in links.iter().enumerate() {
+            for &b in &links[i + 1..] {
+                out.push((a.min(b), a.max(b)));
+            }
+        }
+        out
+    }
+
+    /// Number of object pairs the queries check for `pairs`.
+    pub fn pair_count(&self, pairs: Pairs) -> usize {
+        let scene = self.scene_pairs.len();
+        match pairs {
+            Pairs::All => self.active.len(),
+            Pairs::SceneOnly => scene,
+            Pairs::SelfOnly => self.active.len() - scene,
+        }
+    }
+
+    /// Places every object for the model coordinates `q` (length `model.nq()`).
+    pub fn update(&self, model: &Model, data: &mut CollisionData, q: &[f64]) {
+        forward_kinematics(model, &mut data.tree, q);
+        for (o, pose) in self.objects.iter().zip(data.world_from_shape.iter_mut()) {
+            if let Some(b) = o.body {
+                *pose = shapes::pose(&data.tree.world_from_body[b]) * o.body_from_shape;
+            }
+        }
+    }
+
+    fn range(&self, pairs: Pairs) -> std::ops::Range<usize> {
+        let self_count = self.active.len() - self.scene_pairs.len();
+        match pairs {
+            Pairs::All => 0..self.active.len(),
+            Pairs::SelfOnly => 0..self_count,
+            Pairs::SceneOnly => self_count..self.active.len(),
+        }
+    }
+
+    /// A lower bound on the distance between the objects of a pair.
+    fn lower_bound(&self, data: &CollisionData, p: ObjectPair) -> f64 {
+        let world_bound = |i: u32| {
+            let pose = &data.world_from_shape[i as usize];
+            match self.objects[i as usize].bound {
+                Bound::Sphere { center, radius } => Bound::Sphere {
+                    center: pose.transform_point(center),
+                    radius,
+                },
+                Bound::HalfSpace { normal } => Bound::HalfSpace {
+                    // The plane's point is the pose origin.
+                    normal: pose.rotation * normal,
+                },
+            }
+        };
+        let plane_offset =
+            |i: u32, normal: Vector| data.world_from_shape[i as usize].translation.dot(normal);
+        match (world_bound(p.a), world_bound(p.b)) {
+            (
+                Bound::Sphere {
+                    center: ca,
+                    radius: ra,
+                },
+                Bound::Sphere {
+                    center: cb,
+                    radius: rb,
+                },
+            ) => ca.distance(cb) - ra - rb,
+            (Bound::Sphere { center, radius }, Bound::HalfSpace { normal }) => {
+                center.dot(normal) - plane_offset(p.b, normal) - radius
+            }
+            (Bound::HalfSpace { normal }, Bound::Sphere { center, radius }) => {
+                center.dot(normal) - plane_offset(p.a, normal) - radius
+            }
+            (Bound::HalfSpace { .. }, Bound::HalfSpace { .. }) => f64::NEG_INFINITY,
+        }
+    }
+
+    /// The signed distance of a pair: parry's distance when apart, minus
+    /// the penetration depth when overlapping (where parry can compute it;
+    /// 0 otherwise, e.g. two triangle meshes).
+    fn signed_distance(&self, data: &CollisionData, p: ObjectPair) -> f64 {
+        let (a, b) = (&self.objects[p.a as usize], &self.objects[p.b as usize]);
+        let (pa, pb) = (
+            &data.world_from_shape[p.a as usize],
+            &data.world_from_shape[p.b as usize],
+        );
+        // parry 0.31's cuboid-cuboid distance overestimates the gap of
+        // rotated boxes (1.0 m and 0.5 m boxes 3.087 m apart measured as
+        // 3.189 m): convex pairs go to GJK directly.
+        let distance = match (a.shape.as_support_map(), b.shape.as_support_map()) {
+            (Some(sa), Some(sb)) => Ok(query::details::distance_support_map_support_map(
+                &pa.inv_mul(pb),
+                sa,
+                sb,
+            )),
+            _ => query::distance(pa, &*a.shape, pb, &*b.shape).map(|d| d.distance),
+        };
+        match distance {
+            Ok(d) if d > 0.0 => d,
+            // Touching or overlapping: ask for the depth.
+            Ok(_) => match query::contact(pa, &*a.shape, pb, &*b.shape, 0.0) {
+                Ok(Some(c)) => c.dist.min(0.0),
+                _ => 0.0,
+            },
+            // Every pair of our shape kinds is supported by parry's distance;
+            // should one not be, the pair is reported as touching rather than
+            // silently passing.
+            Err(_) => 0.0,
+        }
+    }
+
+    /// Distance and witness points of one pair, knowing its signed distance.
+    fn proximity(&self, data: &CollisionData, p: ObjectPair, distance: f64) -> Proximity {
+        let (a, b) = (&self.objects[p.a as usize], &self.objects[p.b as usize]);
+        let (pa, pb) = (
+            &data.world_from_shape[p.a as usize],
+            &data.world_from_shape[p.b as usize],
+        );
+        let prediction = distance.max(0.0) * (1.0 + 1e-9) + 1e-12;
+        let points = match query::contact(pa, &*a.shape, pb, &*b.shape, prediction) {
+            Ok(Some(c)) => Some((c.point1, c.point2)),
+            _ => match query::closest_points(pa, &*a.shape, pb, &*b.shape, prediction) {
+                Ok(ClosestPoints::WithinMargin(x, y)) => Some((x, y)),
+                _ => None,
+            },
+        };
+        // Without witness points from parry (two overlapping triangle
+        // meshes), the shape origins stand in.
+        let (xa, xb) = points.unwrap_or((pa.translation, pb.translation));
+        Proximity {
+            a: a.owner,
+            b: b.owner,
+            geometry_a: a.geometry,
+            geometry_b: b.geometry,
+            distance,
+            point_a: shapes::from_vector(xa),
+            point_b: shapes::from_vector(xb),
+        }
+    }
+
+    /// Fills `data.candidates` with the pairs of `pairs` whose lower bound
+    /// is below `limit`, sorted by lower bound.
+    fn candidates(&self, data: &mut CollisionData, pairs: Pairs, limit: f64) {
+        let mut candidates = std::mem::take(&mut data.candidates);
+        candidates.clear();
+        for i in self.range(pairs) {
+            let lb = self.lower_bound(data, self.active[i]);
+            if lb < limit {
+                candidates.push((lb, i as u32));
+            }
+        }
+        candidates.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+        data.candidates = candidates;
+    }
+
+    /// The pair at the smallest signed distance after [`update`], or None
+    /// when there are no pairs to check.
+    ///
+    /// [`update`]: CollisionModel::update
+    pub fn min_distance(&self, data: &mut CollisionData, pairs: Pairs) -> Option<Proximity> {
+        self.candidates(data, pairs, f64::INFINITY);
+        let mut best: Option<(f64, ObjectPair)> = None;
+        for &(lb, i) in &data.candidates {
+            if best.is_some_and(|(d, _)| lb >= d) {
+                break;
+            }
+            let p = self.active[i as usize];
+            let d = self.signed_distance(data, p);
+            if best.is_none_or(|(b, _)| d < b) {
+                best = Some((d, p));
+            }
+        }
+        best.map(|(d, p)| self.proximity(data, p, d))
+    }
+
+    /// Whether any checked pair touches or overlaps after [`update`].
+    ///
+    /// [`update`]: CollisionModel::update
+    pub fn in_collision(&self, data: &mut CollisionData, pairs: Pairs) -> bool {
+        self.candidates(data, pairs, 1e-12);
+        data.candidates.iter().any(|&(_, i)| {
+            let p = self.active[i as usize];
+            let (a, b) = (&self.objects[p.a as usize], &self.objects[p.b as usize]);
+            query::intersection_test(
+                &data.world_from_shape[p.a as usize],
+                &*a.shape,
+                &data.world_from_shape[p.b as usize],
+                &*b.shape,
+            )
+            .map_or(true, |r| r.intersecting)
+        })
+    }
+
+    /// Every pair of owners (link-link or link-obstacle) closer than
+    /// `margin` (m) after [`update`], the closest object pair of each,
+    /// sorted by distance.
+    ///
+    /// [`update`]: CollisionModel::update
+    pub fn within(&self, data: &mut CollisionData, pairs: Pairs, margin: f64) -> Vec<Proximity> {
+        self.candidates(data, pairs, margin);
+        let mut found: Vec<Proximity> = Vec::new();
+        for &(_, i) in &data.candidates {
+            let p = self.active[i as usize];
+            let d = self.signed_distance(data, p);
+            if d >= margin {
+                continue;
+            }
+            let prox = self.proximity(data, p, d);
+            match found.iter_mut().find(|f| f.a == prox.a && f.b == prox.b) {
+                Some(f) if f.distance > d => *f = prox,
+                Some(_) => {}
+                None => found.push(prox),
+            }
+        }
+        found.sort_by(|x, y| x.distance.total_cmp(&y.distance));
+        found
+    }
+
+    /// For each enabled-or-not self pair of links (in [`link_pairs`] order),
+    /// whether it touches or overlaps after [`update`]; bounds prune first.
+    ///
+    /// [`link_pairs`]: CollisionModel::link_pairs
+    /// [`update`]: CollisionModel::update
+    pub fn colliding_link_pairs(&self, data: &CollisionData, out: &mut [bool]) {
+        out.fill(false);
+        for &p in &self.self_pairs {
+            let pair_index = p.link_pair as usize;
+            if out[pair_index] || self.lower_bound(data, p) > 0.0 {
+                continue;
+            }
+            let (a, b) = (&self.objects[p.a as usize], &self.objects[p.b as usize]);
+            out[pair_index] = query::intersection_test(
+                &data.world_from_shape[p.a as usize],
+                &*a.shape,
+                &data.world_from_shape[p.b as usize],
+                &*b.shape,
+            )
+            .map_or(true, |r| r.intersecting);
+        }
+    }
+
+    /// The display name of an owner.
+    pub fn owner_name<'a>(&'a self, model: &'a Model, owner: Owner) -> &'a str {
+        match owner {
+            Owner::Link(l) => &model.links[l].name,
+            Owner::Obstacle(o) => &self.obstacle_names[o],
+        }
+    }
+}
+
+impl CollisionData {
+    pub fn new(model: &Model, cm: &CollisionModel) -> Self {
+        Self {
+            tree: TreeData::new(model),
+            world_from_shape: cm.objects.iter().map(|o| o.body_from_shape).collect(),
+            candidates: Vec::with_capacity(cm.active.len()),
+        }
+    }
+}
+
+fn bound_of(shape: &SharedShape) -> Bound {
+    if let Some(h) = shape.as_halfspace() {
+        return Bound::HalfSpace { normal: h.normal };
+    }
+    let s = shape.compute_local_bounding_sphere();
+    Bound::Sphere {
+        center: s.center,
+        radius: s.radius,
+    }
+}

@@ -1,0 +1,225 @@
+//! The one boundary between the robot math (nalgebra, `f64`) and parry's
+//! glam types: every conversion happens here, and here only geometry
+//! descriptions become parry shapes.
+//!
+//! URDF cylinders (and capsules) lie along z of their frame, parry's along
+//! y: the shape frame gets a quarter turn about x. Meshes become their
+//! convex hull unless triangle meshes are asked for.
+
+use nalgebra::{UnitQuaternion, Vector3};
+use parry3d_f64::math::{Pose, Rotation, Vector};
+use parry3d_f64::shape::{SharedShape, TriMeshFlags};
+
+use crate::mesh::{MeshCache, TriMesh};
+use crate::model::Transform;
+
+/// How meshes are modelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MeshMode {
+    /// The convex hull of the mesh's vertices: fast, and never smaller than
+    /// the mesh.
+    #[default]
+    ConvexHull,
+    /// The triangles as given: exact distances, slower, and penetration
+    /// depths only where parry supports them.
+    TriangleMesh,
+}
+
+/// A geometry, with sizes in metres, in its own frame.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Primitive {
+    /// Full edge lengths.
+    Box(Vector3<f64>),
+    Sphere(f64),
+    /// Along z.
+    Cylinder {
+        radius: f64,
+        length: f64,
+    },
+    /// Along z; `length` of the cylindrical part.
+    Capsule {
+        radius: f64,
+        length: f64,
+    },
+    Mesh {
+        path: std::path::PathBuf,
+        scale: Vector3<f64>,
+    },
+    /// The solid side of the plane through the frame origin: points `p`
+    /// with `p · normal <= 0`, `normal` the outward unit normal.
+    HalfSpace(Vector3<f64>),
+}
+
+/// Why a geometry could not become a shape.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ShapeError {
+    #[error("{0}")]
+    Invalid(String),
+    #[error("mesh {path}: {error}")]
+    Mesh { path: String, error: String },
+}
+
+pub fn vector(v: &Vector3<f64>) -> Vector {
+    Vector::new(v.x, v.y, v.z)
+}
+
+pub fn from_vector(v: Vector) -> Vector3<f64> {
+    Vector3::new(v.x, v.y, v.z)
+}
+
+pub fn pose(t: &Transform) -> Pose {
+    let q = UnitQuaternion::from_rotation_matrix(&t.rotation);
+    Pose::from_parts(
+        vector(&t.translation.vector),
+        Rotation::from_xyzw(q.i, q.j, q.k, q.w),
+    )
+}
+
+/// The quarter turn about x taking parry's y axis to URDF's z axis.
+fn y_to_z() -> Pose {
+    Pose::from_rotation(Rotation::from_rotation_x(std::f64::consts::FRAC_PI_2))
+}
+
+/// A parry shape and its pose in the geometry frame.
+pub struct Built {
+    pub shape: SharedShape,
+    pub geometry_from_shape: Pose,
+    /// True when a mesh asked to be a hull was kept as triangles because
+    /// its vertices span no volume.
+    pub flat_mesh_kept: bool,
+}
+
+fn positive(what: &str, v: f64) -> Result<f64, ShapeError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(ShapeError::Invalid(format!(
+            "{what} must be a positive number, not {v}"
+        )))
+    }
+}
+
+/// Builds the parry shape of `primitive`, loading meshes through `cache`
+/// (or from disk when the cache does not hold them).
+pub fn build(
+    primitive: &Primitive,
+    mode: MeshMode,
+    cache: &MeshCache,
+) -> Result<Built, ShapeError> {
+    let plain = |shape| Built {
+        shape,
+        geometry_from_shape: Pose::identity(),
+        flat_mesh_kept: false,
+    };
+    Ok(match primitive {
+        Primitive::Box(size) => {
+            for (axis, v) in ["x", "y", "z"].iter().zip(size.iter()) {
+                positive(&format!("box size along {axis}"), *v)?;
+            }
+            plain(SharedShape::cuboid(
+                size.x / 2.0,
+                size.y / 2.0,
+                size.z / 2.0,
+            ))
+        }
+        Primitive::Sphere(r) => plain(SharedShape::ball(positive("sphere radius", *r)?)),
+        Primitive::Cylinder { radius, length } => Built {
+            shape: SharedShape::cylinder(
+                positive("cylinder length", *length)? / 2.0,
+                positive("cylinder radius", *radius)?,
+            ),
+            geometry_from_shape: y_to_z(),
+            flat_mesh_kept: false,
+        },
+        Primitive::Capsule { radius, length } => {
+            let radius = positive("capsule radius", *radius)?;
+            if !(length.is_finite() && *length >= 0.0) {
+                return Err(ShapeError::Invalid(format!(
+                    "capsule length must be a number >= 0, not {length}"
+                )));
+            }
+            plain(SharedShape::capsule_z(length / 2.0, radius))
+        }
+        Primitive::HalfSpace(normal) => {
+            let n = normal.norm();
+            if !(n.is_finite() && n > 1e-12) {
+                return Err(ShapeError::Invalid(
+                    "half-space normal must be a nonzero vector".into(),
+                ));
+            }
+            plain(SharedShape::halfspace(vector(&(normal / n))))
+        }
+        Primitive::Mesh { path, scale } => {
+            if !scale.iter().all(|s| s.is_finite() && *s != 0.0) {
+                return Err(ShapeError::Invalid(format!(
+                    "mesh scale must be three nonzero numbers, not {} {} {}",
+                    scale.x, scale.y, scale.z
+                )));
+            }
+            let mesh_error = |error: String| ShapeError::Mesh {
+                path: path.display().to_string(),
+                error,
+            };
+            let loaded;
+            let mesh: &TriMesh = match cache.get(path) {
+                Some(Ok(m)) => m,
+                Some(Err(e)) => return Err(mesh_error(e.to_string())),
+                None => {
+                    loaded = TriMesh::load(path).map_err(|e| mesh_error(e.to_string()))?;
+                    &loaded
+                }
+            };
+            mesh_shape(mesh, scale, mode).map_err(mesh_error)?
+        }
+    })
+}
+
+/// The mesh's distinct vertices, scaled, in parry's types.
+fn scaled_vertices(mesh: &TriMesh, scale: &Vector3<f64>) -> (Vec<Vector>, Vec<u32>) {
+    let mut seen = std::collections::HashMap::with_capacity(mesh.vertices.len());
+    let mut points = Vec::new();
+    let ids = mesh
+        .vertices
+        .iter()
+        .map(|v| {
+            let key = [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
+            *seen.entry(key).or_insert_with(|| {
+                points.push(vector(&v.component_mul(scale)));
+                (points.len() - 1) as u32
+            })
+        })
+        .collect();
+    (points, ids)
+}
+
+fn mesh_shape(mesh: &TriMesh, scale: &Vector3<f64>, mode: MeshMode) -> Result<Built, String> {
+    let (points, ids) = scaled_vertices(mesh, scale);
+    let triangles = || -> Result<SharedShape, String> {
+        // A negative scale mirrors the mesh: flip the winding back.
+        let mirrored = scale.x * scale.y * scale.z < 0.0;
+        let indices: Vec<[u32; 3]> = mesh
+            .triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| ids[i as usize]);
+                if mirrored { [a, c, b] } else { [a, b, c] }
+            })
+            .filter(|[a, b, c]| a != b && b != c && a != c)
+            .collect();
+        SharedShape::trimesh_with_flags(points.clone(), indices, TriMeshFlags::empty())
+            .map_err(|e| format!("not a usable triangle mesh: {e}"))
+    };
+    let built = |shape, flat| Built {
+        shape,
+        geometry_from_shape: Pose::identity(),
+        flat_mesh_kept: flat,
+    };
+    match mode {
+        MeshMode::TriangleMesh => Ok(built(triangles()?, false)),
+        MeshMode::ConvexHull => match SharedShape::convex_hull(&points) {
+            Some(hull) => Ok(built(hull, false)),
+            // Coplanar or collinear vertices have no 3-D hull.
+            None => Ok(built(triangles()?, true)),
+        },
+    }
+}

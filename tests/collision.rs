@@ -1,0 +1,468 @@
+//! The collision model: distances against closed forms, meshes against
+//! primitives, the disabled-pair matrix, the shared robots at their zero
+//! configuration, scene-file errors.
+
+use std::path::{Path, PathBuf};
+
+use urdf_tool::collision::acm::{self, Reason};
+use urdf_tool::collision::scene::Scene;
+use urdf_tool::collision::{
+    CollisionData, CollisionModel, CollisionOptions, MeshMode, Owner, Pairs,
+};
+use urdf_tool::model::Model;
+use urdf_tool::source::Source;
+
+use crate::common;
+
+/// A robot with one link `probe` moved along x by a prismatic joint, the
+/// probe's geometry given as URDF `<geometry>` content.
+fn probe_robot(dir: &Path, geometry: &str, origin: &str) -> PathBuf {
+    let path = dir.join("probe.urdf");
+    std::fs::write(
+        &path,
+        format!(
+            r#"<robot name="probe">
+  <link name="base"/>
+  <link name="probe">
+    <collision><origin {origin}/><geometry>{geometry}</geometry></collision>
+  </link>
+  <joint name="slide" type="prismatic">
+    <parent link="base"/><child link="probe"/>
+    <axis xyz="1 0 0"/><limit lower="-10" upper="10" effort="1" velocity="1"/>
+  </joint>
+</robot>"#
+        ),
+    )
+    .unwrap();
+    path
+}
+
+fn scene(dir: &Path, yaml: &str) -> Scene {
+    let path = dir.join("scene.yaml");
+    std::fs::write(&path, yaml).unwrap();
+    Scene::load(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Signed distance between the probe at slide = x and the scene's one obstacle.
+fn distances(model: &Model, scene: &Scene, mode: MeshMode, xs: &[f64]) -> Vec<f64> {
+    let cm = CollisionModel::new(model, Some(scene), &CollisionOptions { meshes: mode }).unwrap();
+    let mut data = CollisionData::new(model, &cm);
+    xs.iter()
+        .map(|&x| {
+            cm.update(model, &mut data, &[x]);
+            let p = cm.min_distance(&mut data, Pairs::SceneOnly).unwrap();
+            assert_eq!(p.a, Owner::Link(model.link_index("probe").unwrap()));
+            assert_eq!(p.b, Owner::Obstacle(0));
+            // Witness points are as far apart as the distance when apart.
+            if p.distance > 1e-9 {
+                assert!(
+                    ((p.point_a - p.point_b).norm() - p.distance).abs() < 1e-6,
+                    "{mode:?} x={x}: {p:?}"
+                );
+            }
+            p.distance
+        })
+        .collect()
+}
+
+fn check(name: &str, got: &[f64], expected: &[f64], tolerance: f64) {
+    for (g, e) in got.iter().zip(expected) {
+        assert!((g - e).abs() <= tolerance, "{name}: {g} vs closed form {e}");
+    }
+}
+
+#[test]
+fn primitive_distances_match_closed_forms() {
+    let dir = tempfile::tempdir().unwrap();
+    let xs = [-3.0, -1.0, 0.5, 1.0, 1.4, 2.0];
+    // Sphere r=0.5 against sphere r=0.25 at x=2: |x-2| - 0.75.
+    let (_, model) = common::load(&probe_robot(
+        dir.path(),
+        r#"<sphere radius="0.5"/>"#,
+        r#"xyz="0 0 0""#,
+    ));
+    let s = scene(
+        dir.path(),
+        "obstacles:\n  - name: ball\n    sphere: {radius: 0.25}\n    pose: {xyz: [2, 0, 0]}\n",
+    );
+    let expected: Vec<f64> = xs.iter().map(|x| (x - 2.0f64).abs() - 0.75).collect();
+    check(
+        "sphere-sphere",
+        &distances(&model, &s, MeshMode::ConvexHull, &xs),
+        &expected,
+        1e-9,
+    );
+
+    // Sphere r=0.5 against an axis-aligned box 1 x 2 x 2 at x=2, offset in y
+    // by 1.5 so the closest feature is an edge for small x.
+    let s = scene(
+        dir.path(),
+        "obstacles:\n  - name: crate\n    box: {size: [1, 2, 2]}\n    pose: {xyz: [2, 1.5, 0]}\n",
+    );
+    let expected: Vec<f64> = xs
+        .iter()
+        .map(|&x| {
+            let dx = ((x - 2.0f64).abs() - 0.5).max(0.0);
+            let dy = (1.5f64 - 1.0).max(0.0);
+            (dx * dx + dy * dy).sqrt() - 0.5
+        })
+        .collect();
+    check(
+        "sphere-box",
+        &distances(&model, &s, MeshMode::ConvexHull, &xs),
+        &expected,
+        1e-7,
+    );
+
+    // A URDF cylinder lies along z: radius 0.2, length 1 at x=2. A sphere
+    // beside it (z = 0) sees the curved side; one above it the end cap.
+    let s = scene(
+        dir.path(),
+        "obstacles:\n  - name: post\n    cylinder: {radius: 0.2, length: 1.0}\n    pose: {xyz: [2, 0, 0]}\n",
+    );
+    let expected: Vec<f64> = xs.iter().map(|x| (x - 2.0f64).abs() - 0.2 - 0.5).collect();
+    check(
+        "sphere-cylinder side",
+        &distances(&model, &s, MeshMode::ConvexHull, &xs[..3]),
+        &expected[..3],
+        1e-7,
+    );
+    let (_, above) = common::load(&probe_robot(
+        dir.path(),
+        r#"<sphere radius="0.1"/>"#,
+        r#"xyz="2 0 1.5""#,
+    ));
+    // Probe centre at (2 + x, 0, 1.5): the cap at z = 0.5 when |x| <= 0.2.
+    let near = [-0.15, 0.0, 0.1];
+    check(
+        "sphere-cylinder cap",
+        &distances(&above, &s, MeshMode::ConvexHull, &near),
+        &[0.9, 0.9, 0.9],
+        1e-7,
+    );
+
+    // Box probe 0.4 x 0.4 x 0.4 against the box obstacle: face to face.
+    let (_, cube) = common::load(&probe_robot(
+        dir.path(),
+        r#"<box size="0.4 0.4 0.4"/>"#,
+        r#"xyz="0 0 0""#,
+    ));
+    let s = scene(
+        dir.path(),
+        "obstacles:\n  - name: crate\n    box: {size: [1, 2, 2]}\n    pose: {xyz: [2, 0, 0]}\n",
+    );
+    let xs_far = [-3.0, 0.0, 1.0];
+    let expected: Vec<f64> = xs_far.iter().map(|x| 2.0 - x - 0.5 - 0.2).collect();
+    check(
+        "box-box",
+        &distances(&cube, &s, MeshMode::ConvexHull, &xs_far),
+        &expected,
+        1e-7,
+    );
+    // Overlapping by 0.1 along x: penetration depth 0.1.
+    check(
+        "box-box penetration",
+        &distances(&cube, &s, MeshMode::ConvexHull, &[1.4]),
+        &[-0.1],
+        1e-7,
+    );
+}
+
+/// A cube mesh (STL) of edge 1 m, centred on its frame.
+fn cube_stl(path: &Path) {
+    let quads = [
+        [[0., 0., 0.], [0., 1., 0.], [1., 1., 0.], [1., 0., 0.]],
+        [[0., 0., 1.], [1., 0., 1.], [1., 1., 1.], [0., 1., 1.]],
+        [[0., 0., 0.], [1., 0., 0.], [1., 0., 1.], [0., 0., 1.]],
+        [[0., 1., 0.], [0., 1., 1.], [1., 1., 1.], [1., 1., 0.]],
+        [[0., 0., 0.], [0., 0., 1.], [0., 1., 1.], [0., 1., 0.]],
+        [[1., 0., 0.], [1., 1., 0.], [1., 1., 1.], [1., 0., 1.]],
+    ];
+    let mut s = String::from("solid cube\n");
+    for q in quads {
+        for t in [[q[0], q[1], q[2]], [q[0], q[2], q[3]]] {
+            s.push_str("facet normal 0 0 0\nouter loop\n");
+            for v in t {
+                s.push_str(&format!(
+                    "vertex {} {} {}\n",
+                    v[0] - 0.5,
+                    v[1] - 0.5,
+                    v[2] - 0.5
+                ));
+            }
+            s.push_str("endloop\nendfacet\n");
+        }
+    }
+    s.push_str("endsolid cube\n");
+    std::fs::write(path, s).unwrap();
+}
+
+#[test]
+fn mesh_cube_matches_a_box() {
+    let dir = tempfile::tempdir().unwrap();
+    cube_stl(&dir.path().join("cube.stl"));
+    // The mesh scaled to 0.4 x 0.4 x 0.4 behaves as the 0.4 box.
+    let (_, model) = common::load(&probe_robot(
+        dir.path(),
+        r#"<mesh filename="cube.stl" scale="0.4 0.4 0.4"/>"#,
+        r#"xyz="0 0 0""#,
+    ));
+    let s = scene(
+        dir.path(),
+        "obstacles:\n  - name: crate\n    box: {size: [1, 2, 2]}\n    pose: {xyz: [2, 0, 0], rpy: [0, 0, 0.3]}\n",
+    );
+    let (_, reference) = common::load(&probe_robot(
+        dir.path(),
+        r#"<box size="0.4 0.4 0.4"/>"#,
+        r#"xyz="0 0 0""#,
+    ));
+    let xs = [-2.0, 0.0, 0.5, 0.9];
+    let expected = distances(&reference, &s, MeshMode::ConvexHull, &xs);
+    // Closed form at x = -2: the crate's corner (2, 0) + R(0.3) (-0.5, 1)
+    // against the probe's edge at (-1.8, 0.2). parry's own cuboid-cuboid
+    // distance gets this wrong (3.189 m); the model must not.
+    let (s3, c3) = 0.3f64.sin_cos();
+    let corner = (2.0 - 0.5 * c3 - s3, -0.5 * s3 + c3);
+    let closed = ((corner.0 + 1.8f64).powi(2) + (corner.1 - 0.2f64).powi(2)).sqrt();
+    check("rotated boxes", &expected[..1], &[closed], 1e-9);
+    for mode in [MeshMode::ConvexHull, MeshMode::TriangleMesh] {
+        check(
+            &format!("mesh cube ({mode:?})"),
+            &distances(&model, &s, mode, &xs),
+            &expected,
+            1e-7,
+        );
+    }
+    // A mesh obstacle in the scene, relative to the scene file.
+    let s = scene(
+        dir.path(),
+        "obstacles:\n  - name: part\n    mesh: {file: cube.stl, scale: [1, 2, 2]}\n    pose: {xyz: [2, 0, 0], rpy: [0, 0, 0.3]}\n",
+    );
+    check(
+        "mesh obstacle",
+        &distances(&reference, &s, MeshMode::ConvexHull, &xs),
+        &expected,
+        1e-7,
+    );
+}
+
+fn shared_collision_model(name: &str) -> Option<(Model, CollisionModel)> {
+    let (urdf, _) = common::shared_robot(name)?;
+    let (_, model) = common::load(&urdf);
+    let cm = CollisionModel::new(&model, None, &CollisionOptions::default())
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    Some((model, cm))
+}
+
+#[test]
+fn disabled_pairs_of_panda_and_ur5e_include_every_adjacent_pair() {
+    for name in ["panda", "ur5e"] {
+        let Some((model, cm)) = shared_collision_model(name) else {
+            return;
+        };
+        let matrix = acm::compute(&model, &cm, 1000, 1);
+        let disabled = matrix.link_pairs(&model);
+        let is_disabled =
+            |a: usize, b: usize| disabled.contains(&(a, b)) || disabled.contains(&(b, a));
+        let has_geometry = |l: usize| cm.links_with_geometry.contains(&l);
+        let mut adjacent = 0;
+        for j in &model.joints {
+            // Walk up past links without geometry to the nearest one with some.
+            let mut parent = j.parent_link;
+            while !has_geometry(parent) {
+                match model.parent_joint[parent] {
+                    Some(pj) => parent = model.joints[pj].parent_link,
+                    None => break,
+                }
+            }
+            if has_geometry(parent) && has_geometry(j.child_link) {
+                adjacent += 1;
+                assert!(
+                    is_disabled(parent, j.child_link),
+                    "{name}: adjacent {} - {} is checked",
+                    model.links[parent].name,
+                    model.links[j.child_link].name
+                );
+            }
+        }
+        assert!(adjacent >= 6, "{name}: {adjacent} adjacent pairs");
+        let counts = |r: Reason| matrix.disabled.iter().filter(|p| p.reason == r).count();
+        eprintln!(
+            "{name}: {} link pairs, {} disabled ({} adjacent, {} never, {} always) from {} samples",
+            cm.link_pairs().len(),
+            matrix.disabled.len(),
+            counts(Reason::Adjacent),
+            counts(Reason::Never),
+            counts(Reason::Always),
+            matrix.samples
+        );
+        // Round trip through JSON.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("acm.json");
+        std::fs::write(&path, matrix.to_json()).unwrap();
+        assert_eq!(acm::Acm::load(&path, &model).unwrap(), matrix);
+    }
+}
+
+/// Link pairs in contact (signed distance <= 0) at q = 0, as "a-b" names.
+fn contacts_at_zero(name: &str, mode: MeshMode) -> Option<Vec<String>> {
+    let (urdf, _) = common::shared_robot(name)?;
+    let (_, model) = common::load(&urdf);
+    let mut cm = CollisionModel::new(&model, None, &CollisionOptions { meshes: mode }).unwrap();
+    let hull = CollisionModel::new(&model, None, &CollisionOptions::default()).unwrap();
+    let matrix = acm::compute(&model, &hull, 2000, 1);
+    cm.disable(&matrix.link_pairs(&model));
+    let mut data = CollisionData::new(&model, &cm);
+    cm.update(&model, &mut data, &vec![0.0; model.nq()]);
+    let touching = cm.within(&mut data, Pairs::SelfOnly, 0.0);
+    assert_eq!(
+        cm.in_collision(&mut data, Pairs::SelfOnly),
+        !touching.is_empty(),
+        "{name}"
+    );
+    let min = cm.min_distance(&mut data, Pairs::SelfOnly).unwrap();
+    let names: Vec<String> = touching
+        .iter()
+        .map(|p| {
+            format!(
+                "{}-{}",
+                cm.owner_name(&model, p.a),
+                cm.owner_name(&model, p.b)
+            )
+        })
+        .collect();
+    eprintln!(
+        "{name} ({mode:?}): {} object pairs checked; minimum {:.5} m ({}-{}); in contact: {:?}",
+        cm.pair_count(Pairs::SelfOnly),
+        min.distance,
+        cm.owner_name(&model, min.a),
+        cm.owner_name(&model, min.b),
+        touching
+            .iter()
+            .map(|p| format!(
+                "{}-{} {:.5} m",
+                cm.owner_name(&model, p.a),
+                cm.owner_name(&model, p.b),
+                p.distance
+            ))
+            .collect::<Vec<_>>()
+    );
+    Some(names)
+}
+
+/// The zero configuration is collision-free except where the URDF's own
+/// geometry overlaps there, confirmed with the exact triangle meshes:
+/// - panda: q = 0 puts joint 4 outside its limits [-3.07, -0.07] with the
+///   wrist (joint 6 = 0) folded back, so the hand and link 7 sit inside
+///   link 5; closed fingers (q = 0) overlap by 0.04 mm, as the fingertip
+///   boxes are written (y = 7.58 mm, half-width 7.6 mm).
+/// - tiago: with the torso fully down the arm's first link dips into the
+///   coarse 0.23 x 0.23 x 0.55 m box of `torso_fixed_column_link`.
+///
+/// Convex hulls add one contact on tiago (torso_lift_link-arm_2_link), 4 mm
+/// apart with the real meshes.
+#[test]
+fn zero_configuration_of_the_shared_robots() {
+    let expected: &[(&str, &[&str], &[&str])] = &[
+        ("ur5", &[], &[]),
+        ("ur5e", &[], &[]),
+        (
+            "panda",
+            &[
+                "panda_link5-panda_hand",
+                "panda_link5-panda_link7",
+                "panda_leftfinger-panda_rightfinger",
+            ],
+            &[],
+        ),
+        ("xarm7", &[], &[]),
+        (
+            "tiago",
+            &["torso_fixed_column_link-arm_1_link"],
+            &["torso_lift_link-arm_2_link"],
+        ),
+    ];
+    for (name, real, hull_only) in expected {
+        let Some(exact) = contacts_at_zero(name, MeshMode::TriangleMesh) else {
+            return;
+        };
+        let hull = contacts_at_zero(name, MeshMode::ConvexHull).unwrap();
+        let sorted = |v: &[String]| {
+            let mut v = v.to_vec();
+            v.sort();
+            v
+        };
+        let owned = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert_eq!(sorted(&exact), sorted(&owned(real)), "{name}: exact meshes");
+        let mut with_hulls = owned(real);
+        with_hulls.extend(owned(hull_only));
+        assert_eq!(sorted(&hull), sorted(&with_hulls), "{name}: convex hulls");
+    }
+}
+
+#[test]
+fn scene_errors_are_located() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            "unknown.yaml",
+            "obstacles:\n  - name: a\n    cone: {radius: 1}\n",
+            ":3:5:",
+            "unknown field `cone`",
+        ),
+        (
+            "pose.yaml",
+            "obstacles:\n  - name: a\n    sphere: {radius: 1}\n    pose: {xyz: [1, 2]}\n",
+            ":4:",
+            "invalid length 2",
+        ),
+        (
+            "pose.json",
+            "{\"obstacles\": [\n  {\"name\": \"a\", \"sphere\": {\"radius\": 1},\n   \"pose\": {\"rpy\": [0, \"x\", 0]}}]}\n",
+            ":3:",
+            "invalid type",
+        ),
+        (
+            "radius.yaml",
+            "obstacles:\n  - name: a\n    sphere: {radius: -1}\n",
+            ":2:",
+            "sphere radius must be positive",
+        ),
+        (
+            "two.yaml",
+            "obstacles:\n  - name: a\n    sphere: {radius: 1}\n    box: {size: [1, 1, 1]}\n",
+            ":2:",
+            "has 2 shapes",
+        ),
+        (
+            "dup.yaml",
+            "obstacles:\n  - name: wall\n    sphere: {radius: 1}\n  - name: wall\n    sphere: {radius: 1}\n",
+            ":4:11:",
+            "used twice",
+        ),
+        (
+            "mesh.yaml",
+            "obstacles:\n  - name: a\n    mesh: {file: missing.stl}\n",
+            ":3:18:",
+            "does not exist",
+        ),
+    ];
+    for (file, text, at, message) in cases {
+        let path = dir.path().join(file);
+        std::fs::write(&path, text).unwrap();
+        let err = Scene::load(&path).unwrap_err().to_string();
+        let location = format!("{}{at}", path.display());
+        assert!(
+            err.starts_with(&location),
+            "{file}: expected {location} in {err}"
+        );
+        assert!(
+            err.contains(message),
+            "{file}: expected '{message}' in {err}"
+        );
+    }
+    // The documented example parses.
+    let example = common::fixture("scenes/workcell.yaml");
+    let source = Source::new(&example, std::fs::read_to_string(&example).unwrap());
+    assert!(Scene::parse(&source).unwrap().obstacles.len() >= 4);
+}
