@@ -175,3 +175,147 @@ pub fn flatten_q(v: &serde_json::Value) -> Result<HashMap<String, f64>, String> 
         })
         .collect()
 }
+
+/// Flattens `{"q": {..}, "qd": {..}, "qdd": {..}}` into `q:joint`,
+/// `qd:joint`, `qdd:joint` names, or takes a flat `{"name": value}` object.
+pub fn flatten_state(v: &serde_json::Value) -> Result<HashMap<String, f64>, String> {
+    let obj = v
+        .as_object()
+        .ok_or("expected an object {\"q\": {\"joint\": value}, \"qd\": {..}, \"qdd\": {..}}")?;
+    let mut out = HashMap::new();
+    for (key, value) in obj {
+        match (key.as_str(), value) {
+            ("q" | "qd" | "qdd", serde_json::Value::Object(map)) => {
+                for (joint, x) in map {
+                    let x = x
+                        .as_f64()
+                        .ok_or_else(|| format!("value of `{key}.{joint}` is not a number"))?;
+                    out.insert(format!("{key}:{joint}"), x);
+                }
+            }
+            (_, x) => {
+                let x = x
+                    .as_f64()
+                    .ok_or_else(|| format!("value of `{key}` is not a number"))?;
+                out.insert(key.clone(), x);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Positions, velocities and accelerations over the model's independent
+/// coordinates (rad or m, and their rates).
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    pub qdd: Vec<f64>,
+}
+
+/// The state of one record whose names are `q:<joint>`, `qd:<joint>`,
+/// `qdd:<joint>` or a plain `<joint>` (a position). Every independent
+/// joint's position is required; missing rates are zero. Values given for
+/// mimic joints must agree with their leader (within 1e-9); prefixed names
+/// must be joints of the model; other plain columns are ignored.
+pub fn model_state(model: &Model, record: &Record) -> Result<State, Failure> {
+    let nq = model.nq();
+    let mut state = State {
+        q: vec![f64::NAN; nq],
+        qd: vec![0.0; nq],
+        qdd: vec![0.0; nq],
+    };
+    let mut mimic_values = Vec::new();
+    let mut names: Vec<&String> = record.values.keys().collect();
+    names.sort();
+    for name in names {
+        let value = record.values[name];
+        let (kind, joint) = match name.split_once(':') {
+            Some((k @ ("q" | "qd" | "qdd"), j)) => (k, j),
+            Some((k, _)) => bail!(
+                "{}: column `{name}`: `{k}:` is not one of q:, qd:, qdd:",
+                record.at
+            ),
+            None => ("q", name.as_str()),
+        };
+        let Some(j) = model.joint_index(joint) else {
+            if name.contains(':') {
+                bail!(
+                    "{}: column `{name}` names joint '{joint}', which the robot does not have",
+                    record.at
+                );
+            }
+            continue;
+        };
+        let slot = match kind {
+            "q" => &mut state.q,
+            "qd" => &mut state.qd,
+            _ => &mut state.qdd,
+        };
+        match model.joints[j].coordinate {
+            Coordinate::Independent(k) => slot[k] = value,
+            Coordinate::Mimic { .. } => mimic_values.push((kind, j, value)),
+            Coordinate::None => bail!(
+                "{}: column `{name}`: joint '{joint}' is {} and has no coordinate",
+                record.at,
+                model.joints[j].joint_type.as_str()
+            ),
+        }
+    }
+    let missing: Vec<&str> = model
+        .coordinates
+        .iter()
+        .zip(&state.q)
+        .filter(|(_, q)| q.is_nan())
+        .map(|(&j, _)| model.joints[j].name.as_str())
+        .collect();
+    if !missing.is_empty() {
+        bail!(
+            "{}: missing position{} for {} (every independent joint is required: {})",
+            record.at,
+            if missing.len() == 1 { "" } else { "s" },
+            missing.join(", "),
+            model.coordinate_names().join(", ")
+        );
+    }
+    for (kind, j, given) in mimic_values {
+        let joint = &model.joints[j];
+        let Coordinate::Mimic {
+            leader,
+            multiplier,
+            offset,
+        } = joint.coordinate
+        else {
+            continue;
+        };
+        let (leader_value, offset) = match kind {
+            "q" => (state.q[leader], offset),
+            "qd" => (state.qd[leader], 0.0),
+            _ => (state.qdd[leader], 0.0),
+        };
+        let expected = multiplier * leader_value + offset;
+        if (given - expected).abs() > 1e-9 {
+            bail!(
+                "{}: {kind} of mimic joint '{}' is {given} but its leader '{}' gives {expected}",
+                record.at,
+                joint.name,
+                model.joints[model.coordinates[leader]].name
+            );
+        }
+    }
+    Ok(state)
+}
+
+/// A list option over the model's independent coordinates (`--q`, ...).
+pub fn model_list(model: &Model, s: &str, what: &str) -> Result<Vec<f64>, Failure> {
+    let v = parse_list(s, what)?;
+    if v.len() != model.nq() {
+        bail!(
+            "{what} has {} values, the robot has {} independent joints: {}",
+            v.len(),
+            model.nq(),
+            model.coordinate_names().join(", ")
+        );
+    }
+    Ok(v)
+}

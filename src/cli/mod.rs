@@ -3,7 +3,9 @@
 //! Each subcommand turns its arguments into library calls and renders the
 //! result. Nothing here computes kinematics or checks URDFs itself.
 
+mod collide;
 mod common;
+mod dynamics;
 mod fk;
 mod ik;
 mod info;
@@ -36,6 +38,10 @@ pub enum Command {
     Fk(fk::FkArgs),
     /// Inverse kinematics of the base->tip chain for pose targets.
     Ik(ik::IkArgs),
+    /// Joint torques of the whole tree (RNEA), payload, margins against effort limits.
+    Dynamics(dynamics::DynamicsArgs),
+    /// Self- and scene-collision: contact, minimum distance, pairs within a margin (exit 1 on contact).
+    Collide(collide::CollideArgs),
     /// Located checks of URDF files and the FK/IK round trip (exit 1 on findings).
     Validate(validate::ValidateArgs),
     /// List the rules, or explain one.
@@ -48,6 +54,8 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Info(args) => info::run(args),
         Command::Fk(args) => fk::run(args),
         Command::Ik(args) => ik::run(args),
+        Command::Dynamics(args) => dynamics::run(args),
+        Command::Collide(args) => collide::run(args),
         Command::Validate(args) => validate::run(args),
         Command::Rules(args) => rules::run(args),
     };
@@ -55,7 +63,14 @@ pub fn run(cli: Cli) -> ExitCode {
         Ok(exit) => exit.into(),
         Err(failure) => {
             // Located errors print as diagnostics; the rest get a prefix.
-            if failure.downcast_ref::<crate::model::ModelError>().is_some() {
+            if failure.downcast_ref::<crate::model::ModelError>().is_some()
+                || failure
+                    .downcast_ref::<crate::collision::scene::SceneError>()
+                    .is_some()
+                || failure
+                    .downcast_ref::<crate::collision::acm::AcmError>()
+                    .is_some()
+            {
                 eprintln!("{failure}");
             } else {
                 eprintln!("error: {failure:#}");
