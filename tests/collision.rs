@@ -466,3 +466,152 @@ fn scene_errors_are_located() {
     let source = Source::new(&example, std::fs::read_to_string(&example).unwrap());
     assert!(Scene::parse(&source).unwrap().obstacles.len() >= 4);
 }
+
+fn tool() -> assert_cmd::Command {
+    assert_cmd::Command::cargo_bin("urdf-tool").unwrap()
+}
+
+/// Scene-file errors through the binary: located on stderr, exit 2.
+#[test]
+fn collide_scene_errors_exit_2_with_a_location() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            "cone.yaml",
+            "obstacles:\n  - name: a\n    cone: {radius: 1}\n",
+            ":3:5: error: ",
+        ),
+        (
+            "pose.json",
+            "{\"obstacles\": [{\"name\": \"a\", \"box\": {\"size\": [1, 1, 1]},\n  \"pose\": {\"xyz\": [0, 0]}}]}",
+            ":2:",
+        ),
+    ];
+    for (file, text, at) in cases {
+        let path = dir.path().join(file);
+        std::fs::write(&path, text).unwrap();
+        let out = tool()
+            .arg("collide")
+            .arg(common::fixture("arm_6r.urdf"))
+            .args(["--q", "0,0,0,0,0,0", "--scene"])
+            .arg(&path)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{file}: {stderr}");
+        let location = format!("{}{at}", path.display());
+        assert!(
+            stderr.contains(&location),
+            "{file}: expected {location} in {stderr}"
+        );
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+}
+
+/// A sphere robot next to a scene: JSON shape, exit 0 when clear and 1 in
+/// contact, the ACM written and read back, CSV input.
+#[test]
+fn collide_reports_distances_and_exits_1_on_contact() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = probe_robot(dir.path(), r#"<sphere radius="0.5"/>"#, r#"xyz="0 0 0""#);
+    let scene = dir.path().join("scene.json");
+    std::fs::write(
+        &scene,
+        r#"{"obstacles": [{"name": "wall", "box": {"size": [0.2, 4, 4]}, "pose": {"xyz": [2, 0, 0]}}]}"#,
+    )
+    .unwrap();
+    let acm = dir.path().join("acm.json");
+    let run = |q: &str| {
+        tool()
+            .arg("collide")
+            .arg(&urdf)
+            .arg("--scene")
+            .arg(&scene)
+            .args([
+                "--q",
+                q,
+                "--margin",
+                "0.5",
+                "--format",
+                "json",
+                "--write-acm",
+            ])
+            .arg(&acm)
+            .output()
+            .unwrap()
+    };
+    let out = run("1.0");
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let r = &v["results"][0];
+    assert_eq!(r["in_collision"], false);
+    assert_eq!(r["min_distance"]["a"], "probe");
+    assert_eq!(r["min_distance"]["b"], "wall");
+    assert_eq!(r["min_distance"]["kind"], "scene");
+    let d = r["min_distance"]["distance"].as_f64().unwrap();
+    assert!((d - 0.4).abs() < 1e-9, "{d}");
+    assert_eq!(r["within_margin"].as_array().unwrap().len(), 1);
+    let out = run("1.6");
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let depth = v["results"][0]["min_distance"]["penetration_depth"]
+        .as_f64()
+        .unwrap();
+    assert!((depth - 0.2).abs() < 1e-7, "{depth}");
+    // The written matrix loads back; CSV input with a plain joint column.
+    let input = dir.path().join("q.csv");
+    std::fs::write(&input, "slide\n0\n1.6\n").unwrap();
+    let out = tool()
+        .arg("collide")
+        .arg(&urdf)
+        .arg("--scene")
+        .arg(&scene)
+        .arg("--acm")
+        .arg(&acm)
+        .arg("--input")
+        .arg(&input)
+        .args(["--format", "csv"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let csv = String::from_utf8_lossy(&out.stdout);
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows.len(), 3, "{csv}");
+    assert!(rows[1].starts_with("false,"), "{csv}");
+    assert!(rows[2].starts_with("true,"), "{csv}");
+}
+
+/// SRDF `<disable_collisions>`: read, and an unknown link is a located error.
+#[test]
+fn srdf_disable_collisions_are_read_and_checked() {
+    let Some((model, cm)) = shared_collision_model("panda") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("panda.srdf");
+    std::fs::write(
+        &path,
+        "<robot name=\"panda\">\n  <disable_collisions link1=\"panda_link0\" link2=\"panda_link1\" reason=\"Adjacent\"/>\n  <disable_collisions link1=\"panda_link5\" link2=\"panda_hand\" reason=\"Never\"/>\n</robot>\n",
+    )
+    .unwrap();
+    let matrix = acm::Acm::load(&path, &model).unwrap();
+    assert_eq!(matrix.disabled.len(), 2);
+    assert_eq!(matrix.disabled[1].reason, Reason::Never);
+    assert_eq!(matrix.link_pairs(&model).len(), 2);
+    assert!(cm.link_pairs().len() > 2);
+    std::fs::write(
+        &path,
+        "<robot name=\"panda\">\n  <disable_collisions link1=\"panda_link0\" link2=\"panda_link99\"/>\n</robot>\n",
+    )
+    .unwrap();
+    let err = acm::Acm::load(&path, &model).unwrap_err().to_string();
+    assert!(
+        err.starts_with(&format!("{}:2:50:", path.display())),
+        "{err}"
+    );
+}

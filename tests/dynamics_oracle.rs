@@ -247,3 +247,97 @@ fn payload_adds_the_jacobian_transpose_of_its_weight() {
         }
     }
 }
+
+/// `urdf-tool dynamics`: the JSON shape of the issue, CSV input with
+/// q:/qd:/qdd: columns, gravity-only rows, exit 1 above an effort limit.
+#[test]
+fn dynamics_cli_json_and_exit_codes() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = common::fixture("arm_6r.urdf");
+    let (_, model) = common::load(&urdf);
+    let names = model.coordinate_names();
+    let input = dir.path().join("states.csv");
+    let header: Vec<String> = names
+        .iter()
+        .map(|n| format!("q:{n}"))
+        .chain([format!("qd:{}", names[0]), format!("qdd:{}", names[1])])
+        .collect();
+    std::fs::write(
+        &input,
+        format!(
+            "{}\n0.1,0.2,0.3,0.4,0.5,0.6,1.0,2.0\n0,0,0,0,0,0,0,0\n",
+            header.join(",")
+        ),
+    )
+    .unwrap();
+    let out = assert_cmd::Command::cargo_bin("urdf-tool")
+        .unwrap()
+        .arg("dynamics")
+        .arg(&urdf)
+        .arg("--input")
+        .arg(&input)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let v: serde_json::Value =
+        serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("{e}: {stderr}"));
+    assert_eq!(v["joints"].as_array().unwrap().len(), names.len());
+    let results = v["results"].as_array().unwrap();
+    assert_eq!(results.len(), 2);
+    let dynamics = Dynamics::new(&model, &DynamicsOptions::default()).unwrap();
+    let mut data = DynamicsData::new(&dynamics);
+    let mut qd = vec![0.0; model.nq()];
+    let mut qdd = vec![0.0; model.nq()];
+    qd[0] = 1.0;
+    qdd[1] = 2.0;
+    let expected = dynamics
+        .rnea(&mut data, &[0.1, 0.2, 0.3, 0.4, 0.5, 0.6], &qd, &qdd)
+        .to_vec();
+    assert!(max_abs(&f64s(&results[0]["tau"]), &expected) < 1e-12);
+    let margin = results[0]["margin"].as_array().unwrap();
+    assert_eq!(margin.len(), names.len());
+    let effort = model.joints[model.coordinates[0]].limits.unwrap().effort;
+    assert!((margin[0].as_f64().unwrap() - expected[0].abs() / effort).abs() < 1e-12);
+    let exit = out.status.code();
+    let over = results
+        .iter()
+        .any(|r| r["max_margin"].as_f64().is_some_and(|m| m > 1.0));
+    assert_eq!(exit, Some(if over { 1 } else { 0 }), "{stderr}");
+    // A heavy payload exceeds the limits: exit 1, binding joint named.
+    let out = assert_cmd::Command::cargo_bin("urdf-tool")
+        .unwrap()
+        .arg("dynamics")
+        .arg(&urdf)
+        .args([
+            "--q",
+            "0,1.2,0,0,0,0",
+            "--payload",
+            "500@0,0,0.1",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["results"][0]["binding_joint"].is_string());
+    assert_eq!(v["payload"]["mass"], 500.0);
+    // A column naming no joint of the robot is an error with its line.
+    std::fs::write(&input, "q:nope\n1\n").unwrap();
+    let out = assert_cmd::Command::cargo_bin("urdf-tool")
+        .unwrap()
+        .arg("dynamics")
+        .arg(&urdf)
+        .arg("--input")
+        .arg(&input)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains(&format!("{}:2", input.display())),
+        "{stderr}"
+    );
+    assert!(stderr.contains("nope"), "{stderr}");
+}

@@ -111,11 +111,11 @@ impl Inertia {
 
     /// The same inertia in the parent frame, where the body frame has
     /// rotation `r` and origin `t`.
-    fn to_parent(&self, r: &Matrix3<f64>, t: &Vector3<f64>) -> Inertia {
+    fn in_parent(&self, r: &Matrix3<f64>, t: &Vector3<f64>) -> Inertia {
         let rh = r * self.h;
         let rotated = r * self.about_origin * r.transpose();
-        // I_o' = R I_o Rᵀ - m S(Rc) + m S(Rc + t), expanded so it stays
-        // valid for a massless body with nonzero h = 0.
+        // I_o' = R I_o Rᵀ - m S(Rc) + m S(Rc + t), expanded in h = m c so
+        // that no division by the mass is needed (massless bodies are common).
         let cross = rh * t.transpose();
         let shift = Matrix3::identity() * (2.0 * rh.dot(t) + self.mass * t.norm_squared())
             - cross
@@ -462,7 +462,7 @@ impl Dynamics {
         }
         for (i, s) in self.segments.iter().enumerate().rev() {
             let b = i + 1;
-            let in_parent = data.composite[b].to_parent(
+            let in_parent = data.composite[b].in_parent(
                 &data.parent_from_body_rotation[b],
                 &data.parent_from_body_translation[b],
             );
