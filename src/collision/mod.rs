@@ -20,8 +20,9 @@ pub mod shapes;
 
 use nalgebra::Vector3;
 use parry3d_f64::math::{Pose, Vector};
+use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
 use parry3d_f64::query::{self, ClosestPoints};
-use parry3d_f64::shape::SharedShape;
+use parry3d_f64::shape::{Cuboid, SharedShape, SupportMap};
 
 use crate::kinematics::{TreeData, forward_kinematics};
 use crate::mesh::MeshCache;
@@ -61,6 +62,22 @@ struct Object {
     body_from_shape: Pose,
     shape: SharedShape,
     bound: Bound,
+    /// For shapes with costly support functions (hulls, triangle meshes):
+    /// their bounding box in the shape frame (box centre pose, box), a
+    /// cheap first test before the shape itself.
+    proxy: Option<(Pose, Cuboid)>,
+    /// The convex hull's climbing support function, when it is a hull.
+    hull: Option<shapes::Hull>,
+}
+
+impl Object {
+    /// The support function GJK uses: the climbing one for hulls.
+    fn support_map(&self) -> Option<&dyn SupportMap> {
+        match &self.hull {
+            Some(h) => Some(h),
+            None => self.shape.as_support_map(),
+        }
+    }
 }
 
 impl std::fmt::Debug for Object {
@@ -153,6 +170,14 @@ pub struct Proximity {
     /// when overlapping).
     pub point_a: Vector3<f64>,
     pub point_b: Vector3<f64>,
+}
+
+/// A measured pair in parry's types (world frame).
+#[derive(Debug, Clone, Copy)]
+struct Measured {
+    distance: f64,
+    point_a: Vector,
+    point_b: Vector,
 }
 
 impl Proximity {
@@ -269,6 +294,8 @@ impl CollisionModel {
                     body: Some(body),
                     body_from_shape,
                     bound: bound_of(&built.shape),
+                    proxy: proxy_of(&built.shape),
+                    hull: built.hull,
                     shape: built.shape,
                 });
             }
@@ -336,6 +363,8 @@ impl CollisionModel {
                     body_from_shape: shapes::pose(&obstacle.world_from_obstacle)
                         * built.geometry_from_shape,
                     bound: bound_of(&built.shape),
+                    proxy: proxy_of(&built.shape),
+                    hull: built.hull,
                     shape: built.shape,
                 });
                 for (a, o) in objects[..robot_objects].iter().enumerate() {
@@ -474,66 +503,138 @@ impl CollisionModel {
         }
     }
 
-    /// The signed distance of a pair: parry's distance when apart, minus
-    /// the penetration depth when overlapping (where parry can compute it;
-    /// 0 otherwise, e.g. two triangle meshes).
-    fn signed_distance(&self, data: &CollisionData, p: ObjectPair) -> f64 {
+    /// True when the pair's bounding boxes (or the shapes themselves where
+    /// they are cheap) are proven at least `limit` apart.
+    fn proxies_apart(&self, data: &CollisionData, p: ObjectPair, limit: f64) -> bool {
         let (a, b) = (&self.objects[p.a as usize], &self.objects[p.b as usize]);
-        let (pa, pb) = (
-            &data.world_from_shape[p.a as usize],
-            &data.world_from_shape[p.b as usize],
-        );
-        // parry 0.31's cuboid-cuboid distance overestimates the gap of
-        // rotated boxes (1.0 m and 0.5 m boxes 3.087 m apart measured as
-        // 3.189 m): convex pairs go to GJK directly.
-        let distance = match (a.shape.as_support_map(), b.shape.as_support_map()) {
-            (Some(sa), Some(sb)) => Ok(query::details::distance_support_map_support_map(
-                &pa.inv_mul(pb),
-                sa,
-                sb,
-            )),
-            _ => query::distance(pa, &*a.shape, pb, &*b.shape).map(|d| d.distance),
+        if a.proxy.is_none() && b.proxy.is_none() {
+            return false;
+        }
+        fn side<'o>(o: &'o Object, pose: &Pose) -> Option<(Pose, &'o dyn SupportMap)> {
+            match &o.proxy {
+                Some((shape_from_box, cuboid)) => Some((*pose * *shape_from_box, cuboid)),
+                None => Some((*pose, o.support_map()?)),
+            }
+        }
+        let (Some((pa, sa)), Some((pb, sb))) = (
+            side(a, &data.world_from_shape[p.a as usize]),
+            side(b, &data.world_from_shape[p.b as usize]),
+        ) else {
+            return false;
         };
-        match distance {
-            Ok(d) if d > 0.0 => d,
-            // Touching or overlapping: ask for the depth.
-            Ok(_) => match query::contact(pa, &*a.shape, pb, &*b.shape, 0.0) {
-                Ok(Some(c)) => c.dist.min(0.0),
-                _ => 0.0,
-            },
-            // Every pair of our shape kinds is supported by parry's distance;
-            // should one not be, the pair is reported as touching rather than
-            // silently passing.
-            Err(_) => 0.0,
+        let pos12 = pa.inv_mul(&pb);
+        match gjk_closest(&pos12, sa, sb, limit) {
+            GJKResult::NoIntersection(_) | GJKResult::Proximity(_) => true,
+            GJKResult::ClosestPoints(x, y, _) => x.distance(y) >= limit,
+            GJKResult::Intersection => false,
         }
     }
 
-    /// Distance and witness points of one pair, knowing its signed distance.
-    fn proximity(&self, data: &CollisionData, p: ObjectPair, distance: f64) -> Proximity {
+    /// Whether a pair touches or overlaps: GJK for convex pairs, parry's
+    /// intersection test otherwise (an unsupported pair counts as touching).
+    fn intersects(&self, data: &CollisionData, p: ObjectPair) -> bool {
         let (a, b) = (&self.objects[p.a as usize], &self.objects[p.b as usize]);
         let (pa, pb) = (
             &data.world_from_shape[p.a as usize],
             &data.world_from_shape[p.b as usize],
         );
-        let prediction = distance.max(0.0) * (1.0 + 1e-9) + 1e-12;
-        let points = match query::contact(pa, &*a.shape, pb, &*b.shape, prediction) {
-            Ok(Some(c)) => Some((c.point1, c.point2)),
-            _ => match query::closest_points(pa, &*a.shape, pb, &*b.shape, prediction) {
-                Ok(ClosestPoints::WithinMargin(x, y)) => Some((x, y)),
-                _ => None,
+        if let (Some(sa), Some(sb)) = (a.support_map(), b.support_map()) {
+            return match gjk_closest(&pa.inv_mul(pb), sa, sb, 0.0) {
+                GJKResult::Intersection => true,
+                GJKResult::ClosestPoints(x, y, _) => x.distance(y) <= 0.0,
+                GJKResult::NoIntersection(_) | GJKResult::Proximity(_) => false,
+            };
+        }
+        query::intersection_test(pa, &*a.shape, pb, &*b.shape).map_or(true, |r| r.intersecting)
+    }
+
+    /// Measures one pair: its signed distance (the gap when apart, minus the
+    /// penetration depth when overlapping) and world witness points, or None
+    /// when it is proven at least `max_dist` apart.
+    ///
+    /// Convex pairs go to GJK with `max_dist` as an early exit (parry's
+    /// dispatcher is avoided: its cuboid-cuboid distance overestimates the
+    /// gap of rotated boxes, 3.189 m for 3.087 m), and to EPA (parry's
+    /// `contact`) only when they overlap. Half-spaces and triangle meshes use
+    /// parry's `contact`.
+    fn measure(&self, data: &CollisionData, p: ObjectPair, max_dist: f64) -> Option<Measured> {
+        let (a, b) = (&self.objects[p.a as usize], &self.objects[p.b as usize]);
+        let (pa, pb) = (
+            &data.world_from_shape[p.a as usize],
+            &data.world_from_shape[p.b as usize],
+        );
+        let overlap = || match query::contact(pa, &*a.shape, pb, &*b.shape, 0.0) {
+            Ok(Some(c)) => Measured {
+                distance: c.dist.min(0.0),
+                point_a: c.point1,
+                point_b: c.point2,
+            },
+            // Touching within round-off, or no depth from parry (two
+            // triangle meshes): zero, with the shape origins as witnesses.
+            _ => Measured {
+                distance: 0.0,
+                point_a: pa.translation,
+                point_b: pb.translation,
             },
         };
-        // Without witness points from parry (two overlapping triangle
-        // meshes), the shape origins stand in.
-        let (xa, xb) = points.unwrap_or((pa.translation, pb.translation));
+        if let (Some(sa), Some(sb)) = (a.support_map(), b.support_map()) {
+            return match gjk_closest(&pa.inv_mul(pb), sa, sb, max_dist) {
+                GJKResult::ClosestPoints(x, y, _) => {
+                    let distance = x.distance(y);
+                    (distance < max_dist).then(|| Measured {
+                        distance,
+                        point_a: pa.transform_point(x),
+                        point_b: pa.transform_point(y),
+                    })
+                }
+                GJKResult::Intersection => Some(overlap()),
+                GJKResult::NoIntersection(_) | GJKResult::Proximity(_) => None,
+            };
+        }
+        // parry refuses negative predictions; a pair beyond 1000 km is as
+        // good as infinitely far.
+        let prediction = max_dist.clamp(0.0, 1e6);
+        match query::contact(pa, &*a.shape, pb, &*b.shape, prediction) {
+            Ok(Some(c)) if c.dist > 0.0 => (c.dist < max_dist).then_some(Measured {
+                distance: c.dist,
+                point_a: c.point1,
+                point_b: c.point2,
+            }),
+            Ok(Some(_)) => Some(overlap()),
+            Ok(None) => None,
+            // parry has no contact query for this pair (two triangle
+            // meshes): its distance and closest points.
+            Err(_) => {
+                let d = query::distance(pa, &*a.shape, pb, &*b.shape).map_or(0.0, |d| d.distance);
+                if d >= max_dist {
+                    return None;
+                }
+                if d <= 0.0 {
+                    return Some(overlap());
+                }
+                let (x, y) = match query::closest_points(pa, &*a.shape, pb, &*b.shape, max_dist) {
+                    Ok(ClosestPoints::WithinMargin(x, y)) => (x, y),
+                    _ => (pa.translation, pb.translation),
+                };
+                Some(Measured {
+                    distance: d,
+                    point_a: x,
+                    point_b: y,
+                })
+            }
+        }
+    }
+
+    fn proximity(&self, p: ObjectPair, m: Measured) -> Proximity {
+        let (a, b) = (&self.objects[p.a as usize], &self.objects[p.b as usize]);
         Proximity {
             a: a.owner,
             b: b.owner,
             geometry_a: a.geometry,
             geometry_b: b.geometry,
-            distance,
-            point_a: shapes::from_vector(xa),
-            point_b: shapes::from_vector(xb),
+            distance: m.distance,
+            point_a: shapes::from_vector(m.point_a),
+            point_b: shapes::from_vector(m.point_b),
         }
     }
 
@@ -558,18 +659,25 @@ impl CollisionModel {
     /// [`update`]: CollisionModel::update
     pub fn min_distance(&self, data: &mut CollisionData, pairs: Pairs) -> Option<Proximity> {
         self.candidates(data, pairs, f64::INFINITY);
-        let mut best: Option<(f64, ObjectPair)> = None;
+        let mut best: Option<(Measured, ObjectPair)> = None;
         for &(lb, i) in &data.candidates {
-            if best.is_some_and(|(d, _)| lb >= d) {
+            let limit = best.map_or(f64::INFINITY, |(m, _)| m.distance);
+            if lb >= limit {
                 break;
             }
             let p = self.active[i as usize];
-            let d = self.signed_distance(data, p);
-            if best.is_none_or(|(b, _)| d < b) {
-                best = Some((d, p));
+            // Until a first distance is known there is nothing to prune.
+            if limit.is_finite() && self.proxies_apart(data, p, limit) {
+                continue;
+            }
+            // An overlap is measured whatever the limit: keep the deepest.
+            if let Some(m) = self.measure(data, p, limit)
+                && m.distance < limit
+            {
+                best = Some((m, p));
             }
         }
-        best.map(|(d, p)| self.proximity(data, p, d))
+        best.map(|(m, p)| self.proximity(p, m))
     }
 
     /// Whether any checked pair touches or overlaps after [`update`].
@@ -579,14 +687,7 @@ impl CollisionModel {
         self.candidates(data, pairs, 1e-12);
         data.candidates.iter().any(|&(_, i)| {
             let p = self.active[i as usize];
-            let (a, b) = (&self.objects[p.a as usize], &self.objects[p.b as usize]);
-            query::intersection_test(
-                &data.world_from_shape[p.a as usize],
-                &*a.shape,
-                &data.world_from_shape[p.b as usize],
-                &*b.shape,
-            )
-            .map_or(true, |r| r.intersecting)
+            !self.proxies_apart(data, p, 1e-12) && self.intersects(data, p)
         })
     }
 
@@ -600,13 +701,15 @@ impl CollisionModel {
         let mut found: Vec<Proximity> = Vec::new();
         for &(_, i) in &data.candidates {
             let p = self.active[i as usize];
-            let d = self.signed_distance(data, p);
-            if d >= margin {
+            if self.proxies_apart(data, p, margin) {
                 continue;
             }
-            let prox = self.proximity(data, p, d);
+            let Some(m) = self.measure(data, p, margin) else {
+                continue;
+            };
+            let prox = self.proximity(p, m);
             match found.iter_mut().find(|f| f.a == prox.a && f.b == prox.b) {
-                Some(f) if f.distance > d => *f = prox,
+                Some(f) if f.distance > m.distance => *f = prox,
                 Some(_) => {}
                 None => found.push(prox),
             }
@@ -624,17 +727,13 @@ impl CollisionModel {
         out.fill(false);
         for &p in &self.self_pairs {
             let pair_index = p.link_pair as usize;
-            if out[pair_index] || self.lower_bound(data, p) > 0.0 {
+            if out[pair_index]
+                || self.lower_bound(data, p) > 0.0
+                || self.proxies_apart(data, p, 1e-12)
+            {
                 continue;
             }
-            let (a, b) = (&self.objects[p.a as usize], &self.objects[p.b as usize]);
-            out[pair_index] = query::intersection_test(
-                &data.world_from_shape[p.a as usize],
-                &*a.shape,
-                &data.world_from_shape[p.b as usize],
-                &*b.shape,
-            )
-            .map_or(true, |r| r.intersecting);
+            out[pair_index] = self.intersects(data, p);
         }
     }
 
@@ -655,6 +754,31 @@ impl CollisionData {
             candidates: Vec::with_capacity(cm.active.len()),
         }
     }
+}
+
+/// GJK between two convex shapes, shape 2 at `pos12` in shape 1's frame,
+/// stopping once they are proven `max_dist` apart; points in shape 1's frame.
+fn gjk_closest(pos12: &Pose, a: &dyn SupportMap, b: &dyn SupportMap, max_dist: f64) -> GJKResult {
+    let dir = -pos12.translation;
+    let dir = if dir.length_squared() > 1e-24 {
+        dir.normalize()
+    } else {
+        Vector::X
+    };
+    let mut simplex = VoronoiSimplex::new();
+    simplex.reset(CsoPoint::from_shapes(pos12, a, b, dir));
+    gjk::closest_points(pos12, a, b, max_dist, true, &mut simplex)
+}
+
+fn proxy_of(shape: &SharedShape) -> Option<(Pose, Cuboid)> {
+    if shape.as_convex_polyhedron().is_none() && shape.as_trimesh().is_none() {
+        return None;
+    }
+    let aabb = shape.compute_local_aabb();
+    Some((
+        Pose::from_translation(aabb.center()),
+        Cuboid::new(aabb.half_extents()),
+    ))
 }
 
 fn bound_of(shape: &SharedShape) -> Bound {

@@ -8,7 +8,8 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 use parry3d_f64::math::{Pose, Rotation, Vector};
-use parry3d_f64::shape::{SharedShape, TriMeshFlags};
+use parry3d_f64::shape::{ConvexPolyhedron, SharedShape, SupportMap, TriMeshFlags};
+use parry3d_f64::transformation::try_convex_hull;
 
 use crate::mesh::{MeshCache, TriMesh};
 use crate::model::Transform;
@@ -80,9 +81,95 @@ fn y_to_z() -> Pose {
     Pose::from_rotation(Rotation::from_rotation_x(std::f64::consts::FRAC_PI_2))
 }
 
+/// A convex hull's vertices with their edge graph, for a support function
+/// that climbs from vertex to neighbour instead of scanning every vertex
+/// (parry's `ConvexPolyhedron` scans): on a convex polytope a vertex no
+/// neighbour improves on is the global maximum of a linear function.
+#[derive(Debug, Clone)]
+pub struct Hull {
+    points: Vec<Vector>,
+    /// Neighbours of vertex `i`: `neighbors[offsets[i]..offsets[i + 1]]`.
+    offsets: Vec<u32>,
+    neighbors: Vec<u32>,
+    /// The extreme vertex along -x, +x, -y, +y, -z, +z: where climbs start.
+    starts: [u32; 6],
+}
+
+impl Hull {
+    fn new(points: Vec<Vector>, triangles: &[[u32; 3]]) -> Option<Self> {
+        let n = points.len();
+        let mut edges: Vec<(u32, u32)> = triangles
+            .iter()
+            .flat_map(|&[a, b, c]| [(a, b), (b, a), (b, c), (c, b), (c, a), (a, c)])
+            .filter(|&(a, b)| (a as usize) < n && (b as usize) < n)
+            .collect();
+        edges.sort_unstable();
+        edges.dedup();
+        let mut offsets = vec![0u32; n + 1];
+        for &(a, _) in &edges {
+            offsets[a as usize + 1] += 1;
+        }
+        for i in 0..n {
+            offsets[i + 1] += offsets[i];
+        }
+        let neighbors = edges.iter().map(|&(_, b)| b).collect();
+        let extreme = |axis: usize, sign: f64| {
+            (0..n)
+                .max_by(|&i, &j| (points[i][axis] * sign).total_cmp(&(points[j][axis] * sign)))
+                .map_or(0, |i| i as u32)
+        };
+        let starts = [
+            extreme(0, -1.0),
+            extreme(0, 1.0),
+            extreme(1, -1.0),
+            extreme(1, 1.0),
+            extreme(2, -1.0),
+            extreme(2, 1.0),
+        ];
+        (n > 0).then_some(Self {
+            points,
+            offsets,
+            neighbors,
+            starts,
+        })
+    }
+}
+
+impl SupportMap for Hull {
+    fn local_support_point(&self, dir: Vector) -> Vector {
+        let abs = dir.abs();
+        let axis = if abs.x >= abs.y && abs.x >= abs.z {
+            0
+        } else if abs.y >= abs.z {
+            1
+        } else {
+            2
+        };
+        let mut best = self.starts[2 * axis + usize::from(dir[axis] > 0.0)] as usize;
+        let mut best_dot = self.points[best].dot(dir);
+        loop {
+            let mut next = best;
+            let range = self.offsets[best] as usize..self.offsets[best + 1] as usize;
+            for &k in &self.neighbors[range] {
+                let d = self.points[k as usize].dot(dir);
+                if d > best_dot {
+                    best_dot = d;
+                    next = k as usize;
+                }
+            }
+            if next == best {
+                return self.points[best];
+            }
+            best = next;
+        }
+    }
+}
+
 /// A parry shape and its pose in the geometry frame.
 pub struct Built {
     pub shape: SharedShape,
+    /// The fast support function of a convex hull.
+    pub hull: Option<Hull>,
     pub geometry_from_shape: Pose,
     /// True when a mesh asked to be a hull was kept as triangles because
     /// its vertices span no volume.
@@ -108,6 +195,7 @@ pub fn build(
 ) -> Result<Built, ShapeError> {
     let plain = |shape| Built {
         shape,
+        hull: None,
         geometry_from_shape: Pose::identity(),
         flat_mesh_kept: false,
     };
@@ -124,6 +212,7 @@ pub fn build(
         }
         Primitive::Sphere(r) => plain(SharedShape::ball(positive("sphere radius", *r)?)),
         Primitive::Cylinder { radius, length } => Built {
+            hull: None,
             shape: SharedShape::cylinder(
                 positive("cylinder length", *length)? / 2.0,
                 positive("cylinder radius", *radius)?,
@@ -209,17 +298,32 @@ fn mesh_shape(mesh: &TriMesh, scale: &Vector3<f64>, mode: MeshMode) -> Result<Bu
         SharedShape::trimesh_with_flags(points.clone(), indices, TriMeshFlags::empty())
             .map_err(|e| format!("not a usable triangle mesh: {e}"))
     };
-    let built = |shape, flat| Built {
+    let plain = |shape, flat| Built {
         shape,
+        hull: None,
         geometry_from_shape: Pose::identity(),
         flat_mesh_kept: flat,
     };
     match mode {
-        MeshMode::TriangleMesh => Ok(built(triangles()?, false)),
-        MeshMode::ConvexHull => match SharedShape::convex_hull(&points) {
-            Some(hull) => Ok(built(hull, false)),
-            // Coplanar or collinear vertices have no 3-D hull.
-            None => Ok(built(triangles()?, true)),
-        },
+        MeshMode::TriangleMesh => Ok(plain(triangles()?, false)),
+        MeshMode::ConvexHull => {
+            let hull = try_convex_hull(&points)
+                .ok()
+                .and_then(|(vertices, indices)| {
+                    let polyhedron =
+                        ConvexPolyhedron::from_convex_mesh(vertices.clone(), &indices)?;
+                    Some((polyhedron, Hull::new(vertices, &indices)?))
+                });
+            match hull {
+                Some((polyhedron, hull)) => Ok(Built {
+                    shape: SharedShape::new(polyhedron),
+                    hull: Some(hull),
+                    geometry_from_shape: Pose::identity(),
+                    flat_mesh_kept: false,
+                }),
+                // Coplanar or collinear vertices have no 3-D hull.
+                None => Ok(plain(triangles()?, true)),
+            }
+        }
     }
 }
