@@ -327,3 +327,40 @@ fn mesh_shape(mesh: &TriMesh, scale: &Vector3<f64>, mode: MeshMode) -> Result<Bu
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::Rng;
+
+    /// The climbing support point is as far along every direction as the
+    /// farthest hull vertex (checked by brute force on a random cloud).
+    #[test]
+    fn hull_support_climbs_to_the_global_maximum() {
+        let mut rng = Rng::new(4);
+        let cloud: Vec<Vector> = (0..400)
+            .map(|_| {
+                Vector::new(
+                    rng.uniform(-1.0, 1.0),
+                    rng.uniform(-0.2, 0.2),
+                    rng.uniform(-0.5, 0.5),
+                )
+            })
+            .collect();
+        let (vertices, indices) = try_convex_hull(&cloud).unwrap();
+        let hull = Hull::new(vertices.clone(), &indices).unwrap();
+        for _ in 0..2000 {
+            let dir = Vector::new(
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.0, 1.0),
+            );
+            let best = vertices
+                .iter()
+                .map(|v| v.dot(dir))
+                .fold(f64::NEG_INFINITY, f64::max);
+            let got = hull.local_support_point(dir).dot(dir);
+            assert!((got - best).abs() <= 1e-12, "{got} vs {best}");
+        }
+    }
+}

@@ -148,6 +148,9 @@ struct Segment {
     parent_from_joint_translation: Vector3<f64>,
     /// Unit axis in the joint (= body) frame.
     axis: Vector3<f64>,
+    /// `(k, sign)` when the axis is `sign` times coordinate axis `k`: the
+    /// common case, where a rotation changes two columns only.
+    aligned: Option<(usize, f64)>,
     prismatic: bool,
     coordinate: Coordinate,
     inertia: Inertia,
@@ -241,6 +244,10 @@ impl Dynamics {
                     parent_from_joint_rotation: *placement.rotation.matrix(),
                     parent_from_joint_translation: placement.translation.vector,
                     axis: joint.axis,
+                    aligned: (0..3).find_map(|k| {
+                        let others = (0..3).filter(|&i| i != k).all(|i| joint.axis[i] == 0.0);
+                        (others && joint.axis[k].abs() == 1.0).then_some((k, joint.axis[k]))
+                    }),
                     prismatic: joint.joint_type == JointType::Prismatic,
                     coordinate: joint.coordinate,
                     inertia: Inertia::new(body.mass, &body.com, &body.inertia),
@@ -333,6 +340,16 @@ impl Dynamics {
                     s.parent_from_joint_translation
                         + s.parent_from_joint_rotation * (s.axis * q[i]),
                 )
+            } else if let Some((k, sign)) = s.aligned {
+                // R Rk(θ): columns a = k+1 and b = k+2 turn by θ, k stays.
+                let (sn, c) = libm::sincos(sign * q[i]);
+                let (a, b) = ((k + 1) % 3, (k + 2) % 3);
+                let mut r = s.parent_from_joint_rotation;
+                let ca = r.column(a).into_owned();
+                let cb = r.column(b).into_owned();
+                r.set_column(a, &(ca * c + cb * sn));
+                r.set_column(b, &(cb * c - ca * sn));
+                (r, s.parent_from_joint_translation)
             } else {
                 let motion = Rotation3::from_axis_angle(&Unit::new_unchecked(s.axis), q[i]);
                 (
