@@ -169,21 +169,41 @@ pub struct Dynamics {
     pub nq: usize,
 }
 
+/// One body's state in an algorithm pass, body frame.
+#[derive(Debug, Clone, Copy)]
+struct BodyState {
+    /// Rotation of the body frame in its parent body frame.
+    rotation: Matrix3<f64>,
+    /// The body origin in the parent body frame.
+    translation: Vector3<f64>,
+    /// Spatial velocity `[w; v]` and acceleration `[dw; dv]`.
+    w: Vector3<f64>,
+    v: Vector3<f64>,
+    dw: Vector3<f64>,
+    dv: Vector3<f64>,
+    /// Spatial force `[n; f]`.
+    n: Vector3<f64>,
+    f: Vector3<f64>,
+}
+
+impl BodyState {
+    const ZERO: BodyState = BodyState {
+        rotation: Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+        translation: Vector3::new(0.0, 0.0, 0.0),
+        w: Vector3::new(0.0, 0.0, 0.0),
+        v: Vector3::new(0.0, 0.0, 0.0),
+        dw: Vector3::new(0.0, 0.0, 0.0),
+        dv: Vector3::new(0.0, 0.0, 0.0),
+        n: Vector3::new(0.0, 0.0, 0.0),
+        f: Vector3::new(0.0, 0.0, 0.0),
+    };
+}
+
 /// Scratch buffers for one thread's dynamics computations.
 #[derive(Debug, Clone)]
 pub struct DynamicsData {
-    /// Per body (index 0 = root): rotation of the body frame in its parent
-    /// body frame, and the body origin in the parent frame.
-    parent_from_body_rotation: Vec<Matrix3<f64>>,
-    parent_from_body_translation: Vec<Vector3<f64>>,
-    /// Spatial velocity and acceleration per body, body frame.
-    w: Vec<Vector3<f64>>,
-    v: Vec<Vector3<f64>>,
-    dw: Vec<Vector3<f64>>,
-    dv: Vec<Vector3<f64>>,
-    /// Spatial force per body, body frame.
-    n: Vec<Vector3<f64>>,
-    f: Vec<Vector3<f64>>,
+    /// Per body (index 0 = root): placement, motion and force.
+    bodies: Vec<BodyState>,
     composite: Vec<Inertia>,
     q_joints: Vec<f64>,
     qd_joints: Vec<f64>,
@@ -201,16 +221,8 @@ pub struct DynamicsData {
 impl DynamicsData {
     pub fn new(dynamics: &Dynamics) -> Self {
         let bodies = dynamics.segments.len() + 1;
-        let z = vec![Vector3::zeros(); bodies];
         Self {
-            parent_from_body_rotation: vec![Matrix3::identity(); bodies],
-            parent_from_body_translation: z.clone(),
-            w: z.clone(),
-            v: z.clone(),
-            dw: z.clone(),
-            dv: z.clone(),
-            n: z.clone(),
-            f: z,
+            bodies: vec![BodyState::ZERO; bodies],
             composite: vec![Inertia::ZERO; bodies],
             q_joints: vec![0.0; dynamics.nv],
             qd_joints: vec![0.0; dynamics.nv],
@@ -357,8 +369,9 @@ impl Dynamics {
                     s.parent_from_joint_translation,
                 )
             };
-            data.parent_from_body_rotation[i + 1] = r;
-            data.parent_from_body_translation[i + 1] = t;
+            let body = &mut data.bodies[i + 1];
+            body.rotation = r;
+            body.translation = t;
         }
     }
 
@@ -374,20 +387,23 @@ impl Dynamics {
     ) -> &'d [f64] {
         self.placements(data, q);
         // The root "accelerates upwards" at -g: gravity for every body at once.
-        data.w[0] = Vector3::zeros();
-        data.v[0] = Vector3::zeros();
-        data.dw[0] = Vector3::zeros();
-        data.dv[0] = -self.gravity;
+        let root = &mut data.bodies[0];
+        root.w = Vector3::zeros();
+        root.v = Vector3::zeros();
+        root.dw = Vector3::zeros();
+        root.dv = -self.gravity;
         for (i, s) in self.segments.iter().enumerate() {
-            let b = i + 1;
-            let p = s.parent;
-            let rt = data.parent_from_body_rotation[b].transpose();
-            let t = data.parent_from_body_translation[b];
-            let (wp, vp, dwp, dvp) = (data.w[p], data.v[p], data.dw[p], data.dv[p]);
-            let mut w = rt * wp;
-            let mut v = rt * (vp + wp.cross(&t));
-            let mut dw = rt * dwp;
-            let mut dv = rt * (dvp + dwp.cross(&t));
+            let (wp, vp, dwp, dvp) = {
+                let p = &data.bodies[s.parent];
+                (p.w, p.v, p.dw, p.dv)
+            };
+            let body = &mut data.bodies[i + 1];
+            let r = &body.rotation;
+            let t = body.translation;
+            let mut w = r.tr_mul(&wp);
+            let mut v = r.tr_mul(&(vp + wp.cross(&t)));
+            let mut dw = r.tr_mul(&dwp);
+            let mut dv = r.tr_mul(&(dvp + dwp.cross(&t)));
             if s.prismatic {
                 let sv = s.axis * qd[i];
                 // a += v x (S qd) with S qd = [0; sv].
@@ -403,27 +419,25 @@ impl Dynamics {
             let (n_a, f_a) = s.inertia.apply(&dw, &dv);
             let (n_v, f_v) = s.inertia.apply(&w, &v);
             // f = I a + v x* (I v)
-            data.n[b] = n_a + w.cross(&n_v) + v.cross(&f_v);
-            data.f[b] = f_a + w.cross(&f_v);
-            data.w[b] = w;
-            data.v[b] = v;
-            data.dw[b] = dw;
-            data.dv[b] = dv;
+            body.n = n_a + w.cross(&n_v) + v.cross(&f_v);
+            body.f = f_a + w.cross(&f_v);
+            body.w = w;
+            body.v = v;
+            body.dw = dw;
+            body.dv = dv;
         }
         for (i, s) in self.segments.iter().enumerate().rev() {
-            let b = i + 1;
-            let (n, f) = (data.n[b], data.f[b]);
+            let body = &data.bodies[i + 1];
             data.tau[i] = if s.prismatic {
-                s.axis.dot(&f)
+                s.axis.dot(&body.f)
             } else {
-                s.axis.dot(&n)
+                s.axis.dot(&body.n)
             };
-            let r = data.parent_from_body_rotation[b];
-            let t = data.parent_from_body_translation[b];
-            let fp = r * f;
-            let np = r * n + t.cross(&fp);
-            data.n[s.parent] += np;
-            data.f[s.parent] += fp;
+            let fp = body.rotation * body.f;
+            let np = body.rotation * body.n + body.translation.cross(&fp);
+            let parent = &mut data.bodies[s.parent];
+            parent.n += np;
+            parent.f += fp;
         }
         &data.tau
     }
@@ -479,10 +493,8 @@ impl Dynamics {
         }
         for (i, s) in self.segments.iter().enumerate().rev() {
             let b = i + 1;
-            let in_parent = data.composite[b].in_parent(
-                &data.parent_from_body_rotation[b],
-                &data.parent_from_body_translation[b],
-            );
+            let in_parent =
+                data.composite[b].in_parent(&data.bodies[b].rotation, &data.bodies[b].translation);
             data.composite[s.parent].add(&in_parent);
         }
         data.mass_matrix.fill(0.0);
@@ -509,10 +521,9 @@ impl Dynamics {
                 if sj.parent == 0 {
                     break;
                 }
-                let r = data.parent_from_body_rotation[bj];
-                let t = data.parent_from_body_translation[bj];
-                f = r * f;
-                n = r * n + t.cross(&f);
+                let placement = &data.bodies[bj];
+                f = placement.rotation * f;
+                n = placement.rotation * n + placement.translation.cross(&f);
                 j = sj.parent - 1;
             }
         }
