@@ -359,7 +359,7 @@ fn contacts_at_zero(name: &str, mode: MeshMode) -> Option<Vec<String>> {
 /// - tiago: with the torso fully down the arm's first link dips into the
 ///   coarse 0.23 x 0.23 x 0.55 m box of `torso_fixed_column_link`.
 ///
-/// Convex hulls add one contact on tiago (torso_lift_link-arm_2_link), 4 mm
+/// Convex hulls add one contact on tiago (torso_lift_link-arm_2_link), 3.9 mm
 /// apart with the real meshes.
 #[test]
 fn zero_configuration_of_the_shared_robots() {
