@@ -6,7 +6,9 @@
 
 pub mod atomic;
 pub mod cli;
+pub mod collision;
 pub mod diagnostic;
+pub mod dynamics;
 pub mod fix;
 pub mod inertia;
 pub mod kinematics;

@@ -119,9 +119,7 @@ impl TriMesh {
         PARSING.with(|p| p.set(false));
         let scene = parsed
             .map_err(|_| {
-                MeshError::Unreadable(
-                    "the mesh parser (mesh-loader) failed on this file".into(),
-                )
+                MeshError::Unreadable("the mesh parser (mesh-loader) failed on this file".into())
             })?
             .map_err(|e| MeshError::Unreadable(e.to_string()))?;
         let mut vertices = Vec::new();

@@ -1,7 +1,9 @@
 //! The one integration-test binary (one link step on a 2-core machine).
 
 mod cli;
+mod collision;
 mod common;
+mod dynamics_oracle;
 mod fix;
 mod kinematics_oracle;
 mod kinematics_synthetic;
