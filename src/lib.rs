@@ -14,4 +14,5 @@ pub mod render;
 pub mod rng;
 pub mod source;
 pub mod validate;
+pub mod workspace;
 pub mod xml;

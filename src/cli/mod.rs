@@ -10,6 +10,7 @@ mod info;
 mod input;
 mod rules;
 mod validate;
+mod workspace;
 
 use std::process::ExitCode;
 
@@ -40,6 +41,9 @@ pub enum Command {
     Validate(validate::ValidateArgs),
     /// List the rules, or explain one.
     Rules(rules::RulesArgs),
+    /// Monte Carlo workspace of the chain: convex hull (STL), voxels, reach,
+    /// dexterity, convergence.
+    Workspace(workspace::WorkspaceArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -50,6 +54,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Ik(args) => ik::run(args),
         Command::Validate(args) => validate::run(args),
         Command::Rules(args) => rules::run(args),
+        Command::Workspace(args) => workspace::run(args),
     };
     match result {
         Ok(exit) => exit.into(),

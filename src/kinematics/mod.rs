@@ -261,6 +261,75 @@ impl Chain {
         base_from_current * self.last_from_tip
     }
 
+    /// Position of the tip origin in the base frame, m: the translation of
+    /// [`Chain::forward`], computed by carrying one point from the tip back to
+    /// the base (a rotation of a vector per segment instead of a product of
+    /// rotations), which is what Monte Carlo workspace sampling needs.
+    /// `q`: length `dof()`, rad or m.
+    pub fn tip_position(&self, q: &[f64]) -> Vector3<f64> {
+        let mut p = self.last_from_tip.translation.vector;
+        for s in self.segments.iter().rev() {
+            let v = self.segment_value(s, q);
+            if s.prismatic {
+                p += s.axis.vector() * v;
+            } else {
+                match s.axis {
+                    Axis::Aligned(k, sign) => {
+                        let (sn, c) = libm::sincos(sign * v);
+                        let (a, b) = ((k + 1) % 3, (k + 2) % 3);
+                        let (pa, pb) = (p[a], p[b]);
+                        p[a] = c * pa - sn * pb;
+                        p[b] = sn * pa + c * pb;
+                    }
+                    Axis::General(axis) => p = rodrigues(&axis, v) * p,
+                }
+            }
+            p = s.prev_from_joint.rotation * p + s.prev_from_joint.translation.vector;
+        }
+        p
+    }
+
+    /// An upper bound on the distance from the base origin to the tip
+    /// origin over every configuration in the sampling ranges, m: the sum of
+    /// the fixed offsets along the chain plus the largest travel of each
+    /// prismatic segment (triangle inequality).
+    pub fn reach_bound(&self) -> f64 {
+        let offsets: f64 = self
+            .segments
+            .iter()
+            .map(|s| s.prev_from_joint.translation.vector.norm())
+            .sum::<f64>()
+            + self.last_from_tip.translation.vector.norm();
+        let travel: f64 = self
+            .segments
+            .iter()
+            .filter(|s| s.prismatic)
+            .map(|s| {
+                let (lead, multiplier, offset) = match s.value {
+                    Value::Coordinate(i) => (i, 1.0, 0.0),
+                    Value::Mimic {
+                        leader,
+                        multiplier,
+                        offset,
+                    } => (leader, multiplier, offset),
+                };
+                multiplier.abs() * self.lower[lead].abs().max(self.upper[lead].abs()) + offset.abs()
+            })
+            .sum();
+        offsets + travel
+    }
+
+    /// The first moving joint's axis in the base frame: a point on it (m)
+    /// and its unit direction. It does not move with `q`. None for a chain
+    /// without moving joints.
+    pub fn first_axis(&self) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        let s = self.segments.first()?;
+        Some((
+            s.prev_from_joint.translation.vector,
+            s.prev_from_joint.rotation * s.axis.vector(),
+        ))
+    }
+
     /// Tip pose and the 6 x dof geometric Jacobian in the base frame, rows
     /// `[v; w]` (linear velocity of the tip origin, angular velocity), both
     /// in base axes; mimic joints folded into their leader's column.
