@@ -5,3 +5,4 @@ mod common;
 mod kinematics_oracle;
 mod kinematics_synthetic;
 mod lint;
+mod workspace;

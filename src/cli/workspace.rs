@@ -47,14 +47,24 @@ pub struct WorkspaceArgs {
     #[arg(long, value_name = "FILE")]
     points: Option<PathBuf>,
     /// Voxel edge of the occupancy grid, m.
-    #[arg(long, value_name = "EDGE_M", default_value_t = 0.02)]
+    #[arg(
+        long,
+        value_name = "EDGE_M",
+        default_value_t = 0.02,
+        allow_hyphen_values = true
+    )]
     voxel: f64,
     /// Write the JSON summary to this file.
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
     /// Inverse condition number below which a configuration counts as
     /// near-singular.
-    #[arg(long, value_name = "X", default_value_t = 0.01)]
+    #[arg(
+        long,
+        value_name = "X",
+        default_value_t = 0.01,
+        allow_hyphen_values = true
+    )]
     singular_threshold: f64,
     /// Most configurations the dexterity numbers use (every k-th sample,
     /// k = ceil(samples / this)).

@@ -58,7 +58,7 @@ impl Stats {
         let n = values.len();
         let median = match n {
             0 => return None,
-            _ if n % 2 == 1 => values[n / 2],
+            _ if !n.is_multiple_of(2) => values[n / 2],
             _ => 0.5 * (values[n / 2 - 1] + values[n / 2]),
         };
         Some(Self {

@@ -614,7 +614,7 @@ impl CubeMap {
 /// central projection onto the face is its image, and its bounding box,
 /// widened by a rounding margin, the window.
 fn face_window(dirs: &[Point; 3], k: usize) -> Option<([f64; 2], [f64; 2])> {
-    let (axis, sign) = (k / 2, if k % 2 == 0 { 1.0 } else { -1.0 });
+    let (axis, sign) = (k / 2, if k.is_multiple_of(2) { 1.0 } else { -1.0 });
     let (ia, ib) = FACE_AXES[axis];
     let widen = 1.0 + 1e-9;
     let mut polygon: Vec<Point> = dirs.to_vec();
