@@ -232,7 +232,7 @@ fn render_text(ws: &Workspace, inputs: &Inputs<'_>) -> String {
             let n = h.plane_normal.unwrap_or_default();
             let _ = writeln!(
                 s,
-                "hull:         flat (a planar workspace, normal {:.6} {:.6} {:.6}): area {:.6} m², {} vertices",
+                "hull:         flat (every sample in one plane, normal {:.6} {:.6} {:.6}): area {:.6} m², {} vertices",
                 n.x,
                 n.y,
                 n.z,
@@ -240,8 +240,8 @@ fn render_text(ws: &Workspace, inputs: &Inputs<'_>) -> String {
                 h.vertices.len()
             );
         }
-        1 => s.push_str("hull:         a segment (the tip moves along a line)\n"),
-        _ => s.push_str("hull:         a single point (the tip does not move)\n"),
+        1 => s.push_str("hull:         a segment (every sample on one line)\n"),
+        _ => s.push_str("hull:         a single point (every sample at one position)\n"),
     }
     let r = &ws.reach;
     let _ = writeln!(

@@ -105,15 +105,22 @@ impl AtomicFile {
         })
     }
 
-    /// Flushes, syncs to disk and renames over the target.
+    /// Flushes, syncs to disk and renames over the target. On failure the
+    /// temporary file is removed and the target left as it was.
     pub fn commit(mut self) -> io::Result<()> {
         let Some(writer) = self.file.take() else {
             return Ok(());
         };
-        let file = writer.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()?;
-        drop(file);
-        std::fs::rename(&self.temporary, &self.path)?;
+        let finish = || -> io::Result<()> {
+            let file = writer.into_inner().map_err(|e| e.into_error())?;
+            file.sync_all()?;
+            drop(file);
+            std::fs::rename(&self.temporary, &self.path)
+        };
+        if let Err(e) = finish() {
+            let _ = std::fs::remove_file(&self.temporary);
+            return Err(e);
+        }
         // The rename itself is durable once the folder is synced; not every
         // platform can open a folder for that, so this part is best effort.
         if let Some(dir) = self.path.parent() {

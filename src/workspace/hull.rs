@@ -363,21 +363,28 @@ impl Filter {
         // of the true hull vertices is still the same hull.
         let tol = FLAT_TOLERANCE * hull.diameter_m.max(f64::MIN_POSITIVE);
         match hull.dimension {
+            // A degenerate polygon or segment (rounding at the flatness
+            // threshold) falls back to keeping everything: never wrong.
+            2 if hull.vertices.len() < 3 => Filter::KeepAll,
+            2 => Filter::Polygon(PolygonFilter::new(hull, tol)),
+            1 => {
+                let (a, b) = (hull.vertices[0], hull.vertices[hull.vertices.len() - 1]);
+                let length = (b - a).norm();
+                if length > tol {
+                    Filter::Segment {
+                        from: a,
+                        dir: (b - a) / length,
+                        length,
+                        tol,
+                    }
+                } else {
+                    Filter::KeepAll
+                }
+            }
             0 => Filter::Point {
                 at: hull.vertices[0],
                 tol,
             },
-            1 => {
-                let (a, b) = (hull.vertices[0], hull.vertices[hull.vertices.len() - 1]);
-                let length = (b - a).norm();
-                Filter::Segment {
-                    from: a,
-                    dir: (b - a) / length,
-                    length,
-                    tol,
-                }
-            }
-            2 => Filter::Polygon(PolygonFilter::new(hull, tol)),
             _ => Filter::Solid(CubeMap::new(hull, tol)),
         }
     }
@@ -415,7 +422,7 @@ pub struct PolygonFilter {
     /// Inward unit normal `n` and offset `d` of each edge: inside is
     /// `n . uv >= d`.
     edges: Vec<(Vector2<f64>, f64)>,
-    /// Points of the plane closer than this to `centre` (in plane
+    /// Points of the plane closer than `inner_radius` to `centre` (in plane
     /// coordinates) are inside without looking at the edges.
     centre: Vector2<f64>,
     inner_radius: f64,
