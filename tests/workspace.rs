@@ -589,6 +589,23 @@ fn bad_input_exits_2_with_a_message() {
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
     }
     assert!(!stl.exists(), "no STL for a workspace without a surface");
+    // A target that cannot be replaced (a folder): exit 2, no temporary file left.
+    let folder = dir.path().join("taken.stl");
+    std::fs::create_dir(&folder).unwrap();
+    let out = tool()
+        .arg("workspace")
+        .arg(&arm)
+        .args(["--samples", "1000", "-q", "--stl"])
+        .arg(&folder)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let mut left: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["slider.urdf", "taken.stl"]);
     // The slider's workspace is a segment: reported, not an error.
     let out = run_cli(&[
         "workspace",
