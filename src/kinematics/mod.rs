@@ -276,10 +276,14 @@ impl Chain {
                 match s.axis {
                     Axis::Aligned(k, sign) => {
                         let (sn, c) = libm::sincos(sign * v);
-                        let (a, b) = ((k + 1) % 3, (k + 2) % 3);
-                        let (pa, pb) = (p[a], p[b]);
-                        p[a] = c * pa - sn * pb;
-                        p[b] = sn * pa + c * pb;
+                        // One arm per axis: constant component indices keep
+                        // the point in registers.
+                        let (x, y, z) = (p.x, p.y, p.z);
+                        p = match k {
+                            0 => Vector3::new(x, c * y - sn * z, sn * y + c * z),
+                            1 => Vector3::new(sn * z + c * x, y, c * z - sn * x),
+                            _ => Vector3::new(c * x - sn * y, sn * x + c * y, z),
+                        };
                     }
                     Axis::General(axis) => p = rodrigues(&axis, v) * p,
                 }
