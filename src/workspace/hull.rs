@@ -2,7 +2,7 @@
 //! the filter that tells which new points could still change it.
 //!
 //! Owns the one boundary with parry (glam vectors): points cross it in
-//! [`solid_hull`] and nowhere else. A set that spans 3D goes to parry's
+//! `solid_hull` and nowhere else. A set that spans 3D goes to parry's
 //! `try_convex_hull` after an affine map to unit extents along its principal
 //! axes (a hull is affine-invariant, and parry's own flatness test is
 //! relative, so a thin but solid workspace is not mistaken for a flat one).
