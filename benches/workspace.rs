@@ -4,6 +4,11 @@
 //! runs, the time split the tool reports on stderr, the scaling in the
 //! sample count and the speed-up from one to two threads.
 //!
+//! The machine may be shared (builds, other benchmarks): each run waits
+//! for idle processors, and a run during which other processes used the
+//! processor (from `/proc/stat`, less the tool's own time) is dropped and
+//! counted, so the medians are of runs that had the machine to themselves.
+//!
 //! Run with `cargo bench --bench workspace` (release profile). Needs
 //! `../shared/robots`; says so and stops when it is absent.
 
@@ -53,9 +58,57 @@ fn split(stderr: &str) -> Vec<(String, f64)> {
 struct Run {
     wall_s: f64,
     split: Vec<(String, f64)>,
+    /// Other processes used the processor during the run.
+    contended: bool,
+}
+
+/// Busy and total jiffies of all processors (Linux `/proc/stat`).
+fn cpu_jiffies() -> Option<(u64, u64)> {
+    let stat = std::fs::read_to_string("/proc/stat").ok()?;
+    let v: Vec<u64> = stat
+        .lines()
+        .next()?
+        .split_whitespace()
+        .skip(1)
+        .filter_map(|x| x.parse().ok())
+        .collect();
+    let total: u64 = v.iter().sum();
+    // idle and iowait
+    let idle = v.get(3)? + v.get(4).unwrap_or(&0);
+    Some((total - idle, total))
+}
+
+/// User + system jiffies of this process's waited-for children.
+fn children_jiffies() -> Option<u64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let after = &stat[stat.rfind(')')? + 1..];
+    let fields: Vec<&str> = after.split_whitespace().collect();
+    // Fields 16 and 17 of stat(5) (cutime, cstime); `after` starts at field 3.
+    Some(fields.get(13)?.parse::<u64>().ok()? + fields.get(14)?.parse::<u64>().ok()?)
+}
+
+/// Waits (up to two minutes) until the processors have been idle for
+/// 200 ms, so a run does not start beside someone else's build.
+fn wait_for_idle() {
+    let deadline = Instant::now() + std::time::Duration::from_secs(120);
+    while Instant::now() < deadline {
+        let Some((b0, t0)) = cpu_jiffies() else {
+            return;
+        };
+        std::thread::sleep(std::time::Duration::from_millis(200));
+        let Some((b1, t1)) = cpu_jiffies() else {
+            return;
+        };
+        if (b1 - b0) * 20 <= (t1 - t0).max(1) {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_secs(1));
+    }
 }
 
 fn run(tool: &Path, urdf: &Path, out: &Path, samples: u64, threads: usize) -> Run {
+    wait_for_idle();
+    let before = cpu_jiffies().zip(children_jiffies());
     let started = Instant::now();
     let output = Command::new(tool)
         .arg("workspace")
@@ -75,12 +128,24 @@ fn run(tool: &Path, urdf: &Path, out: &Path, samples: u64, threads: usize) -> Ru
         "urdf-tool failed: {}",
         String::from_utf8_lossy(&output.stderr)
     );
+    // Busy time that was not the tool's: above 3 jiffies (30 ms at the
+    // usual 100 Hz) or 5 % of the window, the run shared the machine.
+    let contended = match (before, cpu_jiffies().zip(children_jiffies())) {
+        (Some(((b0, t0), c0)), Some(((b1, t1), c1))) => {
+            let others = (b1 - b0).saturating_sub(c1 - c0);
+            others > 3 && others * 20 > t1 - t0
+        }
+        _ => false,
+    };
     Run {
         wall_s,
         split: split(&String::from_utf8_lossy(&output.stderr)),
+        contended,
     }
 }
 
+/// `runs` runs that had the machine to themselves (at most 3 x `runs`
+/// attempts; contended runs are counted and dropped).
 fn series(
     tool: &Path,
     urdf: &Path,
@@ -88,12 +153,28 @@ fn series(
     samples: u64,
     threads: usize,
     runs: usize,
-) -> Vec<Run> {
+) -> (Vec<Run>, usize) {
     // One unmeasured run warms the page cache.
     run(tool, urdf, out, samples, threads);
-    (0..runs)
-        .map(|_| run(tool, urdf, out, samples, threads))
-        .collect()
+    let mut kept = Vec::new();
+    let mut dropped = 0;
+    for _ in 0..3 * runs {
+        let r = run(tool, urdf, out, samples, threads);
+        if r.contended {
+            dropped += 1;
+        } else {
+            kept.push(r);
+        }
+        if kept.len() == runs {
+            break;
+        }
+    }
+    if kept.is_empty() {
+        eprintln!(
+            "every run shared the machine with other processes: timings are not representative"
+        );
+    }
+    (kept, dropped)
 }
 
 fn main() {
@@ -110,11 +191,15 @@ fn main() {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     println!("panda, hull + binary STL + voxels (2 cm) + JSON, whole process, {cores} cores");
 
-    let runs = series(&tool, &urdf, dir.path(), 1_000_000, cores, RUNS);
+    let (runs, dropped) = series(&tool, &urdf, dir.path(), 1_000_000, cores, RUNS);
+    if runs.is_empty() {
+        return;
+    }
     let walls: Vec<f64> = runs.iter().map(|r| r.wall_s).collect();
     println!(
-        "1e6 samples, {cores} threads: median {:.4} s wall over {RUNS} runs (min {:.4}, max {:.4})",
+        "1e6 samples, {cores} threads: median {:.4} s wall over {} runs (min {:.4}, max {:.4}; runs dropped because other processes were busy: {dropped})",
         median(walls.clone()),
+        runs.len(),
         walls.iter().copied().fold(f64::INFINITY, f64::min),
         walls.iter().copied().fold(0.0, f64::max)
     );
@@ -127,26 +212,28 @@ fn main() {
         println!("    {name:<24} {:.4} s", median(values));
     }
 
-    println!("scaling in the sample count ({cores} threads, medians of 5):");
+    println!("scaling in the sample count ({cores} threads, medians of up to 5):");
     for samples in [250_000u64, 500_000, 1_000_000, 2_000_000] {
-        let walls: Vec<f64> = series(&tool, &urdf, dir.path(), samples, cores, 5)
-            .iter()
-            .map(|r| r.wall_s)
-            .collect();
-        let t = median(walls);
+        let (runs, _) = series(&tool, &urdf, dir.path(), samples, cores, 5);
+        if runs.is_empty() {
+            continue;
+        }
+        let t = median(runs.iter().map(|r| r.wall_s).collect());
         println!(
             "  {samples:>9} samples: {t:.4} s wall, {:.3} us per sample",
             t * 1e6 / samples as f64
         );
     }
 
-    let one: Vec<f64> = series(&tool, &urdf, dir.path(), 1_000_000, 1, 5)
-        .iter()
-        .map(|r| r.wall_s)
-        .collect();
-    let (t1, tn) = (median(one), median(walls));
-    println!(
-        "1e6 samples, 1 thread: median {t1:.4} s wall; speed-up with {cores} threads: {:.2}x",
-        t1 / tn
-    );
+    let (one, _) = series(&tool, &urdf, dir.path(), 1_000_000, 1, 5);
+    if !one.is_empty() {
+        let (t1, tn) = (
+            median(one.iter().map(|r| r.wall_s).collect()),
+            median(walls),
+        );
+        println!(
+            "1e6 samples, 1 thread: median {t1:.4} s wall; speed-up with {cores} threads: {:.2}x",
+            t1 / tn
+        );
+    }
 }
