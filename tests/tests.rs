@@ -9,3 +9,4 @@ mod kinematics_oracle;
 mod kinematics_synthetic;
 mod lint;
 mod robustness;
+mod workspace;

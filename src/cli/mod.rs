@@ -13,6 +13,7 @@ mod info;
 mod input;
 mod rules;
 mod validate;
+mod workspace;
 
 use std::process::ExitCode;
 
@@ -49,6 +50,9 @@ pub enum Command {
     Rules(rules::RulesArgs),
     /// Repair what the rules can: a diff by default (exit 1 if anything would change).
     Fix(fix::FixArgs),
+    /// Monte Carlo workspace of the chain: convex hull (STL), voxels, reach,
+    /// dexterity, convergence.
+    Workspace(workspace::WorkspaceArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -62,6 +66,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Validate(args) => validate::run(args),
         Command::Rules(args) => rules::run(args),
         Command::Fix(args) => fix::run(args),
+        Command::Workspace(args) => workspace::run(args),
     };
     match result {
         Ok(exit) => exit.into(),
