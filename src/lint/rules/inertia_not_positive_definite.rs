@@ -1,10 +1,11 @@
 //! `inertia-not-positive-definite`: a negative principal moment, or an all-zero tensor where it matters.
 
 use super::prelude::*;
+use super::with_nearest_valid_inertia;
 use super::{inertial_span, num, principal_moments};
 use crate::diagnostic::Safety;
 use crate::inertia;
-use crate::lint::fix::{inertia_edits, inertial_edits, nearest_valid_inertia};
+use crate::lint::fix::inertial_edits;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::InertiaNotPositiveDefinite,
@@ -33,11 +34,6 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
         let m = principal_moments(&inertial.inertia);
         let largest = m[2].abs().max(m[0].abs());
         let span = inertial_span(ctx.doc, l, "inertia");
-        let inertia_el = ctx
-            .doc
-            .link(l)
-            .child("inertial")
-            .and_then(|i| i.child("inertia"));
         if m[0] < -1e-9 * largest {
             let mut d = Diagnostic::new(
                 Rule::InertiaNotPositiveDefinite,
@@ -51,23 +47,7 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
                 ),
             )
             .with_help("recompute the tensor about the centre of mass; principal moments must be positive");
-            if let Some(e) = inertia_el {
-                let fixed = nearest_valid_inertia(&inertial.inertia);
-                let p = principal_moments(&fixed);
-                d = d.with_fix(
-                    Safety::Safe,
-                    format!(
-                        "nearest valid tensor, same principal axes: moments {}, {}, {} -> {}, {}, {} kg·m²",
-                        num(m[0]),
-                        num(m[1]),
-                        num(m[2]),
-                        num(p[0]),
-                        num(p[1]),
-                        num(p[2])
-                    ),
-                    inertia_edits(e, &fixed),
-                );
-            }
+            d = with_nearest_valid_inertia(d, ctx.doc, l, &inertial.inertia);
             out.push(d);
             continue;
         }

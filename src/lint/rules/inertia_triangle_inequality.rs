@@ -1,9 +1,9 @@
 //! `inertia-triangle-inequality`: principal moments no rigid body can have.
 
 use super::prelude::*;
+use super::with_nearest_valid_inertia;
 use super::{inertial_span, num, principal_moments};
 use crate::diagnostic::Safety;
-use crate::lint::fix::{inertia_edits, nearest_valid_inertia};
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::InertiaTriangleInequality,
@@ -45,28 +45,7 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
             ),
         )
         .with_help("check the exponents of the entries; the two smaller moments must add up to at least the largest");
-        if let Some(e) = ctx
-            .doc
-            .link(l)
-            .child("inertial")
-            .and_then(|i| i.child("inertia"))
-        {
-            let fixed = nearest_valid_inertia(&inertial.inertia);
-            let p = principal_moments(&fixed);
-            d = d.with_fix(
-                Safety::Safe,
-                format!(
-                    "nearest valid tensor, same principal axes: moments {}, {}, {} -> {}, {}, {} kg·m²",
-                    num(m[0]),
-                    num(m[1]),
-                    num(m[2]),
-                    num(p[0]),
-                    num(p[1]),
-                    num(p[2])
-                ),
-                inertia_edits(e, &fixed),
-            );
-        }
+        d = with_nearest_valid_inertia(d, ctx.doc, l, &inertial.inertia);
         out.push(d);
     }
 }

@@ -140,3 +140,33 @@ pub(crate) fn geometry_diagnostics(
         }
     }
 }
+
+/// Adds to `d` the fix that replaces the `<inertia>` of link `l` by the
+/// nearest valid tensor, naming the principal moments before and after.
+pub(crate) fn with_nearest_valid_inertia(
+    d: Diagnostic,
+    doc: &Document,
+    l: usize,
+    inertia: &Matrix3<f64>,
+) -> Diagnostic {
+    let Some(e) = doc
+        .link(l)
+        .child("inertial")
+        .and_then(|i| i.child("inertia"))
+    else {
+        return d;
+    };
+    let before = principal_moments(inertia);
+    let fixed = crate::lint::fix::nearest_valid_inertia(inertia);
+    let after = principal_moments(&fixed);
+    let list = |m: [f64; 3]| m.map(num).join(", ");
+    d.with_fix(
+        crate::diagnostic::Safety::Safe,
+        format!(
+            "nearest valid tensor, same principal axes: moments {} -> {} kg·m²",
+            list(before),
+            list(after)
+        ),
+        crate::lint::fix::inertia_edits(e, &fixed),
+    )
+}
