@@ -170,3 +170,23 @@ pub(crate) fn with_nearest_valid_inertia(
         crate::lint::fix::inertia_edits(e, &fixed),
     )
 }
+
+/// The moving joints (revolute, continuous, prismatic) whose `<limit>`
+/// writes `attr`, with their index.
+pub(crate) fn moving_joints_with_limit<'d>(
+    doc: &'d Document,
+    attr: &'d str,
+) -> impl Iterator<Item = (usize, &'d urdf_rs::Joint)> + 'd {
+    doc.robot
+        .joints
+        .iter()
+        .enumerate()
+        .filter(move |(j, joint)| {
+            matches!(
+                joint.joint_type,
+                urdf_rs::JointType::Revolute
+                    | urdf_rs::JointType::Continuous
+                    | urdf_rs::JointType::Prismatic
+            ) && limit_attr(doc, *j, attr).is_some()
+        })
+}

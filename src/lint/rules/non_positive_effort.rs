@@ -1,7 +1,7 @@
 //! `non-positive-effort`: an effort limit of zero or below.
 
 use super::prelude::*;
-use super::{limit_attr, limit_span, num};
+use super::{limit_span, moving_joints_with_limit, num};
 use crate::diagnostic::{Edit, Safety};
 use crate::lint::fix::format_number;
 
@@ -21,16 +21,7 @@ planning and controllers all divide by it."#,
 };
 
 fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
-    for (j, joint) in ctx.doc.robot.joints.iter().enumerate() {
-        if !matches!(
-            joint.joint_type,
-            urdf_rs::JointType::Revolute
-                | urdf_rs::JointType::Continuous
-                | urdf_rs::JointType::Prismatic
-        ) || limit_attr(ctx.doc, j, "effort").is_none()
-        {
-            continue;
-        }
+    for (j, joint) in moving_joints_with_limit(ctx.doc, "effort") {
         let effort = joint.limit.effort;
         if effort > 0.0 {
             continue;

@@ -1,7 +1,7 @@
 //! `non-positive-velocity`: a velocity limit of zero or below.
 
 use super::prelude::*;
-use super::{limit_attr, limit_span, num};
+use super::{limit_span, moving_joints_with_limit, num};
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::NonPositiveVelocity,
@@ -15,16 +15,7 @@ Some simulation-only models write 0 to mean "unlimited", which most planners mis
 };
 
 fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
-    for (j, joint) in ctx.doc.robot.joints.iter().enumerate() {
-        if !matches!(
-            joint.joint_type,
-            urdf_rs::JointType::Revolute
-                | urdf_rs::JointType::Continuous
-                | urdf_rs::JointType::Prismatic
-        ) || limit_attr(ctx.doc, j, "velocity").is_none()
-        {
-            continue;
-        }
+    for (j, joint) in moving_joints_with_limit(ctx.doc, "velocity") {
         let v = joint.limit.velocity;
         if v <= 0.0 {
             let unit = if joint.joint_type == urdf_rs::JointType::Prismatic {
