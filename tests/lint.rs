@@ -153,6 +153,10 @@ fn json_output_has_the_documented_schema() {
         "json",
         "--samples",
         "10",
+        // A generous IK budget: a loaded debug build must not turn a slow
+        // solve into a finding.
+        "--timeout-ms",
+        "100",
     ]);
     assert_eq!(code, Some(1));
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
