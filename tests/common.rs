@@ -53,3 +53,21 @@ pub fn f64s(v: &serde_json::Value) -> Vec<f64> {
 pub fn matrix(v: &serde_json::Value) -> Vec<Vec<f64>> {
     v.as_array().unwrap().iter().map(f64s).collect()
 }
+
+/// The oracle's joint names, after checking that they are our model order
+/// (Pinocchio's: depth first, child joints in name order).
+pub fn oracle_joint_names(oracle: &serde_json::Value, model: &Model, robot: &str) -> Vec<String> {
+    let names: Vec<String> = oracle["joint_names"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n.as_str().unwrap().to_string())
+        .collect();
+    let moving: Vec<&str> = model
+        .moving_joints
+        .iter()
+        .map(|&j| model.joints[j].name.as_str())
+        .collect();
+    assert_eq!(moving, names, "{robot}: joint order");
+    names
+}

@@ -37,18 +37,7 @@ fn rnea_gravity_and_mass_matrix_match_pinocchio_on_every_shared_robot() {
             return;
         };
         let (_, model) = common::load(&urdf);
-        let names: Vec<String> = oracle["joint_names"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|n| n.as_str().unwrap().to_string())
-            .collect();
-        let moving: Vec<&str> = model
-            .moving_joints
-            .iter()
-            .map(|&j| model.joints[j].name.as_str())
-            .collect();
-        assert_eq!(moving, names, "{name}: joint order");
+        let names = common::oracle_joint_names(&oracle, &model, name);
         let dynamics = Dynamics::new(&model, &DynamicsOptions::default()).unwrap();
         let mut data = DynamicsData::new(&dynamics);
         let zero = vec![0.0; dynamics.nv];

@@ -11,19 +11,7 @@ fn fk_and_jacobian_match_pinocchio_on_every_shared_robot() {
             return;
         };
         let (_, model) = common::load(&urdf);
-        let names: Vec<String> = oracle["joint_names"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|n| n.as_str().unwrap().to_string())
-            .collect();
-        // Our model order is Pinocchio's.
-        let all_moving: Vec<&str> = model
-            .moving_joints
-            .iter()
-            .map(|&j| model.joints[j].name.as_str())
-            .collect();
-        assert_eq!(all_moving, names, "{name}: joint order");
+        let names = common::oracle_joint_names(&oracle, &model, name);
         let base = model.link_index(oracle["base"].as_str().unwrap()).unwrap();
         let tip = model.link_index(oracle["tip"].as_str().unwrap()).unwrap();
         let chain = Chain::new(&model, base, tip).unwrap();
