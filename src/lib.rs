@@ -15,6 +15,7 @@ pub mod kinematics;
 pub mod lint;
 pub mod mesh;
 pub mod model;
+pub mod plan;
 pub mod render;
 pub mod rng;
 pub mod source;
