@@ -11,6 +11,7 @@ mod fk;
 mod ik;
 mod info;
 mod input;
+mod plan;
 mod rules;
 mod validate;
 mod workspace;
@@ -53,6 +54,9 @@ pub enum Command {
     /// Monte Carlo workspace of the chain: convex hull (STL), voxels, reach,
     /// dexterity, convergence.
     Workspace(workspace::WorkspaceArgs),
+    /// Time-optimal trajectory through waypoints under velocity, acceleration
+    /// and torque limits, checked for clearance (exit 1 on a violation).
+    Plan(plan::PlanArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -67,6 +71,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Rules(args) => rules::run(args),
         Command::Fix(args) => fix::run(args),
         Command::Workspace(args) => workspace::run(args),
+        Command::Plan(args) => plan::run(args),
     };
     match result {
         Ok(exit) => exit.into(),
@@ -79,6 +84,10 @@ pub fn run(cli: Cli) -> ExitCode {
                 || failure
                     .downcast_ref::<crate::collision::acm::AcmError>()
                     .is_some()
+                || matches!(
+                    failure.downcast_ref::<crate::plan::PlanError>(),
+                    Some(crate::plan::PlanError::Input(_))
+                )
             {
                 eprintln!("{failure}");
             } else {

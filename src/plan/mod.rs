@@ -1,9 +1,947 @@
 //! `plan`: time-optimal trajectories along a geometric path under joint
 //! velocity, acceleration and torque limits (TOPP-RA), checked against the
 //! scene and the workspace.
+//!
+//! Steps: waypoints -> joint configurations (IK for poses, dense IK for
+//! `lin` segments) -> rest-to-rest spline pieces ([`path`]) -> TOPP-RA per
+//! piece ([`topp`]) -> resampling at `dt` with an exact check of every
+//! limit at every sample, refining the grid (then tightening it locally)
+//! where a sample between grid points overshoots -> collision, workspace,
+//! collision risk index and takt ([`check`]).
 
+pub mod check;
+pub mod input;
+pub mod lp2;
 pub mod output;
+pub mod path;
+pub mod topp;
 
+use std::time::Instant;
+
+use nalgebra::{Quaternion, Translation3, UnitQuaternion};
+
+use crate::dynamics::{Dynamics, DynamicsError, DynamicsOptions, Payload};
+use crate::kinematics::Chain;
+use crate::kinematics::ik::{IkOptions, IkSolver};
+use crate::model::{Model, Transform};
+pub use input::{InputError, Motion, MoveitLimits, Waypoints};
 pub use output::{
     Binding, Closest, JointMargin, RiskSpan, Sample, StepTimes, Summary, Trajectory, Violation,
 };
+use path::{Path, PathPoint, Spline};
+use topp::{Limits, Profile, Station, Torques};
+
+/// A sample may exceed its limit by this fraction at most (rounding); the
+/// feasibility loop aims at 1e-9.
+pub const FEASIBILITY_TOLERANCE: f64 = 1e-9;
+
+/// Why a plan could not be made (exit 2), or could not be made feasible
+/// (exit 1, [`PlanError::Infeasible`]).
+#[derive(Debug, thiserror::Error)]
+pub enum PlanError {
+    #[error(transparent)]
+    Input(#[from] InputError),
+    #[error("{0}")]
+    Limits(String),
+    #[error(transparent)]
+    Dynamics(#[from] DynamicsError),
+    #[error("{0}")]
+    Infeasible(String),
+}
+
+/// What shapes the time parameterisation besides the waypoint file.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Resampling step, s.
+    pub dt: f64,
+    /// Grid: intervals at most this long (path parameter units) ...
+    pub max_step: f64,
+    /// ... and with a chord error |q''| Δ²/8 at most this (rad or m).
+    pub chord_error: f64,
+    /// Overrides the waypoint file's payload.
+    pub payload: Option<Payload>,
+    /// Seed of the IK restarts.
+    pub seed: u64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            dt: 0.004,
+            max_step: 0.05,
+            chord_error: 1e-4,
+            payload: None,
+            seed: 0,
+        }
+    }
+}
+
+/// The limits used for each chain coordinate, before scaling by the
+/// feasibility loop.
+pub fn resolve_limits(
+    model: &Model,
+    chain: &Chain,
+    waypoints: &Waypoints,
+    moveit: Option<&MoveitLimits>,
+) -> Result<Limits, PlanError> {
+    let f = &waypoints.file;
+    let names = chain.coordinate_names(model);
+    for name in f.acceleration_limits.keys().chain(f.velocity_limits.keys()) {
+        if !names.contains(&name.as_str()) {
+            return Err(InputError {
+                at: waypoints.at_text(None, name),
+                message: format!(
+                    "'{name}' is not a joint of the chain (its joints: {})",
+                    names.join(", ")
+                ),
+            }
+            .into());
+        }
+    }
+    let mut velocity = Vec::new();
+    let mut acceleration = Vec::new();
+    let mut effort = Vec::new();
+    let mut missing = Vec::new();
+    for (k, name) in names.iter().enumerate() {
+        let joint = &model.joints[chain.coordinate_joints[k]];
+        let urdf = joint.limits;
+        let v = f
+            .velocity_limits
+            .get(*name)
+            .copied()
+            .or_else(|| moveit.and_then(|m| m.velocity.get(*name).copied()))
+            .or(urdf
+                .map(|l| l.velocity)
+                .filter(|v| *v > 0.0 && v.is_finite()));
+        let Some(v) = v else {
+            return Err(PlanError::Limits(format!(
+                "joint '{name}' has no positive velocity limit in the URDF; give one in the waypoint file (velocity_limits) or --limits"
+            )));
+        };
+        velocity.push(v * f.velocity_scale);
+        match f
+            .acceleration_limits
+            .get(*name)
+            .copied()
+            .or_else(|| moveit.and_then(|m| m.acceleration.get(*name).copied()))
+        {
+            Some(a) => acceleration.push(a * f.acceleration_scale),
+            None => missing.push(*name),
+        }
+        if let Some(scale) = f.effort_scale {
+            match urdf.map(|l| l.effort).filter(|e| *e > 0.0 && e.is_finite()) {
+                Some(e) => effort.push(e * scale),
+                None => {
+                    return Err(PlanError::Limits(format!(
+                        "effort_scale is set but joint '{name}' has no positive effort limit in the URDF"
+                    )));
+                }
+            }
+        }
+    }
+    if !missing.is_empty() {
+        return Err(PlanError::Limits(format!(
+            "no acceleration limit for {} (URDF has none): give acceleration_limits in the waypoint file or a MoveIt joint_limits.yaml with --limits",
+            missing
+                .iter()
+                .map(|n| format!("'{n}'"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
+    Ok(Limits {
+        velocity,
+        acceleration,
+        effort: f.effort_scale.map(|_| effort),
+    })
+}
+
+/// A waypoint turned into joint values, with how the path reaches it.
+#[derive(Debug, Clone, PartialEq)]
+struct Node {
+    q: Vec<f64>,
+    motion: Motion,
+    stop: bool,
+    /// Dense joint samples of a `lin` segment ending here (start excluded).
+    lin: Vec<Vec<f64>>,
+}
+
+fn target_of(pose: &input::PoseIn) -> Transform {
+    let [x, y, z, w] = pose.quat_xyzw;
+    let r = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z));
+    Transform::from_parts(
+        Translation3::new(pose.xyz[0], pose.xyz[1], pose.xyz[2]),
+        r.to_rotation_matrix(),
+    )
+}
+
+fn continuity_options() -> IkOptions {
+    IkOptions {
+        position_tolerance: 1e-7,
+        rotation_tolerance: 1e-7,
+        max_restarts: 0,
+        max_iterations: 200,
+        ..IkOptions::default()
+    }
+}
+
+/// Largest joint step between consecutive `lin` samples that is not a
+/// branch flip, rad or m: steps are about 5 mm / 1 degree of tip motion.
+const FLIP_STEP: f64 = 0.25;
+
+fn nodes(
+    model: &Model,
+    chain: &Chain,
+    waypoints: &Waypoints,
+    seed: u64,
+) -> Result<Vec<Node>, PlanError> {
+    let names = chain.coordinate_names(model);
+    let mut solver = IkSolver::new(chain);
+    let mut out: Vec<Node> = Vec::new();
+    for (k, w) in waypoints.file.waypoints.iter().enumerate() {
+        let previous = out.last().map(|n| n.q.clone());
+        let q = match (&w.joints, &w.pose) {
+            (Some(joints), _) => {
+                for name in joints.keys() {
+                    if !names.contains(&name.as_str()) {
+                        return Err(InputError {
+                            at: waypoints.at_text(Some(k), name),
+                            message: format!(
+                                "waypoint {}: '{name}' is not a joint of the chain {} -> {} (its joints: {})",
+                                k + 1,
+                                model.links[chain.base_link].name,
+                                model.links[chain.tip_link].name,
+                                names.join(", ")
+                            ),
+                        }
+                        .into());
+                    }
+                }
+                let mut q = Vec::with_capacity(names.len());
+                for (j, name) in names.iter().enumerate() {
+                    match (joints.get(*name), &previous) {
+                        (Some(&v), _) => q.push(v),
+                        (None, Some(p)) => q.push(p[j]),
+                        (None, None) => {
+                            return Err(waypoints
+                                .error(
+                                    k,
+                                    format!(
+                                        "the first waypoint must give every joint; '{name}' is missing"
+                                    ),
+                                )
+                                .into());
+                        }
+                    }
+                }
+                for (j, &v) in q.iter().enumerate() {
+                    if chain.bounded[j]
+                        && (v < chain.lower[j] - 1e-12 || v > chain.upper[j] + 1e-12)
+                    {
+                        return Err(InputError {
+                            at: waypoints.at_text(Some(k), names[j]),
+                            message: format!(
+                                "waypoint {}: '{}' = {v} is outside its limits [{}, {}]",
+                                k + 1,
+                                names[j],
+                                chain.lower[j],
+                                chain.upper[j]
+                            ),
+                        }
+                        .into());
+                    }
+                }
+                q
+            }
+            (None, Some(pose)) => {
+                let target = target_of(pose);
+                let from = previous.clone().unwrap_or_else(|| chain.midpoint());
+                let mut r = solver.solve(&target, &from, seed, &continuity_options());
+                if !r.converged {
+                    let options = IkOptions {
+                        max_restarts: 200,
+                        timeout: std::time::Duration::from_millis(200),
+                        ..continuity_options()
+                    };
+                    r = solver.solve(&target, &from, seed.wrapping_add(k as u64), &options);
+                }
+                if !r.converged {
+                    return Err(waypoints
+                        .error(
+                            k,
+                            format!(
+                                "the pose is unreachable (closest: {:.3e} m, {:.3e} rad away)",
+                                r.position_error_m, r.rotation_error_rad
+                            ),
+                        )
+                        .into());
+                }
+                r.q
+            }
+            (None, None) => unreachable!("checked when the file was read"),
+        };
+        let mut lin = Vec::new();
+        if w.motion == Motion::Lin {
+            let start = previous.expect("the first waypoint is never lin (checked)");
+            lin = lin_samples(chain, &mut solver, &start, &q, waypoints, k)?;
+        }
+        out.push(Node {
+            q,
+            motion: w.motion,
+            stop: w.stop,
+            lin,
+        });
+    }
+    Ok(out)
+}
+
+/// Joint samples of the straight tip line (orientation slerp) from FK(start)
+/// to FK(end), each IK seeded by the previous one; the last sample is `end`
+/// when IK lands on it, otherwise the segment's own solution.
+fn lin_samples(
+    chain: &Chain,
+    solver: &mut IkSolver,
+    start: &[f64],
+    end: &[f64],
+    waypoints: &Waypoints,
+    k: usize,
+) -> Result<Vec<Vec<f64>>, PlanError> {
+    let a = chain.forward(start);
+    let b = chain.forward(end);
+    let ra = UnitQuaternion::from_rotation_matrix(&a.rotation);
+    let rb = UnitQuaternion::from_rotation_matrix(&b.rotation);
+    let length = (b.translation.vector - a.translation.vector).norm();
+    let angle = ra.angle_to(&rb);
+    let steps = ((length / 0.005).max(angle / 1f64.to_radians()).ceil() as usize).max(2);
+    let mut out = Vec::with_capacity(steps);
+    let mut q = start.to_vec();
+    for i in 1..=steps {
+        let f = i as f64 / steps as f64;
+        let p = a.translation.vector.lerp(&b.translation.vector, f);
+        let r = ra.slerp(&rb, f);
+        let target = Transform::from_parts(Translation3::from(p), r.to_rotation_matrix());
+        let res = solver.solve(&target, &q, 0, &continuity_options());
+        if !res.converged {
+            return Err(waypoints
+                .error(
+                    k,
+                    format!(
+                        "the lin segment leaves the reachable set at {:.1} % of its length ({:.3e} m from the line)",
+                        100.0 * f,
+                        res.position_error_m
+                    ),
+                )
+                .into());
+        }
+        let jump = res
+            .q
+            .iter()
+            .zip(&q)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        if jump > FLIP_STEP {
+            return Err(waypoints
+                .error(
+                    k,
+                    format!(
+                        "the lin segment needs a branch flip at {:.1} % of its length (a joint jumps {jump:.3} rad in one 5 mm step)",
+                        100.0 * f
+                    ),
+                )
+                .into());
+        }
+        q = res.q;
+        out.push(q.clone());
+    }
+    let end_gap = path::distance(&q, end);
+    if end_gap > 1e-3 {
+        return Err(waypoints
+            .error(
+                k,
+                format!(
+                    "the lin segment arrives in another IK branch than the waypoint's joint values ({end_gap:.3} rad apart)"
+                ),
+            )
+            .into());
+    }
+    Ok(out)
+}
+
+/// Splits the nodes into rest-to-rest pieces: at stops, and around every
+/// `lin` segment.
+fn pieces(nodes: &[Node]) -> Path {
+    let mut pieces = Vec::new();
+    let mut run: Vec<Vec<f64>> = vec![nodes[0].q.clone()];
+    let close = |run: &mut Vec<Vec<f64>>, pieces: &mut Vec<Spline>| {
+        let points = path::dedup(std::mem::take(run), 1e-9);
+        if points.len() >= 2 {
+            pieces.push(Spline::through(points));
+        }
+    };
+    for node in &nodes[1..] {
+        match node.motion {
+            Motion::Ptp => {
+                run.push(node.q.clone());
+                if node.stop {
+                    close(&mut run, &mut pieces);
+                    run.push(node.q.clone());
+                }
+            }
+            Motion::Lin => {
+                let start = run.last().expect("a run is never empty").clone();
+                close(&mut run, &mut pieces);
+                let mut points = vec![start];
+                points.extend(node.lin.iter().cloned());
+                let points = path::dedup(points, 1e-9);
+                if points.len() >= 2 {
+                    pieces.push(Spline::through(points));
+                }
+                run.push(node.lin.last().cloned().unwrap_or_else(|| node.q.clone()));
+            }
+        }
+    }
+    close(&mut run, &mut pieces);
+    Path { pieces }
+}
+
+/// One piece's grid, stations and limit scales while the feasibility loop
+/// runs.
+struct PieceState {
+    stations: Vec<Station>,
+    scale: Vec<f64>,
+    profile: Profile,
+}
+
+/// Fills `sample` with the state of `piece` at path state (s, ṡ, s̈).
+#[allow(clippy::too_many_arguments)]
+fn evaluate(
+    piece: &Spline,
+    torques: &Torques,
+    td: &mut topp::TorqueData,
+    p: &mut PathPoint,
+    s: f64,
+    sd: f64,
+    sdd: f64,
+    sample: &mut Sample,
+) {
+    piece.eval(s, p);
+    for j in 0..piece.dof() {
+        sample.q[j] = p.q[j];
+        sample.qd[j] = p.dq[j] * sd;
+        sample.qdd[j] = p.dq[j] * sdd + p.ddq[j] * sd * sd;
+    }
+    torques.rnea(td, &sample.q, &sample.qd, &sample.qdd, &mut sample.tau);
+}
+
+/// Largest limit ratio of a sample and which limit it is.
+fn worst_ratio(sample: &Sample, limits: &Limits) -> (f64, Binding, usize) {
+    let mut worst = (0.0, Binding::None, 0);
+    for j in 0..sample.q.len() {
+        let mut consider = |r: f64, b: Binding| {
+            if r > worst.0 {
+                worst = (r, b, j);
+            }
+        };
+        consider(sample.qd[j].abs() / limits.velocity[j], Binding::Velocity);
+        consider(
+            sample.qdd[j].abs() / limits.acceleration[j],
+            Binding::Acceleration,
+        );
+        if let Some(e) = &limits.effort {
+            consider(sample.tau[j].abs() / e[j], Binding::Torque);
+        }
+    }
+    worst
+}
+
+fn empty_sample(n: usize) -> Sample {
+    Sample {
+        t_s: 0.0,
+        q: vec![0.0; n],
+        qd: vec![0.0; n],
+        qdd: vec![0.0; n],
+        tau: vec![0.0; n],
+        tip_xyz_m: [0.0; 3],
+        tip_quat_xyzw: [0.0, 0.0, 0.0, 1.0],
+        min_distance_m: None,
+    }
+}
+
+/// The time parameterisation of every piece, with how feasibility at the
+/// sample times was reached.
+pub struct Timing {
+    pub profiles: Vec<Profile>,
+    /// Start time of each piece, s.
+    pub offsets: Vec<f64>,
+    pub duration: f64,
+    pub grid_points: usize,
+    pub feasibility: String,
+    /// Largest limit ratio over the samples (<= 1 + FEASIBILITY_TOLERANCE
+    /// unless the loop gave up).
+    pub worst_ratio: f64,
+}
+
+/// Sample times over `duration`: 0, dt, 2 dt, ... and the end.
+pub fn sample_times(duration: f64, dt: f64) -> Vec<f64> {
+    let n = (duration / dt).floor() as usize;
+    let mut t: Vec<f64> = (0..=n).map(|k| k as f64 * dt).collect();
+    if duration - t[n] > 1e-9 * dt.max(duration) {
+        t.push(duration);
+    } else {
+        t[n] = duration;
+    }
+    t
+}
+
+/// Rounds in which violating intervals are bisected before limits are
+/// tightened locally.
+const BISECT_ROUNDS: usize = 4;
+const MAX_ROUNDS: usize = 40;
+
+/// TOPP-RA on every piece, then refinement until every sample at `dt`
+/// meets every limit.
+pub fn time_parameterise(
+    path: &Path,
+    limits: &Limits,
+    torques: &Torques,
+    options: &Options,
+) -> Result<Timing, PlanError> {
+    let effort = limits.effort.is_some();
+    let mut states: Vec<PieceState> = Vec::with_capacity(path.pieces.len());
+    let mut offset_s = 0.0;
+    for piece in &path.pieces {
+        let grid = topp::initial_grid(piece, options.max_step, options.chord_error);
+        let stations = topp::stations(piece, &grid, effort.then_some(torques));
+        let scale = vec![1.0; stations.len()];
+        let profile =
+            topp::solve(&stations, limits, &scale).map_err(|e| infeasible(e, offset_s))?;
+        states.push(PieceState {
+            stations,
+            scale,
+            profile,
+        });
+        offset_s += piece.length();
+    }
+    let mut splits = 0usize;
+    let mut tightened = 0usize;
+    let mut rounds = 0usize;
+    let mut worst_seen;
+    loop {
+        // Check every sample; collect the intervals that overshoot.
+        let offsets = piece_offsets(&states);
+        let duration = offsets[offsets.len() - 1];
+        let times = sample_times(duration, options.dt);
+        let bad = violations(
+            path,
+            &states,
+            &offsets[..states.len()],
+            &times,
+            limits,
+            torques,
+        );
+        worst_seen = bad.iter().map(|b| b.2).fold(0.0, f64::max).max(1.0);
+        if bad.is_empty() || rounds >= MAX_ROUNDS {
+            let what = if rounds == 0 {
+                "no sample overshoots between grid points".to_string()
+            } else {
+                format!(
+                    "{rounds} refinement round{}: {splits} interval{} bisected, {tightened} grid point limit{} tightened",
+                    plural(rounds),
+                    plural(splits),
+                    plural(tightened)
+                )
+            };
+            let timing = Timing {
+                grid_points: states.iter().map(|s| s.stations.len()).sum(),
+                profiles: states.into_iter().map(|s| s.profile).collect(),
+                offsets,
+                duration,
+                feasibility: what,
+                worst_ratio: if bad.is_empty() { 1.0 } else { worst_seen },
+            };
+            return Ok(timing);
+        }
+        rounds += 1;
+        let bisect = rounds <= BISECT_ROUNDS;
+        let mut by_piece: Vec<Vec<(usize, f64)>> = vec![Vec::new(); states.len()];
+        for (piece, interval, ratio) in bad {
+            by_piece[piece].push((interval, ratio));
+        }
+        let mut offset_s = 0.0;
+        for (k, list) in by_piece.into_iter().enumerate() {
+            let piece = &path.pieces[k];
+            if !list.is_empty() {
+                let st = &mut states[k];
+                let mut intervals: Vec<(usize, f64)> = list;
+                intervals.sort_by(|a, b| a.0.cmp(&b.0).then(b.1.total_cmp(&a.1)));
+                intervals.dedup_by_key(|v| v.0);
+                if bisect {
+                    let mids: Vec<f64> = intervals
+                        .iter()
+                        .map(|&(i, _)| 0.5 * (st.stations[i].s + st.stations[i + 1].s))
+                        .collect();
+                    let new = topp::stations(piece, &mids, effort.then_some(torques));
+                    // Insert from the back so indices stay valid.
+                    for (&(i, _), station) in intervals.iter().zip(new).rev() {
+                        let sc = st.scale[i].min(st.scale[i + 1]);
+                        st.stations.insert(i + 1, station);
+                        st.scale.insert(i + 1, sc);
+                    }
+                    splits += intervals.len();
+                } else {
+                    for &(i, ratio) in &intervals {
+                        let f = (1.0 - 1e-7) / ratio.max(1.0 + 1e-12);
+                        for g in [i, i + 1] {
+                            st.scale[g] *= f;
+                        }
+                        tightened += 2;
+                    }
+                }
+                st.profile = topp::solve(&st.stations, limits, &st.scale)
+                    .map_err(|e| infeasible(e, offset_s))?;
+            }
+            offset_s += piece.length();
+        }
+    }
+}
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 { "" } else { "s" }
+}
+
+fn infeasible(e: topp::ToppError, offset_s: f64) -> PlanError {
+    let topp::ToppError::Infeasible { s } = e;
+    PlanError::Infeasible(format!(
+        "no motion along the path meets the limits at path parameter s = {:.4} (typically a torque limit below what gravity needs there; raise effort_scale)",
+        offset_s + s
+    ))
+}
+
+fn piece_offsets(states: &[PieceState]) -> Vec<f64> {
+    let mut offsets = Vec::with_capacity(states.len() + 1);
+    let mut t = 0.0;
+    offsets.push(t);
+    for s in states {
+        t += s.profile.duration();
+        offsets.push(t);
+    }
+    offsets
+}
+
+/// (piece, interval, ratio) of every sample above its limits.
+fn violations(
+    path: &Path,
+    states: &[PieceState],
+    offsets: &[f64],
+    times: &[f64],
+    limits: &Limits,
+    torques: &Torques,
+) -> Vec<(usize, usize, f64)> {
+    use rayon::prelude::*;
+    let n = path.pieces[0].dof();
+    times
+        .par_iter()
+        .map_init(
+            || (torques.data(), PathPoint::zeros(n), empty_sample(n)),
+            |(td, p, sample), &t| {
+                let k = piece_at(offsets, t);
+                let (s, sd, sdd, i) = states[k].profile.at(t - offsets[k]);
+                evaluate(&path.pieces[k], torques, td, p, s, sd, sdd, sample);
+                let (r, _, _) = worst_ratio(sample, limits);
+                (r > 1.0 + FEASIBILITY_TOLERANCE).then_some((k, i, r))
+            },
+        )
+        .flatten()
+        .collect()
+}
+
+fn piece_at(offsets: &[f64], t: f64) -> usize {
+    let last = offsets.len() - 1;
+    match offsets.binary_search_by(|v| v.total_cmp(&t)) {
+        Ok(i) => i.min(last),
+        Err(i) => i.saturating_sub(1).min(last),
+    }
+}
+
+/// Everything `plan` computed, ready to be written.
+pub struct Plan {
+    pub path: Path,
+    pub timing: Timing,
+    pub trajectory: Trajectory,
+    pub limits: Limits,
+    pub step_times: StepTimes,
+}
+
+/// Plans `waypoints` on `chain`: path, time parameterisation and the
+/// resampled trajectory with torques and tip poses (no collision or
+/// workspace checks: [`check`] adds those).
+pub fn plan(
+    model: &Model,
+    chain: &Chain,
+    waypoints: &Waypoints,
+    moveit: Option<&MoveitLimits>,
+    options: &Options,
+) -> Result<Plan, PlanError> {
+    if !(options.dt > 0.0 && options.dt.is_finite()) {
+        return Err(PlanError::Limits(format!(
+            "--dt must be a positive time step in s, not {}",
+            options.dt
+        )));
+    }
+    let start = Instant::now();
+    let limits = resolve_limits(model, chain, waypoints, moveit)?;
+    let payload = options.payload.or_else(|| {
+        waypoints.file.payload.as_ref().map(|p| Payload {
+            link: chain.tip_link,
+            mass: p.mass_kg,
+            com: p.com_m.into(),
+            inertia: nalgebra::Matrix3::zeros(),
+        })
+    });
+    let dynamics = Dynamics::new(
+        model,
+        &DynamicsOptions {
+            payload,
+            ..DynamicsOptions::default()
+        },
+    )?;
+    let nodes = nodes(model, chain, waypoints, options.seed)?;
+    let path = pieces(&nodes);
+    if path.pieces.is_empty() {
+        return Err(waypoints
+            .error(
+                0,
+                "every waypoint is the same configuration: there is no path".into(),
+            )
+            .into());
+    }
+    let path_ms = start.elapsed().as_secs_f64() * 1e3;
+    let q_rest = rest_configuration(model);
+    let torques = Torques {
+        dynamics: &dynamics,
+        coordinates: &chain.coordinates,
+        q_rest: &q_rest,
+    };
+    let t1 = Instant::now();
+    let timing = time_parameterise(&path, &limits, &torques, options)?;
+    let parameterisation_ms = t1.elapsed().as_secs_f64() * 1e3;
+    let t2 = Instant::now();
+    let trajectory = resample(model, chain, &path, &timing, &torques, options.dt);
+    let resample_ms = t2.elapsed().as_secs_f64() * 1e3;
+    Ok(Plan {
+        path,
+        timing,
+        trajectory,
+        limits,
+        step_times: StepTimes {
+            path_ms,
+            parameterisation_ms,
+            resample_ms,
+            collision_ms: 0.0,
+            workspace_ms: 0.0,
+        },
+    })
+}
+
+/// The configuration the coordinates outside the chain are held at: 0,
+/// moved into the joint's range when 0 is outside it.
+pub fn rest_configuration(model: &Model) -> Vec<f64> {
+    model
+        .coordinates
+        .iter()
+        .map(|&j| {
+            let joint = &model.joints[j];
+            match joint.limits.filter(|_| joint.is_bounded()) {
+                Some(l) => 0.0f64.clamp(l.lower.min(l.upper), l.upper.max(l.lower)),
+                None => 0.0,
+            }
+        })
+        .collect()
+}
+
+fn resample(
+    model: &Model,
+    chain: &Chain,
+    path: &Path,
+    timing: &Timing,
+    torques: &Torques,
+    dt: f64,
+) -> Trajectory {
+    use rayon::prelude::*;
+    let n = chain.dof();
+    let times = sample_times(timing.duration, dt);
+    let offsets = &timing.offsets[..timing.profiles.len()];
+    let samples = times
+        .par_iter()
+        .map_init(
+            || (torques.data(), PathPoint::zeros(n)),
+            |(td, p), &t| {
+                let k = piece_at(offsets, t);
+                let (s, sd, sdd, _) = timing.profiles[k].at(t - offsets[k]);
+                let mut sample = empty_sample(n);
+                evaluate(&path.pieces[k], torques, td, p, s, sd, sdd, &mut sample);
+                sample.t_s = t;
+                let pose = chain.forward(&sample.q);
+                sample.tip_xyz_m = pose.translation.vector.into();
+                let r = UnitQuaternion::from_rotation_matrix(&pose.rotation);
+                let c = r.as_ref().coords;
+                sample.tip_quat_xyzw = [c.x, c.y, c.z, c.w];
+                sample
+            },
+        )
+        .collect();
+    Trajectory {
+        joints: chain
+            .coordinate_names(model)
+            .into_iter()
+            .map(String::from)
+            .collect(),
+        dt_s: dt,
+        samples,
+    }
+}
+
+/// The workspace region a plan's tip samples are checked against.
+#[derive(Debug, Clone)]
+pub enum RegionSpec {
+    /// Not checked.
+    None,
+    /// The hull of this many workspace samples (seeded): `workspace`'s
+    /// hull, computed in-process.
+    Sampled {
+        samples: u64,
+        seed: u64,
+    },
+    Given(check::Region),
+}
+
+/// How the collision pairs are chosen.
+#[derive(Debug, Clone)]
+pub enum PairSpec {
+    /// Adjacent pairs off, plus pairs always or never in contact over this
+    /// many random configurations (as `collide` does).
+    Sampled { samples: usize, seed: u64 },
+    /// Link pairs to disable (indices), adjacent ones added.
+    Given(Vec<(usize, usize)>),
+}
+
+/// Everything besides the robot and the waypoints that a full plan needs.
+pub struct Checks<'a> {
+    pub scene: Option<&'a crate::collision::scene::Scene>,
+    pub pairs: PairSpec,
+    pub region: RegionSpec,
+    pub cri_distance_m: f64,
+    /// Filled in by the caller: robot name, SHA-256 of the URDF, scene and
+    /// limits files. The rest is filled here.
+    pub provenance: check::Provenance,
+}
+
+/// A plan with its checks.
+pub struct Outcome {
+    pub plan: Plan,
+    pub summary: Summary,
+    /// Notes worth printing (e.g. no collision geometry).
+    pub notes: Vec<String>,
+}
+
+/// The whole `plan` command as a library call: [`plan`], then clearance,
+/// workspace region, collision risk index and takt.
+pub fn run(
+    model: &Model,
+    chain: &Chain,
+    waypoints: &Waypoints,
+    moveit: Option<&MoveitLimits>,
+    options: &Options,
+    checks: &Checks,
+) -> Result<Outcome, PlanError> {
+    use crate::collision::{CollisionModel, CollisionOptions, acm};
+    let mut plan = plan(model, chain, waypoints, moveit, options)?;
+    let mut notes = Vec::new();
+    let t = Instant::now();
+    let q_rest = rest_configuration(model);
+    let cm = match CollisionModel::new(model, checks.scene, &CollisionOptions::default()) {
+        Ok(mut cm) => {
+            let disabled = match &checks.pairs {
+                PairSpec::Sampled { samples, seed } => {
+                    acm::compute(model, &cm, *samples, *seed).link_pairs(model)
+                }
+                PairSpec::Given(pairs) => {
+                    let mut p = pairs.clone();
+                    p.extend(acm::adjacent_pairs(model, &cm));
+                    p
+                }
+            };
+            cm.disable(&disabled);
+            notes.extend(cm.notes.iter().cloned());
+            Some(cm)
+        }
+        Err(e) => {
+            notes.push(format!("no clearance check: {e}"));
+            None
+        }
+    };
+    let proximity = match &cm {
+        Some(cm) => check::clearance(model, chain, cm, &q_rest, &mut plan.trajectory),
+        None => vec![None; plan.trajectory.samples.len()],
+    };
+    plan.step_times.collision_ms = t.elapsed().as_secs_f64() * 1e3;
+    let t = Instant::now();
+    let region = match &checks.region {
+        RegionSpec::None => None,
+        RegionSpec::Given(r) => Some(r.clone()),
+        RegionSpec::Sampled { samples, seed } => {
+            let ws_options = crate::workspace::Options {
+                samples: *samples,
+                seed: *seed,
+                ..crate::workspace::Options::default()
+            };
+            match crate::workspace::analyse(chain, &ws_options, &mut crate::workspace::Silent) {
+                Ok(ws) => {
+                    let r = check::Region::from_hull(
+                        &ws.hull,
+                        format!("workspace hull of {samples} samples (seed {seed})"),
+                    );
+                    if r.is_none() {
+                        notes.push("the workspace is flat: no workspace region check".into());
+                    }
+                    r
+                }
+                Err(e) => {
+                    notes.push(format!("no workspace region check: {e}"));
+                    None
+                }
+            }
+        }
+    };
+    plan.step_times.workspace_ms = t.elapsed().as_secs_f64() * 1e3;
+    let f = &waypoints.file;
+    let provenance = check::Provenance {
+        waypoints_sha256: crate::workspace::summary::sha256_hex(waypoints.source.text().as_bytes()),
+        waypoints: f.waypoints.len(),
+        velocity_scale: f.velocity_scale,
+        effort_scale: f.effort_scale,
+        safety_margin_m: f.safety_margin_m,
+        cri_distance_m: checks.cri_distance_m,
+        takt_s: f.takt_s,
+        ..checks.provenance.clone()
+    };
+    let mut summary = check::summarize(
+        model,
+        chain,
+        cm.as_ref(),
+        &plan.trajectory,
+        &proximity,
+        &plan.timing,
+        &plan.limits,
+        region.as_ref(),
+        &provenance,
+    );
+    let st = plan.step_times;
+    summary.step_times = st;
+    summary.compute_time_ms = st.path_ms + st.parameterisation_ms + st.resample_ms;
+    Ok(Outcome {
+        plan,
+        summary,
+        notes,
+    })
+}

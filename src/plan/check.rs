@@ -1,0 +1,402 @@
+//! Checks of a resampled trajectory: clearance (self and scene), the
+//! workspace region, the collision risk index, takt; and the summary.
+//!
+//! Collision risk index (CRI), in s/mm: the sum over samples whose minimum
+//! distance d is below `cri_distance_m` of Δt / d_mm, with Δt the time to
+//! the next sample and d_mm = max(d, 0.01 mm) in mm (a contact counts as
+//! 0.01 mm). A second spent 10 mm from an obstacle adds 0.1; one spent
+//! 1 mm away adds 1. High-risk spans: runs of samples with d < 5 mm
+//! lasting more than 0.1 s.
+
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+use super::output::{Binding, Closest, JointMargin, RiskSpan, Summary, Trajectory, Violation};
+use super::topp::Limits;
+use super::{FEASIBILITY_TOLERANCE, Timing};
+use crate::collision::{CollisionData, CollisionModel, Pairs, Proximity};
+use crate::kinematics::Chain;
+use crate::model::Model;
+use crate::workspace::Hull;
+
+/// Distance below which a span is high-risk, m.
+pub const HIGH_RISK_DISTANCE_M: f64 = 0.005;
+/// Shortest high-risk span reported, s.
+pub const HIGH_RISK_DURATION_S: f64 = 0.1;
+/// Constraint satisfaction rates below this are a finding.
+pub const SATISFACTION_THRESHOLD: f64 = 0.999;
+
+/// Where the tip is allowed to be, in the chain's base frame.
+#[derive(Debug, Clone)]
+pub enum Region {
+    /// A convex hull as outward half-spaces n·p <= d.
+    Hull {
+        planes: Vec<(Vector3<f64>, f64)>,
+        name: String,
+    },
+    /// An axis-aligned box, m.
+    Cell {
+        min: Vector3<f64>,
+        max: Vector3<f64>,
+        name: String,
+    },
+}
+
+impl Region {
+    /// The half-spaces of a solid hull; None for a flat or degenerate one.
+    pub fn from_hull(hull: &Hull, name: String) -> Option<Self> {
+        if hull.dimension != 3 {
+            return None;
+        }
+        let tolerance = 1e-9 * hull.diameter_m.max(1e-3);
+        let planes = hull
+            .triangles
+            .iter()
+            .filter_map(|t| {
+                let [a, b, c] = t.map(|i| hull.vertices[i as usize]);
+                let n = (b - a).cross(&(c - a));
+                let len = n.norm();
+                (len > 0.0).then(|| {
+                    let n = n / len;
+                    (n, n.dot(&a) + tolerance)
+                })
+            })
+            .collect();
+        Some(Region::Hull { planes, name })
+    }
+
+    pub fn name(&self) -> &str {
+        match self {
+            Region::Hull { name, .. } | Region::Cell { name, .. } => name,
+        }
+    }
+
+    pub fn contains(&self, p: &Vector3<f64>) -> bool {
+        match self {
+            Region::Hull { planes, .. } => planes.iter().all(|(n, d)| n.dot(p) <= *d),
+            Region::Cell { min, max, .. } => (0..3).all(|i| p[i] >= min[i] && p[i] <= max[i]),
+        }
+    }
+}
+
+/// The closest pair at each sample (None without pairs to check).
+pub fn clearance(
+    model: &Model,
+    chain: &Chain,
+    cm: &CollisionModel,
+    q_rest: &[f64],
+    trajectory: &mut Trajectory,
+) -> Vec<Option<Proximity>> {
+    let found: Vec<Option<Proximity>> = trajectory
+        .samples
+        .par_iter()
+        .map_init(
+            || (CollisionData::new(model, cm), q_rest.to_vec()),
+            |(data, q), sample| {
+                for (k, &c) in chain.coordinates.iter().enumerate() {
+                    q[c] = sample.q[k];
+                }
+                cm.update(model, data, q);
+                cm.min_distance(data, Pairs::All)
+            },
+        )
+        .collect();
+    for (s, p) in trajectory.samples.iter_mut().zip(&found) {
+        s.min_distance_m = p.map(|p| p.distance);
+    }
+    found
+}
+
+/// What the summary says about the inputs.
+#[derive(Debug, Clone, Default)]
+pub struct Provenance {
+    pub robot: String,
+    pub urdf_sha256: String,
+    pub waypoints_sha256: String,
+    pub scene_sha256: Option<String>,
+    pub limits_sha256: Option<String>,
+    pub waypoints: usize,
+    pub velocity_scale: f64,
+    pub effort_scale: Option<f64>,
+    pub safety_margin_m: f64,
+    pub cri_distance_m: f64,
+    pub takt_s: Option<f64>,
+}
+
+fn intervals(trajectory: &Trajectory) -> Vec<f64> {
+    let s = &trajectory.samples;
+    (0..s.len())
+        .map(|k| s.get(k + 1).map_or(0.0, |n| n.t_s - s[k].t_s))
+        .collect()
+}
+
+/// Builds the summary and its list of violations.
+#[allow(clippy::too_many_arguments)]
+pub fn summarize(
+    model: &Model,
+    chain: &Chain,
+    cm: Option<&CollisionModel>,
+    trajectory: &Trajectory,
+    proximity: &[Option<Proximity>],
+    timing: &Timing,
+    limits: &Limits,
+    region: Option<&Region>,
+    provenance: &Provenance,
+) -> Summary {
+    let n = trajectory.joints.len();
+    let samples = &trajectory.samples;
+    let mut violations = Vec::new();
+    // Per-joint peaks.
+    let mut joint_margins = Vec::with_capacity(n);
+    for j in 0..n {
+        let peak = |f: &dyn Fn(&super::Sample) -> f64| {
+            samples.iter().map(f).fold(0.0, |m: f64, v| m.max(v.abs()))
+        };
+        let max_v = peak(&|s| s.qd[j]);
+        let max_a = peak(&|s| s.qdd[j]);
+        let max_t = peak(&|s| s.tau[j]);
+        let vr = max_v / limits.velocity[j];
+        let ar = max_a / limits.acceleration[j];
+        let effort = limits.effort.as_ref().map(|e| e[j]);
+        let tr = effort.map(|e| max_t / e);
+        let mut binding = (vr, Binding::Velocity);
+        if ar > binding.0 {
+            binding = (ar, Binding::Acceleration);
+        }
+        if let Some(tr) = tr
+            && tr > binding.0
+        {
+            binding = (tr, Binding::Torque);
+        }
+        if binding.0 == 0.0 {
+            binding.1 = Binding::None;
+        }
+        joint_margins.push(JointMargin {
+            joint: trajectory.joints[j].clone(),
+            velocity_limit: limits.velocity[j],
+            acceleration_limit: limits.acceleration[j],
+            effort_limit: effort,
+            max_abs_velocity: max_v,
+            max_abs_acceleration: max_a,
+            max_abs_torque: max_t,
+            velocity_ratio: vr,
+            acceleration_ratio: ar,
+            torque_ratio: tr,
+            binding: binding.1,
+        });
+        for (kind, ratio, get) in [
+            (
+                "velocity",
+                vr,
+                &(|s: &super::Sample| s.qd[j].abs() / limits.velocity[j])
+                    as &dyn Fn(&super::Sample) -> f64,
+            ),
+            ("acceleration", ar, &|s: &super::Sample| {
+                s.qdd[j].abs() / limits.acceleration[j]
+            }),
+        ] {
+            if ratio > 1.0 + FEASIBILITY_TOLERANCE
+                && let Some(s) = samples
+                    .iter()
+                    .find(|s| get(s) > 1.0 + FEASIBILITY_TOLERANCE)
+            {
+                violations.push(Violation {
+                    kind: kind.into(),
+                    t_s: s.t_s,
+                    what: format!(
+                        "'{}' at {:.4} times its {kind} limit",
+                        trajectory.joints[j],
+                        get(s)
+                    ),
+                });
+            }
+        }
+        if let (Some(e), Some(tr)) = (effort, tr)
+            && tr > 1.0 + FEASIBILITY_TOLERANCE
+            && let Some(s) = samples
+                .iter()
+                .find(|s| s.tau[j].abs() / e > 1.0 + FEASIBILITY_TOLERANCE)
+        {
+            violations.push(Violation {
+                kind: "torque".into(),
+                t_s: s.t_s,
+                what: format!(
+                    "'{}' at {:.4} times its effort limit",
+                    trajectory.joints[j],
+                    s.tau[j].abs() / e
+                ),
+            });
+        }
+        if chain.bounded[j]
+            && let Some(s) = samples
+                .iter()
+                .find(|s| s.q[j] < chain.lower[j] - 1e-9 || s.q[j] > chain.upper[j] + 1e-9)
+        {
+            violations.push(Violation {
+                kind: "position".into(),
+                t_s: s.t_s,
+                what: format!(
+                    "'{}' = {:.6} leaves its limits [{}, {}] between waypoints",
+                    trajectory.joints[j], s.q[j], chain.lower[j], chain.upper[j]
+                ),
+            });
+        }
+    }
+    // Workspace region.
+    let constraint_satisfaction_rate = region.map(|r| {
+        let inside = samples
+            .iter()
+            .filter(|s| r.contains(&Vector3::from(s.tip_xyz_m)))
+            .count();
+        inside as f64 / samples.len() as f64
+    });
+    if let (Some(rate), Some(r)) = (constraint_satisfaction_rate, region)
+        && rate < SATISFACTION_THRESHOLD
+    {
+        let first = samples
+            .iter()
+            .find(|s| !r.contains(&Vector3::from(s.tip_xyz_m)))
+            .map_or(0.0, |s| s.t_s);
+        violations.push(Violation {
+            kind: "workspace".into(),
+            t_s: first,
+            what: format!(
+                "{:.3} % of the samples have the tip inside the {} (threshold {:.1} %)",
+                100.0 * rate,
+                r.name(),
+                100.0 * SATISFACTION_THRESHOLD
+            ),
+        });
+    }
+    // Clearance, CRI, high-risk spans.
+    let name = |p: &Proximity| {
+        cm.map_or((String::new(), String::new()), |cm| {
+            (
+                cm.owner_name(model, p.a).to_string(),
+                cm.owner_name(model, p.b).to_string(),
+            )
+        })
+    };
+    let dts = intervals(trajectory);
+    let mut min_distance: Option<Closest> = None;
+    let mut cri = 0.0;
+    let mut spans = Vec::new();
+    let mut span: Option<(usize, usize)> = None;
+    let mut below: Option<(usize, usize)> = None;
+    let close_span = |span: (usize, usize), spans: &mut Vec<RiskSpan>| {
+        let (a, b) = span;
+        if samples[b].t_s - samples[a].t_s > HIGH_RISK_DURATION_S {
+            let k = (a..=b)
+                .min_by(|&x, &y| {
+                    let d = |i: usize| proximity[i].map_or(f64::INFINITY, |p| p.distance);
+                    d(x).total_cmp(&d(y))
+                })
+                .expect("a span has samples");
+            let p = proximity[k].expect("span samples have a distance");
+            let (na, nb) = name(&p);
+            spans.push(RiskSpan {
+                start_s: samples[a].t_s,
+                end_s: samples[b].t_s,
+                min_distance_m: p.distance,
+                a: na,
+                b: nb,
+                q: samples[k].q.clone(),
+            });
+        }
+    };
+    let mut clearance_spans: Vec<(usize, usize)> = Vec::new();
+    for (k, p) in proximity.iter().enumerate() {
+        let Some(p) = p else { continue };
+        let d = p.distance;
+        if min_distance.as_ref().is_none_or(|m| d < m.distance_m) {
+            let (a, b) = name(p);
+            min_distance = Some(Closest {
+                distance_m: d,
+                t_s: samples[k].t_s,
+                a,
+                b,
+            });
+        }
+        if d < provenance.cri_distance_m {
+            cri += dts[k] / (d * 1e3).max(0.01);
+        }
+        if d < HIGH_RISK_DISTANCE_M {
+            span = Some(span.map_or((k, k), |(a, _)| (a, k)));
+        } else if let Some(s) = span.take() {
+            close_span(s, &mut spans);
+        }
+        if d < provenance.safety_margin_m {
+            below = Some(below.map_or((k, k), |(a, _)| (a, k)));
+        } else if let Some(b) = below.take() {
+            clearance_spans.push(b);
+        }
+    }
+    if let Some(s) = span {
+        close_span(s, &mut spans);
+    }
+    if let Some(b) = below {
+        clearance_spans.push(b);
+    }
+    for (a, b) in clearance_spans {
+        let k = (a..=b)
+            .min_by(|&x, &y| {
+                let d = |i: usize| proximity[i].map_or(f64::INFINITY, |p| p.distance);
+                d(x).total_cmp(&d(y))
+            })
+            .expect("a span has samples");
+        let p = proximity[k].expect("span samples have a distance");
+        let (na, nb) = name(&p);
+        violations.push(Violation {
+            kind: "clearance".into(),
+            t_s: samples[k].t_s,
+            what: format!(
+                "{na} - {nb}: {:.4} m apart (safety margin {} m), from {:.3} s to {:.3} s",
+                p.distance, provenance.safety_margin_m, samples[a].t_s, samples[b].t_s
+            ),
+        });
+    }
+    let duration = timing.duration;
+    let takt_margin = provenance.takt_s.map(|t| (t - duration) / t);
+    if let (Some(t), Some(m)) = (provenance.takt_s, takt_margin)
+        && m < 0.0
+    {
+        violations.push(Violation {
+            kind: "takt".into(),
+            t_s: duration,
+            what: format!("the motion takes {duration:.3} s, over the takt time of {t} s"),
+        });
+    }
+    violations.sort_by(|a, b| a.t_s.total_cmp(&b.t_s).then(a.kind.cmp(&b.kind)));
+    Summary {
+        tool_version: env!("CARGO_PKG_VERSION").to_string(),
+        robot: provenance.robot.clone(),
+        urdf_sha256: provenance.urdf_sha256.clone(),
+        waypoints_sha256: provenance.waypoints_sha256.clone(),
+        scene_sha256: provenance.scene_sha256.clone(),
+        limits_sha256: provenance.limits_sha256.clone(),
+        base_link: model.links[chain.base_link].name.clone(),
+        tip_link: model.links[chain.tip_link].name.clone(),
+        joints: trajectory.joints.clone(),
+        waypoints: provenance.waypoints,
+        duration_s: duration,
+        compute_time_ms: 0.0,
+        step_times: Default::default(),
+        dt_s: trajectory.dt_s,
+        grid_points: timing.grid_points,
+        feasibility: timing.feasibility.clone(),
+        velocity_scale: provenance.velocity_scale,
+        effort_scale: provenance.effort_scale,
+        joint_margins,
+        constraint_satisfaction_rate,
+        workspace_region: region.map(|r| r.name().to_string()),
+        safety_margin_m: provenance.safety_margin_m,
+        min_distance,
+        repaired: false,
+        cri_distance_m: provenance.cri_distance_m,
+        cri_s_per_mm: cri,
+        high_risk_spans: spans,
+        takt_target_s: provenance.takt_s,
+        takt_margin,
+        violations,
+    }
+}

@@ -1,0 +1,330 @@
+//! Time-optimal path parameterisation by reachability analysis (TOPP-RA,
+//! Pham & Pham 2018), on one rest-to-rest spline piece.
+//!
+//! On a grid s_0 < ... < s_N the unknowns are x_i = ṡ² at s_i and the path
+//! acceleration u_i = s̈, constant on [s_i, s_i+1], so
+//! x_i+1 = x_i + 2 Δ_i u_i. Every limit is linear in (u, x):
+//!
+//! - velocity: |q'_j| ṡ <= v_j, i.e. x <= (v_j / |q'_j|)²;
+//! - acceleration: q̈ = q' u + q'' x, |q̈_j| <= a_j;
+//! - torque: τ = a(s) u + b(s) x + c(s) <= τ_j in size, with
+//!   c = RNEA(q, 0, 0), a = RNEA(q, 0, q') - c, b = RNEA(q, q', q'') - c.
+//!
+//! Stage i holds the limits at s_i on (u_i, x_i) and at s_i+1 on
+//! (u_i, x_i + 2 Δ_i u_i) (toppra's "interpolation" discretisation). A
+//! backward pass computes the controllable sets K_i (two 2-variable LPs
+//! per stage), a forward pass takes the largest u_i that keeps x_i+1 in
+//! K_i+1. Each grid point carries a limit scale (1 unless the feasibility
+//! loop in `mod.rs` had to tighten it).
+
+use rayon::prelude::*;
+
+use super::lp2::{self, HalfPlane};
+use super::path::{PathPoint, Spline};
+use crate::dynamics::{Dynamics, DynamicsData};
+
+/// Limits of the chain coordinates, in chain order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Limits {
+    /// rad/s or m/s, already scaled by the velocity scale.
+    pub velocity: Vec<f64>,
+    /// rad/s² or m/s².
+    pub acceleration: Vec<f64>,
+    /// N·m or N; None: no torque constraint.
+    pub effort: Option<Vec<f64>>,
+}
+
+/// Generalized forces of the chain coordinates for a chain configuration:
+/// the model's RNEA with the other coordinates held still.
+pub struct Torques<'a> {
+    pub dynamics: &'a Dynamics,
+    /// Model coordinate index of each chain coordinate.
+    pub coordinates: &'a [usize],
+    /// Model configuration the chain values are written into.
+    pub q_rest: &'a [f64],
+}
+
+/// Per-thread buffers for [`Torques`].
+#[derive(Debug, Clone)]
+pub struct TorqueData {
+    data: DynamicsData,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+}
+
+impl Torques<'_> {
+    pub fn data(&self) -> TorqueData {
+        let n = self.q_rest.len();
+        TorqueData {
+            data: DynamicsData::new(self.dynamics),
+            q: self.q_rest.to_vec(),
+            qd: vec![0.0; n],
+            qdd: vec![0.0; n],
+        }
+    }
+
+    /// τ of the chain coordinates at (q, qd, qdd) (chain vectors), into `out`.
+    pub fn rnea(&self, d: &mut TorqueData, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) {
+        for (k, &c) in self.coordinates.iter().enumerate() {
+            d.q[c] = q[k];
+            d.qd[c] = qd[k];
+            d.qdd[c] = qdd[k];
+        }
+        let tau = self.dynamics.rnea(&mut d.data, &d.q, &d.qd, &d.qdd);
+        for (k, &c) in self.coordinates.iter().enumerate() {
+            out[k] = tau[c];
+        }
+    }
+}
+
+/// The path and dynamics at one grid point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Station {
+    pub s: f64,
+    pub dq: Vec<f64>,
+    pub ddq: Vec<f64>,
+    /// Torque decomposition (empty without torque limits).
+    pub a: Vec<f64>,
+    pub b: Vec<f64>,
+    pub c: Vec<f64>,
+}
+
+/// Evaluates the path (and torque decomposition) at every grid point, in
+/// parallel; the result does not depend on the thread count.
+pub fn stations(piece: &Spline, grid: &[f64], torques: Option<&Torques>) -> Vec<Station> {
+    let n = piece.dof();
+    grid.par_iter()
+        .map_init(
+            || {
+                (
+                    PathPoint::zeros(n),
+                    torques.map(Torques::data),
+                    vec![0.0; n],
+                )
+            },
+            |(p, td, zeros), &s| {
+                piece.eval(s, p);
+                let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
+                if let (Some(t), Some(td)) = (torques, td.as_mut()) {
+                    a = vec![0.0; n];
+                    b = vec![0.0; n];
+                    c = vec![0.0; n];
+                    t.rnea(td, &p.q, zeros, zeros, &mut c);
+                    t.rnea(td, &p.q, zeros, &p.dq, &mut a);
+                    t.rnea(td, &p.q, &p.dq, &p.ddq, &mut b);
+                    for j in 0..n {
+                        a[j] -= c[j];
+                        b[j] -= c[j];
+                    }
+                }
+                Station {
+                    s,
+                    dq: p.dq.clone(),
+                    ddq: p.ddq.clone(),
+                    a,
+                    b,
+                    c,
+                }
+            },
+        )
+        .collect()
+}
+
+/// The parameterisation: x_i at each grid point, u_i on each interval.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile {
+    pub grid: Vec<f64>,
+    pub x: Vec<f64>,
+    pub u: Vec<f64>,
+    /// Time at each grid point, s.
+    pub t: Vec<f64>,
+}
+
+impl Profile {
+    pub fn duration(&self) -> f64 {
+        self.t[self.t.len() - 1]
+    }
+
+    /// (s, ṡ, s̈, interval) at time `t` (clamped to the profile).
+    pub fn at(&self, t: f64) -> (f64, f64, f64, usize) {
+        let last = self.u.len() - 1;
+        let i = match self.t.binary_search_by(|v| v.total_cmp(&t)) {
+            Ok(i) => i.min(last),
+            Err(i) => i.saturating_sub(1).min(last),
+        };
+        let tau = (t - self.t[i]).clamp(0.0, self.t[i + 1] - self.t[i]);
+        let sd0 = self.x[i].max(0.0).sqrt();
+        let u = self.u[i];
+        let s =
+            (self.grid[i] + sd0 * tau + 0.5 * u * tau * tau).clamp(self.grid[i], self.grid[i + 1]);
+        let sd = (sd0 + u * tau).max(0.0);
+        (s, sd, u, i)
+    }
+}
+
+/// Why a piece cannot be parameterised.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ToppError {
+    /// No admissible motion at (or from) this grid point: typically a torque
+    /// limit below gravity's.
+    #[error("no admissible motion at s = {s:.6} (path parameter)")]
+    Infeasible { s: f64 },
+}
+
+/// Half-planes `lo <= alpha u + beta x <= hi` in (u, x).
+fn push_two_sided(out: &mut Vec<HalfPlane>, alpha: f64, beta: f64, lo: f64, hi: f64) {
+    out.push(HalfPlane {
+        a: alpha,
+        b: beta,
+        c: hi,
+    });
+    out.push(HalfPlane {
+        a: -alpha,
+        b: -beta,
+        c: -lo,
+    });
+}
+
+/// Largest x allowed by the velocity limits at a station.
+fn x_velocity(st: &Station, limits: &Limits, scale: f64) -> f64 {
+    let mut x = lp2::X_MAX;
+    for (j, &v) in limits.velocity.iter().enumerate() {
+        let d = st.dq[j].abs();
+        if d > 0.0 {
+            let r = scale * v / d;
+            x = x.min(r * r);
+        }
+    }
+    x
+}
+
+/// Rows of one station's limits as half-planes in (u, x') where the
+/// station's x = x' + shift * u (shift = 0 at s_i, 2 Δ at s_i+1).
+fn station_rows(st: &Station, limits: &Limits, scale: f64, shift: f64, out: &mut Vec<HalfPlane>) {
+    for (j, &amax) in limits.acceleration.iter().enumerate() {
+        let a = scale * amax;
+        push_two_sided(out, st.dq[j] + shift * st.ddq[j], st.ddq[j], -a, a);
+    }
+    if let Some(effort) = &limits.effort {
+        for (j, &e) in effort.iter().enumerate() {
+            let e = scale * e;
+            push_two_sided(
+                out,
+                st.a[j] + shift * st.b[j],
+                st.b[j],
+                -e - st.c[j],
+                e - st.c[j],
+            );
+        }
+    }
+    let xv = x_velocity(st, limits, scale);
+    out.push(HalfPlane {
+        a: shift,
+        b: 1.0,
+        c: xv,
+    });
+    out.push(HalfPlane {
+        a: -shift,
+        b: -1.0,
+        c: 0.0,
+    });
+}
+
+/// Solves the rest-to-rest problem on `stations` (the grid) with a limit
+/// scale per grid point.
+pub fn solve(stations: &[Station], limits: &Limits, scale: &[f64]) -> Result<Profile, ToppError> {
+    let n = stations.len();
+    assert!(n >= 2 && scale.len() == n);
+    // Controllable sets, backwards from rest at the end.
+    let mut k_lo = vec![0.0; n];
+    let mut k_hi = vec![0.0; n];
+    let mut planes = Vec::with_capacity(4 * limits.acceleration.len() * 2 + 8);
+    let stage = |i: usize, planes: &mut Vec<HalfPlane>| {
+        planes.clear();
+        let delta = stations[i + 1].s - stations[i].s;
+        station_rows(&stations[i], limits, scale[i], 0.0, planes);
+        station_rows(&stations[i + 1], limits, scale[i + 1], 2.0 * delta, planes);
+        delta
+    };
+    for i in (0..n - 1).rev() {
+        let delta = stage(i, &mut planes);
+        // k_lo[i+1] <= x + 2 Δ u <= k_hi[i+1]
+        push_two_sided(&mut planes, 2.0 * delta, 1.0, k_lo[i + 1], k_hi[i + 1]);
+        let hi =
+            lp2::maximize(0.0, 1.0, &planes).ok_or(ToppError::Infeasible { s: stations[i].s })?;
+        let lo =
+            lp2::maximize(0.0, -1.0, &planes).ok_or(ToppError::Infeasible { s: stations[i].s })?;
+        k_hi[i] = hi.1;
+        k_lo[i] = lo.1.max(0.0);
+    }
+    if k_lo[0] > 0.0 {
+        return Err(ToppError::Infeasible { s: stations[0].s });
+    }
+    // Forward: the largest admissible u at each stage.
+    let mut x = vec![0.0; n];
+    let mut u = vec![0.0; n - 1];
+    for i in 0..n - 1 {
+        let delta = stage(i, &mut planes);
+        let xi = x[i];
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        let mut bound = |alpha: f64, rhs: f64| {
+            // alpha u <= rhs
+            if alpha > 0.0 {
+                hi = hi.min(rhs / alpha);
+            } else if alpha < 0.0 {
+                lo = lo.max(rhs / alpha);
+            }
+        };
+        for h in &planes {
+            bound(h.a, h.c - h.b * xi);
+        }
+        bound(2.0 * delta, k_hi[i + 1] - xi);
+        bound(-2.0 * delta, xi - k_lo[i + 1]);
+        // Rounding may leave a sliver-thin empty interval; the reachable
+        // side (hi) keeps x inside K_i+1.
+        let ui = if hi.is_finite() { hi } else { lo.max(0.0) };
+        u[i] = ui;
+        x[i + 1] = (xi + 2.0 * delta * ui)
+            .clamp(k_lo[i + 1], k_hi[i + 1])
+            .max(0.0);
+        if i + 1 < n - 1 && x[i + 1] <= 0.0 && xi <= 0.0 {
+            return Err(ToppError::Infeasible { s: stations[i].s });
+        }
+        // Keep u consistent with the clamped x.
+        u[i] = (x[i + 1] - xi) / (2.0 * delta);
+    }
+    let mut t = vec![0.0; n];
+    for i in 0..n - 1 {
+        let delta = stations[i + 1].s - stations[i].s;
+        let v = x[i].sqrt() + x[i + 1].sqrt();
+        t[i + 1] = t[i] + 2.0 * delta / v;
+    }
+    Ok(Profile {
+        grid: stations.iter().map(|s| s.s).collect(),
+        x,
+        u,
+        t,
+    })
+}
+
+/// A grid on `piece`: its knots, intervals bisected until each is at most
+/// `max_step` long and the chord error |q''| Δ² / 8 is at most `chord_error`.
+pub fn initial_grid(piece: &Spline, max_step: f64, chord_error: f64) -> Vec<f64> {
+    let knots = piece.knots();
+    let mut grid = vec![knots[0]];
+    for i in 0..knots.len() - 1 {
+        let h = knots[i + 1] - knots[i];
+        let curvature = piece.interval_curvature(i);
+        let mut parts = (h / max_step).ceil().max(1.0);
+        if curvature > 0.0 {
+            parts = parts.max((h * (curvature / (8.0 * chord_error)).sqrt()).ceil());
+        }
+        let parts = parts as usize;
+        for k in 1..=parts {
+            grid.push(knots[i] + h * k as f64 / parts as f64);
+        }
+    }
+    *grid.last_mut().expect("grid has a start") = piece.length();
+    grid
+}
