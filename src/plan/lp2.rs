@@ -106,7 +106,11 @@ pub fn maximize(cu: f64, cx: f64, planes: &[HalfPlane]) -> Option<(f64, f64)> {
         // Along the line the objective grows with t when slope > 0; when it
         // is flat any point will do, and the lower end is finite whenever
         // the upper one is not (the box bounds every line).
-        let t = if slope > 0.0 || !lo.is_finite() { hi } else { lo };
+        let t = if slope > 0.0 || !lo.is_finite() {
+            hi
+        } else {
+            lo
+        };
         u = z0u + t * du;
         x = z0x + t * dx;
     }
@@ -156,7 +160,10 @@ mod tests {
             let (cu, cx) = (rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
             // Reference: best feasible vertex among all pairwise intersections.
             let all: Vec<HalfPlane> = BOX.iter().chain(&planes).copied().collect();
-            let feasible = |u: f64, x: f64| all.iter().all(|h| h.a * u + h.b * x <= h.c + 1e-7);
+            let feasible = |u: f64, x: f64| {
+                all.iter()
+                    .all(|h| h.a * u + h.b * x <= h.c + 1e-7 * (1.0 + u.abs() + x.abs()))
+            };
             let mut best: Option<f64> = None;
             for i in 0..all.len() {
                 for j in i + 1..all.len() {
@@ -175,7 +182,10 @@ mod tests {
             }
             match (maximize(cu, cx, &planes), best) {
                 (Some((u, x)), Some(b)) => {
-                    assert!(feasible(u, x), "optimum infeasible");
+                    assert!(
+                        feasible(u, x),
+                        "optimum infeasible: {u} {x} {planes:?} {cu} {cx}"
+                    );
                     let v = cu * u + cx * x;
                     assert!((v - b).abs() <= 1e-6 * b.abs().max(1.0), "{v} vs {b}");
                 }

@@ -308,10 +308,15 @@ pub fn solve(stations: &[Station], limits: &Limits, scale: &[f64]) -> Result<Pro
     })
 }
 
+/// Fewest grid intervals on a piece.
+pub const MIN_INTERVALS: f64 = 100.0;
+
 /// A grid on `piece`: its knots, intervals bisected until each is at most
-/// `max_step` long and the chord error |q''| Δ² / 8 is at most `chord_error`.
+/// `max_step` long (and at most 1/100 of the piece) and the chord error
+/// |q''| Δ² / 8 is at most `chord_error`.
 pub fn initial_grid(piece: &Spline, max_step: f64, chord_error: f64) -> Vec<f64> {
     let knots = piece.knots();
+    let max_step = max_step.min(piece.length() / MIN_INTERVALS);
     let mut grid = vec![knots[0]];
     for i in 0..knots.len() - 1 {
         let h = knots[i + 1] - knots[i];

@@ -1,0 +1,445 @@
+//! `plan`: analytic optimum, exact feasibility at 1 ms on every shared
+//! robot (with and without torque limits), clearance, and bad inputs.
+
+use std::path::Path;
+
+use assert_cmd::Command;
+use urdf_tool::dynamics::{Dynamics, DynamicsData, DynamicsOptions};
+use urdf_tool::kinematics::Chain;
+use urdf_tool::model::Model;
+use urdf_tool::plan::{self, Binding, Options, Plan, Waypoints};
+use urdf_tool::rng::Rng;
+use urdf_tool::source::Source;
+
+use crate::common::{ROBOTS, fixture, load, shared_robot};
+
+fn waypoints(json: &serde_json::Value) -> Waypoints {
+    let text = serde_json::to_string_pretty(json).unwrap();
+    Waypoints::parse(Source::new(Path::new("waypoints.json"), text)).unwrap()
+}
+
+fn joints(names: &[&str], q: &[f64]) -> serde_json::Value {
+    let map: serde_json::Map<String, serde_json::Value> = names
+        .iter()
+        .zip(q)
+        .map(|(n, v)| (n.to_string(), (*v).into()))
+        .collect();
+    serde_json::json!({ "joints": map })
+}
+
+fn plan_of(model: &Model, chain: &Chain, w: &Waypoints, dt: f64) -> Plan {
+    let options = Options {
+        dt,
+        ..Options::default()
+    };
+    plan::plan(model, chain, w, None, &options).unwrap()
+}
+
+/// The minimum time of a rest-to-rest move of length `l` at speed `v` and
+/// acceleration `a` (trapezoid, or triangle when `v` is never reached).
+fn trapezoid(l: f64, v: f64, a: f64) -> f64 {
+    if l >= v * v / a {
+        l / v + v / a
+    } else {
+        2.0 * (l / a).sqrt()
+    }
+}
+
+#[test]
+fn straight_segment_takes_the_analytic_time_of_the_most_limiting_joint() {
+    let (_, model) = load(&fixture("arm_6r.urdf"));
+    let chain = Chain::select(&model, None, None).unwrap();
+    let names = chain.coordinate_names(&model);
+    let accel = [2.0, 1.5, 3.0, 5.0, 5.0, 5.0];
+    let limits: serde_json::Map<String, serde_json::Value> = names
+        .iter()
+        .zip(accel)
+        .map(|(n, a)| (n.to_string(), a.into()))
+        .collect();
+    let v_urdf: Vec<f64> = chain
+        .coordinate_joints
+        .iter()
+        .map(|&j| model.joints[j].limits.unwrap().velocity)
+        .collect();
+    // A long move (cruise at the speed limit) and a short one (triangle).
+    for (from, to) in [
+        (
+            [0.0, -1.0, 0.5, 0.0, 0.3, 0.0],
+            [2.5, 0.8, 2.0, 1.0, -0.4, 2.0],
+        ),
+        (
+            [0.0, -0.2, 0.5, 0.0, 0.3, 0.0],
+            [0.05, -0.17, 0.52, 0.01, 0.29, 0.02],
+        ),
+    ] {
+        let w = waypoints(&serde_json::json!({
+            "waypoints": [joints(&names, &from), joints(&names, &to)],
+            "acceleration_limits": limits,
+        }));
+        let p = plan_of(&model, &chain, &w, 0.001);
+        // All joints move together along the line: the joint with the
+        // largest time on its own sets the pace.
+        let expected = (0..6)
+            .map(|j| trapezoid((to[j] - from[j]).abs(), v_urdf[j], accel[j]))
+            .fold(0.0, f64::max);
+        let got = p.timing.duration;
+        assert!(
+            (got - expected).abs() <= 1e-3 * expected,
+            "duration {got} s, analytic {expected} s"
+        );
+    }
+}
+
+/// Checks every sample against the limits and against an independent
+/// reconstruction: qd and qdd by central differences of q and qd over
+/// time, tau by RNEA on the model.
+fn assert_feasible(model: &Model, chain: &Chain, p: &Plan, what: &str) {
+    let l = &p.limits;
+    let samples = &p.trajectory.samples;
+    let dynamics = Dynamics::new(model, &DynamicsOptions::default()).unwrap();
+    let mut data = DynamicsData::new(&dynamics);
+    let q_rest = plan::rest_configuration(model);
+    let n = chain.dof();
+    for (k, s) in samples.iter().enumerate() {
+        for j in 0..n {
+            let tol = 1.0 + 1e-3;
+            assert!(
+                s.qd[j].abs() <= l.velocity[j] * tol,
+                "{what}: velocity at {} s, joint {j}",
+                s.t_s
+            );
+            assert!(
+                s.qdd[j].abs() <= l.acceleration[j] * tol,
+                "{what}: acceleration {} > {} at {} s, joint {j}",
+                s.qdd[j],
+                l.acceleration[j],
+                s.t_s
+            );
+            if let Some(e) = &l.effort {
+                assert!(
+                    s.tau[j].abs() <= e[j] * tol,
+                    "{what}: torque at {} s, joint {j}",
+                    s.t_s
+                );
+            }
+        }
+        // Independent torque: RNEA with the whole model's coordinates.
+        let mut q = q_rest.clone();
+        let mut qd = vec![0.0; q.len()];
+        let mut qdd = vec![0.0; q.len()];
+        for (j, &c) in chain.coordinates.iter().enumerate() {
+            q[c] = s.q[j];
+            qd[c] = s.qd[j];
+            qdd[c] = s.qdd[j];
+        }
+        let tau = dynamics.rnea(&mut data, &q, &qd, &qdd);
+        for (j, &c) in chain.coordinates.iter().enumerate() {
+            assert!(
+                (tau[c] - s.tau[j]).abs() <= 1e-9 * (1.0 + tau[c].abs()),
+                "{what}: torque mismatch"
+            );
+        }
+        // Finite differences inside the uniform part of the time grid.
+        if k > 0 && k + 1 < samples.len() - 1 {
+            let (a, b) = (&samples[k - 1], &samples[k + 1]);
+            let h = b.t_s - a.t_s;
+            for j in 0..n {
+                let fd = (b.q[j] - a.q[j]) / h;
+                let scale = l.velocity[j];
+                // Central differences are O(h^2) exact within an interval of
+                // constant path acceleration; allow for switches.
+                assert!(
+                    (fd - s.qd[j]).abs() <= 2e-2 * scale + l.acceleration[j] * h,
+                    "{what}: qd {} vs finite difference {fd} at {} s",
+                    s.qd[j],
+                    s.t_s
+                );
+            }
+        }
+    }
+    // Starts and ends at rest.
+    for s in [&samples[0], &samples[samples.len() - 1]] {
+        assert!(
+            s.qd.iter().all(|v| v.abs() < 1e-9),
+            "{what}: not at rest at {} s",
+            s.t_s
+        );
+    }
+}
+
+fn random_waypoints(
+    chain: &Chain,
+    names: &[&str],
+    seed: u64,
+    count: usize,
+) -> Vec<serde_json::Value> {
+    let mut rng = Rng::new(seed);
+    (0..count)
+        .map(|_| {
+            let q: Vec<f64> = (0..chain.dof())
+                .map(|j| {
+                    let (lo, hi) = (chain.lower[j], chain.upper[j]);
+                    let mid = 0.5 * (lo + hi);
+                    rng.uniform(mid - 0.3 * (hi - lo), mid + 0.3 * (hi - lo))
+                })
+                .collect();
+            joints(names, &q)
+        })
+        .collect()
+}
+
+#[test]
+fn every_sample_at_1_ms_meets_every_limit_on_the_shared_robots() {
+    for robot in ROBOTS {
+        let Some((urdf, _)) = shared_robot(robot) else {
+            return;
+        };
+        let (_, model) = load(&urdf);
+        let chain = Chain::select(&model, None, None).unwrap();
+        let names = chain.coordinate_names(&model);
+        let accel: serde_json::Map<String, serde_json::Value> =
+            names.iter().map(|n| (n.to_string(), 6.0.into())).collect();
+        let mut wps = random_waypoints(&chain, &names, 11, 5);
+        // A stop in the middle.
+        wps[2]["stop"] = true.into();
+        let w = waypoints(&serde_json::json!({"waypoints": wps, "acceleration_limits": accel}));
+        let free = plan_of(&model, &chain, &w, 0.001);
+        assert_feasible(
+            &model,
+            &chain,
+            &free,
+            &format!("{robot} without torque limits"),
+        );
+        // Torque limits that bind: halfway between what gravity alone needs
+        // along the path and the free plan's peak (ratios to URDF effort).
+        let dynamics = Dynamics::new(&model, &DynamicsOptions::default()).unwrap();
+        let mut data = DynamicsData::new(&dynamics);
+        let effort = |j: usize| {
+            model.joints[chain.coordinate_joints[j]]
+                .limits
+                .unwrap()
+                .effort
+        };
+        let (mut peak, mut static_peak) = (0.0f64, 0.0f64);
+        for s in &free.trajectory.samples {
+            let mut q = plan::rest_configuration(&model);
+            for (j, &c) in chain.coordinates.iter().enumerate() {
+                q[c] = s.q[j];
+            }
+            let g = dynamics.gravity(&mut data, &q).to_vec();
+            for (j, &c) in chain.coordinates.iter().enumerate() {
+                peak = peak.max(s.tau[j].abs() / effort(j));
+                static_peak = static_peak.max(g[c].abs() / effort(j));
+            }
+        }
+        let scale = 0.5 * (peak + static_peak);
+        let mut file = serde_json::json!({"waypoints": wps, "acceleration_limits": accel});
+        file["effort_scale"] = scale.into();
+        let w = waypoints(&file);
+        let options = Options {
+            dt: 0.001,
+            ..Options::default()
+        };
+        match plan::plan(&model, &chain, &w, None, &options) {
+            Ok(tight) => {
+                assert_feasible(
+                    &model,
+                    &chain,
+                    &tight,
+                    &format!("{robot} with torque limits"),
+                );
+                assert!(
+                    tight.timing.duration > free.timing.duration,
+                    "{robot}: torque limits did not slow the motion"
+                );
+                let summary_binding = tight
+                    .trajectory
+                    .samples
+                    .iter()
+                    .flat_map(|s| {
+                        s.tau
+                            .iter()
+                            .enumerate()
+                            .map(|(j, t)| t.abs() / tight.limits.effort.as_ref().unwrap()[j])
+                    })
+                    .fold(0.0, f64::max);
+                assert!(
+                    summary_binding > 0.99,
+                    "{robot}: torque never binds ({summary_binding})"
+                );
+            }
+            Err(e) => panic!("{robot}: {e}"),
+        }
+    }
+}
+
+#[test]
+fn binding_names_the_limit_at_its_peak() {
+    let (_, model) = load(&fixture("arm_6r.urdf"));
+    let chain = Chain::select(&model, None, None).unwrap();
+    let w = Waypoints::load(&fixture("plan/arm_6r_ptp.json")).unwrap();
+    let checks = plan::Checks {
+        scene: None,
+        pairs: plan::PairSpec::Sampled {
+            samples: 200,
+            seed: 0,
+        },
+        region: plan::RegionSpec::None,
+        cri_distance_m: 0.05,
+        provenance: Default::default(),
+    };
+    let o = plan::run(&model, &chain, &w, None, &Options::default(), &checks).unwrap();
+    for m in &o.summary.joint_margins {
+        let best = m.velocity_ratio.max(m.acceleration_ratio);
+        match m.binding {
+            Binding::Velocity => assert_eq!(best, m.velocity_ratio),
+            Binding::Acceleration => assert_eq!(best, m.acceleration_ratio),
+            Binding::None => assert_eq!(best, 0.0),
+            Binding::Torque => panic!("no torque limits were given"),
+        }
+        assert!(best <= 1.0 + 1e-6);
+    }
+    // Some joint runs at a limit: the plan is time-optimal.
+    assert!(
+        o.summary
+            .joint_margins
+            .iter()
+            .any(|m| m.velocity_ratio.max(m.acceleration_ratio) > 0.999)
+    );
+    assert!(
+        o.summary.violations.is_empty(),
+        "{:?}",
+        o.summary.violations
+    );
+}
+
+fn plan_cmd() -> Command {
+    Command::cargo_bin("urdf-tool").unwrap()
+}
+
+#[test]
+fn fixture_plan_is_clean_and_deterministic_across_thread_counts() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut outputs = Vec::new();
+    for threads in ["1", "2"] {
+        let csv = dir.path().join(format!("t{threads}.csv"));
+        plan_cmd()
+            .env("RAYON_NUM_THREADS", threads)
+            .args([
+                "plan",
+                fixture("arm_6r.urdf").to_str().unwrap(),
+                "--waypoints",
+            ])
+            .arg(fixture("plan/arm_6r_ptp.json"))
+            .args(["--workspace-samples", "20000", "--quiet", "--out"])
+            .arg(&csv)
+            .assert()
+            .code(0);
+        outputs.push(std::fs::read(&csv).unwrap());
+    }
+    assert_eq!(outputs[0], outputs[1]);
+    let text = String::from_utf8(outputs.swap_remove(0)).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(header.starts_with("t,q:joint1,"));
+    assert!(header.ends_with(",tip_qw,min_distance_m"));
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn bad_inputs_are_located_errors_with_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = fixture("arm_6r.urdf");
+    let cases = [
+        (
+            "unknown.yaml",
+            "waypoints:\n  - joints: {joint1: 0.0, joint2: 0, joint3: 0, joint4: 0, joint5: 0, joint6: 0}\n  - joints: {elbow: 1.0}\nacceleration_limits: {joint1: 1, joint2: 1, joint3: 1, joint4: 1, joint5: 1, joint6: 1}\n",
+            "unknown.yaml:3:",
+            "'elbow' is not a joint of the chain",
+        ),
+        (
+            "unreachable.json",
+            "{\"waypoints\": [\n {\"joints\": {\"joint1\": 0, \"joint2\": 0, \"joint3\": 0, \"joint4\": 0, \"joint5\": 0, \"joint6\": 0}},\n {\"pose\": {\"xyz\": [5.0, 0.0, 0.3], \"quat_xyzw\": [0, 0, 0, 1]}}\n], \"acceleration_limits\": {\"joint1\": 1, \"joint2\": 1, \"joint3\": 1, \"joint4\": 1, \"joint5\": 1, \"joint6\": 1}}\n",
+            "unreachable.json:3:",
+            "waypoint 2: the pose is unreachable",
+        ),
+        (
+            "noaccel.yaml",
+            "waypoints:\n  - joints: {joint1: 0.0, joint2: 0, joint3: 0, joint4: 0, joint5: 0, joint6: 0}\n  - joints: {joint1: 1.0}\nacceleration_limits: {joint1: 1}\n",
+            "error:",
+            "no acceleration limit for 'joint2', 'joint3', 'joint4', 'joint5', 'joint6'",
+        ),
+        (
+            "malformed.yaml",
+            "waypoints:\n  - joints: {joint1: 0.0\n  - joints: [1, 2\n",
+            "malformed.yaml:",
+            "",
+        ),
+        (
+            "typo.yaml",
+            "waypoints:\n  - joints: {joint1: 0.0}\n    motoin: lin\n",
+            "typo.yaml:3:",
+            "unknown field `motoin`",
+        ),
+    ];
+    for (name, text, at, message) in cases {
+        let path = write(dir.path(), name, text);
+        let out = plan_cmd()
+            .arg("plan")
+            .arg(&urdf)
+            .arg("--waypoints")
+            .arg(&path)
+            .args(["--quiet", "--workspace-samples", "0"])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
+        assert!(stderr.contains(at), "{name}: expected {at} in {stderr}");
+        assert!(
+            stderr.contains(message),
+            "{name}: expected {message} in {stderr}"
+        );
+    }
+}
+
+#[test]
+fn moveit_limits_give_the_acceleration_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    let w = write(
+        dir.path(),
+        "w.yaml",
+        "waypoints:\n  - joints: {joint1: 0.0, joint2: 0, joint3: 0, joint4: 0, joint5: 0, joint6: 0}\n  - joints: {joint1: 1.0}\n",
+    );
+    let mut yaml = String::from("joint_limits:\n");
+    for j in 1..=6 {
+        yaml += &format!(
+            "  joint{j}:\n    has_velocity_limits: true\n    max_velocity: 0.5\n    has_acceleration_limits: true\n    max_acceleration: 2.0\n"
+        );
+    }
+    let limits = write(dir.path(), "joint_limits.yaml", &yaml);
+    let json = dir.path().join("s.json");
+    plan_cmd()
+        .arg("plan")
+        .arg(fixture("arm_6r.urdf"))
+        .arg("--waypoints")
+        .arg(&w)
+        .arg("--limits")
+        .arg(&limits)
+        .args(["--quiet", "--workspace-samples", "0", "--json"])
+        .arg(&json)
+        .assert()
+        .code(0);
+    let s: plan::Summary = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let expected = trapezoid(1.0, 0.5, 2.0);
+    assert!(
+        (s.duration_s - expected).abs() < 1e-3 * expected,
+        "{} vs {expected}",
+        s.duration_s
+    );
+    assert_eq!(s.joint_margins[0].velocity_limit, 0.5);
+    assert_eq!(s.joint_margins[0].acceleration_limit, 2.0);
+}
