@@ -408,6 +408,7 @@ fn pieces(nodes: &[Node]) -> Path {
 /// runs.
 struct PieceState {
     stations: Vec<Station>,
+    mids: Vec<Station>,
     scale: Vec<f64>,
     profile: Profile,
 }
@@ -513,10 +514,12 @@ pub fn time_parameterise(
         let grid = topp::initial_grid(piece, options.max_step, options.chord_error);
         let stations = topp::stations(piece, &grid, effort.then_some(torques));
         let scale = vec![1.0; stations.len()];
+        let mids = topp::midpoints(piece, &stations);
         let profile =
-            topp::solve(&stations, limits, &scale).map_err(|e| infeasible(e, offset_s))?;
+            topp::solve(&stations, &mids, limits, &scale).map_err(|e| infeasible(e, offset_s))?;
         states.push(PieceState {
             stations,
+            mids,
             scale,
             profile,
         });
@@ -588,6 +591,7 @@ pub fn time_parameterise(
                         st.scale.insert(i + 1, sc);
                     }
                     splits += intervals.len();
+                    st.mids = topp::midpoints(piece, &st.stations);
                 } else {
                     for &(i, ratio) in &intervals {
                         let f = (1.0 - 1e-7) / ratio.max(1.0 + 1e-12);
@@ -597,7 +601,7 @@ pub fn time_parameterise(
                         tightened += 2;
                     }
                 }
-                st.profile = topp::solve(&st.stations, limits, &st.scale)
+                st.profile = topp::solve(&st.stations, &st.mids, limits, &st.scale)
                     .map_err(|e| infeasible(e, offset_s))?;
             }
             offset_s += piece.length();
@@ -873,6 +877,38 @@ pub fn run(
             };
             cm.disable(&disabled);
             notes.extend(cm.notes.iter().cloned());
+            // Link pairs already overlapping at the start (where the robot
+            // stands) overlap because of their collision geometry, not the
+            // motion: MoveIt's setup assistant disables them as "default".
+            let mut data = crate::collision::CollisionData::new(model, &cm);
+            let mut q = q_rest.clone();
+            for (k, &c) in chain.coordinates.iter().enumerate() {
+                q[c] = plan.trajectory.samples[0].q[k];
+            }
+            cm.update(model, &mut data, &q);
+            let overlapping: Vec<(usize, usize)> = cm
+                .within(&mut data, crate::collision::Pairs::SelfOnly, 0.0)
+                .iter()
+                .filter_map(|p| match (p.a, p.b) {
+                    (crate::collision::Owner::Link(a), crate::collision::Owner::Link(b)) => {
+                        Some((a, b))
+                    }
+                    _ => None,
+                })
+                .collect();
+            if !overlapping.is_empty() {
+                let names: Vec<String> = overlapping
+                    .iter()
+                    .map(|&(a, b)| format!("{} - {}", model.links[a].name, model.links[b].name))
+                    .collect();
+                notes.push(format!(
+                    "not checked: link pairs already in contact at the first waypoint (their collision geometry overlaps): {}",
+                    names.join(", ")
+                ));
+                let mut all = disabled;
+                all.extend(overlapping);
+                cm.disable(&all);
+            }
             Some(cm)
         }
         Err(e) => {

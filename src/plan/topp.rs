@@ -11,7 +11,8 @@
 //!   c = RNEA(q, 0, 0), a = RNEA(q, 0, q') - c, b = RNEA(q, q', q'') - c.
 //!
 //! Stage i holds the limits at s_i on (u_i, x_i) and at s_i+1 on
-//! (u_i, x_i + 2 Δ_i u_i) (toppra's "interpolation" discretisation). A
+//! (u_i, x_i + 2 Δ_i u_i) (toppra's "interpolation" discretisation), and
+//! the velocity and acceleration limits at the interval's middle too. A
 //! backward pass computes the controllable sets K_i (two 2-variable LPs
 //! per stage), a forward pass takes the largest u_i that keeps x_i+1 in
 //! K_i+1. Each grid point carries a limit scale (1 unless the feasibility
@@ -206,7 +207,7 @@ fn station_rows(st: &Station, limits: &Limits, scale: f64, shift: f64, out: &mut
         let a = scale * amax;
         push_two_sided(out, st.dq[j] + shift * st.ddq[j], st.ddq[j], -a, a);
     }
-    if let Some(effort) = &limits.effort {
+    if let Some(effort) = limits.effort.as_ref().filter(|_| !st.a.is_empty()) {
         for (j, &e) in effort.iter().enumerate() {
             let e = scale * e;
             push_two_sided(
@@ -231,11 +232,27 @@ fn station_rows(st: &Station, limits: &Limits, scale: f64, shift: f64, out: &mut
     });
 }
 
-/// Solves the rest-to-rest problem on `stations` (the grid) with a limit
-/// scale per grid point.
-pub fn solve(stations: &[Station], limits: &Limits, scale: &[f64]) -> Result<Profile, ToppError> {
+/// The path at the middle of each grid interval (no torque terms): the
+/// velocity and acceleration limits are also held there, where x is
+/// x_i + Δ_i u_i, which removes most overshoot between grid points.
+pub fn midpoints(piece: &Spline, stations: &[Station]) -> Vec<Station> {
+    let grid: Vec<f64> = stations
+        .windows(2)
+        .map(|w| 0.5 * (w[0].s + w[1].s))
+        .collect();
+    self::stations(piece, &grid, None)
+}
+
+/// Solves the rest-to-rest problem on `stations` (the grid, with `mids`
+/// from [`midpoints`]) with a limit scale per grid point.
+pub fn solve(
+    stations: &[Station],
+    mids: &[Station],
+    limits: &Limits,
+    scale: &[f64],
+) -> Result<Profile, ToppError> {
     let n = stations.len();
-    assert!(n >= 2 && scale.len() == n);
+    assert!(n >= 2 && scale.len() == n && mids.len() == n - 1);
     // Controllable sets, backwards from rest at the end.
     let mut k_lo = vec![0.0; n];
     let mut k_hi = vec![0.0; n];
@@ -244,6 +261,7 @@ pub fn solve(stations: &[Station], limits: &Limits, scale: &[f64]) -> Result<Pro
         planes.clear();
         let delta = stations[i + 1].s - stations[i].s;
         station_rows(&stations[i], limits, scale[i], 0.0, planes);
+        station_rows(&mids[i], limits, scale[i].min(scale[i + 1]), delta, planes);
         station_rows(&stations[i + 1], limits, scale[i + 1], 2.0 * delta, planes);
         delta
     };
