@@ -9,4 +9,5 @@ mod kinematics_oracle;
 mod kinematics_synthetic;
 mod lint;
 mod robustness;
+mod typed;
 mod workspace;

@@ -1,5 +1,5 @@
 //! A parsed URDF file: its text, its XML tree with spans, and urdf-rs's typed
-//! robot, checked against each other.
+//! robot read from that tree (see `typed`).
 //!
 //! Owns the checks that decide whether a file can be read at all (XML
 //! syntax, the `<robot>` root, required elements, numbers that do not parse,
@@ -7,7 +7,6 @@
 //! located diagnostics and the caller exits 2. Everything a usable file can
 //! still get wrong is left to the model builder and the lint rules.
 
-use std::ops::Range;
 use std::path::Path;
 
 use crate::diagnostic::{Diagnostic, Rule};
@@ -20,7 +19,8 @@ pub struct Document {
     pub source: Source,
     /// The `<robot>` element.
     pub root: Element,
-    /// urdf-rs's typed view; `robot.links[i]` is `self.link(i)`.
+    /// urdf-rs's typed view, built from `root`; `robot.links[i]` is
+    /// `self.link(i)`.
     pub robot: urdf_rs::Robot,
     link_children: Vec<usize>,
     joint_children: Vec<usize>,
@@ -104,30 +104,19 @@ impl Document {
         if !diagnostics.is_empty() {
             return Err(fail(source, diagnostics));
         }
-        let robot = match urdf_rs::read_from_string(source.text()) {
+        let robot = match super::typed::robot(&root) {
             Ok(robot) => robot,
-            Err(e) => {
-                let d = Diagnostic::new(
-                    Rule::MalformedValue,
-                    root.name_range(),
-                    format!("urdf-rs could not read the robot: {e}"),
-                );
-                return Err(fail(source, vec![d]));
-            }
+            Err(d) => return Err(fail(source, vec![d])),
         };
         let link_children = child_indices(&root, "link");
         let joint_children = child_indices(&root, "joint");
-        let doc = Self {
+        Ok(Self {
             source,
             root,
             robot,
             link_children,
             joint_children,
-        };
-        if let Err(d) = doc.cross_check() {
-            return Err(fail(doc.source, vec![d]));
-        }
-        Ok(doc)
+        })
     }
 
     /// The `<link>` element of `robot.links[i]`.
@@ -146,40 +135,6 @@ impl Document {
 
     pub fn joint_count(&self) -> usize {
         self.joint_children.len()
-    }
-
-    /// Both views must see the same links and joints in the same order; a
-    /// mismatch would make every span wrong, so it is fatal.
-    fn cross_check(&self) -> Result<(), Diagnostic> {
-        let mismatch = |span: Range<usize>, what: &str| {
-            Diagnostic::new(
-                Rule::XmlSyntax,
-                span,
-                format!("urdf-rs and the XML tree disagree about the {what}; refusing to guess"),
-            )
-        };
-        if self.robot.links.len() != self.link_count() {
-            return Err(mismatch(self.root.name_range(), "number of links"));
-        }
-        if self.robot.joints.len() != self.joint_count() {
-            return Err(mismatch(self.root.name_range(), "number of joints"));
-        }
-        for (i, link) in self.robot.links.iter().enumerate() {
-            let e = self.link(i);
-            if e.attr_value("name") != Some(link.name.as_str())
-                || e.children_named("collision").count() != link.collision.len()
-                || e.children_named("visual").count() != link.visual.len()
-            {
-                return Err(mismatch(e.name_range(), "contents of this link"));
-            }
-        }
-        for (i, joint) in self.robot.joints.iter().enumerate() {
-            let e = self.joint(i);
-            if e.attr_value("name") != Some(joint.name.as_str()) {
-                return Err(mismatch(e.name_range(), "name of this joint"));
-            }
-        }
-        Ok(())
     }
 }
 

@@ -12,6 +12,7 @@
 mod build;
 pub mod document;
 pub mod resolve;
+mod typed;
 
 use std::ops::Range;
 use std::path::PathBuf;
