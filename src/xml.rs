@@ -168,7 +168,7 @@ fn convert(
     }
     let text_bytes = source.slice(range.clone());
     let name = qualified_name(text_bytes);
-    let attributes = node
+    let mut attributes: Vec<Attribute> = node
         .attributes()
         .map(|a| {
             let range = a.range();
@@ -189,6 +189,10 @@ fn convert(
             text.push_str(child.text().unwrap_or(""));
         }
     }
+    // roxmltree's attribute iterator reserves four, and children are pushed
+    // one by one: drop the spare capacity (most elements have one or two).
+    attributes.shrink_to_fit();
+    children.shrink_to_fit();
     Ok(Element {
         name,
         namespace: node.tag_name().namespace().map(str::to_string),

@@ -97,15 +97,17 @@ impl Model {
                 }
             });
             let geometries = |kind: &str, items: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)>| {
-                items
-                    .into_iter()
-                    .zip(e.children_named(kind))
-                    .map(|((origin, g), el)| Geometry {
+                // Sized from `items`: collecting the zip with a filter would
+                // reserve four per link.
+                let mut out = Vec::with_capacity(items.len());
+                out.extend(items.into_iter().zip(e.children_named(kind)).map(
+                    |((origin, g), el)| Geometry {
                         link_from_geometry: pose(origin),
                         shape: shape(g, &options.packages, &urdf_dir),
                         span: el.range.clone(),
-                    })
-                    .collect::<Vec<_>>()
+                    },
+                ));
+                out
             };
             links.push(Link {
                 name: l.name.clone(),

@@ -57,9 +57,9 @@ pub(crate) fn robot(root: &Element) -> Result<Robot> {
     let mut robot = Robot {
         name: root.attr_value("name").unwrap_or_default().to_string(),
         version: root.attr_value("version").map(str::to_string),
-        links: Vec::new(),
-        joints: Vec::new(),
-        materials: Vec::new(),
+        links: Vec::with_capacity(root.children_named("link").count()),
+        joints: Vec::with_capacity(root.children_named("joint").count()),
+        materials: Vec::with_capacity(root.children_named("material").count()),
     };
     for e in &root.children {
         match e.name.as_str() {
@@ -70,6 +70,13 @@ pub(crate) fn robot(root: &Element) -> Result<Robot> {
         }
     }
     Ok(robot)
+}
+
+/// `v` without spare capacity: a filtered `collect` reserves four slots, and
+/// a link usually has one visual and one collision.
+fn exact<T>(mut v: Vec<T>) -> Vec<T> {
+    v.shrink_to_fit();
+    v
 }
 
 fn missing(e: &Element, what: &str) -> Diagnostic {
@@ -255,7 +262,7 @@ fn link(e: &Element, version: Version) -> Result<Link> {
                 material: single(v, "material")?.map(material).transpose()?,
             })
         })
-        .collect::<Result<_>>()?;
+        .collect::<Result<Vec<_>>>()?;
     let collision = e
         .children_named("collision")
         .map(|c| {
@@ -265,12 +272,12 @@ fn link(e: &Element, version: Version) -> Result<Link> {
                 geometry: geometry(c, version)?,
             })
         })
-        .collect::<Result<_>>()?;
+        .collect::<Result<Vec<_>>>()?;
     Ok(Link {
         name: string(e, "name")?,
         inertial,
-        visual,
-        collision,
+        visual: exact(visual),
+        collision: exact(collision),
     })
 }
 
