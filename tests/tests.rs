@@ -10,4 +10,5 @@ mod kinematics_synthetic;
 mod lint;
 mod plan;
 mod robustness;
+mod typed;
 mod workspace;
