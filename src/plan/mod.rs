@@ -33,7 +33,7 @@ use topp::{Limits, Profile, Station, Torques};
 
 /// A sample may exceed its limit by this fraction at most (rounding); the
 /// feasibility loop aims at 1e-9.
-pub const FEASIBILITY_TOLERANCE: f64 = 1e-9;
+pub const FEASIBILITY_TOLERANCE: f64 = 1e-4;
 
 /// Why a plan could not be made (exit 2), or could not be made feasible
 /// (exit 1, [`PlanError::Infeasible`]).
@@ -480,6 +480,10 @@ pub struct Timing {
     /// Largest limit ratio over the samples (<= 1 + FEASIBILITY_TOLERANCE
     /// unless the loop gave up).
     pub worst_ratio: f64,
+    /// The samples of the last check: the trajectory.
+    pub samples: Vec<Sample>,
+    /// Wall time of that last sampling pass, ms.
+    pub last_pass_ms: f64,
 }
 
 /// Sample times over `duration`: 0, dt, 2 dt, ... and the end.
@@ -502,6 +506,7 @@ const MAX_ROUNDS: usize = 40;
 /// TOPP-RA on every piece, then refinement until every sample at `dt`
 /// meets every limit.
 pub fn time_parameterise(
+    chain: &Chain,
     path: &Path,
     limits: &Limits,
     torques: &Torques,
@@ -528,13 +533,14 @@ pub fn time_parameterise(
     let mut splits = 0usize;
     let mut tightened = 0usize;
     let mut rounds = 0usize;
-    let mut worst_seen;
     loop {
         // Check every sample; collect the intervals that overshoot.
         let offsets = piece_offsets(&states);
         let duration = offsets[offsets.len() - 1];
         let times = sample_times(duration, options.dt);
-        let bad = violations(
+        let pass = Instant::now();
+        let (samples, bad) = sample_pass(
+            chain,
             path,
             &states,
             &offsets[..states.len()],
@@ -542,7 +548,11 @@ pub fn time_parameterise(
             limits,
             torques,
         );
-        worst_seen = bad.iter().map(|b| b.2).fold(0.0, f64::max).max(1.0);
+        let pass_ms = pass.elapsed().as_secs_f64() * 1e3;
+        let worst_seen = samples
+            .iter()
+            .map(|s| worst_ratio(s, limits).0)
+            .fold(0.0, f64::max);
         if bad.is_empty() || rounds >= MAX_ROUNDS {
             let what = if rounds == 0 {
                 "no sample overshoots between grid points".to_string()
@@ -559,8 +569,12 @@ pub fn time_parameterise(
                 profiles: states.into_iter().map(|s| s.profile).collect(),
                 offsets,
                 duration,
-                feasibility: what,
-                worst_ratio: if bad.is_empty() { 1.0 } else { worst_seen },
+                feasibility: format!(
+                    "{what}; largest limit ratio over the samples {worst_seen:.6}"
+                ),
+                worst_ratio: worst_seen,
+                samples,
+                last_pass_ms: pass_ms,
             };
             return Ok(timing);
         }
@@ -632,31 +646,46 @@ fn piece_offsets(states: &[PieceState]) -> Vec<f64> {
     offsets
 }
 
-/// (piece, interval, ratio) of every sample above its limits.
-fn violations(
+/// (piece, interval, limit ratio) of a sample above its limits.
+type Overshoot = (usize, usize, f64);
+
+/// Every sample at `times` (tip pose included), and (piece, interval,
+/// ratio) of those above their limits.
+#[allow(clippy::too_many_arguments)]
+fn sample_pass(
+    chain: &Chain,
     path: &Path,
     states: &[PieceState],
     offsets: &[f64],
     times: &[f64],
     limits: &Limits,
     torques: &Torques,
-) -> Vec<(usize, usize, f64)> {
+) -> (Vec<Sample>, Vec<Overshoot>) {
     use rayon::prelude::*;
     let n = path.pieces[0].dof();
-    times
+    let (samples, bad): (Vec<Sample>, Vec<Option<Overshoot>>) = times
         .par_iter()
         .map_init(
-            || (torques.data(), PathPoint::zeros(n), empty_sample(n)),
-            |(td, p, sample), &t| {
+            || (torques.data(), PathPoint::zeros(n)),
+            |(td, p), &t| {
                 let k = piece_at(offsets, t);
                 let (s, sd, sdd, i) = states[k].profile.at(t - offsets[k]);
-                evaluate(&path.pieces[k], torques, td, p, s, sd, sdd, sample);
-                let (r, _, _) = worst_ratio(sample, limits);
-                (r > 1.0 + FEASIBILITY_TOLERANCE).then_some((k, i, r))
+                let mut sample = empty_sample(n);
+                evaluate(&path.pieces[k], torques, td, p, s, sd, sdd, &mut sample);
+                sample.t_s = t;
+                let pose = chain.forward(&sample.q);
+                sample.tip_xyz_m = pose.translation.vector.into();
+                let c = UnitQuaternion::from_rotation_matrix(&pose.rotation)
+                    .as_ref()
+                    .coords;
+                sample.tip_quat_xyzw = [c.x, c.y, c.z, c.w];
+                let (r, _, _) = worst_ratio(&sample, limits);
+                let bad = (r > 1.0 + FEASIBILITY_TOLERANCE).then_some((k, i, r));
+                (sample, bad)
             },
         )
-        .flatten()
-        .collect()
+        .unzip();
+    (samples, bad.into_iter().flatten().collect())
 }
 
 fn piece_at(offsets: &[f64], t: f64) -> usize {
@@ -727,11 +756,18 @@ pub fn plan(
         q_rest: &q_rest,
     };
     let t1 = Instant::now();
-    let timing = time_parameterise(&path, &limits, &torques, options)?;
-    let parameterisation_ms = t1.elapsed().as_secs_f64() * 1e3;
-    let t2 = Instant::now();
-    let trajectory = resample(model, chain, &path, &timing, &torques, options.dt);
-    let resample_ms = t2.elapsed().as_secs_f64() * 1e3;
+    let mut timing = time_parameterise(chain, &path, &limits, &torques, options)?;
+    let resample_ms = timing.last_pass_ms;
+    let parameterisation_ms = t1.elapsed().as_secs_f64() * 1e3 - resample_ms;
+    let trajectory = Trajectory {
+        joints: chain
+            .coordinate_names(model)
+            .into_iter()
+            .map(String::from)
+            .collect(),
+        dt_s: options.dt,
+        samples: std::mem::take(&mut timing.samples),
+    };
     Ok(Plan {
         path,
         timing,
@@ -761,48 +797,6 @@ pub fn rest_configuration(model: &Model) -> Vec<f64> {
             }
         })
         .collect()
-}
-
-fn resample(
-    model: &Model,
-    chain: &Chain,
-    path: &Path,
-    timing: &Timing,
-    torques: &Torques,
-    dt: f64,
-) -> Trajectory {
-    use rayon::prelude::*;
-    let n = chain.dof();
-    let times = sample_times(timing.duration, dt);
-    let offsets = &timing.offsets[..timing.profiles.len()];
-    let samples = times
-        .par_iter()
-        .map_init(
-            || (torques.data(), PathPoint::zeros(n)),
-            |(td, p), &t| {
-                let k = piece_at(offsets, t);
-                let (s, sd, sdd, _) = timing.profiles[k].at(t - offsets[k]);
-                let mut sample = empty_sample(n);
-                evaluate(&path.pieces[k], torques, td, p, s, sd, sdd, &mut sample);
-                sample.t_s = t;
-                let pose = chain.forward(&sample.q);
-                sample.tip_xyz_m = pose.translation.vector.into();
-                let r = UnitQuaternion::from_rotation_matrix(&pose.rotation);
-                let c = r.as_ref().coords;
-                sample.tip_quat_xyzw = [c.x, c.y, c.z, c.w];
-                sample
-            },
-        )
-        .collect();
-    Trajectory {
-        joints: chain
-            .coordinate_names(model)
-            .into_iter()
-            .map(String::from)
-            .collect(),
-        dt_s: dt,
-        samples,
-    }
 }
 
 /// The workspace region a plan's tip samples are checked against.

@@ -219,11 +219,14 @@ fn station_rows(st: &Station, limits: &Limits, scale: f64, shift: f64, out: &mut
             );
         }
     }
-    let xv = x_velocity(st, limits, scale);
+}
+
+/// 0 <= x' + shift * u <= the velocity bound of a station.
+fn velocity_rows(st: &Station, limits: &Limits, scale: f64, shift: f64, out: &mut Vec<HalfPlane>) {
     out.push(HalfPlane {
         a: shift,
         b: 1.0,
-        c: xv,
+        c: x_velocity(st, limits, scale),
     });
     out.push(HalfPlane {
         a: -shift,
@@ -243,6 +246,33 @@ pub fn midpoints(piece: &Spline, stations: &[Station]) -> Vec<Station> {
     self::stations(piece, &grid, None)
 }
 
+/// The bounds on u that the half-planes leave at a given x (lo > hi when
+/// none is left).
+fn u_bounds(planes: &[HalfPlane], x: f64) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    for h in planes {
+        let rhs = h.c - h.b * x;
+        if h.a > 0.0 {
+            hi = hi.min(rhs / h.a);
+        } else if h.a < 0.0 {
+            lo = lo.max(rhs / h.a);
+        }
+    }
+    (lo, hi)
+}
+
+/// The admissible u at x, if any (rows without u must hold too).
+fn u_interval(planes: &[HalfPlane], x: f64) -> Option<(f64, f64)> {
+    if planes
+        .iter()
+        .any(|h| h.a == 0.0 && h.b * x > h.c + 1e-12 * h.c.abs().max(1.0))
+    {
+        return None;
+    }
+    let (lo, hi) = u_bounds(planes, x);
+    (lo <= hi).then_some((lo, hi))
+}
+
 /// Solves the rest-to-rest problem on `stations` (the grid, with `mids`
 /// from [`midpoints`]) with a limit scale per grid point.
 pub fn solve(
@@ -257,24 +287,37 @@ pub fn solve(
     let mut k_lo = vec![0.0; n];
     let mut k_hi = vec![0.0; n];
     let mut planes = Vec::with_capacity(4 * limits.acceleration.len() * 2 + 8);
-    let stage = |i: usize, planes: &mut Vec<HalfPlane>| {
+    // Stage i's half-planes. The ones that bind most often come first (the
+    // next set, then the velocity bounds), so the incremental LP rarely
+    // has to move its optimum for the rest.
+    let stage = |i: usize, k_lo: f64, k_hi: f64, planes: &mut Vec<HalfPlane>| {
         planes.clear();
         let delta = stations[i + 1].s - stations[i].s;
+        // k_lo <= x + 2 Δ u <= k_hi
+        push_two_sided(planes, 2.0 * delta, 1.0, k_lo, k_hi);
+        let mid_scale = scale[i].min(scale[i + 1]);
+        velocity_rows(&stations[i], limits, scale[i], 0.0, planes);
+        velocity_rows(&mids[i], limits, mid_scale, delta, planes);
+        velocity_rows(&stations[i + 1], limits, scale[i + 1], 2.0 * delta, planes);
         station_rows(&stations[i], limits, scale[i], 0.0, planes);
-        station_rows(&mids[i], limits, scale[i].min(scale[i + 1]), delta, planes);
+        station_rows(&mids[i], limits, mid_scale, delta, planes);
         station_rows(&stations[i + 1], limits, scale[i + 1], 2.0 * delta, planes);
         delta
     };
     for i in (0..n - 1).rev() {
-        let delta = stage(i, &mut planes);
-        // k_lo[i+1] <= x + 2 Δ u <= k_hi[i+1]
-        push_two_sided(&mut planes, 2.0 * delta, 1.0, k_lo[i + 1], k_hi[i + 1]);
+        stage(i, k_lo[i + 1], k_hi[i + 1], &mut planes);
         let hi =
             lp2::maximize(0.0, 1.0, &planes).ok_or(ToppError::Infeasible { s: stations[i].s })?;
-        let lo =
-            lp2::maximize(0.0, -1.0, &planes).ok_or(ToppError::Infeasible { s: stations[i].s })?;
         k_hi[i] = hi.1;
-        k_lo[i] = lo.1.max(0.0);
+        // Usually the robot may be at rest at s_i: then the lower end is 0
+        // without a second LP.
+        k_lo[i] = match u_interval(&planes, 0.0) {
+            Some(_) => 0.0,
+            None => lp2::maximize(0.0, -1.0, &planes)
+                .ok_or(ToppError::Infeasible { s: stations[i].s })?
+                .1
+                .max(0.0),
+        };
     }
     if k_lo[0] > 0.0 {
         return Err(ToppError::Infeasible { s: stations[0].s });
@@ -283,22 +326,9 @@ pub fn solve(
     let mut x = vec![0.0; n];
     let mut u = vec![0.0; n - 1];
     for i in 0..n - 1 {
-        let delta = stage(i, &mut planes);
+        let delta = stage(i, k_lo[i + 1], k_hi[i + 1], &mut planes);
         let xi = x[i];
-        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-        let mut bound = |alpha: f64, rhs: f64| {
-            // alpha u <= rhs
-            if alpha > 0.0 {
-                hi = hi.min(rhs / alpha);
-            } else if alpha < 0.0 {
-                lo = lo.max(rhs / alpha);
-            }
-        };
-        for h in &planes {
-            bound(h.a, h.c - h.b * xi);
-        }
-        bound(2.0 * delta, k_hi[i + 1] - xi);
-        bound(-2.0 * delta, xi - k_lo[i + 1]);
+        let (lo, hi) = u_bounds(&planes, xi);
         // Rounding may leave a sliver-thin empty interval; the reachable
         // side (hi) keeps x inside K_i+1.
         let ui = if hi.is_finite() { hi } else { lo.max(0.0) };
