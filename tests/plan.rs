@@ -443,3 +443,66 @@ fn moveit_limits_give_the_acceleration_limits() {
     assert_eq!(s.joint_margins[0].velocity_limit, 0.5);
     assert_eq!(s.joint_margins[0].acceleration_limit, 2.0);
 }
+
+#[test]
+fn a_box_at_the_elbow_is_repaired_or_reported_never_passed() {
+    use urdf_tool::collision::scene::Scene;
+    use urdf_tool::kinematics::{TreeData, forward_kinematics, world_from_link};
+    let Some((urdf, _)) = shared_robot("panda") else {
+        return;
+    };
+    let (_, model) = load(&urdf);
+    let chain = Chain::select(&model, None, Some("panda_link8")).unwrap();
+    let names = chain.coordinate_names(&model);
+    let from = [-1.0, 0.6, 0.0, -1.8, 0.0, 2.0, 0.8];
+    let to = [1.0, 0.6, 0.0, -1.8, 0.0, 2.0, 0.8];
+    // Where the elbow (panda_link4's origin) is half way along the straight
+    // joint-space path.
+    let mut q = plan::rest_configuration(&model);
+    for (k, &c) in chain.coordinates.iter().enumerate() {
+        q[c] = 0.5 * (from[k] + to[k]);
+    }
+    let mut tree = TreeData::new(&model);
+    forward_kinematics(&model, &mut tree, &q);
+    let elbow = world_from_link(&model, &tree, model.link_index("panda_link4").unwrap())
+        .unwrap()
+        .translation
+        .vector;
+    let yaml = format!(
+        "obstacles:\n  - name: post\n    box: {{size: [0.06, 0.06, 0.06]}}\n    pose: {{xyz: [{}, {}, {}]}}\n",
+        elbow.x,
+        elbow.y,
+        elbow.z
+    );
+    let scene = Scene::parse(&Source::new(Path::new("scene.yaml"), yaml)).unwrap();
+    let accel: serde_json::Map<String, serde_json::Value> =
+        names.iter().map(|n| (n.to_string(), 5.0.into())).collect();
+    let w = waypoints(&serde_json::json!({
+        "waypoints": [joints(&names, &from), joints(&names, &to)],
+        "acceleration_limits": accel,
+        "safety_margin_m": 0.02,
+    }));
+    let checks = plan::Checks {
+        scene: Some(&scene),
+        pairs: plan::PairSpec::Sampled { samples: 500, seed: 0 },
+        region: plan::RegionSpec::None,
+        cri_distance_m: 0.05,
+        provenance: Default::default(),
+    };
+    let o = plan::run(&model, &chain, &w, None, &Options::default(), &checks).unwrap();
+    let s = &o.summary;
+    let closest = s.min_distance.as_ref().unwrap();
+    if s.repaired {
+        assert!(closest.distance_m >= s.safety_margin_m, "repaired yet {closest:?}");
+        assert!(s.violations.is_empty(), "{:?}", s.violations);
+    } else {
+        let v = s
+            .violations
+            .iter()
+            .find(|v| v.kind == "clearance")
+            .unwrap_or_else(|| panic!("the box was passed silently: {closest:?}"));
+        assert!(v.what.contains("post"), "{}", v.what);
+        assert!(closest.distance_m < s.safety_margin_m);
+        assert!(s.cri_s_per_mm > 0.0);
+    }
+}
