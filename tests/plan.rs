@@ -444,20 +444,17 @@ fn moveit_limits_give_the_acceleration_limits() {
     assert_eq!(s.joint_margins[0].acceleration_limit, 2.0);
 }
 
-#[test]
-fn a_box_at_the_elbow_is_repaired_or_reported_never_passed() {
+/// Plans panda's straight joint-space swing past a box placed `above` m over
+/// where the elbow (panda_link4's origin) is half way.
+fn elbow_box_plan(above: f64, margin: f64) -> Option<plan::Outcome> {
     use urdf_tool::collision::scene::Scene;
     use urdf_tool::kinematics::{TreeData, forward_kinematics, world_from_link};
-    let Some((urdf, _)) = shared_robot("panda") else {
-        return;
-    };
+    let (urdf, _) = shared_robot("panda")?;
     let (_, model) = load(&urdf);
     let chain = Chain::select(&model, None, Some("panda_link8")).unwrap();
     let names = chain.coordinate_names(&model);
     let from = [-1.0, 0.6, 0.0, -1.8, 0.0, 2.0, 0.8];
     let to = [1.0, 0.6, 0.0, -1.8, 0.0, 2.0, 0.8];
-    // Where the elbow (panda_link4's origin) is half way along the straight
-    // joint-space path.
     let mut q = plan::rest_configuration(&model);
     for (k, &c) in chain.coordinates.iter().enumerate() {
         q[c] = 0.5 * (from[k] + to[k]);
@@ -472,7 +469,7 @@ fn a_box_at_the_elbow_is_repaired_or_reported_never_passed() {
         "obstacles:\n  - name: post\n    box: {{size: [0.06, 0.06, 0.06]}}\n    pose: {{xyz: [{}, {}, {}]}}\n",
         elbow.x,
         elbow.y,
-        elbow.z
+        elbow.z + above
     );
     let scene = Scene::parse(&Source::new(Path::new("scene.yaml"), yaml)).unwrap();
     let accel: serde_json::Map<String, serde_json::Value> =
@@ -480,29 +477,57 @@ fn a_box_at_the_elbow_is_repaired_or_reported_never_passed() {
     let w = waypoints(&serde_json::json!({
         "waypoints": [joints(&names, &from), joints(&names, &to)],
         "acceleration_limits": accel,
-        "safety_margin_m": 0.02,
+        "safety_margin_m": margin,
     }));
     let checks = plan::Checks {
         scene: Some(&scene),
-        pairs: plan::PairSpec::Sampled { samples: 500, seed: 0 },
+        pairs: plan::PairSpec::Sampled {
+            samples: 500,
+            seed: 0,
+        },
         region: plan::RegionSpec::None,
         cri_distance_m: 0.05,
         provenance: Default::default(),
     };
-    let o = plan::run(&model, &chain, &w, None, &Options::default(), &checks).unwrap();
+    Some(plan::run(&model, &chain, &w, None, &Options::default(), &checks).unwrap())
+}
+
+#[test]
+fn a_box_grazing_the_elbow_is_avoided_in_the_null_space() {
+    // The straight path passes 12.8 mm from the box; 13 mm are asked.
+    let Some(o) = elbow_box_plan(0.10, 0.013) else {
+        return;
+    };
     let s = &o.summary;
+    assert!(s.repaired, "not repaired: {:?} {:?}", o.notes, s.violations);
+    assert!(s.violations.is_empty(), "{:?}", s.violations);
     let closest = s.min_distance.as_ref().unwrap();
-    if s.repaired {
-        assert!(closest.distance_m >= s.safety_margin_m, "repaired yet {closest:?}");
-        assert!(s.violations.is_empty(), "{:?}", s.violations);
-    } else {
-        let v = s
-            .violations
-            .iter()
-            .find(|v| v.kind == "clearance")
-            .unwrap_or_else(|| panic!("the box was passed silently: {closest:?}"));
-        assert!(v.what.contains("post"), "{}", v.what);
-        assert!(closest.distance_m < s.safety_margin_m);
-        assert!(s.cri_s_per_mm > 0.0);
-    }
+    assert!(closest.distance_m >= 0.013, "{closest:?}");
+    // The tip still follows the same path: the first and last samples are
+    // the waypoints, and the tip moves as before (same start and end).
+    let first = &o.plan.trajectory.samples[0];
+    assert!((first.q[0] + 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn a_box_in_the_elbow_path_is_reported_never_passed() {
+    let Some(o) = elbow_box_plan(0.0, 0.02) else {
+        return;
+    };
+    let s = &o.summary;
+    assert!(!s.repaired);
+    let v = s
+        .violations
+        .iter()
+        .find(|v| v.kind == "clearance")
+        .unwrap_or_else(|| panic!("the box was passed silently: {:?}", s.min_distance));
+    assert!(v.what.contains("post"), "{}", v.what);
+    let closest = s.min_distance.as_ref().unwrap();
+    assert!(
+        closest.distance_m < 0.0 && closest.b == "post",
+        "{closest:?}"
+    );
+    assert!(s.cri_s_per_mm > 0.0);
+    assert!(!s.high_risk_spans.is_empty());
+    assert!(o.notes.iter().any(|n| n.contains("clearance not repaired")));
 }

@@ -14,6 +14,7 @@ pub mod input;
 pub mod lp2;
 pub mod output;
 pub mod path;
+pub mod repair;
 pub mod topp;
 
 use std::time::Instant;
@@ -723,21 +724,7 @@ pub fn plan(
     }
     let start = Instant::now();
     let limits = resolve_limits(model, chain, waypoints, moveit)?;
-    let payload = options.payload.or_else(|| {
-        waypoints.file.payload.as_ref().map(|p| Payload {
-            link: chain.tip_link,
-            mass: p.mass_kg,
-            com: p.com_m.into(),
-            inertia: nalgebra::Matrix3::zeros(),
-        })
-    });
-    let dynamics = Dynamics::new(
-        model,
-        &DynamicsOptions {
-            payload,
-            ..DynamicsOptions::default()
-        },
-    )?;
+    let dynamics = dynamics_of(model, chain, waypoints, options)?;
     let nodes = nodes(model, chain, waypoints, options.seed)?;
     let path = pieces(&nodes);
     if path.pieces.is_empty() {
@@ -749,9 +736,47 @@ pub fn plan(
             .into());
     }
     let path_ms = start.elapsed().as_secs_f64() * 1e3;
+    let mut plan = parameterise(model, chain, path, limits, &dynamics, options)?;
+    plan.step_times.path_ms = path_ms;
+    Ok(plan)
+}
+
+/// The dynamics with the payload of the options (or else the waypoint file).
+fn dynamics_of(
+    model: &Model,
+    chain: &Chain,
+    waypoints: &Waypoints,
+    options: &Options,
+) -> Result<Dynamics, PlanError> {
+    let payload = options.payload.or_else(|| {
+        waypoints.file.payload.as_ref().map(|p| Payload {
+            link: chain.tip_link,
+            mass: p.mass_kg,
+            com: p.com_m.into(),
+            inertia: nalgebra::Matrix3::zeros(),
+        })
+    });
+    Ok(Dynamics::new(
+        model,
+        &DynamicsOptions {
+            payload,
+            ..DynamicsOptions::default()
+        },
+    )?)
+}
+
+/// Time parameterisation and sampling of a given path.
+fn parameterise(
+    model: &Model,
+    chain: &Chain,
+    path: Path,
+    limits: Limits,
+    dynamics: &Dynamics,
+    options: &Options,
+) -> Result<Plan, PlanError> {
     let q_rest = rest_configuration(model);
     let torques = Torques {
-        dynamics: &dynamics,
+        dynamics,
         coordinates: &chain.coordinates,
         q_rest: &q_rest,
     };
@@ -774,7 +799,7 @@ pub fn plan(
         trajectory,
         limits,
         step_times: StepTimes {
-            path_ms,
+            path_ms: 0.0,
             parameterisation_ms,
             resample_ms,
             collision_ms: 0.0,
@@ -910,10 +935,50 @@ pub fn run(
             None
         }
     };
-    let proximity = match &cm {
+    let clearance_of = |plan: &mut Plan| match &cm {
         Some(cm) => check::clearance(model, chain, cm, &q_rest, &mut plan.trajectory),
         None => vec![None; plan.trajectory.samples.len()],
     };
+    let mut proximity = clearance_of(&mut plan);
+    let margin = waypoints.file.safety_margin_m;
+    let too_close =
+        |p: &[Option<crate::collision::Proximity>]| p.iter().flatten().any(|p| p.distance < margin);
+    let mut repaired = false;
+    if let Some(cm_ref) = cm.as_ref().filter(|_| too_close(&proximity)) {
+        if chain.dof() > 6 {
+            let outcome = match repair::repair(model, chain, cm_ref, &q_rest, &plan.path, margin) {
+                Some(path) => {
+                    let dynamics = dynamics_of(model, chain, waypoints, options)?;
+                    let mut fixed =
+                        parameterise(model, chain, path, plan.limits.clone(), &dynamics, options)?;
+                    fixed.step_times.path_ms = plan.step_times.path_ms;
+                    let p = clearance_of(&mut fixed);
+                    if too_close(&p) {
+                        Err("the repaired path still comes too close")
+                    } else {
+                        Ok((fixed, p))
+                    }
+                }
+                None => Err("some configuration cannot reach the margin in the null space"),
+            };
+            match outcome {
+                Ok((fixed, p)) => {
+                    plan = fixed;
+                    proximity = p;
+                    repaired = true;
+                    notes.push(format!(
+                        "clearance repaired: the path was moved in the null space of the tip task to keep {margin} m"
+                    ));
+                }
+                Err(why) => notes.push(format!("clearance not repaired: {why}")),
+            }
+        } else {
+            notes.push(format!(
+                "clearance not repaired: the chain has {} coordinates, no null space for a 6-D tip task",
+                chain.dof()
+            ));
+        }
+    }
     plan.step_times.collision_ms = t.elapsed().as_secs_f64() * 1e3;
     let t = Instant::now();
     let region = match &checks.region {
@@ -966,6 +1031,7 @@ pub fn run(
         region.as_ref(),
         &provenance,
     );
+    summary.repaired = repaired;
     let st = plan.step_times;
     summary.step_times = st;
     summary.compute_time_ms = st.path_ms + st.parameterisation_ms + st.resample_ms;
