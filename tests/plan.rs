@@ -531,3 +531,127 @@ fn a_box_in_the_elbow_path_is_reported_never_passed() {
     assert!(!s.high_risk_spans.is_empty());
     assert!(o.notes.iter().any(|n| n.contains("clearance not repaired")));
 }
+
+#[test]
+fn lin_segments_keep_the_tip_on_the_straight_line() {
+    let (_, model) = load(&fixture("arm_6r.urdf"));
+    let chain = Chain::select(&model, None, None).unwrap();
+    let names = chain.coordinate_names(&model);
+    let start = [0.2, -0.6, 1.0, 0.1, 0.6, 0.0];
+    let end_q = [0.7, -0.4, 0.7, 0.0, 0.8, 0.3];
+    let a = chain.forward(&start);
+    let b = chain.forward(&end_q);
+    let quat = nalgebra::UnitQuaternion::from_rotation_matrix(&b.rotation);
+    let c = quat.as_ref().coords;
+    let accel: serde_json::Map<String, serde_json::Value> =
+        names.iter().map(|n| (n.to_string(), 4.0.into())).collect();
+    let w = waypoints(&serde_json::json!({
+        "waypoints": [
+            joints(&names, &start),
+            {"pose": {"xyz": [b.translation.x, b.translation.y, b.translation.z],
+                      "quat_xyzw": [c.x, c.y, c.z, c.w]}, "motion": "lin"},
+        ],
+        "acceleration_limits": accel,
+    }));
+    let p = plan_of(&model, &chain, &w, 0.002);
+    let (pa, pb) = (a.translation.vector, b.translation.vector);
+    let axis = (pb - pa).normalize();
+    let mut worst: f64 = 0.0;
+    for s in &p.trajectory.samples {
+        let x = nalgebra::Vector3::from(s.tip_xyz_m) - pa;
+        worst = worst.max((x - axis * x.dot(&axis)).norm());
+    }
+    assert!(worst < 1e-4, "the tip leaves the line by {worst} m");
+    let last = p.trajectory.samples.last().unwrap();
+    assert!((nalgebra::Vector3::from(last.tip_xyz_m) - pb).norm() < 1e-6);
+    assert_feasible(&model, &chain, &p, "lin");
+}
+
+#[test]
+fn a_lin_segment_through_unreachable_space_names_its_waypoint() {
+    // The annulus robot (turn, then extend 0.5..1 m): the chord between two
+    // tips 120 degrees apart at 0.9 m passes 0.45 m from the axis, inside
+    // the hole.
+    let (_, model) = load(&fixture("annulus_rp.urdf"));
+    let chain = Chain::select(&model, None, None).unwrap();
+    let names = chain.coordinate_names(&model);
+    let end = [60f64.to_radians(), 0.9];
+    let b = chain.forward(&end);
+    let c = nalgebra::UnitQuaternion::from_rotation_matrix(&b.rotation);
+    let c = c.as_ref().coords;
+    let w = waypoints(&serde_json::json!({
+        "waypoints": [
+            joints(&names, &[-60f64.to_radians(), 0.9]),
+            {"pose": {"xyz": [b.translation.x, b.translation.y, b.translation.z],
+                      "quat_xyzw": [c.x, c.y, c.z, c.w]}, "motion": "lin"},
+        ],
+        "acceleration_limits": {"turn": 1.0, "extend": 1.0},
+    }));
+    let e = plan::plan(&model, &chain, &w, None, &Options::default())
+        .err()
+        .expect("the line crosses the hole");
+    let text = e.to_string();
+    assert!(text.starts_with("waypoints.json:"), "{text}");
+    assert!(
+        text.contains("waypoint 2: the lin segment leaves the reachable set"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_scene_cell_is_the_workspace_region() {
+    use urdf_tool::collision::scene::Scene;
+    let (_, model) = load(&fixture("arm_6r.urdf"));
+    let chain = Chain::select(&model, None, None).unwrap();
+    let w = Waypoints::load(&fixture("plan/arm_6r_ptp.json")).unwrap();
+    let rate = |cell: &str| {
+        let yaml = format!("cell: {cell}\nobstacles: []\n");
+        let scene = Scene::parse(&Source::new(Path::new("cell.yaml"), yaml)).unwrap();
+        let checks = plan::Checks {
+            scene: Some(&scene),
+            pairs: plan::PairSpec::Sampled {
+                samples: 100,
+                seed: 0,
+            },
+            region: plan::RegionSpec::Sampled {
+                samples: 1000,
+                seed: 0,
+            },
+            cri_distance_m: 0.05,
+            provenance: Default::default(),
+        };
+        let o = plan::run(&model, &chain, &w, None, &Options::default(), &checks).unwrap();
+        let s = o.summary;
+        // Independent count: tips inside the box.
+        let inside = o
+            .plan
+            .trajectory
+            .samples
+            .iter()
+            .filter(|p| p.tip_xyz_m[1] >= 0.0)
+            .count() as f64
+            / o.plan.trajectory.samples.len() as f64;
+        (
+            s.constraint_satisfaction_rate.unwrap(),
+            inside,
+            s.workspace_region.unwrap(),
+            s.violations,
+        )
+    };
+    let (all, _, name, v) = rate("{min: [-5, -5, -5], max: [5, 5, 5]}");
+    assert_eq!(all, 1.0);
+    assert_eq!(name, "scene's work cell");
+    assert!(v.is_empty(), "{v:?}");
+    // Half space y >= 0 (within 5 m): the path swings through y < 0 and back.
+    let (half, inside, _, v) = rate("{min: [-5, 0, -5], max: [5, 5, 5]}");
+    assert_eq!(half, inside);
+    assert!(half < 0.999 && half > 0.0, "{half}");
+    assert!(v.iter().any(|v| v.kind == "workspace"), "{v:?}");
+    // A cell with min above max is a located error.
+    let e = Scene::parse(&Source::new(
+        Path::new("bad.yaml"),
+        "obstacles: []\ncell: {min: [1, 0, 0], max: [0, 1, 1]}\n".into(),
+    ))
+    .unwrap_err();
+    assert_eq!(e.at, "bad.yaml:2:1");
+}

@@ -29,6 +29,16 @@ pub struct Obstacle {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
     pub obstacles: Vec<Obstacle>,
+    /// The work cell the tool must stay in (`plan`'s constraint
+    /// satisfaction rate): an axis-aligned box in the root link frame, m.
+    pub cell: Option<Cell>,
+}
+
+/// An axis-aligned box in the root link frame, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cell {
+    pub min: Vector3<f64>,
+    pub max: Vector3<f64>,
 }
 
 /// A problem in a scene file, at `file:line:column`.
@@ -42,7 +52,16 @@ pub struct SceneError {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawScene {
+    #[serde(default)]
     obstacles: Vec<RawObstacle>,
+    cell: Option<RawCell>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCell {
+    min: [f64; 3],
+    max: [f64; 3],
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -281,6 +300,27 @@ impl Scene {
                 ignore_links: o.ignore_links,
             });
         }
-        Ok(Scene { obstacles })
+        let cell = match raw.cell {
+            None => None,
+            Some(c) => {
+                let ok = (0..3)
+                    .all(|i| c.min[i].is_finite() && c.max[i].is_finite() && c.min[i] < c.max[i]);
+                if !ok {
+                    let offset = source.text().find("cell").unwrap_or(0);
+                    return Err(SceneError {
+                        at: source.locate(offset),
+                        message: format!(
+                            "cell: min {:?} must be below max {:?} on every axis (finite numbers, m)",
+                            c.min, c.max
+                        ),
+                    });
+                }
+                Some(Cell {
+                    min: Vector3::from(c.min),
+                    max: Vector3::from(c.max),
+                })
+            }
+        };
+        Ok(Scene { obstacles, cell })
     }
 }

@@ -34,10 +34,12 @@ pub enum Region {
         planes: Vec<(Vector3<f64>, f64)>,
         name: String,
     },
-    /// An axis-aligned box, m.
+    /// An axis-aligned box in the root link frame, m; `root_from_base`
+    /// carries the tip position (base frame) into it.
     Cell {
         min: Vector3<f64>,
         max: Vector3<f64>,
+        root_from_base: crate::model::Transform,
         name: String,
     },
 }
@@ -74,7 +76,15 @@ impl Region {
     pub fn contains(&self, p: &Vector3<f64>) -> bool {
         match self {
             Region::Hull { planes, .. } => planes.iter().all(|(n, d)| n.dot(p) <= *d),
-            Region::Cell { min, max, .. } => (0..3).all(|i| p[i] >= min[i] && p[i] <= max[i]),
+            Region::Cell {
+                min,
+                max,
+                root_from_base,
+                ..
+            } => {
+                let p = root_from_base * nalgebra::Point3::from(*p);
+                (0..3).all(|i| p[i] >= min[i] && p[i] <= max[i])
+            }
         }
     }
 }

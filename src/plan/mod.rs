@@ -981,7 +981,20 @@ pub fn run(
     }
     plan.step_times.collision_ms = t.elapsed().as_secs_f64() * 1e3;
     let t = Instant::now();
+    let cell = checks.scene.and_then(|s| s.cell).map(|c| {
+        let mut tree = crate::kinematics::TreeData::new(model);
+        crate::kinematics::forward_kinematics(model, &mut tree, &q_rest);
+        let root_from_base = crate::kinematics::world_from_link(model, &tree, chain.base_link)
+            .unwrap_or_else(Transform::identity);
+        check::Region::Cell {
+            min: c.min,
+            max: c.max,
+            root_from_base,
+            name: "scene's work cell".into(),
+        }
+    });
     let region = match &checks.region {
+        _ if cell.is_some() => cell,
         RegionSpec::None => None,
         RegionSpec::Given(r) => Some(r.clone()),
         RegionSpec::Sampled { samples, seed } => {
