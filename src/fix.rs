@@ -123,14 +123,13 @@ fn strip_edits(
     }
     let doc = Document::parse(Source::new(path, text.to_string())).map_err(Box::new)?;
     Ok(doc
-        .root
-        .children
-        .iter()
-        .filter(|e| run.strip.contains(&e.name))
+        .root()
+        .children()
+        .filter(|e| run.strip.iter().any(|s| s == e.name()))
         .map(|e| {
             (
-                e.name.clone(),
-                Edit::delete(removal_range(text, e.range.clone())),
+                e.name().to_string(),
+                Edit::delete(removal_range(text, e.range())),
             )
         })
         .collect())
@@ -182,22 +181,16 @@ pub fn fix(source: &Source, run: &FixRun) -> Result<Outcome, Box<Unreadable>> {
         if edits.is_empty() {
             break;
         }
-        let root = crate::xml::parse(&current, Default::default()).ok();
+        let tree = crate::xml::parse(&current, Default::default()).ok();
+        let root = tree.as_ref().map(|t| t.root(&current));
         for d in &chosen {
             let Some(fix) = &d.fix else { continue };
             applied.push(record(
-                &current,
-                root.as_ref(),
-                d.rule,
-                fix.safety,
-                &fix.title,
-                &fix.edits,
+                &current, root, d.rule, fix.safety, &fix.title, &fix.edits,
             ));
         }
         for (name, e) in &stripped {
-            let element = root
-                .as_ref()
-                .map_or_else(|| name.clone(), |r| element_path(r, e.range.start + 1));
+            let element = root.map_or_else(|| name.clone(), |r| element_path(r, e.range.start + 1));
             let at = current.line_column(e.range.start);
             applied.push(Applied {
                 code: "strip",
@@ -261,7 +254,7 @@ pub fn fix(source: &Source, run: &FixRun) -> Result<Outcome, Box<Unreadable>> {
 
 fn record(
     source: &Source,
-    root: Option<&crate::xml::Element>,
+    root: Option<crate::xml::Element<'_>>,
     rule: Rule,
     safety: Safety,
     title: &str,

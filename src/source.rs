@@ -8,6 +8,7 @@
 use std::fmt;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 /// A 1-based line and column. The column counts Unicode scalar values, so a
 /// tab or a multi-byte character is one column, as rustc and ruff count.
@@ -51,8 +52,9 @@ pub enum SourceError {
 pub struct Source {
     path: PathBuf,
     text: String,
-    /// Byte offset of the first character of each line.
-    line_starts: Vec<usize>,
+    /// Byte offset of the first character of each line, built when a
+    /// position is first asked for (a clean file never needs it).
+    line_starts: OnceLock<Vec<usize>>,
 }
 
 /// Default limit on input size (64 MiB).
@@ -96,13 +98,21 @@ impl Source {
     }
 
     pub fn new(path: &Path, text: String) -> Self {
-        let mut line_starts = vec![0];
-        line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
         Self {
             path: path.to_path_buf(),
             text,
-            line_starts,
+            line_starts: OnceLock::new(),
         }
+    }
+
+    fn line_starts(&self) -> &[usize] {
+        self.line_starts.get_or_init(|| {
+            let newlines = self.text.bytes().filter(|&b| b == b'\n').count();
+            let mut starts = Vec::with_capacity(newlines + 1);
+            starts.push(0);
+            starts.extend(self.text.match_indices('\n').map(|(i, _)| i + 1));
+            starts
+        })
     }
 
     pub fn path(&self) -> &Path {
@@ -117,8 +127,9 @@ impl Source {
     /// text; an offset inside a multi-byte character maps to that character).
     pub fn line_column(&self, offset: usize) -> LineColumn {
         let offset = offset.min(self.text.len());
-        let line_index = self.line_starts.partition_point(|&s| s <= offset) - 1;
-        let start = self.line_starts[line_index];
+        let line_starts = self.line_starts();
+        let line_index = line_starts.partition_point(|&s| s <= offset) - 1;
+        let start = line_starts[line_index];
         let mut column = 1;
         for (i, _) in self.text[start..].char_indices() {
             if start + i >= offset {
@@ -138,11 +149,11 @@ impl Source {
 
     /// The text of the 1-based line `line`, without its line terminator.
     pub fn line_text(&self, line: usize) -> &str {
-        let Some(&start) = self.line_starts.get(line.wrapping_sub(1)) else {
+        let line_starts = self.line_starts();
+        let Some(&start) = line_starts.get(line.wrapping_sub(1)) else {
             return "";
         };
-        let end = self
-            .line_starts
+        let end = line_starts
             .get(line)
             .map_or(self.text.len(), |&next| next - 1);
         let s = &self.text[start..end.max(start)];

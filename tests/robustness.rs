@@ -10,6 +10,7 @@ use urdf_tool::lint::{self, Context, FixOptions, LintOptions};
 use urdf_tool::mesh::MeshCache;
 use urdf_tool::model::{BuildOptions, Document, Model};
 use urdf_tool::source::Source;
+use urdf_tool::xml::{self, Element, XmlLimits};
 
 fn validate(args: &[&str]) -> (Option<i32>, String) {
     let out = Command::cargo_bin("urdf-tool")
@@ -289,8 +290,214 @@ fn attribute_spans(text: &str) -> Vec<(usize, usize)> {
     out
 }
 
+/// Our element and roxmltree's agree: names, spans, attributes (decoded
+/// values included) and namespaces, down the whole subtree.
+fn assert_same_element(ours: Element<'_>, theirs: roxmltree::Node<'_, '_>, text: &str) {
+    assert_eq!(ours.range(), theirs.range(), "{}", ours.name());
+    let qname = &text[theirs.range().start + 1..][..ours.name().len()];
+    assert_eq!(ours.name(), qname);
+    assert_eq!(
+        ours.namespace(),
+        theirs.tag_name().namespace(),
+        "{}",
+        ours.name()
+    );
+    let attributes: Vec<_> = ours.attributes().collect();
+    let expected: Vec<_> = theirs.attributes().collect();
+    assert_eq!(attributes.len(), expected.len(), "{}", ours.name());
+    for (a, b) in attributes.iter().zip(&expected) {
+        assert_eq!(a.name, &text[b.range_qname()]);
+        assert_eq!(a.value, b.value());
+        assert_eq!(a.range, b.range());
+        assert_eq!(a.value_range, b.range_value());
+    }
+    let children: Vec<_> = theirs.children().filter(|c| c.is_element()).collect();
+    assert_eq!(ours.children().len(), children.len(), "{}", ours.name());
+    for (a, b) in ours.children().zip(children) {
+        assert_same_element(a, b, text);
+    }
+}
+
+/// Our streaming parser accepts exactly what roxmltree accepts (DTDs
+/// refused), builds the same tree, and refuses with roxmltree's message.
+fn assert_parses_as_roxmltree(text: &str) {
+    let source = Source::new(Path::new("t.urdf"), text.to_string());
+    let options = roxmltree::ParsingOptions {
+        allow_dtd: false,
+        nodes_limit: XmlLimits::default().max_nodes,
+        ..Default::default()
+    };
+    let theirs = roxmltree::Document::parse_with_options(text, options);
+    match (xml::parse(&source, XmlLimits::default()), theirs) {
+        (Ok(tree), Ok(doc)) => assert_same_element(tree.root(&source), doc.root_element(), text),
+        (Err(e), Err(r)) => {
+            let pos = r.pos();
+            if !matches!(
+                r,
+                roxmltree::Error::DtdDetected | roxmltree::Error::NodesLimitReached
+            ) {
+                assert_eq!(
+                    (e.at.line, e.at.column),
+                    (pos.row as usize, pos.col as usize)
+                );
+            }
+        }
+        (Ok(_), Err(r)) => panic!("roxmltree refuses what we accept ({r}):\n{text}"),
+        (Err(e), Ok(doc)) => {
+            // Only our depth limit refuses more than roxmltree does.
+            let depth = doc
+                .descendants()
+                .map(|n| n.ancestors().count())
+                .max()
+                .unwrap_or(0);
+            assert!(
+                depth > 256,
+                "we refuse what roxmltree accepts ({}):\n{text}",
+                e.message
+            );
+        }
+    }
+}
+
+#[test]
+fn the_xml_tree_matches_roxmltree_on_every_fixture() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut dirs = vec![root.join("fixtures")];
+    let mut n = 0;
+    while let Some(dir) = dirs.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                dirs.push(path);
+            } else if path
+                .extension()
+                .is_some_and(|e| e == "urdf" || e == "xacro" || e == "xml")
+                && let Ok(text) = std::fs::read_to_string(&path)
+            {
+                assert_parses_as_roxmltree(&text);
+                n += 1;
+            }
+        }
+    }
+    for text in seeds() {
+        assert_parses_as_roxmltree(&text);
+    }
+    assert!(n > 20, "only {n} fixtures");
+}
+
+#[test]
+fn the_xml_parser_refuses_what_roxmltree_refuses() {
+    for text in [
+        "<r>",
+        "<r></s>",
+        "<r/><r/>",
+        "text<r/>",
+        "<r/>text",
+        "<r a='1' a='2'/>",
+        "<r xmlns:p='u' xmlns:q='u' p:a='1' q:a='2'/>",
+        "<r xmlns:p='u' xmlns:p='v'/>",
+        "<r xmlns:xml='wrong'/>",
+        "<r xmlns:x='http://www.w3.org/XML/1998/namespace'/>",
+        "<xml:r/>",
+        "<xmlns:r/>",
+        "<p:r/>",
+        "<r p:a='1'/>",
+        "<r xml:lang='en'/>",
+        "<r a='&unknown;'/>",
+        "<r a='&#0;'/>",
+        "<r a='&#xD800;'/>",
+        "<r a='&#X41;'/>",
+        "<r a='&amp'/>",
+        "<r>&amp</r>",
+        "<r>&lt;&#65;&#x42;</r>",
+        "<r a='<'/>",
+        "<r a=\"'\" b='\"'/>",
+        "<r>\u{1}</r>",
+        "<r><!-- \u{1} --></r>",
+        "<r>]]></r>",
+        "<?xml version='1.0'?><r/>",
+        "<r/><?xml version='1.0'?>",
+        "<?pi x?><r><?pi y?></r><!-- after -->",
+        "<r><![CDATA[<&>]]></r>",
+        "\u{feff}<r/>",
+        "<r\r\n a='1\r\n2'\t/>",
+        "<r xmlns='u'><s xmlns=''/></r>",
+        "",
+        "<!DOCTYPE r><r/>",
+    ] {
+        assert_parses_as_roxmltree(text);
+    }
+}
+
+/// What `byte_edits_parse_as_roxmltree_does` inserts: XML's syntax
+/// characters and fragments of its constructs.
+const INSERTS: &[&str] = &[
+    "",
+    "<",
+    ">",
+    "&",
+    ";",
+    "\"",
+    "'",
+    "=",
+    "/",
+    "!",
+    "?",
+    "-",
+    "[",
+    "]",
+    ":",
+    " ",
+    "\t",
+    "\r",
+    "\n",
+    "é",
+    "\u{1}",
+    "\u{feff}",
+    "&amp;",
+    "&#x;",
+    "&#65;",
+    "&#x10FFFF;",
+    "</a>",
+    "<a>",
+    "<a/>",
+    "xmlns:x=\"u\" ",
+    "xmlns=\"\" ",
+    "a=\"1\" ",
+    "x:",
+    "xml",
+    "<!--",
+    "-->",
+    "--",
+    "<?",
+    "?>",
+    "<?xml ",
+    "<?pi ?>",
+    "<![CDATA[",
+    "]]>",
+    "<!DOCTYPE r>",
+    "<!",
+    "#x",
+    ".",
+];
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    #[test]
+    fn byte_edits_parse_as_roxmltree_does(which in 0usize..4, edits in prop::collection::vec((any::<prop::sample::Index>(), 0usize..INSERTS.len(), 0usize..3), 1..3)) {
+        let seeds = seeds();
+        let mut text = seeds[which % seeds.len()].clone();
+        for (at, insert, delete) in edits {
+            let mut at = at.index(text.len());
+            while !text.is_char_boundary(at) { at -= 1; }
+            let mut end = (at + delete).min(text.len());
+            while !text.is_char_boundary(end) { end += 1; }
+            text = format!("{}{}{}", &text[..at], INSERTS[insert], &text[end..]);
+        }
+        assert_parses_as_roxmltree(&text);
+    }
+
 
     #[test]
     fn mutated_urdfs_never_panic(which in 0usize..4, kind in 0usize..4, a in any::<prop::sample::Index>(), b in any::<prop::sample::Index>()) {

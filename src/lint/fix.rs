@@ -88,22 +88,21 @@ pub fn apply(text: &str, edits: &[&Edit]) -> String {
 
 /// A path to the innermost element containing `offset`, naming elements by
 /// their `name` attribute where they have one: `joint[elbow]/limit`.
-pub fn element_path(root: &Element, offset: usize) -> String {
+pub fn element_path(root: Element<'_>, offset: usize) -> String {
     let mut parts = Vec::new();
     let mut e = root;
     while let Some(child) = e
-        .children
-        .iter()
-        .find(|c| c.range.start <= offset && offset < c.range.end)
+        .children()
+        .find(|c| c.range().start <= offset && offset < c.range().end)
     {
         parts.push(match child.attr_value("name") {
-            Some(n) => format!("{}[{n}]", child.name),
-            None => child.name.clone(),
+            Some(n) => format!("{}[{n}]", child.name()),
+            None => child.name().to_string(),
         });
         e = child;
     }
     if parts.is_empty() {
-        root.name.clone()
+        root.name().to_string()
     } else {
         parts.join("/")
     }
@@ -171,12 +170,12 @@ pub fn removal_range(text: &str, range: Range<usize>) -> Range<usize> {
 
 /// Sets attribute `name` of element `e` to `value`: replaces the value if
 /// the attribute exists, else adds it after the last attribute.
-pub fn set_attr(e: &Element, name: &str, value: &str) -> Edit {
+pub fn set_attr(e: Element<'_>, name: &str, value: &str) -> Edit {
     match e.attr(name) {
         Some(a) => Edit::replace(a.value_range.clone(), value),
         None => {
             let at = e
-                .attributes
+                .attributes()
                 .last()
                 .map_or(e.name_range().end, |a| a.range.end);
             Edit::insert(at, format!(" {name}=\"{value}\""))
@@ -186,21 +185,21 @@ pub fn set_attr(e: &Element, name: &str, value: &str) -> Edit {
 
 /// Byte offset just past the `>` that closes `e`'s start tag, and whether
 /// the element is self-closing (`/>`).
-pub fn start_tag_end(text: &str, e: &Element) -> (usize, bool) {
+pub fn start_tag_end(text: &str, e: Element<'_>) -> (usize, bool) {
     let mut quote = None;
-    for (i, c) in text[e.range.start..e.range.end].char_indices() {
+    for (i, c) in text[e.range()].char_indices() {
         match (quote, c) {
             (Some(q), c) if c == q => quote = None,
             (Some(_), _) => {}
             (None, '"' | '\'') => quote = Some(c),
             (None, '>') => {
-                let end = e.range.start + i + 1;
+                let end = e.range().start + i + 1;
                 return (end, text[..end - 1].ends_with('/'));
             }
             _ => {}
         }
     }
-    (e.range.end, true)
+    (e.range().end, true)
 }
 
 /// The six `<inertia>` attribute values of a symmetric tensor.
@@ -220,7 +219,7 @@ pub fn inertia_values(i: &nalgebra::Matrix3<f64>) -> [(&'static str, String); 6]
 }
 
 /// Edits that set an `<inertia>` element's six values.
-pub fn inertia_edits(e: &Element, i: &nalgebra::Matrix3<f64>) -> Vec<Edit> {
+pub fn inertia_edits(e: Element<'_>, i: &nalgebra::Matrix3<f64>) -> Vec<Edit> {
     inertia_values(i)
         .iter()
         .map(|(name, value)| set_attr(e, name, value))
@@ -283,7 +282,7 @@ pub fn nearest_valid_inertia(i: &nalgebra::Matrix3<f64>) -> nalgebra::Matrix3<f6
 /// the tensor `inertia`, keeping its mass.
 pub fn inertial_edits(
     text: &str,
-    inertial: &Element,
+    inertial: Element<'_>,
     com: &nalgebra::Vector3<f64>,
     inertia: &nalgebra::Matrix3<f64>,
 ) -> Vec<Edit> {
@@ -296,15 +295,15 @@ pub fn inertial_edits(
         }
         None => {
             let (at, _) = start_tag_end(text, inertial);
-            let indent = inertial.children.first().map_or_else(
+            let indent = inertial.children().next().map_or_else(
                 || {
                     format!(
                         "{}{}",
-                        indentation_at(text, inertial.range.start),
+                        indentation_at(text, inertial.range().start),
                         indent_unit(text)
                     )
                 },
-                |c| indentation_at(text, c.range.start).to_string(),
+                |c| indentation_at(text, c.range().start).to_string(),
             );
             edits.push(Edit::insert(
                 at,
@@ -324,14 +323,14 @@ pub fn inertial_edits(
 /// An edit that adds a new `<inertial>` as the first child of `link`.
 pub fn insert_inertial(
     text: &str,
-    link: &Element,
+    link: Element<'_>,
     com: &nalgebra::Vector3<f64>,
     mass: f64,
     inertia: &nalgebra::Matrix3<f64>,
 ) -> Edit {
     let newline = line_ending(text);
     let unit = indent_unit(text);
-    let indent = indentation_at(text, link.range.start);
+    let indent = indentation_at(text, link.range().start);
     let child = format!("{indent}{unit}");
     let block = inertial_block(com, mass, inertia, &child, &unit, newline);
     let (end, self_closing) = start_tag_end(text, link);
@@ -339,7 +338,7 @@ pub fn insert_inertial(
         // `<link name="x"/>` becomes `<link name="x">` block `</link>`.
         Edit::replace(
             end - 2..end,
-            format!(">{newline}{block}{newline}{indent}</{}>", link.name),
+            format!(">{newline}{block}{newline}{indent}</{}>", link.name()),
         )
     } else {
         Edit::insert(end, format!("{newline}{block}"))

@@ -19,7 +19,7 @@ pub struct BuildOptions {
     pub packages: PackageResolver,
 }
 
-fn attr_span(e: Option<&Element>, attr: &str, fallback: Range<usize>) -> Range<usize> {
+fn attr_span(e: Option<Element<'_>>, attr: &str, fallback: Range<usize>) -> Range<usize> {
     e.and_then(|e| e.attr(attr))
         .map(|a| a.value_range.clone())
         .unwrap_or(fallback)
@@ -80,7 +80,7 @@ impl Model {
                     )
                     .with_help(format!(
                         "the first definition is at {}",
-                        doc.source.locate(doc.link(first).range.start)
+                        doc.source.locate(doc.link(first).range().start)
                     )),
                 );
             } else {
@@ -104,7 +104,7 @@ impl Model {
                     |((origin, g), el)| Geometry {
                         link_from_geometry: pose(origin),
                         shape: shape(g, &options.packages, &urdf_dir),
-                        span: el.range.clone(),
+                        span: el.range(),
                     },
                 ));
                 out
@@ -123,7 +123,7 @@ impl Model {
                         .map(|c| (&c.origin, &c.geometry))
                         .collect(),
                 ),
-                span: e.range.clone(),
+                span: e.range(),
             });
         }
 
@@ -143,7 +143,7 @@ impl Model {
                     )
                     .with_help(format!(
                         "the first definition is at {}",
-                        doc.source.locate(doc.joint(first).range.start)
+                        doc.source.locate(doc.joint(first).range().start)
                     )),
                 );
             } else {
@@ -199,8 +199,7 @@ impl Model {
             if !origin_ok {
                 errors.push(Diagnostic::new(
                     Rule::NonFiniteValue,
-                    e.child("origin")
-                        .map_or(e.name_range(), |o| o.range.clone()),
+                    e.child("origin").map_or(e.name_range(), |o| o.range()),
                     format!("joint '{}' has a non-finite origin", j.name),
                 ));
             }
@@ -266,13 +265,13 @@ impl Model {
                         m.offset.unwrap_or(0.0),
                     )
                 }),
-                span: e.range.clone(),
+                span: e.range(),
             });
         }
         if links.is_empty() {
             errors.push(Diagnostic::new(
                 Rule::MissingElement,
-                doc.root.name_range(),
+                doc.root().name_range(),
                 "the robot has no links",
             ));
         }
@@ -301,7 +300,7 @@ impl Model {
             return Err(vec![
                 Diagnostic::new(
                     Rule::MultipleParents,
-                    joints.get(j).map_or(doc.root.name_range(), |j| j.span.clone()),
+                    joints.get(j).map_or(doc.root().name_range(), |j| j.span.clone()),
                     "every link has a parent joint: the joints form a closed loop and there is no root link",
                 )
                 .with_help("a URDF is a tree; remove the joint that closes the loop"),

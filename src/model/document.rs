@@ -11,19 +11,20 @@ use std::path::Path;
 
 use crate::diagnostic::{Diagnostic, Rule};
 use crate::source::{Source, SourceError};
-use crate::xml::{self, Element, XmlLimits};
+use crate::xml::{self, Element, Tree, XmlLimits};
 
 /// A URDF file that parsed.
 #[derive(Debug, Clone)]
 pub struct Document {
     pub source: Source,
-    /// The `<robot>` element.
-    pub root: Element,
-    /// urdf-rs's typed view, built from `root`; `robot.links[i]` is
+    /// The XML tree of `source`; [`Document::root`] reads it.
+    pub tree: Tree,
+    /// urdf-rs's typed view, built from the tree; `robot.links[i]` is
     /// `self.link(i)`.
     pub robot: urdf_rs::Robot,
-    link_children: Vec<usize>,
-    joint_children: Vec<usize>,
+    /// Tree indices of the `<link>` and `<joint>` children of `<robot>`.
+    link_children: Vec<u32>,
+    joint_children: Vec<u32>,
 }
 
 /// A file that could not be read as a URDF, with why, located.
@@ -71,8 +72,8 @@ impl Document {
             source,
             diagnostics,
         };
-        let root = match xml::parse(&source, XmlLimits::default()) {
-            Ok(root) => root,
+        let tree = match xml::parse(&source, XmlLimits::default()) {
+            Ok(tree) => tree,
             Err(e) => {
                 let offset = offset_of(&source, e.at.line, e.at.column);
                 let d = if e.unknown_prefix.as_deref() == Some("xacro") {
@@ -90,43 +91,49 @@ impl Document {
                 return Err(fail(source, vec![d]));
             }
         };
-        if root.name != "robot" {
+        let root = tree.root(&source);
+        if root.name() != "robot" {
             let d = Diagnostic::new(
                 Rule::XmlSyntax,
                 root.name_range(),
-                format!("the root element is <{}>, not <robot>", root.name),
+                format!("the root element is <{}>, not <robot>", root.name()),
             )
             .with_help("a URDF file has a single <robot name=\"...\"> root element");
             return Err(fail(source, vec![d]));
         }
         let mut diagnostics = Vec::new();
-        check_robot(&root, &mut diagnostics);
+        check_robot(root, &mut diagnostics);
         if !diagnostics.is_empty() {
             return Err(fail(source, diagnostics));
         }
-        let robot = match super::typed::robot(&root) {
+        let robot = match super::typed::robot(root) {
             Ok(robot) => robot,
             Err(d) => return Err(fail(source, vec![d])),
         };
-        let link_children = child_indices(&root, "link");
-        let joint_children = child_indices(&root, "joint");
+        let link_children = child_indices(root, "link");
+        let joint_children = child_indices(root, "joint");
         Ok(Self {
             source,
-            root,
+            tree,
             robot,
             link_children,
             joint_children,
         })
     }
 
+    /// The `<robot>` element.
+    pub fn root(&self) -> Element<'_> {
+        self.tree.root(&self.source)
+    }
+
     /// The `<link>` element of `robot.links[i]`.
-    pub fn link(&self, i: usize) -> &Element {
-        &self.root.children[self.link_children[i]]
+    pub fn link(&self, i: usize) -> Element<'_> {
+        self.tree.element(&self.source, self.link_children[i])
     }
 
     /// The `<joint>` element of `robot.joints[i]`.
-    pub fn joint(&self, i: usize) -> &Element {
-        &self.root.children[self.joint_children[i]]
+    pub fn joint(&self, i: usize) -> Element<'_> {
+        self.tree.element(&self.source, self.joint_children[i])
     }
 
     pub fn link_count(&self) -> usize {
@@ -140,13 +147,8 @@ impl Document {
 
 pub const XACRO_HELP: &str = "expand it first: `xacro robot.urdf.xacro > robot.urdf` (ROS 1: `rosrun xacro xacro ...`; ROS 2: `ros2 run xacro xacro ...`)";
 
-fn child_indices(root: &Element, name: &str) -> Vec<usize> {
-    root.children
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.name == name)
-        .map(|(i, _)| i)
-        .collect()
+fn child_indices(root: Element<'_>, name: &str) -> Vec<u32> {
+    root.children_named(name).map(Element::id).collect()
 }
 
 /// Byte offset of a 1-based line/column, for errors reported by position.
@@ -197,21 +199,21 @@ fn looks_like_xacro(value: &str) -> bool {
 }
 
 /// Checks one numeric attribute if present (or, with `required`, that it is).
-fn check_numbers(e: &Element, attr: &str, n: usize, required: bool, out: &mut Vec<Diagnostic>) {
+fn check_numbers(e: Element<'_>, attr: &str, n: usize, required: bool, out: &mut Vec<Diagnostic>) {
     match e.attr(attr) {
         None if required => out.push(
             Diagnostic::new(
                 Rule::MissingElement,
                 e.name_range(),
-                format!("<{}> has no `{attr}` attribute", e.name),
+                format!("<{}> has no `{attr}` attribute", e.name()),
             )
             .with_help(format!(
                 "add {attr}=\"...\" (see the URDF specification of <{}>)",
-                e.name
+                e.name()
             )),
         ),
         None => {}
-        Some(a) if looks_like_xacro(&a.value) => out.push(
+        Some(a) if looks_like_xacro(a.value) => out.push(
             Diagnostic::new(
                 Rule::XacroNotExpanded,
                 a.value_range.clone(),
@@ -220,12 +222,12 @@ fn check_numbers(e: &Element, attr: &str, n: usize, required: bool, out: &mut Ve
             .with_help(XACRO_HELP),
         ),
         Some(a) => {
-            if let Err(why) = parse_numbers(&a.value, n) {
+            if let Err(why) = parse_numbers(a.value, n) {
                 out.push(
                     Diagnostic::new(
                         Rule::MalformedValue,
                         a.value_range.clone(),
-                        format!("<{} {attr}=\"{}\">: {why}", e.name, a.value),
+                        format!("<{} {attr}=\"{}\">: {why}", e.name(), a.value),
                     )
                     .with_help(format!(
                         "write {n} decimal number{} separated by spaces, e.g. {attr}=\"{}\"",
@@ -239,57 +241,57 @@ fn check_numbers(e: &Element, attr: &str, n: usize, required: bool, out: &mut Ve
 }
 
 fn require_child<'a>(
-    e: &'a Element,
+    e: Element<'a>,
     child: &str,
     out: &mut Vec<Diagnostic>,
-) -> Option<&'a Element> {
+) -> Option<Element<'a>> {
     let c = e.child(child);
     if c.is_none() {
         out.push(
             Diagnostic::new(
                 Rule::MissingElement,
                 e.name_range(),
-                format!("<{}{}> has no <{child}>", e.name, name_suffix(e)),
+                format!("<{}{}> has no <{child}>", e.name(), name_suffix(e)),
             )
-            .with_help(format!("<{}> requires a <{child}> element", e.name)),
+            .with_help(format!("<{}> requires a <{child}> element", e.name())),
         );
     }
     c
 }
 
-fn require_attr<'a>(e: &'a Element, attr: &str, out: &mut Vec<Diagnostic>) -> Option<&'a str> {
+fn require_attr<'a>(e: Element<'a>, attr: &str, out: &mut Vec<Diagnostic>) -> Option<&'a str> {
     let v = e.attr_value(attr);
     if v.is_none() {
         out.push(
             Diagnostic::new(
                 Rule::MissingElement,
                 e.name_range(),
-                format!("<{}{}> has no `{attr}` attribute", e.name, name_suffix(e)),
+                format!("<{}{}> has no `{attr}` attribute", e.name(), name_suffix(e)),
             )
-            .with_help(format!("<{}> requires {attr}=\"...\"", e.name)),
+            .with_help(format!("<{}> requires {attr}=\"...\"", e.name())),
         );
     }
     v
 }
 
-fn name_suffix(e: &Element) -> String {
+fn name_suffix(e: Element<'_>) -> String {
     e.attr_value("name")
         .map(|n| format!(" name=\"{n}\""))
         .unwrap_or_default()
 }
 
-fn check_origin(parent: &Element, out: &mut Vec<Diagnostic>) {
+fn check_origin(parent: Element<'_>, out: &mut Vec<Diagnostic>) {
     if let Some(o) = parent.child("origin") {
         check_numbers(o, "xyz", 3, false, out);
         check_numbers(o, "rpy", 3, false, out);
     }
 }
 
-fn check_geometry(owner: &Element, out: &mut Vec<Diagnostic>) {
+fn check_geometry(owner: Element<'_>, out: &mut Vec<Diagnostic>) {
     let Some(g) = require_child(owner, "geometry", out) else {
         return;
     };
-    let Some(shape) = g.children.first() else {
+    let Some(shape) = g.children().next() else {
         out.push(Diagnostic::new(
             Rule::MissingElement,
             g.name_range(),
@@ -297,7 +299,7 @@ fn check_geometry(owner: &Element, out: &mut Vec<Diagnostic>) {
         ));
         return;
     };
-    match shape.name.as_str() {
+    match shape.name() {
         "box" => check_numbers(shape, "size", 3, true, out),
         "cylinder" | "capsule" => {
             check_numbers(shape, "radius", 1, true, out);
@@ -317,10 +319,10 @@ fn check_geometry(owner: &Element, out: &mut Vec<Diagnostic>) {
 }
 
 /// The fatal checks: what urdfdom and urdf-rs would refuse to read.
-fn check_robot(root: &Element, out: &mut Vec<Diagnostic>) {
+fn check_robot(root: Element<'_>, out: &mut Vec<Diagnostic>) {
     require_attr(root, "name", out);
-    for e in &root.children {
-        match e.name.as_str() {
+    for e in root.children() {
+        match e.name() {
             "link" => check_link(e, out),
             "joint" => check_joint(e, out),
             "material" => {
@@ -334,7 +336,7 @@ fn check_robot(root: &Element, out: &mut Vec<Diagnostic>) {
     }
 }
 
-fn check_link(e: &Element, out: &mut Vec<Diagnostic>) {
+fn check_link(e: Element<'_>, out: &mut Vec<Diagnostic>) {
     require_attr(e, "name", out);
     if let Some(inertial) = e.child("inertial") {
         check_origin(inertial, out);
@@ -348,9 +350,8 @@ fn check_link(e: &Element, out: &mut Vec<Diagnostic>) {
         }
     }
     for v in e
-        .children
-        .iter()
-        .filter(|c| c.name == "visual" || c.name == "collision")
+        .children()
+        .filter(|c| c.name() == "visual" || c.name() == "collision")
     {
         check_origin(v, out);
         check_geometry(v, out);
@@ -360,13 +361,13 @@ fn check_link(e: &Element, out: &mut Vec<Diagnostic>) {
     }
 }
 
-fn check_joint(e: &Element, out: &mut Vec<Diagnostic>) {
+fn check_joint(e: Element<'_>, out: &mut Vec<Diagnostic>) {
     require_attr(e, "name", out);
     match e.attr("type") {
         None => {
             require_attr(e, "type", out);
         }
-        Some(t) if looks_like_xacro(&t.value) => out.push(
+        Some(t) if looks_like_xacro(t.value) => out.push(
             Diagnostic::new(
                 Rule::XacroNotExpanded,
                 t.value_range.clone(),
@@ -374,7 +375,7 @@ fn check_joint(e: &Element, out: &mut Vec<Diagnostic>) {
             )
             .with_help(XACRO_HELP),
         ),
-        Some(t) if !JOINT_TYPES.contains(&t.value.as_str()) => out.push(
+        Some(t) if !JOINT_TYPES.contains(&t.value) => out.push(
             Diagnostic::new(
                 Rule::UnknownJointType,
                 t.value_range.clone(),

@@ -37,7 +37,7 @@ impl Version {
     /// `<limit>`; positive finite shape dimensions.
     const V1_2: Self = Self(1, 2);
 
-    fn of(robot: &Element) -> Self {
+    fn of(robot: Element<'_>) -> Self {
         robot
             .attr_value("version")
             .and_then(|v| {
@@ -52,7 +52,7 @@ type Result<T> = std::result::Result<T, Diagnostic>;
 
 /// Builds urdf-rs's typed robot from the `<robot>` element, or the first
 /// reason urdf-rs would refuse the file.
-pub(crate) fn robot(root: &Element) -> Result<Robot> {
+pub(crate) fn robot(root: Element<'_>) -> Result<Robot> {
     let version = Version::of(root);
     let mut robot = Robot {
         name: root.attr_value("name").unwrap_or_default().to_string(),
@@ -61,8 +61,8 @@ pub(crate) fn robot(root: &Element) -> Result<Robot> {
         joints: Vec::with_capacity(root.children_named("joint").count()),
         materials: Vec::with_capacity(root.children_named("material").count()),
     };
-    for e in &root.children {
-        match e.name.as_str() {
+    for e in root.children() {
+        match e.name() {
             "link" => robot.links.push(link(e, version)?),
             "joint" => robot.joints.push(joint(e, version)?),
             "material" => robot.materials.push(material(e)?),
@@ -79,25 +79,25 @@ fn exact<T>(mut v: Vec<T>) -> Vec<T> {
     v
 }
 
-fn missing(e: &Element, what: &str) -> Diagnostic {
+fn missing(e: Element<'_>, what: &str) -> Diagnostic {
     Diagnostic::new(
         Rule::MissingElement,
         e.name_range(),
-        format!("<{}> has no {what}, which urdf-rs requires", e.name),
+        format!("<{}> has no {what}, which urdf-rs requires", e.name()),
     )
 }
 
-fn invalid(e: &Element, attr: &str, why: String) -> Diagnostic {
+fn invalid(e: Element<'_>, attr: &str, why: String) -> Diagnostic {
     let span = e
         .attr(attr)
         .map_or_else(|| e.name_range(), |a| a.value_range.clone());
-    Diagnostic::new(Rule::MalformedValue, span, format!("<{}>: {why}", e.name))
+    Diagnostic::new(Rule::MalformedValue, span, format!("<{}>: {why}", e.name()))
 }
 
 /// The `<name>` child of `e` if there is one. urdf-rs (serde) refuses a
 /// second one where it reads a single element; urdfdom would take the first.
-fn single<'e>(e: &'e Element, name: &str) -> Result<Option<&'e Element>> {
-    let mut found = e.children.iter().filter(|c| c.name == name);
+fn single<'e>(e: Element<'e>, name: &str) -> Result<Option<Element<'e>>> {
+    let mut found = e.children().filter(|c| c.name() == name);
     let first = found.next();
     match found.next() {
         None => Ok(first),
@@ -106,44 +106,44 @@ fn single<'e>(e: &'e Element, name: &str) -> Result<Option<&'e Element>> {
             second.name_range(),
             format!(
                 "<{}> has more than one <{name}>, which urdf-rs refuses",
-                e.name
+                e.name()
             ),
         )
         .with_help(format!("keep one <{name}>"))),
     }
 }
 
-fn string(e: &Element, attr: &str) -> Result<String> {
+fn string(e: Element<'_>, attr: &str) -> Result<String> {
     e.attr_value(attr)
         .map(str::to_string)
         .ok_or_else(|| missing(e, &format!("`{attr}` attribute")))
 }
 
 /// One number as urdf-rs reads it (`trim`, then Rust's `f64` syntax).
-fn parse_f64(e: &Element, attr: &str, value: &str) -> Result<f64> {
+fn parse_f64(e: Element<'_>, attr: &str, value: &str) -> Result<f64> {
     value
         .trim()
         .parse()
         .map_err(|_| invalid(e, attr, format!("`{attr}` is not a number: `{value}`")))
 }
 
-fn opt_f64(e: &Element, attr: &str) -> Result<Option<f64>> {
+fn opt_f64(e: Element<'_>, attr: &str) -> Result<Option<f64>> {
     e.attr_value(attr)
         .map(|v| parse_f64(e, attr, v))
         .transpose()
 }
 
-fn f64_or(e: &Element, attr: &str, default: f64) -> Result<f64> {
+fn f64_or(e: Element<'_>, attr: &str, default: f64) -> Result<f64> {
     Ok(opt_f64(e, attr)?.unwrap_or(default))
 }
 
-fn f64_required(e: &Element, attr: &str) -> Result<f64> {
+fn f64_required(e: Element<'_>, attr: &str) -> Result<f64> {
     opt_f64(e, attr)?.ok_or_else(|| missing(e, &format!("`{attr}` attribute")))
 }
 
 /// `N` numbers as urdf-rs reads a vector: the whitespace-separated parts
 /// that parse, of which there must be exactly `N`.
-fn numbers<const N: usize>(e: &Element, attr: &str, value: &str) -> Result<[f64; N]> {
+fn numbers<const N: usize>(e: Element<'_>, attr: &str, value: &str) -> Result<[f64; N]> {
     let parsed: Vec<f64> = value
         .split_whitespace()
         .filter_map(|s| s.parse().ok())
@@ -157,20 +157,20 @@ fn numbers<const N: usize>(e: &Element, attr: &str, value: &str) -> Result<[f64;
     })
 }
 
-fn vec3(e: &Element, attr: &str) -> Result<Option<Vec3>> {
+fn vec3(e: Element<'_>, attr: &str) -> Result<Option<Vec3>> {
     e.attr_value(attr)
         .map(|v| numbers(e, attr, v).map(Vec3))
         .transpose()
 }
 
-fn vec3_required(e: &Element, attr: &str) -> Result<Vec3> {
+fn vec3_required(e: Element<'_>, attr: &str) -> Result<Vec3> {
     vec3(e, attr)?.ok_or_else(|| missing(e, &format!("`{attr}` attribute")))
 }
 
 /// `<origin>` of `parent`, the identity when absent. From URDF 1.1 on, a
 /// `quat_xyzw` orientation becomes the `rpy` urdf-rs stores; before, it is
 /// ignored (as urdfdom does).
-fn origin(parent: &Element, version: Version) -> Result<Pose> {
+fn origin(parent: Element<'_>, version: Version) -> Result<Pose> {
     let Some(o) = single(parent, "origin")? else {
         return Ok(Pose::default());
     };
@@ -230,7 +230,7 @@ fn quaternion_to_rpy([x, y, z, w]: [f64; 4]) -> [f64; 3] {
     }
 }
 
-fn link(e: &Element, version: Version) -> Result<Link> {
+fn link(e: Element<'_>, version: Version) -> Result<Link> {
     let inertial = match single(e, "inertial")? {
         None => Inertial::default(),
         Some(i) => {
@@ -283,11 +283,11 @@ fn link(e: &Element, version: Version) -> Result<Link> {
 
 /// The shape of `<geometry>`: its one element. From URDF 1.2 on, shape
 /// dimensions must be positive and finite.
-fn geometry(owner: &Element, version: Version) -> Result<Geometry> {
+fn geometry(owner: Element<'_>, version: Version) -> Result<Geometry> {
     let g = single(owner, "geometry")?.ok_or_else(|| missing(owner, "<geometry>"))?;
     if version >= Version::V1_2 {
-        for shape in &g.children {
-            let attrs: &[&str] = match shape.name.as_str() {
+        for shape in g.children() {
+            let attrs: &[&str] = match shape.name() {
                 "sphere" => &["radius"],
                 "box" => &["size"],
                 "cylinder" | "capsule" => &["radius", "length"],
@@ -311,10 +311,11 @@ fn geometry(owner: &Element, version: Version) -> Result<Geometry> {
             }
         }
     }
-    let shape = match g.children.as_slice() {
-        [] => return Err(missing(g, "shape")),
-        [shape] => shape,
-        [_, second, ..] => {
+    let mut shapes = g.children();
+    let shape = match (shapes.next(), shapes.next()) {
+        (None, _) => return Err(missing(g, "shape")),
+        (Some(shape), None) => shape,
+        (Some(_), Some(second)) => {
             return Err(Diagnostic::new(
                 Rule::MalformedValue,
                 second.name_range(),
@@ -325,7 +326,7 @@ fn geometry(owner: &Element, version: Version) -> Result<Geometry> {
             ));
         }
     };
-    Ok(match shape.name.as_str() {
+    Ok(match shape.name() {
         "box" => Geometry::Box {
             size: vec3_required(shape, "size")?,
         },
@@ -354,7 +355,7 @@ fn geometry(owner: &Element, version: Version) -> Result<Geometry> {
     })
 }
 
-fn material(e: &Element) -> Result<Material> {
+fn material(e: Element<'_>) -> Result<Material> {
     Ok(Material {
         name: string(e, "name")?,
         color: single(e, "color")?
@@ -375,7 +376,7 @@ fn material(e: &Element) -> Result<Material> {
     })
 }
 
-fn joint(e: &Element, version: Version) -> Result<Joint> {
+fn joint(e: Element<'_>, version: Version) -> Result<Joint> {
     let name = string(e, "name")?;
     let joint_type = match e.attr_value("type") {
         Some("revolute") => JointType::Revolute,
@@ -456,7 +457,7 @@ fn joint(e: &Element, version: Version) -> Result<Joint> {
 /// required, and acceleration, deceleration and jerk are ignored (infinite).
 /// From 1.2 on: an absent value is unbounded, deceleration defaults to
 /// acceleration, and NaN, negative rates and `upper < lower` are refused.
-fn limit(l: &Element, version: Version, joint: &str) -> Result<JointLimit> {
+fn limit(l: Element<'_>, version: Version, joint: &str) -> Result<JointLimit> {
     if version < Version::V1_2 {
         return Ok(JointLimit {
             lower: f64_or(l, "lower", 0.0)?,

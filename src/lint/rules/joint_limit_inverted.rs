@@ -28,8 +28,9 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
         };
         let (lower, upper) = (joint.limit.lower, joint.limit.upper);
         if lower > upper {
-            let text =
-                |a: &crate::xml::Attribute| ctx.doc.source.slice(a.value_range.clone()).to_string();
+            let text = |a: &crate::xml::Attribute<'_>| {
+                ctx.doc.source.slice(a.value_range.clone()).to_string()
+            };
             out.push(
                 Diagnostic::new(
                     Rule::JointLimitInverted,
@@ -46,8 +47,8 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
                     Safety::Safe,
                     "swap lower and upper",
                     vec![
-                        Edit::replace(lo.value_range.clone(), text(hi)),
-                        Edit::replace(hi.value_range.clone(), text(lo)),
+                        Edit::replace(lo.value_range.clone(), text(&hi)),
+                        Edit::replace(hi.value_range.clone(), text(&lo)),
                     ],
                 ),
             );

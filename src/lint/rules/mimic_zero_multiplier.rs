@@ -100,7 +100,7 @@ fn fixed_at_offset(
                 let (at, _) = start_tag_end(text, e);
                 let indent = format!(
                     "{}{}",
-                    indentation_at(text, e.range.start),
+                    indentation_at(text, e.range().start),
                     indent_unit(text)
                 );
                 edits.push(Edit::insert(
@@ -114,6 +114,6 @@ fn fixed_at_offset(
         }
     }
     let mimic = e.child("mimic")?;
-    edits.push(Edit::delete(removal_range(text, mimic.range.clone())));
+    edits.push(Edit::delete(removal_range(text, mimic.range())));
     Some(edits)
 }

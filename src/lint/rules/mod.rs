@@ -54,13 +54,13 @@ pub(crate) mod prelude {
 }
 
 /// The span of `name="..."`'s value, or of the element's name.
-pub(crate) fn name_span(e: &Element) -> Range<usize> {
+pub(crate) fn name_span(e: Element<'_>) -> Range<usize> {
     e.attr("name")
         .map_or_else(|| e.name_range(), |a| a.value_range.clone())
 }
 
 /// The `<limit>` attribute `attr` of joint `j`.
-pub(crate) fn limit_attr<'d>(doc: &'d Document, j: usize, attr: &str) -> Option<&'d Attribute> {
+pub(crate) fn limit_attr<'d>(doc: &'d Document, j: usize, attr: &str) -> Option<Attribute<'d>> {
     doc.joint(j).child("limit").and_then(|l| l.attr(attr))
 }
 

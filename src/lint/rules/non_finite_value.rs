@@ -43,22 +43,18 @@ const NUMERIC: &[(&str, &[&str])] = &[
 ];
 
 fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
-    for e in &ctx.doc.root.children {
-        if e.name == "link" || e.name == "joint" {
-            e.walk(&mut |el: &Element| visit(e, el, out));
+    for e in ctx.doc.root().children() {
+        if e.name() == "link" || e.name() == "joint" {
+            e.walk(&mut |el: Element<'_>| visit(e, el, out));
         }
     }
 }
 
-fn visit(owner: &Element, el: &Element, out: &mut Vec<Diagnostic>) {
-    let Some((_, attrs)) = NUMERIC.iter().find(|(name, _)| *name == el.name) else {
+fn visit(owner: Element<'_>, el: Element<'_>, out: &mut Vec<Diagnostic>) {
+    let Some((_, attrs)) = NUMERIC.iter().find(|(name, _)| *name == el.name()) else {
         return;
     };
-    for a in el
-        .attributes
-        .iter()
-        .filter(|a| attrs.contains(&a.name.as_str()))
-    {
+    for a in el.attributes().filter(|a| attrs.contains(&a.name)) {
         let bad = a
             .value
             .split_whitespace()
@@ -71,9 +67,9 @@ fn visit(owner: &Element, el: &Element, out: &mut Vec<Diagnostic>) {
                     a.value_range.clone(),
                     format!(
                         "{} '{}': <{} {}> holds {v}",
-                        owner.name,
+                        owner.name(),
                         owner.attr_value("name").unwrap_or("?"),
-                        el.name,
+                        el.name(),
                         a.name
                     ),
                 )

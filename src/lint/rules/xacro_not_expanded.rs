@@ -24,22 +24,22 @@ sits in a numeric attribute the file cannot be read and the exit code is 2."#,
 };
 
 fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
-    ctx.doc.root.walk(&mut |e: &Element| {
-        let is_xacro = e.name.starts_with("xacro:")
-            || e.namespace.as_deref() == Some("http://www.ros.org/wiki/xacro")
-            || e.namespace.as_deref() == Some("http://ros.org/wiki/xacro");
+    ctx.doc.root().walk(&mut |e: Element<'_>| {
+        let is_xacro = e.name().starts_with("xacro:")
+            || e.namespace() == Some("http://www.ros.org/wiki/xacro")
+            || e.namespace() == Some("http://ros.org/wiki/xacro");
         if is_xacro {
             out.push(
                 Diagnostic::new(
                     Rule::XacroNotExpanded,
                     e.name_range(),
-                    format!("<{}> is xacro markup", e.name),
+                    format!("<{}> is xacro markup", e.name()),
                 )
                 .with_help(XACRO_HELP),
             );
             return;
         }
-        for a in &e.attributes {
+        for a in e.attributes() {
             if a.value.contains("${") || a.value.contains("$(") {
                 out.push(
                     Diagnostic::new(
@@ -47,7 +47,9 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
                         a.value_range.clone(),
                         format!(
                             "<{} {}> holds the xacro expression `{}`",
-                            e.name, a.name, a.value
+                            e.name(),
+                            a.name,
+                            a.value
                         ),
                     )
                     .with_help(XACRO_HELP),
