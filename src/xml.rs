@@ -19,6 +19,7 @@
 //! check that both parsers accept the same texts and build the same tree,
 //! on every fixture and on randomly edited ones.
 
+use std::collections::{HashMap, HashSet};
 use std::ops::Range;
 
 use crate::source::{LineColumn, Source};
@@ -373,6 +374,11 @@ struct Builder<'t> {
     /// Namespace bindings in scope: prefix ("" for the default) and index
     /// into `tree.namespaces`.
     scope: Vec<(&'t str, u32)>,
+    /// Index into `tree.namespaces` of each URI.
+    uri_index: HashMap<Box<str>, u32>,
+    /// Distinct (prefix, URI) declarations; roxmltree refuses more than
+    /// 65 536 of them.
+    declarations: HashSet<(&'t str, Box<str>)>,
     /// Attribute prefixes of the start tag being read, parallel to the
     /// attributes pushed for it.
     attribute_prefixes: Vec<&'t str>,
@@ -405,6 +411,8 @@ impl<'t> Builder<'t> {
             open: Vec::new(),
             finished: Vec::new(),
             scope: Vec::new(),
+            uri_index: HashMap::new(),
+            declarations: HashSet::new(),
             attribute_prefixes: Vec::new(),
             // roxmltree counts its document node.
             nodes: 1,
@@ -582,13 +590,16 @@ impl<'t> Builder<'t> {
             }
             // The xml namespace is never added to the bindings.
             if name != "xml" {
-                let index = match self.tree.namespaces.iter().position(|u| &**u == value_str) {
-                    Some(i) => i as u32,
-                    None => {
-                        self.tree.namespaces.push(value_str.into());
-                        (self.tree.namespaces.len() - 1) as u32
-                    }
-                };
+                if self.declarations.insert((name, value_str.into()))
+                    && self.declarations.len() > usize::from(u16::MAX) + 1
+                {
+                    return Err(Refusal::at(start, "too many distinct namespaces"));
+                }
+                let next = self.tree.namespaces.len() as u32;
+                let index = *self.uri_index.entry(value_str.into()).or_insert(next);
+                if index == next {
+                    self.tree.namespaces.push(value_str.into());
+                }
                 self.scope.push((name, index));
             }
             return Ok(());

@@ -427,6 +427,18 @@ fn the_xml_parser_refuses_what_roxmltree_refuses() {
     ] {
         assert_parses_as_roxmltree(text);
     }
+    // More than 65 536 distinct namespace declarations.
+    let siblings: String = (0..300)
+        .map(|i| {
+            let declarations: String = (0..240).map(|j| format!(" xmlns:p{i}_{j}='u'")).collect();
+            format!("<a{declarations}/>")
+        })
+        .collect();
+    let text = format!("<r>{siblings}</r>");
+    assert_parses_as_roxmltree(&text);
+    let source = Source::new(Path::new("t.urdf"), text);
+    let err = xml::parse(&source, XmlLimits::default()).unwrap_err();
+    assert!(err.message.contains("namespaces"), "{}", err.message);
 }
 
 /// What `byte_edits_parse_as_roxmltree_does` inserts: XML's syntax
