@@ -17,6 +17,7 @@ pub mod mesh;
 pub mod model;
 pub mod plan;
 pub mod render;
+pub mod report;
 pub mod rng;
 pub mod source;
 pub mod validate;

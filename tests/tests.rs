@@ -8,5 +8,6 @@ mod fix;
 mod kinematics_oracle;
 mod kinematics_synthetic;
 mod lint;
+mod report;
 mod robustness;
 mod workspace;

@@ -116,7 +116,11 @@ fn three(s: &str, what: &str) -> Result<Vector3<f64>, Failure> {
     Ok(Vector3::new(v[0], v[1], v[2]))
 }
 
-fn parse_payload(spec: &str, inertia: Option<&str>, link: usize) -> Result<Payload, Failure> {
+pub(super) fn parse_payload(
+    spec: &str,
+    inertia: Option<&str>,
+    link: usize,
+) -> Result<Payload, Failure> {
     let (mass, com) = match spec.split_once('@') {
         Some((m, c)) => (m, Some(c)),
         None => (spec, None),

@@ -11,6 +11,7 @@ mod fk;
 mod ik;
 mod info;
 mod input;
+mod report;
 mod rules;
 mod validate;
 mod workspace;
@@ -53,6 +54,9 @@ pub enum Command {
     /// Monte Carlo workspace of the chain: convex hull (STL), voxels, reach,
     /// dexterity, convergence.
     Workspace(workspace::WorkspaceArgs),
+    /// The ISO 9283 style acceptance PDF: audit, workspace, test cube,
+    /// trajectory, measured accuracy (exit 1 when a criterion fails).
+    Report(report::ReportArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -67,6 +71,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Rules(args) => rules::run(args),
         Command::Fix(args) => fix::run(args),
         Command::Workspace(args) => workspace::run(args),
+        Command::Report(args) => report::run(args),
     };
     match result {
         Ok(exit) => exit.into(),

@@ -123,6 +123,7 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
             position_tolerance: args.pos_tol,
             rotation_tolerance: args.rot_tol,
             timeout: Duration::from_secs_f64(args.timeout_ms / 1000.0),
+            ..RoundTripOptions::default()
         }),
         min_success: args.min_success,
         base: args.base.clone(),

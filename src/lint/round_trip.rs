@@ -25,6 +25,10 @@ pub struct RoundTripOptions {
     pub rotation_tolerance: f64,
     /// IK budget per sample.
     pub timeout: Duration,
+    /// Most IK restarts per sample, whatever the time left. With a cap that
+    /// ends the search before the budget does, the results do not depend on
+    /// the machine's speed (`report` relies on that).
+    pub max_restarts: usize,
 }
 
 impl Default for RoundTripOptions {
@@ -35,6 +39,7 @@ impl Default for RoundTripOptions {
             position_tolerance: 1e-5,
             rotation_tolerance: 1e-5,
             timeout: Duration::from_millis(5),
+            max_restarts: usize::MAX,
         }
     }
 }
@@ -91,6 +96,7 @@ pub fn run(
         position_tolerance: options.position_tolerance,
         rotation_tolerance: options.rotation_tolerance,
         timeout: options.timeout,
+        max_restarts: options.max_restarts,
         ..IkOptions::default()
     };
     let n = chain.dof();

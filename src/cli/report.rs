@@ -1,0 +1,199 @@
+//! `urdf-tool report`: arguments -> `report::run` -> the PDF and JSON files.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, anyhow, bail};
+use clap::Args;
+
+use super::common::{ChainArgs, Exit, Failure, RobotArgs};
+use crate::report::{self, HashedFile, Inputs, PlanInput, Status, Template};
+use crate::workspace::{self, summary::sha256_hex};
+
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    #[command(flatten)]
+    robot: RobotArgs,
+    #[command(flatten)]
+    chain: ChainArgs,
+    /// The PDF to write.
+    #[arg(long, short, value_name = "FILE")]
+    output: PathBuf,
+    /// Also write every number of the report as JSON.
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+    /// The template (TOML) [default: templates/report.toml, built in].
+    #[arg(long, value_name = "FILE")]
+    template: Option<PathBuf>,
+    /// Workspace configurations to sample.
+    #[arg(long, default_value_t = 200_000)]
+    samples: u64,
+    /// Seed of the workspace, round trip and ISO cube searches.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Voxel edge of the workspace occupancy grid, m.
+    #[arg(long, value_name = "EDGE_M", default_value_t = 0.02)]
+    voxel: f64,
+    /// Rated payload on the tip link for the gravity torque margin at
+    /// P1..P5: mass in kg, optionally its centre of mass in the tip frame
+    /// in m (`1.5@0,0,0.1`) [default: the template's].
+    #[arg(long, value_name = "KG[@X,Y,Z]")]
+    payload: Option<String>,
+    /// Measured poses of P1..P5 (CSV: pose, cycle, x_m, y_m, z_m and
+    /// optionally qx, qy, qz, qw) for ISO 9283 AP and RP.
+    #[arg(long, value_name = "FILE")]
+    measurements: Option<PathBuf>,
+    /// A plan's JSON summary (`plan --json`): margins, CRI, takt.
+    #[arg(long, value_name = "FILE")]
+    plan_json: Option<PathBuf>,
+    /// A plan's trajectory as JSON (joints, dt_s, samples), for the figures.
+    #[arg(long, value_name = "FILE")]
+    trajectory: Option<PathBuf>,
+    /// Plan through these waypoints in-process. Not available yet: plan
+    /// with `urdf-tool plan` and pass --plan-json and --trajectory.
+    #[arg(long, value_name = "FILE")]
+    waypoints: Option<PathBuf>,
+    /// No chain description on stderr.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+fn read(path: &Path) -> Result<String, Failure> {
+    std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
+}
+
+fn hashed(role: &str, path: &Path, text: &str) -> HashedFile {
+    HashedFile {
+        role: role.into(),
+        path: path.display().to_string(),
+        sha256: sha256_hex(text.as_bytes()),
+    }
+}
+
+/// A JSON file into `T`, errors located as `file:line:column`.
+fn json_file<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    what: &str,
+    files: &mut Vec<HashedFile>,
+) -> Result<T, Failure> {
+    let text = read(path)?;
+    files.push(hashed(what, path, &text));
+    serde_json::from_str(&text).map_err(|e| {
+        anyhow!(
+            "{}:{}:{}: not a {what} JSON file: {e}",
+            path.display(),
+            e.line(),
+            e.column()
+        )
+    })
+}
+
+fn source_date_epoch() -> Result<Option<i64>, Failure> {
+    match std::env::var("SOURCE_DATE_EPOCH") {
+        Err(_) => Ok(None),
+        Ok(s) if s.is_empty() => Ok(None),
+        Ok(s) => s
+            .trim()
+            .parse::<i64>()
+            .map(Some)
+            .map_err(|_| anyhow!("SOURCE_DATE_EPOCH=`{s}` is not a Unix time in seconds")),
+    }
+}
+
+pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
+    if let Some(w) = &args.waypoints {
+        bail!(
+            "--waypoints {}: report cannot plan in-process yet; run `urdf-tool plan` and pass its \
+             outputs with --plan-json FILE and --trajectory FILE",
+            w.display()
+        );
+    }
+    let (doc, model) = args.robot.load(args.quiet)?;
+    let chain = args.chain.select(&model, args.quiet)?;
+    let mut files = Vec::new();
+    let mut template = match &args.template {
+        Some(path) => {
+            let text = read(path)?;
+            files.push(hashed("template", path, &text));
+            Template::parse(&text, path)?
+        }
+        None => Template::default(),
+    };
+    if let Some(spec) = &args.payload {
+        let p = super::dynamics::parse_payload(spec, None, chain.tip_link)?;
+        template.cube.payload_kg = p.mass;
+        template.cube.payload_com_m = [p.com.x, p.com.y, p.com.z];
+    }
+    let measurements = match &args.measurements {
+        Some(path) => {
+            let text = read(path)?;
+            files.push(hashed("measurements", path, &text));
+            let name = path.display().to_string();
+            Some((name.clone(), report::measure::parse(&text, &name)?))
+        }
+        None => None,
+    };
+    let mut plan = PlanInput::default();
+    if let Some(path) = &args.plan_json {
+        let s: crate::plan::Summary = json_file(path, "plan summary", &mut files)?;
+        plan.summary = Some((path.display().to_string(), s));
+    }
+    if let Some(path) = &args.trajectory {
+        let t: crate::plan::Trajectory = json_file(path, "trajectory", &mut files)?;
+        if let Some(s) = t
+            .samples
+            .iter()
+            .find(|s| [s.q.len(), s.qd.len(), s.qdd.len(), s.tau.len()] != [t.joints.len(); 4])
+        {
+            bail!(
+                "{}: the sample at t = {} s does not have one q, qd, qdd and tau per joint ({} joints)",
+                path.display(),
+                s.t_s,
+                t.joints.len()
+            );
+        }
+        plan.trajectory = Some((path.display().to_string(), t));
+    }
+    let rendered = report::run(Inputs {
+        urdf: &args.robot.robot,
+        urdf_text: doc.source.text(),
+        model: &model,
+        chain: &chain,
+        build: args.robot.build_options(),
+        max_file_size: args.robot.max_file_size,
+        template,
+        workspace: workspace::Options {
+            samples: args.samples,
+            seed: args.seed,
+            voxel_edge_m: args.voxel,
+            ..workspace::Options::default()
+        },
+        plan,
+        measurements,
+        files,
+        command_line: std::env::args().collect(),
+        source_date_epoch: source_date_epoch()?,
+    })?;
+    crate::atomic::write(&args.output, &rendered.pdf)
+        .with_context(|| format!("cannot write {}", args.output.display()))?;
+    if let Some(path) = &args.json {
+        let mut json = serde_json::to_string_pretty(&rendered.report)?;
+        json.push('\n');
+        crate::atomic::write(path, json.as_bytes())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    let r = &rendered.report;
+    if !args.quiet {
+        eprintln!(
+            "report: {} -> {} ({}; {} pages)",
+            r.title.urdf,
+            args.output.display(),
+            r.overall.label(),
+            rendered.pages
+        );
+    }
+    Ok(if r.overall == Status::Fail {
+        Exit::Findings
+    } else {
+        Exit::Clean
+    })
+}

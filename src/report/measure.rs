@@ -1,0 +1,218 @@
+//! ISO 9283:1998 pose accuracy (AP, clause 7.2.1) and pose repeatability
+//! (RP, clause 7.2.2) from measured positions of the ISO poses.
+//!
+//! The measurement file is CSV with a header naming the columns `pose`,
+//! `cycle`, `x_m`, `y_m`, `z_m` and optionally `qx`, `qy`, `qz`, `qw` (the
+//! measured tool orientation, base frame), in any order; `pose` is `P1` ..
+//! `P5` (or `1` .. `5`). Positions are in the robot's base frame, m.
+
+use std::collections::BTreeMap;
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use super::model::{IsoPose, PoseAccuracy};
+
+/// A measurement file that cannot be read, with its `file:line:column`.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("{location}: {message}")]
+pub struct MeasurementError {
+    pub location: String,
+    pub message: String,
+}
+
+/// One measured pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measurement {
+    /// 0 for P1 .. 4 for P5.
+    pub pose: usize,
+    pub cycle: u64,
+    pub position_m: Vector3<f64>,
+    pub orientation: Option<UnitQuaternion<f64>>,
+}
+
+/// Parses the CSV text; `name` locates errors.
+pub fn parse(text: &str, name: &str) -> Result<Vec<Measurement>, MeasurementError> {
+    let err = |line: usize, column: usize, message: String| MeasurementError {
+        location: format!("{name}:{line}:{column}"),
+        message,
+    };
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let Some((h, header)) = lines.next() else {
+        return Err(err(
+            1,
+            1,
+            "empty file: expected a header `pose,cycle,x_m,y_m,z_m`".into(),
+        ));
+    };
+    let columns: Vec<&str> = header.split(',').map(str::trim).collect();
+    let find = |c: &str| columns.iter().position(|&n| n == c);
+    let mut required = [0usize; 5];
+    for (slot, c) in required
+        .iter_mut()
+        .zip(["pose", "cycle", "x_m", "y_m", "z_m"])
+    {
+        *slot = find(c).ok_or_else(|| {
+            err(
+                h + 1,
+                1,
+                format!("the header has no `{c}` column (need pose, cycle, x_m, y_m, z_m)"),
+            )
+        })?;
+    }
+    let quat: Vec<Option<usize>> = ["qx", "qy", "qz", "qw"].iter().map(|c| find(c)).collect();
+    let has_quat = quat.iter().all(Option::is_some);
+    if !has_quat && quat.iter().any(Option::is_some) {
+        return Err(err(
+            h + 1,
+            1,
+            "orientation needs all of qx, qy, qz, qw".into(),
+        ));
+    }
+    let mut out = Vec::new();
+    for (i, line) in lines {
+        let cells: Vec<&str> = line.split(',').collect();
+        if cells.len() != columns.len() {
+            return Err(err(
+                i + 1,
+                1,
+                format!("{} fields, the header has {}", cells.len(), columns.len()),
+            ));
+        }
+        let column_of = |k: usize| cells[..k].iter().map(|c| c.len() + 1).sum::<usize>() + 1;
+        let number = |k: usize, what: &str| -> Result<f64, MeasurementError> {
+            let cell = cells[k].trim();
+            cell.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    err(
+                        i + 1,
+                        column_of(k),
+                        format!("`{cell}` is not a finite {what}"),
+                    )
+                })
+        };
+        let pose_cell = cells[required[0]].trim();
+        let pose = pose_cell
+            .strip_prefix('P')
+            .or_else(|| pose_cell.strip_prefix('p'))
+            .unwrap_or(pose_cell)
+            .parse::<usize>()
+            .ok()
+            .filter(|p| (1..=5).contains(p))
+            .ok_or_else(|| {
+                err(
+                    i + 1,
+                    column_of(required[0]),
+                    format!("`{pose_cell}` is not an ISO pose (P1 .. P5)"),
+                )
+            })?;
+        let cycle_cell = cells[required[1]].trim();
+        let cycle = cycle_cell.parse::<u64>().map_err(|_| {
+            err(
+                i + 1,
+                column_of(required[1]),
+                format!("`{cycle_cell}` is not a cycle number"),
+            )
+        })?;
+        let position_m = Vector3::new(
+            number(required[2], "x in m")?,
+            number(required[3], "y in m")?,
+            number(required[4], "z in m")?,
+        );
+        let orientation = if has_quat {
+            let q: Vec<f64> = quat
+                .iter()
+                .flatten()
+                .map(|&k| number(k, "quaternion component"))
+                .collect::<Result<_, _>>()?;
+            let raw = nalgebra::Quaternion::new(q[3], q[0], q[1], q[2]);
+            if raw.norm() < 1e-9 {
+                return Err(err(
+                    i + 1,
+                    column_of(quat[0].unwrap_or(0)),
+                    "zero quaternion".into(),
+                ));
+            }
+            Some(UnitQuaternion::from_quaternion(raw))
+        } else {
+            None
+        };
+        out.push(Measurement {
+            pose: pose - 1,
+            cycle,
+            position_m,
+            orientation,
+        });
+    }
+    Ok(out)
+}
+
+/// Mean and sample standard deviation (n - 1; 0 for one value).
+fn mean_sd(values: &[f64]) -> (f64, f64) {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    if values.len() < 2 {
+        return (mean, 0.0);
+    }
+    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, var.sqrt())
+}
+
+/// AP and RP of every pose that has measurements, against the commanded
+/// positions and orientation (`commanded_rotation`, base frame).
+pub fn accuracy(
+    measurements: &[Measurement],
+    poses: &[IsoPose],
+    commanded_rotation: &UnitQuaternion<f64>,
+) -> Vec<PoseAccuracy> {
+    let mut by_pose: BTreeMap<usize, Vec<&Measurement>> = BTreeMap::new();
+    for m in measurements {
+        by_pose.entry(m.pose).or_default().push(m);
+    }
+    by_pose
+        .into_iter()
+        .filter_map(|(k, ms)| {
+            let pose = poses.get(k)?;
+            let c = Vector3::from(pose.position_m);
+            let n = ms.len() as f64;
+            let mean = ms.iter().map(|m| m.position_m).sum::<Vector3<f64>>() / n;
+            let ap = mean - c;
+            let l: Vec<f64> = ms.iter().map(|m| (m.position_m - mean).norm()).collect();
+            let (l_mean, s_l) = mean_sd(&l);
+            let (ap_abc, rp_abc) = if ms.iter().all(|m| m.orientation.is_some()) {
+                // Small rotation errors: components of log(R_c^T R_m) in
+                // base axes, about x, y, z (a, b, c).
+                let errors: Vec<Vector3<f64>> = ms
+                    .iter()
+                    .filter_map(|m| m.orientation)
+                    .map(|q| (q * commanded_rotation.inverse()).scaled_axis())
+                    .collect();
+                let comp = |a: usize| mean_sd(&errors.iter().map(|e| e[a]).collect::<Vec<_>>());
+                let [a, b, cc] = [comp(0), comp(1), comp(2)];
+                (
+                    Some([a.0, b.0, cc.0]),
+                    Some([3.0 * a.1, 3.0 * b.1, 3.0 * cc.1]),
+                )
+            } else {
+                (None, None)
+            };
+            Some(PoseAccuracy {
+                pose: pose.name.clone(),
+                cycles: ms.len(),
+                commanded_m: pose.position_m,
+                mean_m: [mean.x, mean.y, mean.z],
+                ap_xyz_m: [ap.x, ap.y, ap.z],
+                ap_m: ap.norm(),
+                l_mean_m: l_mean,
+                s_l_m: s_l,
+                rp_m: l_mean + 3.0 * s_l,
+                ap_abc_rad: ap_abc,
+                rp_abc_rad: rp_abc,
+            })
+        })
+        .collect()
+}

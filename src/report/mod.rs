@@ -1,0 +1,600 @@
+//! `report`: the ISO 9283 style acceptance PDF of a robot, and every number
+//! in it as JSON.
+//!
+//! One call runs validate (findings and the FK/IK round trip), the Monte
+//! Carlo workspace, the ISO test cube and its poses, reads a plan's summary
+//! and trajectory and pose measurements when given, judges the criteria
+//! against the template's thresholds and lays out the PDF.
+//!
+//! Split by concern: [`model`] holds the numbers (the `--json` file),
+//! [`template`] the template, [`iso`] the cube and P1..P5, [`measure`] AP
+//! and RP, [`figures`] the plotters SVG figures, [`pdf`] the layout
+//! primitives and deterministic serialisation, `sections` what goes on
+//! each page. Command-line parsing is in `cli/report.rs`.
+
+pub mod figures;
+pub mod iso;
+pub mod measure;
+pub mod model;
+pub mod pdf;
+mod sections;
+pub mod template;
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use nalgebra::{Rotation3, UnitQuaternion, Vector3};
+
+pub use model::*;
+pub use template::Template;
+
+use crate::diagnostic::Severity;
+use crate::kinematics::Chain;
+use crate::lint::round_trip::RoundTripOptions;
+use crate::model::{BuildOptions, Model};
+use crate::plan::{Summary, Trajectory};
+use crate::validate::{FileReport, ValidateOptions};
+use crate::workspace::{self, Workspace};
+
+/// Round-trip samples of the model audit.
+pub const ROUND_TRIP_SAMPLES: usize = 100;
+/// IK restarts per round-trip sample (a cap, so results do not depend on
+/// the machine's speed).
+pub const ROUND_TRIP_MAX_RESTARTS: usize = 200;
+
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    #[error(transparent)]
+    Workspace(#[from] workspace::WorkspaceError),
+    #[error(transparent)]
+    Figure(#[from] figures::FigureError),
+    #[error(transparent)]
+    Pdf(#[from] pdf::PdfError),
+    #[error("{0}")]
+    Input(String),
+}
+
+/// A plan's outputs, read from `--plan-json` and `--trajectory`.
+#[derive(Debug, Clone, Default)]
+pub struct PlanInput {
+    pub summary: Option<(String, Summary)>,
+    pub trajectory: Option<(String, Trajectory)>,
+}
+
+/// Everything a report is made from.
+pub struct Inputs<'a> {
+    /// The URDF path as given.
+    pub urdf: &'a Path,
+    pub urdf_text: &'a str,
+    pub model: &'a Model,
+    pub chain: &'a Chain,
+    pub build: BuildOptions,
+    pub max_file_size: u64,
+    pub template: Template,
+    pub workspace: workspace::Options,
+    pub plan: PlanInput,
+    /// Measurement file name and its measurements.
+    pub measurements: Option<(String, Vec<measure::Measurement>)>,
+    /// Input files besides the URDF and its meshes (template, plan, ...).
+    pub files: Vec<HashedFile>,
+    pub command_line: Vec<String>,
+    pub source_date_epoch: Option<i64>,
+}
+
+/// A finished report.
+pub struct Rendered {
+    pub report: Report,
+    pub pdf: Vec<u8>,
+    pub pages: usize,
+}
+
+fn judge(value: f64, direction: Direction, l: template::Limit) -> Status {
+    let (pass, warn) = match direction {
+        Direction::LowerIsBetter => (value <= l.pass, value <= l.warn),
+        Direction::HigherIsBetter => (value >= l.pass, value >= l.warn),
+    };
+    if pass {
+        Status::Pass
+    } else if warn {
+        Status::Warn
+    } else {
+        Status::Fail
+    }
+}
+
+fn criterion(
+    name: &str,
+    value: Option<f64>,
+    unit: &str,
+    direction: Direction,
+    limit: template::Limit,
+    note: String,
+) -> Criterion {
+    Criterion {
+        name: name.to_string(),
+        value,
+        unit: unit.to_string(),
+        direction,
+        pass: limit.pass,
+        warn: limit.warn,
+        status: value.map_or(Status::NotRun, |v| judge(v, direction, limit)),
+        note,
+    }
+}
+
+/// `YYYY-MM-DD` (UTC) of a Unix time.
+pub fn civil_date(epoch_s: i64) -> String {
+    // Howard Hinnant's days-to-civil algorithm.
+    let z = epoch_s.div_euclid(86_400) + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!("{y:04}-{m:02}-{d:02}")
+}
+
+fn audit(file: &FileReport, rt_options: &RoundTripOptions) -> Audit {
+    let mut findings: Vec<(Severity, usize, Finding)> = file
+        .diagnostics
+        .iter()
+        .map(|d| {
+            let location = file.source.as_ref().map_or_else(
+                || file.path.display().to_string(),
+                |s| s.locate(d.span.start),
+            );
+            (
+                d.severity,
+                d.span.start,
+                Finding {
+                    severity: d.severity.as_str().to_string(),
+                    code: d.rule.code().to_string(),
+                    rule: d.rule.name().to_string(),
+                    location,
+                    message: d.message.clone(),
+                },
+            )
+        })
+        .collect();
+    findings.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+    let (errors, warnings, infos) = crate::lint::count(&file.diagnostics);
+    Audit {
+        errors,
+        warnings,
+        infos,
+        findings: findings.into_iter().map(|f| f.2).collect(),
+        round_trip: file.round_trips.first().map(|r| RoundTrip {
+            base: r.base.clone(),
+            tip: r.tip.clone(),
+            samples: r.samples,
+            passed: r.passed,
+            seed: r.seed,
+            max_restarts: rt_options.max_restarts,
+            position_tolerance_m: rt_options.position_tolerance,
+            rotation_tolerance_rad: rt_options.rotation_tolerance,
+            max_position_error_m: r.max_position_error_m,
+            median_position_error_m: r.median_position_error_m,
+            max_rotation_error_rad: r.max_rotation_error_rad,
+            median_rotation_error_rad: r.median_rotation_error_rad,
+        }),
+    }
+}
+
+fn workspace_numbers(ws: &Workspace) -> WorkspaceNumbers {
+    let v3 = |v: &Vector3<f64>| [v.x, v.y, v.z];
+    let s = &ws.dexterity.singular_positions;
+    let singular_region = (!s.is_empty()).then(|| {
+        let mut lo = s[0];
+        let mut hi = s[0];
+        for p in s {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        let centroid = s.iter().sum::<Vector3<f64>>() / s.len() as f64;
+        let mut radii: Vec<f64> = s.iter().map(|p| p.xy().norm()).collect();
+        radii.sort_by(f64::total_cmp);
+        SingularRegion {
+            count: s.len(),
+            centroid_m: v3(&centroid),
+            bbox_min_m: v3(&lo),
+            bbox_max_m: v3(&hi),
+            median_radius_m: radii[radii.len() / 2],
+        }
+    });
+    let [xy, xz, yz] = &ws.voxels.projections;
+    WorkspaceNumbers {
+        samples: ws.samples,
+        seed: ws.seed,
+        voxel_edge_m: ws.voxels.edge_m,
+        hull_dimension: ws.hull.dimension,
+        hull_volume_m3: ws.hull.volume_m3,
+        hull_area_m2: ws.hull.area_m2,
+        hull_vertices: ws.hull.vertices.len(),
+        occupied_voxels: ws.voxels.occupied,
+        occupied_volume_m3: ws.voxels.occupied_volume_m3,
+        projected_area_xy_m2: xy.area_m2(),
+        projected_area_xz_m2: xz.area_m2(),
+        projected_area_yz_m2: yz.area_m2(),
+        bbox_min_m: v3(&ws.reach.bbox_min_m),
+        bbox_max_m: v3(&ws.reach.bbox_max_m),
+        max_reach_m: ws.reach.max_from_base_m,
+        min_reach_m: ws.reach.min_from_base_m,
+        max_reach_from_first_axis_m: ws.reach.max_from_first_axis_m,
+        min_reach_from_first_axis_m: ws.reach.min_from_first_axis_m,
+        dexterity_samples: ws.dexterity.samples,
+        manipulability: ws.dexterity.manipulability,
+        inverse_condition: ws.dexterity.inverse_condition,
+        singular_threshold: ws.dexterity.singular_threshold,
+        singular_fraction: ws.dexterity.singular_fraction,
+        singular_region,
+        convergence: ws.convergence.clone(),
+    }
+}
+
+fn trajectory_numbers(plan: &PlanInput) -> Option<TrajectoryNumbers> {
+    let (source, s) = plan.summary.as_ref()?;
+    Some(TrajectoryNumbers {
+        source: source.clone(),
+        waypoints: s.waypoints,
+        duration_s: s.duration_s,
+        dt_s: s.dt_s,
+        takt_target_s: s.takt_target_s,
+        takt_margin: s.takt_margin,
+        constraint_satisfaction_rate: s.constraint_satisfaction_rate,
+        workspace_region: s.workspace_region.clone(),
+        min_distance: s.min_distance.clone(),
+        safety_margin_m: s.safety_margin_m,
+        cri_distance_m: s.cri_distance_m,
+        cri_s_per_mm: s.cri_s_per_mm,
+        high_risk_spans: s.high_risk_spans.clone(),
+        joint_margins: s.joint_margins.clone(),
+        violations: s.violations.len(),
+        trajectory_samples: plan.trajectory.as_ref().map_or(0, |t| t.1.samples.len()),
+    })
+}
+
+fn max_of(values: impl Iterator<Item = f64>) -> Option<f64> {
+    values.fold(None, |m, v| Some(m.map_or(v, |m: f64| m.max(v))))
+}
+
+fn summary(
+    t: &template::Thresholds,
+    audit: &Audit,
+    cube: Option<&IsoCube>,
+    traj: Option<&TrajectoryNumbers>,
+) -> Vec<Criterion> {
+    use Direction::{HigherIsBetter as Higher, LowerIsBetter as Lower};
+    let no_plan = || "not run: no plan (--plan-json)".to_string();
+    let mut rows = vec![criterion(
+        "Model audit errors",
+        Some(audit.errors as f64),
+        "count",
+        Lower,
+        t.audit_errors,
+        format!(
+            "validate: {} errors, {} warnings, {} infos",
+            audit.errors, audit.warnings, audit.infos
+        ),
+    )];
+    rows.push(match &audit.round_trip {
+        Some(r) => criterion(
+            "FK/IK round trip",
+            Some(r.passed as f64 / r.samples.max(1) as f64),
+            "fraction",
+            Higher,
+            t.round_trip_success,
+            format!("{} of {} samples reached", r.passed, r.samples),
+        ),
+        None => criterion(
+            "FK/IK round trip",
+            None,
+            "fraction",
+            Higher,
+            t.round_trip_success,
+            "not run: the chain has no moving joint".into(),
+        ),
+    });
+    let csr = traj.and_then(|p| p.constraint_satisfaction_rate);
+    rows.push(criterion(
+        "Constraint satisfaction",
+        csr,
+        "fraction",
+        Higher,
+        t.constraint_satisfaction,
+        match (traj, csr) {
+            (None, _) => no_plan(),
+            (Some(_), None) => "not run: the plan checked no workspace region".into(),
+            (Some(p), Some(_)) => format!(
+                "samples with the tip inside {}",
+                p.workspace_region.as_deref().unwrap_or("the workspace")
+            ),
+        },
+    ));
+    let plan_torque =
+        traj.and_then(|p| max_of(p.joint_margins.iter().filter_map(|m| m.torque_ratio)));
+    let static_torque =
+        cube.and_then(|c| max_of(c.poses.iter().filter_map(|p| p.gravity_torque_ratio)));
+    rows.push(match (plan_torque, static_torque) {
+        (Some(v), _) => criterion(
+            "Torque margin",
+            Some(v),
+            "|tau|/effort",
+            Lower,
+            t.torque_ratio,
+            "peak over the trajectory and joints".into(),
+        ),
+        (None, v) => criterion(
+            "Torque margin",
+            v,
+            "|tau|/effort",
+            Lower,
+            t.torque_ratio,
+            if v.is_some() {
+                format!(
+                    "gravity at P1..P5 with the rated payload ({} kg); no plan",
+                    cube.map_or(0.0, |c| c.payload_kg)
+                )
+            } else {
+                "not run: no plan and no effort limits at the ISO poses".into()
+            },
+        ),
+    });
+    rows.push(criterion(
+        "Velocity margin",
+        traj.and_then(|p| max_of(p.joint_margins.iter().map(|m| m.velocity_ratio))),
+        "|qd|/limit",
+        Lower,
+        t.velocity_ratio,
+        if traj.is_some() {
+            "peak over the trajectory and joints".into()
+        } else {
+            no_plan()
+        },
+    ));
+    let closest = traj.and_then(|p| p.min_distance.as_ref());
+    rows.push(criterion(
+        "Minimum distance",
+        closest.map(|c| c.distance_m),
+        "m",
+        Higher,
+        t.min_distance_m,
+        match (traj, closest) {
+            (None, _) => no_plan(),
+            (Some(_), None) => "not run: the plan checked no collision geometry".into(),
+            (Some(_), Some(c)) => format!("{} to {} at t = {:.3} s", c.a, c.b, c.t_s),
+        },
+    ));
+    rows.push(criterion(
+        "Collision risk index",
+        closest.and(traj.map(|p| p.cri_s_per_mm)),
+        "s/mm",
+        Lower,
+        t.cri_s_per_mm,
+        match (traj, closest) {
+            (None, _) => no_plan(),
+            (Some(_), None) => "not run: the plan checked no collision geometry".into(),
+            (Some(p), Some(_)) => format!(
+                "sum of dt/d over samples closer than {:.3} m; {} high-risk spans",
+                p.cri_distance_m,
+                p.high_risk_spans.len()
+            ),
+        },
+    ));
+    let takt = traj.and_then(|p| p.takt_margin);
+    rows.push(criterion(
+        "Takt margin",
+        takt,
+        "fraction",
+        Higher,
+        t.takt_margin,
+        match (traj, takt) {
+            (None, _) => no_plan(),
+            (Some(_), None) => "not run: the plan had no takt target".into(),
+            (Some(p), Some(_)) => format!(
+                "(target - duration)/target, duration {:.3} s, target {:.3} s",
+                p.duration_s,
+                p.takt_target_s.unwrap_or(f64::NAN)
+            ),
+        },
+    ));
+    rows
+}
+
+fn mesh_files(model: &Model) -> Vec<HashedFile> {
+    let mut paths: Vec<PathBuf> = crate::lint::mesh_paths(model, false);
+    paths.sort();
+    paths.dedup();
+    paths
+        .into_iter()
+        .map(|p| HashedFile {
+            role: "mesh".into(),
+            path: p.display().to_string(),
+            sha256: std::fs::read(&p).map_or_else(
+                |_| "unreadable".to_string(),
+                |b| workspace::summary::sha256_hex(&b),
+            ),
+        })
+        .collect()
+}
+
+/// Builds the report and its PDF.
+pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
+    let mut times = StepTimes::default();
+    let (model, chain, template) = (inputs.model, inputs.chain, &inputs.template);
+
+    let started = Instant::now();
+    let rt_options = RoundTripOptions {
+        samples: ROUND_TRIP_SAMPLES,
+        seed: inputs.workspace.seed,
+        timeout: Duration::from_secs(3600),
+        max_restarts: ROUND_TRIP_MAX_RESTARTS,
+        ..RoundTripOptions::default()
+    };
+    let validate_options = ValidateOptions {
+        build: inputs.build.clone(),
+        max_file_size: inputs.max_file_size,
+        round_trip: (chain.dof() > 0).then(|| rt_options.clone()),
+        // The round trip is judged by its own criterion, not as an audit error.
+        min_success: 0.0,
+        base: Some(model.links[chain.base_link].name.clone()),
+        tip: Some(model.links[chain.tip_link].name.clone()),
+        ..ValidateOptions::default()
+    };
+    let file = crate::validate::validate_file(inputs.urdf, &validate_options);
+    if let Some(e) = &file.error {
+        return Err(ReportError::Input(e.clone()));
+    }
+    let audit = audit(&file, &rt_options);
+    times.validate_ms = ms(started);
+
+    let started = Instant::now();
+    let ws = workspace::analyse(chain, &inputs.workspace, &mut workspace::Silent)?;
+    times.workspace_ms = ms(started);
+
+    let started = Instant::now();
+    let (payload_kg, payload_com_m) = (template.cube.payload_kg, template.cube.payload_com_m);
+    let cube = iso::cube(
+        model,
+        chain,
+        &ws,
+        &iso::CubeOptions {
+            orientation_rpy_rad: template.cube.orientation_rpy_rad,
+            lattice_cells: template.cube.lattice_cells,
+            payload_kg,
+            payload_com_m,
+            seed: inputs.workspace.seed,
+        },
+    );
+    times.iso_cube_ms = ms(started);
+
+    let measured = match &inputs.measurements {
+        Some((source, ms)) => {
+            if cube.poses.is_empty() {
+                return Err(ReportError::Input(format!(
+                    "{source}: measurements given, but no ISO cube was found at the tool orientation, so there are no commanded poses to compare with"
+                )));
+            }
+            let [r, p, y] = cube.orientation_rpy_rad;
+            let rotation =
+                UnitQuaternion::from_rotation_matrix(&Rotation3::from_euler_angles(r, p, y));
+            Some(Measured {
+                source: source.clone(),
+                poses: measure::accuracy(ms, &cube.poses, &rotation),
+            })
+        }
+        None => None,
+    };
+    let trajectory = trajectory_numbers(&inputs.plan);
+    let criteria = summary(
+        &template.thresholds,
+        &audit,
+        Some(&cube),
+        trajectory.as_ref(),
+    );
+    let overall = criteria
+        .iter()
+        .map(|c| c.status)
+        .max()
+        .unwrap_or(Status::NotRun);
+    let o = &template.organisation;
+    let urdf = inputs.urdf.display().to_string();
+    let urdf_sha256 = workspace::summary::sha256_hex(inputs.urdf_text.as_bytes());
+    let mut files = vec![HashedFile {
+        role: "urdf".into(),
+        path: urdf.clone(),
+        sha256: urdf_sha256.clone(),
+    }];
+    files.extend(mesh_files(model));
+    files.extend(inputs.files.iter().cloned());
+    let date = if !template.date.is_empty() {
+        Some(template.date.clone())
+    } else {
+        inputs.source_date_epoch.map(civil_date)
+    };
+    let mut report = Report {
+        tool: format!("{} {}", env!("CARGO_PKG_NAME"), env!("CARGO_PKG_VERSION")),
+        overall,
+        title: TitleBlock {
+            title: template.title.clone(),
+            robot: model.name.clone(),
+            urdf,
+            urdf_sha256,
+            customer: o.customer.clone(),
+            project: o.project.clone(),
+            author: o.author.clone(),
+            organisation: o.organisation.clone(),
+            date,
+            base_link: model.links[chain.base_link].name.clone(),
+            tip_link: model.links[chain.tip_link].name.clone(),
+            joints: chain
+                .coordinate_names(model)
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
+        },
+        summary: criteria,
+        audit,
+        workspace: workspace_numbers(&ws),
+        iso_cube: Some(cube),
+        trajectory,
+        measured,
+        reproducibility: Reproducibility {
+            tool_version: env!("CARGO_PKG_VERSION").into(),
+            git_commit: env!("URDF_TOOL_GIT_COMMIT").into(),
+            platform: format!("{}-{}", std::env::consts::ARCH, std::env::consts::OS),
+            command_line: inputs.command_line.clone(),
+            files,
+            workspace_seed: inputs.workspace.seed,
+            workspace_samples: inputs.workspace.samples,
+            round_trip_seed: rt_options.seed,
+            round_trip_samples: rt_options.samples,
+            cube_lattice_cells: template.cube.lattice_cells,
+            ik_max_restarts: iso::IK_MAX_RESTARTS,
+            source_date_epoch: inputs.source_date_epoch,
+        },
+        template: template.clone(),
+        step_times_ms: times,
+    };
+    let started = Instant::now();
+    let (pdf, pages) = sections::render(&report, &ws, model, chain, &inputs.plan)?;
+    report.step_times_ms.render_ms = ms(started);
+    Ok(Rendered { report, pdf, pages })
+}
+
+fn ms(since: Instant) -> f64 {
+    since.elapsed().as_secs_f64() * 1e3
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn civil_dates() {
+        assert_eq!(civil_date(0), "1970-01-01");
+        assert_eq!(civil_date(951_782_400), "2000-02-29");
+        assert_eq!(civil_date(1_798_675_200), "2026-12-31");
+    }
+
+    #[test]
+    fn thresholds_read_both_ways() {
+        let l = template::Limit {
+            pass: 0.8,
+            warn: 1.0,
+        };
+        assert_eq!(judge(0.8, Direction::LowerIsBetter, l), Status::Pass);
+        assert_eq!(judge(0.9, Direction::LowerIsBetter, l), Status::Warn);
+        assert_eq!(judge(1.1, Direction::LowerIsBetter, l), Status::Fail);
+        assert_eq!(judge(f64::NAN, Direction::LowerIsBetter, l), Status::Fail);
+        let l = template::Limit {
+            pass: 0.1,
+            warn: 0.0,
+        };
+        assert_eq!(judge(0.2, Direction::HigherIsBetter, l), Status::Pass);
+        assert_eq!(judge(0.05, Direction::HigherIsBetter, l), Status::Warn);
+        assert_eq!(judge(-0.1, Direction::HigherIsBetter, l), Status::Fail);
+    }
+}

@@ -1,0 +1,577 @@
+//! PDF layout primitives on A4 pages: text in the embedded DejaVu fonts
+//! (selectable and searchable), wrapped paragraphs, tables that continue
+//! on the next page, SVG figures as vector XObjects, footers with page
+//! numbers, and deterministic serialisation.
+//!
+//! printpdf names fonts and XObjects with a process-wide counter and writes
+//! a random trailer /ID; here every resource gets a fixed name in order of
+//! use and the /ID is derived from a hash of the report's numbers, so the
+//! same inputs give the same bytes. What goes on which page is in
+//! `sections.rs`.
+
+use std::collections::BTreeMap;
+
+use printpdf::{
+    Color, ExternalXObject, FontId, Line, LinePoint, Mm, Op, PaintMode, ParsedFont, PdfDocument,
+    PdfFontHandle, PdfPage, PdfSaveOptions, PdfWarnMsg, Point, Polygon, PolygonRing, Pt, Rgb, Svg,
+    TextItem, WindingOrder, XObjectId, XObjectTransform,
+};
+
+/// A4 in points.
+pub const PAGE_W: f32 = 595.28;
+pub const PAGE_H: f32 = 841.89;
+pub const LEFT: f32 = 45.0;
+pub const RIGHT: f32 = PAGE_W - 45.0;
+pub const WIDTH: f32 = RIGHT - LEFT;
+const TOP: f32 = 48.0;
+/// Lowest baseline of body text, from the top.
+const BOTTOM: f32 = PAGE_H - 56.0;
+
+/// The three embedded faces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Face {
+    Regular,
+    Bold,
+    Mono,
+}
+
+/// Why the PDF could not be made: printpdf reported a warning or error, or
+/// a figure could not be converted.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum PdfError {
+    #[error("printpdf: {0}")]
+    Printpdf(String),
+    #[error("the embedded font could not be parsed")]
+    Font,
+}
+
+pub type Rgb8 = (u8, u8, u8);
+
+pub const BLACK: Rgb8 = (0, 0, 0);
+pub const GREY: Rgb8 = (100, 100, 100);
+pub const PASS: Rgb8 = (0, 128, 0);
+pub const WARN: Rgb8 = (200, 120, 0);
+pub const FAIL: Rgb8 = (200, 0, 0);
+
+fn colour(c: Rgb8) -> Color {
+    Color::Rgb(Rgb::new(
+        f32::from(c.0) / 255.0,
+        f32::from(c.1) / 255.0,
+        f32::from(c.2) / 255.0,
+        None,
+    ))
+}
+
+fn font_bytes(face: Face) -> &'static [u8] {
+    match face {
+        Face::Regular => dejavu::sans::regular(),
+        Face::Bold => dejavu::sans::bold(),
+        Face::Mono => dejavu::sans_mono::regular(),
+    }
+}
+
+/// Horizontal alignment in a table column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Align {
+    Left,
+    Right,
+}
+
+/// A table column: title, width (pt), alignment.
+#[derive(Debug, Clone)]
+pub struct Column {
+    pub title: String,
+    pub width: f32,
+    pub align: Align,
+}
+
+pub fn col(title: &str, width: f32, align: Align) -> Column {
+    Column {
+        title: title.to_string(),
+        width,
+        align,
+    }
+}
+
+/// A table cell.
+#[derive(Debug, Clone)]
+pub struct Cell {
+    pub text: String,
+    pub colour: Rgb8,
+    pub face: Face,
+}
+
+impl From<String> for Cell {
+    fn from(text: String) -> Self {
+        Cell {
+            text,
+            colour: BLACK,
+            face: Face::Regular,
+        }
+    }
+}
+
+impl From<&str> for Cell {
+    fn from(text: &str) -> Self {
+        Cell::from(text.to_string())
+    }
+}
+
+pub fn coloured(text: &str, colour: Rgb8) -> Cell {
+    Cell {
+        text: text.to_string(),
+        colour,
+        face: Face::Bold,
+    }
+}
+
+/// The document being laid out.
+pub struct Writer {
+    faces: [ttf_parser::Face<'static>; 3],
+    pages: Vec<Vec<Op>>,
+    /// Baseline position of the next line, pt from the page top.
+    pub y: f32,
+    xobjects: Vec<(XObjectId, ExternalXObject)>,
+    svg_fonts: BTreeMap<String, Vec<u8>>,
+    warnings: Vec<String>,
+    bookmarks: Vec<(String, usize)>,
+}
+
+fn font_id(face: Face) -> FontId {
+    FontId(
+        match face {
+            Face::Regular => "F1",
+            Face::Bold => "F2",
+            Face::Mono => "F3",
+        }
+        .into(),
+    )
+}
+
+impl Writer {
+    pub fn new() -> Result<Self, PdfError> {
+        let parse = |f| ttf_parser::Face::parse(font_bytes(f), 0).map_err(|_| PdfError::Font);
+        let faces = [
+            parse(Face::Regular)?,
+            parse(Face::Bold)?,
+            parse(Face::Mono)?,
+        ];
+        let mut svg_fonts = BTreeMap::new();
+        svg_fonts.insert("DejaVuSans".into(), dejavu::sans::regular().to_vec());
+        Ok(Self {
+            faces,
+            pages: Vec::new(),
+            y: TOP,
+            xobjects: Vec::new(),
+            svg_fonts,
+            warnings: Vec::new(),
+            bookmarks: Vec::new(),
+        })
+    }
+
+    fn face(&self, f: Face) -> &ttf_parser::Face<'static> {
+        &self.faces[f as usize]
+    }
+
+    /// Width of `text` in `face` at `size`, pt.
+    pub fn width(&self, face: Face, size: f32, text: &str) -> f32 {
+        let font = self.face(face);
+        let units = f32::from(font.units_per_em());
+        text.chars()
+            .map(|c| {
+                font.glyph_index(c)
+                    .and_then(|g| font.glyph_hor_advance(g))
+                    .map_or(0.6 * units, f32::from)
+            })
+            .sum::<f32>()
+            * size
+            / units
+    }
+
+    fn ops(&mut self) -> &mut Vec<Op> {
+        if self.pages.is_empty() {
+            self.pages.push(Vec::new());
+        }
+        let last = self.pages.len() - 1;
+        &mut self.pages[last]
+    }
+
+    pub fn page_count(&self) -> usize {
+        self.pages.len()
+    }
+
+    /// Starts a new page.
+    pub fn new_page(&mut self) {
+        self.pages.push(Vec::new());
+        self.y = TOP;
+    }
+
+    /// Makes room for `height` pt below the current line, starting a new
+    /// page when it does not fit.
+    pub fn room(&mut self, height: f32) {
+        if self.pages.is_empty() || self.y + height > BOTTOM {
+            self.new_page();
+        }
+    }
+
+    /// Text with its baseline at `y` pt from the page top.
+    pub fn text_at(&mut self, x: f32, y: f32, face: Face, size: f32, c: Rgb8, text: &str) {
+        let ops = self.ops();
+        ops.push(Op::SetFillColor { col: colour(c) });
+        ops.push(Op::StartTextSection);
+        ops.push(Op::SetFont {
+            font: PdfFontHandle::External(font_id(face)),
+            size: Pt(size),
+        });
+        ops.push(Op::SetTextCursor {
+            pos: Point {
+                x: Pt(x),
+                y: Pt(PAGE_H - y),
+            },
+        });
+        ops.push(Op::ShowText {
+            items: vec![TextItem::Text(text.to_string())],
+        });
+        ops.push(Op::EndTextSection);
+    }
+
+    /// Splits `text` into lines no wider than `width` pt (breaking at
+    /// spaces, or anywhere inside a word longer than a line).
+    pub fn wrap(&self, face: Face, size: f32, width: f32, text: &str) -> Vec<String> {
+        let mut lines = Vec::new();
+        for paragraph in text.split('\n') {
+            let mut line = String::new();
+            for word in paragraph.split(' ') {
+                let candidate = if line.is_empty() {
+                    word.to_string()
+                } else {
+                    format!("{line} {word}")
+                };
+                if self.width(face, size, &candidate) <= width {
+                    line = candidate;
+                    continue;
+                }
+                if !line.is_empty() {
+                    lines.push(std::mem::take(&mut line));
+                }
+                let mut rest = word.to_string();
+                while self.width(face, size, &rest) > width {
+                    let mut cut = rest.len();
+                    while cut > 1 && self.width(face, size, &rest[..cut]) > width {
+                        cut = rest[..cut - 1]
+                            .char_indices()
+                            .last()
+                            .map_or(1, |(i, _)| i.max(1));
+                    }
+                    lines.push(rest[..cut].to_string());
+                    rest = rest[cut..].to_string();
+                }
+                line = rest;
+            }
+            lines.push(line);
+        }
+        lines
+    }
+
+    /// A section title (bookmarked), starting a new page when asked.
+    pub fn heading(&mut self, text: &str, new_page: bool) {
+        if new_page {
+            self.new_page();
+        } else {
+            self.room(60.0);
+        }
+        self.y += if self.y <= TOP { 8.0 } else { 18.0 };
+        let y = self.y;
+        self.text_at(LEFT, y, Face::Bold, 15.0, BLACK, text);
+        self.bookmarks.push((text.to_string(), self.pages.len()));
+        self.y += 20.0;
+    }
+
+    pub fn subheading(&mut self, text: &str) {
+        // Never the last line of a page: room for what follows too.
+        self.room(70.0);
+        self.y += 8.0;
+        let y = self.y;
+        self.text_at(LEFT, y, Face::Bold, 11.0, BLACK, text);
+        self.y += 15.0;
+    }
+
+    /// A wrapped paragraph.
+    pub fn paragraph(&mut self, face: Face, size: f32, c: Rgb8, text: &str) {
+        for line in self.wrap(face, size, WIDTH, text) {
+            self.room(size * 1.4);
+            let y = self.y;
+            self.text_at(LEFT, y, face, size, c, &line);
+            self.y += size * 1.4;
+        }
+    }
+
+    /// Label and value pairs in two columns; values wrap. The value column
+    /// starts at `label_width` or after the widest label.
+    pub fn pairs(&mut self, rows: &[(String, String)], label_width: f32) {
+        let size = 9.5;
+        let label_width = rows
+            .iter()
+            .map(|(l, _)| self.width(Face::Bold, size, l) + 10.0)
+            .fold(label_width, f32::max);
+        for (label, value) in rows {
+            let lines = self.wrap(Face::Regular, size, WIDTH - label_width, value);
+            self.room(size * 1.45 * lines.len() as f32);
+            let y = self.y;
+            self.text_at(LEFT, y, Face::Bold, size, BLACK, label);
+            for line in lines {
+                let y = self.y;
+                self.text_at(LEFT + label_width, y, Face::Regular, size, BLACK, &line);
+                self.y += size * 1.45;
+            }
+        }
+        self.y += 4.0;
+    }
+
+    fn rect(&mut self, x: f32, y_top: f32, w: f32, h: f32, c: Rgb8) {
+        let p = |x: f32, y: f32| LinePoint {
+            p: Point {
+                x: Pt(x),
+                y: Pt(PAGE_H - y),
+            },
+            bezier: false,
+        };
+        let ops = self.ops();
+        ops.push(Op::SetFillColor { col: colour(c) });
+        ops.push(Op::DrawPolygon {
+            polygon: Polygon {
+                rings: vec![PolygonRing {
+                    points: vec![
+                        p(x, y_top),
+                        p(x + w, y_top),
+                        p(x + w, y_top + h),
+                        p(x, y_top + h),
+                    ],
+                }],
+                mode: PaintMode::Fill,
+                winding_order: WindingOrder::NonZero,
+            },
+        });
+    }
+
+    /// A horizontal rule at `y` pt from the page top.
+    pub fn rule(&mut self, y: f32, c: Rgb8) {
+        let p = |x: f32| LinePoint {
+            p: Point {
+                x: Pt(x),
+                y: Pt(PAGE_H - y),
+            },
+            bezier: false,
+        };
+        let ops = self.ops();
+        ops.push(Op::SetOutlineColor { col: colour(c) });
+        ops.push(Op::SetOutlineThickness { pt: Pt(0.5) });
+        ops.push(Op::DrawLine {
+            line: Line {
+                points: vec![p(LEFT), p(RIGHT)],
+                is_closed: false,
+            },
+        });
+    }
+
+    /// A coloured square and a label, for figure legends; returns the x
+    /// after it.
+    pub fn swatch(&mut self, x: f32, c: Rgb8, label: &str) -> f32 {
+        let y = self.y;
+        self.rect(x, y - 7.0, 9.0, 9.0, c);
+        self.text_at(x + 12.0, y, Face::Regular, 9.0, BLACK, label);
+        x + 12.0 + self.width(Face::Regular, 9.0, label) + 12.0
+    }
+
+    /// A table; cells wrap inside their column, rows that do not fit go to
+    /// the next page under a repeated header.
+    pub fn table(&mut self, columns: &[Column], rows: &[Vec<Cell>], size: f32) {
+        let pad = 3.0;
+        let line_h = size * 1.3;
+        let header = |w: &mut Writer| {
+            let lines: Vec<Vec<String>> = columns
+                .iter()
+                .map(|c| w.wrap(Face::Bold, size, c.width - 2.0 * pad, &c.title))
+                .collect();
+            let n = lines.iter().map(Vec::len).max().unwrap_or(1) as f32;
+            let h = n * line_h + 2.0 * pad;
+            w.room(h + line_h + 2.0 * pad);
+            let top = w.y - size;
+            w.rect(
+                LEFT,
+                top,
+                columns.iter().map(|c| c.width).sum(),
+                h,
+                (225, 230, 236),
+            );
+            let mut x = LEFT;
+            for (c, ls) in columns.iter().zip(&lines) {
+                for (k, l) in ls.iter().enumerate() {
+                    let tx = match c.align {
+                        Align::Left => x + pad,
+                        Align::Right => x + c.width - pad - w.width(Face::Bold, size, l),
+                    };
+                    let ty = top + pad + size + k as f32 * line_h;
+                    w.text_at(tx, ty, Face::Bold, size, BLACK, l);
+                }
+                x += c.width;
+            }
+            w.y += h;
+        };
+        header(self);
+        for (r, row) in rows.iter().enumerate() {
+            let lines: Vec<Vec<String>> = columns
+                .iter()
+                .zip(row)
+                .map(|(c, cell)| self.wrap(cell.face, size, c.width - 2.0 * pad, &cell.text))
+                .collect();
+            let n = lines.iter().map(Vec::len).max().unwrap_or(1) as f32;
+            let h = n * line_h + 2.0 * pad - (line_h - size);
+            if self.y + h > BOTTOM + size {
+                self.new_page();
+                header(self);
+            }
+            let top = self.y - size;
+            if r % 2 == 1 {
+                self.rect(
+                    LEFT,
+                    top,
+                    columns.iter().map(|c| c.width).sum(),
+                    h,
+                    (245, 247, 250),
+                );
+            }
+            let mut x = LEFT;
+            for ((c, cell), ls) in columns.iter().zip(row).zip(&lines) {
+                for (k, l) in ls.iter().enumerate() {
+                    let tx = match c.align {
+                        Align::Left => x + pad,
+                        Align::Right => x + c.width - pad - self.width(cell.face, size, l),
+                    };
+                    let ty = top + pad + size + k as f32 * line_h - 1.0;
+                    self.text_at(tx, ty, cell.face, size, cell.colour, l);
+                }
+                x += c.width;
+            }
+            self.y += h;
+        }
+        self.y += 8.0;
+    }
+
+    /// Places an SVG figure of `svg_w` x `svg_h` px with its top-left corner
+    /// at (`x`, current line), scaled to `width` pt. Does not move the line.
+    pub fn figure(&mut self, svg: &str, x: f32, svg_w: f32, width: f32) -> Result<(), PdfError> {
+        let mut warnings: Vec<PdfWarnMsg> = Vec::new();
+        let parsed = Svg::parse_with_fonts(svg, &self.svg_fonts, &mut warnings)
+            .map_err(PdfError::Printpdf)?;
+        self.warnings
+            .extend(warnings.into_iter().map(|w| format!("svg: {}", w.msg)));
+        let svg_h = parsed.height.map_or(svg_w, |h| h.0 as f32);
+        let scale = width / svg_w;
+        let id = XObjectId(format!("X{}", self.xobjects.len() + 1));
+        self.xobjects.push((id.clone(), parsed));
+        let y = self.y;
+        self.ops().push(Op::UseXobject {
+            id,
+            transform: XObjectTransform {
+                translate_x: Some(Pt(x)),
+                translate_y: Some(Pt(PAGE_H - y - svg_h * scale)),
+                scale_x: Some(scale),
+                scale_y: Some(scale),
+                dpi: Some(72.0),
+                ..XObjectTransform::default()
+            },
+        });
+        Ok(())
+    }
+
+    /// Footers on every page, then the PDF bytes. `id_seed` (e.g. a hash of
+    /// the report's numbers) becomes the trailer /ID.
+    pub fn finish(
+        mut self,
+        footer: &str,
+        info: DocumentInfo,
+        id_seed: &str,
+    ) -> Result<Vec<u8>, PdfError> {
+        let total = self.pages.len();
+        for i in 0..total {
+            // Drawn on a scratch page, then moved to page i.
+            self.pages.push(Vec::new());
+            let y = PAGE_H - 30.0;
+            self.rule(y - 11.0, (180, 180, 180));
+            self.text_at(LEFT, y, Face::Regular, 8.0, GREY, footer);
+            let label = format!("page {} of {total}", i + 1);
+            let w = self.width(Face::Regular, 8.0, &label);
+            self.text_at(RIGHT - w, y, Face::Regular, 8.0, GREY, &label);
+            let footer_ops = self.pages.pop().unwrap_or_default();
+            self.pages[i].extend(footer_ops);
+        }
+        let mut doc = PdfDocument::new(&info.title);
+        doc.metadata.info.author = info.author;
+        doc.metadata.info.creator = info.creator.clone();
+        doc.metadata.info.producer = info.creator;
+        doc.metadata.info.subject = info.subject;
+        if let Some(t) = info.date_epoch_s {
+            let date = printpdf::OffsetDateTime::from_unix_timestamp(t)
+                .map_err(|e| PdfError::Printpdf(format!("SOURCE_DATE_EPOCH: {e:?}")))?;
+            doc.metadata.info.creation_date = date;
+            doc.metadata.info.modification_date = date;
+            doc.metadata.info.metadata_date = date;
+        }
+        let mut parse_warnings = Vec::new();
+        for face in [Face::Regular, Face::Bold, Face::Mono] {
+            let font = ParsedFont::from_bytes(font_bytes(face), 0, &mut parse_warnings)
+                .ok_or(PdfError::Font)?;
+            doc.resources
+                .fonts
+                .map
+                .insert(font_id(face), printpdf::PdfFont::new(font));
+        }
+        for (id, x) in std::mem::take(&mut self.xobjects) {
+            doc.resources
+                .xobjects
+                .map
+                .insert(id, printpdf::XObject::External(x));
+        }
+        for (k, (name, page)) in self.bookmarks.iter().enumerate() {
+            doc.bookmarks.map.insert(
+                printpdf::PageAnnotId(format!("B{:03}", k + 1)),
+                printpdf::PageAnnotation {
+                    name: name.clone(),
+                    page: *page,
+                },
+            );
+        }
+        doc.pages = self
+            .pages
+            .into_iter()
+            .map(|ops| PdfPage::new(Mm(210.0), Mm(297.0), ops))
+            .collect();
+        let mut warnings: Vec<PdfWarnMsg> = Vec::new();
+        let mut lo = doc.to_lopdf_document(&PdfSaveOptions::default(), &mut warnings);
+        self.warnings.extend(warnings.into_iter().map(|w| w.msg));
+        if !self.warnings.is_empty() {
+            return Err(PdfError::Printpdf(self.warnings.join("; ")));
+        }
+        let id = crate::workspace::summary::sha256_hex(id_seed.as_bytes());
+        let id = lopdf::Object::String(id.as_bytes()[..32].to_vec(), lopdf::StringFormat::Literal);
+        lo.trailer
+            .set("ID", lopdf::Object::Array(vec![id.clone(), id]));
+        lo.compress();
+        let mut bytes = Vec::new();
+        lo.save_to(&mut bytes)
+            .map_err(|e| PdfError::Printpdf(format!("writing the PDF: {e}")))?;
+        Ok(bytes)
+    }
+}
+
+/// The document information dictionary.
+#[derive(Debug, Clone)]
+pub struct DocumentInfo {
+    pub title: String,
+    pub author: String,
+    pub subject: String,
+    pub creator: String,
+    /// SOURCE_DATE_EPOCH, s; None: the PDF dates stay at the Unix epoch.
+    pub date_epoch_s: Option<i64>,
+}
