@@ -297,6 +297,24 @@ fn two_runs_give_identical_bytes() {
 }
 
 #[test]
+fn waypoints_are_planned_in_process() {
+    let dir = tempfile::tempdir().unwrap();
+    let waypoints = common::fixture("plan/arm_6r_ptp.json");
+    let run = report(dir.path(), &["--waypoints", waypoints.to_str().unwrap()]);
+    let t = &run.json["trajectory"];
+    assert!(t["trajectory_samples"].as_u64().unwrap() > 10, "{t}");
+    assert!(t["duration_s"].as_f64().unwrap() > 0.0);
+    assert_eq!(run.json["summary"][4]["name"], "Velocity margin");
+    assert!(run.json["summary"][4]["value"].as_f64().is_some());
+    let pages = page_texts(&run.pdf);
+    assert!(
+        pages
+            .iter()
+            .any(|p| p.contains("joint margins") || p.contains("Joint margins"))
+    );
+}
+
+#[test]
 fn ap_and_rp_match_a_hand_computed_example() {
     // Commanded P1 at (0.5, 0, 0.3) m; three measurements offset by
     // (0, 0, 0), (0, 0, 3) and (0, 4, 0) mm.
@@ -356,8 +374,8 @@ fn bad_measurements_and_plan_files_are_located_and_exit_2() {
             "lattice_cells must be between 2 and 64",
         ),
         (
-            vec!["--waypoints", "w.yaml"],
-            "--plan-json FILE and --trajectory FILE",
+            vec!["--waypoints", "no_such_waypoints.json"],
+            "cannot read no_such_waypoints.json",
         ),
     ] {
         let o = tool()

@@ -8,6 +8,8 @@ mod fix;
 mod kinematics_oracle;
 mod kinematics_synthetic;
 mod lint;
+mod plan;
 mod report;
 mod robustness;
+mod typed;
 mod workspace;

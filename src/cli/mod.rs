@@ -11,6 +11,7 @@ mod fk;
 mod ik;
 mod info;
 mod input;
+mod plan;
 mod report;
 mod rules;
 mod validate;
@@ -54,6 +55,9 @@ pub enum Command {
     /// Monte Carlo workspace of the chain: convex hull (STL), voxels, reach,
     /// dexterity, convergence.
     Workspace(workspace::WorkspaceArgs),
+    /// Time-optimal trajectory through waypoints under velocity, acceleration
+    /// and torque limits, checked for clearance (exit 1 on a violation).
+    Plan(plan::PlanArgs),
     /// The ISO 9283 style acceptance PDF: audit, workspace, test cube,
     /// trajectory, measured accuracy (exit 1 when a criterion fails).
     Report(report::ReportArgs),
@@ -71,6 +75,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Rules(args) => rules::run(args),
         Command::Fix(args) => fix::run(args),
         Command::Workspace(args) => workspace::run(args),
+        Command::Plan(args) => plan::run(args),
         Command::Report(args) => report::run(args),
     };
     match result {
@@ -84,6 +89,10 @@ pub fn run(cli: Cli) -> ExitCode {
                 || failure
                     .downcast_ref::<crate::collision::acm::AcmError>()
                     .is_some()
+                || matches!(
+                    failure.downcast_ref::<crate::plan::PlanError>(),
+                    Some(crate::plan::PlanError::Input(_))
+                )
             {
                 eprintln!("{failure}");
             } else {

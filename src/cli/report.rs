@@ -48,10 +48,24 @@ pub struct ReportArgs {
     /// A plan's trajectory as JSON (joints, dt_s, samples), for the figures.
     #[arg(long, value_name = "FILE")]
     trajectory: Option<PathBuf>,
-    /// Plan through these waypoints in-process. Not available yet: plan
-    /// with `urdf-tool plan` and pass --plan-json and --trajectory.
-    #[arg(long, value_name = "FILE")]
+    /// Plan through these waypoints in-process (as `urdf-tool plan` does,
+    /// with the same seed), instead of --plan-json and --trajectory.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["plan_json", "trajectory"])]
     waypoints: Option<PathBuf>,
+    /// Obstacles for the plan's clearance check (JSON or YAML scene).
+    #[arg(long, value_name = "FILE", requires = "waypoints")]
+    scene: Option<PathBuf>,
+    /// MoveIt joint_limits.yaml for the plan (velocity, acceleration).
+    #[arg(long, value_name = "FILE", requires = "waypoints")]
+    limits: Option<PathBuf>,
+    /// The plan's resampling time step, s.
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 0.004,
+        requires = "waypoints"
+    )]
+    dt: f64,
     /// No chain description on stderr.
     #[arg(long, short)]
     quiet: bool,
@@ -99,14 +113,87 @@ fn source_date_epoch() -> Result<Option<i64>, Failure> {
     }
 }
 
-pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
-    if let Some(w) = &args.waypoints {
-        bail!(
-            "--waypoints {}: report cannot plan in-process yet; run `urdf-tool plan` and pass its \
-             outputs with --plan-json FILE and --trajectory FILE",
-            w.display()
-        );
+/// Plans `--waypoints` in-process; None when the plan is infeasible (said
+/// on stderr).
+fn plan_in_process(
+    args: &ReportArgs,
+    waypoints_path: &Path,
+    model: &crate::model::Model,
+    chain: &crate::kinematics::Chain,
+    urdf_text: &str,
+    files: &mut Vec<HashedFile>,
+) -> Result<Option<PlanInput>, Failure> {
+    use crate::plan::check::Provenance;
+    use crate::plan::{self, Checks, MoveitLimits, PairSpec, PlanError, RegionSpec, Waypoints};
+    files.push(hashed("waypoints", waypoints_path, &read(waypoints_path)?));
+    let waypoints = Waypoints::load(waypoints_path)?;
+    let moveit = args.limits.as_deref().map(MoveitLimits::load).transpose()?;
+    let scene_text = match &args.scene {
+        Some(p) => {
+            let text = read(p)?;
+            files.push(hashed("scene", p, &text));
+            Some(text)
+        }
+        None => None,
+    };
+    if let Some(p) = &args.limits {
+        files.push(hashed("limits", p, &read(p)?));
     }
+    let scene = args
+        .scene
+        .as_deref()
+        .map(crate::collision::scene::Scene::load)
+        .transpose()?;
+    let payload = args
+        .payload
+        .as_deref()
+        .map(|p| super::dynamics::parse_payload(p, None, chain.tip_link))
+        .transpose()?;
+    let checks = Checks {
+        scene: scene.as_ref(),
+        pairs: PairSpec::Sampled {
+            samples: 2_000,
+            seed: args.seed,
+        },
+        region: RegionSpec::Sampled {
+            samples: args.samples,
+            seed: args.seed,
+        },
+        cri_distance_m: 0.05,
+        provenance: Provenance {
+            robot: model.name.clone(),
+            urdf_sha256: sha256_hex(urdf_text.as_bytes()),
+            scene_sha256: scene_text.as_deref().map(|t| sha256_hex(t.as_bytes())),
+            limits_sha256: moveit
+                .as_ref()
+                .and_then(|m| m.source.as_ref())
+                .map(|s| sha256_hex(s.text().as_bytes())),
+            ..Provenance::default()
+        },
+    };
+    let options = plan::Options {
+        dt: args.dt,
+        payload,
+        seed: args.seed,
+        ..plan::Options::default()
+    };
+    match plan::run(model, chain, &waypoints, moveit.as_ref(), &options, &checks) {
+        Ok(outcome) => {
+            let name = waypoints_path.display().to_string();
+            Ok(Some(PlanInput {
+                summary: Some((name.clone(), outcome.summary)),
+                trajectory: Some((name, outcome.plan.trajectory)),
+            }))
+        }
+        Err(PlanError::Infeasible(why)) => {
+            eprintln!("error: {why}");
+            Ok(None)
+        }
+        Err(e) => Err(e.into()),
+    }
+}
+
+pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
     let (doc, model) = args.robot.load(args.quiet)?;
     let chain = args.chain.select(&model, args.quiet)?;
     let mut files = Vec::new();
@@ -133,6 +220,12 @@ pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
         None => None,
     };
     let mut plan = PlanInput::default();
+    if let Some(path) = &args.waypoints {
+        match plan_in_process(&args, path, &model, &chain, doc.source.text(), &mut files)? {
+            Some(p) => plan = p,
+            None => return Ok(Exit::Findings),
+        }
+    }
     if let Some(path) = &args.plan_json {
         let s: crate::plan::Summary = json_file(path, "plan summary", &mut files)?;
         plan.summary = Some((path.display().to_string(), s));
