@@ -133,7 +133,7 @@ fn title_and_summary(w: &mut Writer, r: &Report) {
                 let s = if c.unit == "count" {
                     format!("{v:.0}")
                 } else {
-                    num(v, 2)
+                    num(v, 3)
                 };
                 match c.direction {
                     super::Direction::LowerIsBetter => format!("≤ {s}"),
