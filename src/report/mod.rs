@@ -334,8 +334,13 @@ fn summary(
             t.torque_ratio,
             if v.is_some() {
                 format!(
-                    "gravity at P1..P5 with the rated payload ({} kg); no plan",
-                    cube.map_or(0.0, |c| c.payload_kg)
+                    "gravity at P1..P5 with the rated payload ({} kg); {}",
+                    cube.map_or(0.0, |c| c.payload_kg),
+                    if traj.is_some() {
+                        "the plan had no torque limits"
+                    } else {
+                        "no plan"
+                    }
                 )
             } else {
                 "not run: no plan and no effort limits at the ISO poses".into()
