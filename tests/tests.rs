@@ -9,6 +9,7 @@ mod kinematics_oracle;
 mod kinematics_synthetic;
 mod lint;
 mod plan;
+mod report;
 mod robustness;
 mod typed;
 mod workspace;

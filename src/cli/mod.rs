@@ -12,6 +12,7 @@ mod ik;
 mod info;
 mod input;
 mod plan;
+mod report;
 mod rules;
 mod validate;
 mod workspace;
@@ -57,6 +58,9 @@ pub enum Command {
     /// Time-optimal trajectory through waypoints under velocity, acceleration
     /// and torque limits, checked for clearance (exit 1 on a violation).
     Plan(plan::PlanArgs),
+    /// The ISO 9283 style acceptance PDF: audit, workspace, test cube,
+    /// trajectory, measured accuracy (exit 1 when a criterion fails).
+    Report(report::ReportArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -72,6 +76,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Fix(args) => fix::run(args),
         Command::Workspace(args) => workspace::run(args),
         Command::Plan(args) => plan::run(args),
+        Command::Report(args) => report::run(args),
     };
     match result {
         Ok(exit) => exit.into(),
