@@ -32,9 +32,14 @@ pub use output::{
 use path::{Path, PathPoint, Spline};
 use topp::{Limits, Profile, Station, Torques};
 
-/// A sample may exceed its limit by this fraction at most (rounding); the
-/// feasibility loop aims at 1e-9.
-pub const FEASIBILITY_TOLERANCE: f64 = 1e-4;
+/// A sample may exceed its limit by this fraction at most (rounding).
+pub const FEASIBILITY_TOLERANCE: f64 = 1e-9;
+
+/// The LPs use the limits times (1 - this), so that what the trajectory
+/// does between grid points (a relative overshoot of order Δ², below 1e-4
+/// on the grids chosen here) stays within the limits themselves without
+/// refining the grid.
+pub const LP_MARGIN: f64 = 1e-4;
 
 /// Why a plan could not be made (exit 2), or could not be made feasible
 /// (exit 1, [`PlanError::Infeasible`]).
@@ -519,7 +524,7 @@ pub fn time_parameterise(
     for piece in &path.pieces {
         let grid = topp::initial_grid(piece, options.max_step, options.chord_error);
         let stations = topp::stations(piece, &grid, effort.then_some(torques));
-        let scale = vec![1.0; stations.len()];
+        let scale = vec![1.0 - LP_MARGIN; stations.len()];
         let mids = topp::midpoints(piece, &stations);
         let profile =
             topp::solve(&stations, &mids, limits, &scale).map_err(|e| infeasible(e, offset_s))?;
