@@ -140,6 +140,14 @@ fn intervals(trajectory: &Trajectory) -> Vec<f64> {
         .collect()
 }
 
+/// The sample of `a..=b` with the smallest distance.
+fn closest_in(proximity: &[Option<Proximity>], a: usize, b: usize) -> usize {
+    let d = |i: usize| proximity[i].map_or(f64::INFINITY, |p| p.distance);
+    (a..=b)
+        .min_by(|&x, &y| d(x).total_cmp(&d(y)))
+        .expect("a span has samples")
+}
+
 /// Builds the summary and its list of violations.
 #[allow(clippy::too_many_arguments)]
 pub fn summarize(
@@ -296,12 +304,7 @@ pub fn summarize(
     let close_span = |span: (usize, usize), spans: &mut Vec<RiskSpan>| {
         let (a, b) = span;
         if samples[b].t_s - samples[a].t_s > HIGH_RISK_DURATION_S {
-            let k = (a..=b)
-                .min_by(|&x, &y| {
-                    let d = |i: usize| proximity[i].map_or(f64::INFINITY, |p| p.distance);
-                    d(x).total_cmp(&d(y))
-                })
-                .expect("a span has samples");
+            let k = closest_in(proximity, a, b);
             let p = proximity[k].expect("span samples have a distance");
             let (na, nb) = name(&p);
             spans.push(RiskSpan {
@@ -348,12 +351,7 @@ pub fn summarize(
         clearance_spans.push(b);
     }
     for (a, b) in clearance_spans {
-        let k = (a..=b)
-            .min_by(|&x, &y| {
-                let d = |i: usize| proximity[i].map_or(f64::INFINITY, |p| p.distance);
-                d(x).total_cmp(&d(y))
-            })
-            .expect("a span has samples");
+        let k = closest_in(proximity, a, b);
         let p = proximity[k].expect("span samples have a distance");
         let (na, nb) = name(&p);
         violations.push(Violation {
