@@ -7,7 +7,8 @@
 //! shell would give it), a replaced file keeps its mode, a symbolic link is
 //! written through to the file it points at (the layout of a ROS
 //! `--symlink-install` tree) and stays a link, and an interrupted run
-//! (SIGINT, SIGTERM) leaves no temporary file behind.
+//! (SIGINT, SIGTERM) leaves no temporary file behind. The path `-` is
+//! standard output.
 
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -64,16 +65,33 @@ pub fn write_target(path: &Path) -> io::Result<PathBuf> {
 
 /// A file being written that replaces its target only on
 /// [`AtomicFile::commit`]; dropped without a commit, it leaves the target
-/// as it was and removes its temporary file.
+/// as it was and removes its temporary file. The path `-` is standard
+/// output (written as it comes, as every Unix tool does).
 pub struct AtomicFile {
     target: PathBuf,
     temporary: PathBuf,
-    writer: Option<BufWriter<tempfile::NamedTempFile>>,
+    writer: Option<Sink>,
+}
+
+enum Sink {
+    Temporary(BufWriter<tempfile::NamedTempFile>),
+    Stdout(BufWriter<io::Stdout>),
 }
 
 impl AtomicFile {
-    /// Starts writing `path` (through symbolic links).
+    /// Starts writing `path` (through symbolic links); `-` writes standard
+    /// output.
     pub fn create(path: &Path) -> io::Result<Self> {
+        if path.as_os_str() == "-" {
+            return Ok(Self {
+                target: path.to_path_buf(),
+                temporary: PathBuf::new(),
+                writer: Some(Sink::Stdout(BufWriter::with_capacity(
+                    1 << 16,
+                    io::stdout(),
+                ))),
+            });
+        }
         let target = write_target(path)?;
         let dir = match target.parent() {
             Some(d) if !d.as_os_str().is_empty() => d,
@@ -102,15 +120,17 @@ impl AtomicFile {
         Ok(Self {
             target,
             temporary,
-            writer: Some(BufWriter::with_capacity(1 << 16, file)),
+            writer: Some(Sink::Temporary(BufWriter::with_capacity(1 << 16, file))),
         })
     }
 
     /// Flushes, syncs to disk and renames over the target. On failure the
     /// temporary file is removed and the target left as it was.
     pub fn commit(mut self) -> io::Result<()> {
-        let Some(writer) = self.writer.take() else {
-            return Ok(());
+        let writer = match self.writer.take() {
+            None => return Ok(()),
+            Some(Sink::Stdout(mut out)) => return out.flush(),
+            Some(Sink::Temporary(writer)) => writer,
         };
         let result = (|| {
             let file = writer.into_inner().map_err(|e| e.into_error())?;
@@ -139,14 +159,16 @@ impl AtomicFile {
 impl Write for AtomicFile {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         match &mut self.writer {
-            Some(w) => w.write(buf),
+            Some(Sink::Temporary(w)) => w.write(buf),
+            Some(Sink::Stdout(w)) => w.write(buf),
             None => Err(io::Error::other("file already committed")),
         }
     }
 
     fn flush(&mut self) -> io::Result<()> {
         match &mut self.writer {
-            Some(w) => w.flush(),
+            Some(Sink::Temporary(w)) => w.flush(),
+            Some(Sink::Stdout(w)) => w.flush(),
             None => Ok(()),
         }
     }
@@ -154,7 +176,7 @@ impl Write for AtomicFile {
 
 impl Drop for AtomicFile {
     fn drop(&mut self) {
-        if self.writer.take().is_some() {
+        if let Some(Sink::Temporary(_)) = self.writer.take() {
             // The NamedTempFile removes itself; stop tracking it.
             track(&self.temporary, false);
         }

@@ -16,6 +16,7 @@ pub mod lint;
 pub mod located;
 pub mod mesh;
 pub mod model;
+pub mod names;
 pub mod plan;
 pub mod render;
 pub mod report;

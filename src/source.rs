@@ -47,6 +47,9 @@ pub enum SourceError {
     NotUtf8 { path: PathBuf, at: LineColumn },
 }
 
+/// What standard input (the file name `-`) is called in messages.
+pub const STDIN_NAME: &str = "<stdin>";
+
 /// One input file's text, read once.
 #[derive(Debug, Clone)]
 pub struct Source {
@@ -61,12 +64,16 @@ pub struct Source {
 pub const DEFAULT_MAX_FILE_SIZE: u64 = 64 * 1024 * 1024;
 
 impl Source {
-    /// Reads `path`, refusing files above `max_size` bytes.
+    /// Reads `path` (`-`: standard input), refusing files above `max_size`
+    /// bytes.
     pub fn read(path: &Path, max_size: u64) -> Result<Self, SourceError> {
         let io = |error| SourceError::Io {
             path: path.to_path_buf(),
             error,
         };
+        if path.as_os_str() == "-" {
+            return Self::read_stdin(max_size);
+        }
         let size = std::fs::metadata(path).map_err(io)?.len();
         if size > max_size {
             return Err(SourceError::TooLarge {
@@ -76,6 +83,30 @@ impl Source {
             });
         }
         let bytes = std::fs::read(path).map_err(io)?;
+        Self::from_bytes(path, bytes)
+    }
+
+    /// Reads standard input (at most `max_size` bytes), named
+    /// [`STDIN_NAME`] in messages.
+    fn read_stdin(max_size: u64) -> Result<Self, SourceError> {
+        use std::io::Read;
+        let path = Path::new(STDIN_NAME);
+        let mut bytes = Vec::new();
+        std::io::stdin()
+            .lock()
+            .take(max_size.saturating_add(1))
+            .read_to_end(&mut bytes)
+            .map_err(|error| SourceError::Io {
+                path: path.to_path_buf(),
+                error,
+            })?;
+        if bytes.len() as u64 > max_size {
+            return Err(SourceError::TooLarge {
+                path: path.to_path_buf(),
+                size: bytes.len() as u64,
+                limit: max_size,
+            });
+        }
         Self::from_bytes(path, bytes)
     }
 

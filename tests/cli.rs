@@ -127,6 +127,8 @@ fn fk_csv_input_checks_names_and_mimic_consistency() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("mimic joint 'j6'"));
+    // Joints without a column are held at their neutral value, and stderr
+    // names them; a `q:` column naming no joint is a located error.
     let missing = dir.path().join("missing.csv");
     std::fs::write(&missing, "j1,j2\n0,0\n").unwrap();
     let out = tool()
@@ -136,10 +138,25 @@ fn fk_csv_input_checks_names_and_mimic_consistency() {
         .arg(&missing)
         .output()
         .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("held at the neutral value") && stderr.contains("j3 = 0"),
+        "{stderr}"
+    );
+    let typo = dir.path().join("typo.csv");
+    std::fs::write(&typo, "j1,q:j33\n0,0\n").unwrap();
+    let out = tool()
+        .arg("fk")
+        .arg(&urdf)
+        .arg("--input")
+        .arg(&typo)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
-        stderr.contains("missing.csv:2") && stderr.contains("j3"),
+        stderr.contains("typo.csv:2:3") && stderr.contains("did you mean 'j3'?"),
         "{stderr}"
     );
 }

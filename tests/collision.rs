@@ -493,7 +493,7 @@ fn collide_scene_errors_exit_2_with_a_location() {
         let out = tool()
             .arg("collide")
             .arg(common::fixture("arm_6r.urdf"))
-            .args(["--q", "0,0,0,0,0,0", "--scene"])
+            .args(["--q-all", "0,0,0,0,0,0", "--scene"])
             .arg(&path)
             .output()
             .unwrap();
@@ -528,7 +528,7 @@ fn collide_reports_distances_and_exits_1_on_contact() {
             .arg("--scene")
             .arg(&scene)
             .args([
-                "--q",
+                "--q-all",
                 q,
                 "--margin",
                 "0.5",

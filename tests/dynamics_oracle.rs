@@ -299,7 +299,7 @@ fn dynamics_cli_json_and_exit_codes() {
         .arg("dynamics")
         .arg(&urdf)
         .args([
-            "--q",
+            "--q-all",
             "0,1.2,0,0,0,0",
             "--payload",
             "500@0,0,0.1",

@@ -10,6 +10,7 @@ mod fix;
 mod kinematics_oracle;
 mod kinematics_synthetic;
 mod lint;
+mod pipelines;
 mod plan;
 mod report;
 mod robustness;

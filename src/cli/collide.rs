@@ -8,7 +8,9 @@ use clap::Args;
 use serde::Serialize;
 
 use super::common::{Exit, Failure, Format, RobotArgs, print};
-use super::input::{flatten_state, model_list, model_state, read_records};
+use super::input::{
+    Named, Notes, model_list, model_named, model_state, parse_joint_value, read_records,
+};
 use urdf_tool::collision::acm::{self, Acm, Reason};
 use urdf_tool::collision::scene::Scene;
 use urdf_tool::collision::{
@@ -23,17 +25,37 @@ pub struct CollideArgs {
     /// Obstacles (JSON or YAML, poses in the root link frame); see docs/scene.md.
     #[arg(long, value_name = "SCENE")]
     scene: Option<PathBuf>,
-    /// Positions of all independent joints in model order (rad or m).
+    /// Positions of every independent joint of the robot, in model order
+    /// (rad or m; `info` lists them). fk and ik's --q is the chain's.
     #[arg(
-        long,
+        long = "q-all",
         value_name = "V1,V2,..",
         allow_hyphen_values = true,
-        conflicts_with = "input",
-        required_unless_present = "input"
+        conflicts_with = "input"
     )]
-    q: Option<String>,
-    /// CSV whose header names the joints (or `q:<joint>`), or JSON lines
-    /// {"q": {"joint": value}}: one configuration per row.
+    q_all: Option<String>,
+    /// The spelling before --q-all (hidden; it warns).
+    #[arg(
+        long = "q",
+        hide = true,
+        allow_hyphen_values = true,
+        conflicts_with_all = ["input", "q_all"]
+    )]
+    q_old: Option<String>,
+    /// One joint's position, rad or m, as NAME=VALUE (repeatable): on top
+    /// of --q-all or of every --input record.
+    #[arg(
+        long = "joint",
+        value_name = "NAME=VALUE",
+        allow_hyphen_values = true,
+        value_parser = parse_joint_value
+    )]
+    joints: Vec<(String, f64)>,
+    /// Configurations, one per record: a CSV whose header names the joints
+    /// (`NAME` or `q:NAME`; other columns are ignored), JSON lines
+    /// {"q": {"NAME": value}}, or the JSON that ik and plan write. `-` reads
+    /// standard input. A joint given no value is held at 0 brought into its
+    /// range (stderr says which).
     #[arg(long, value_name = "FILE")]
     input: Option<PathBuf>,
     /// Report every pair closer than this, m.
@@ -202,14 +224,35 @@ pub fn run(args: CollideArgs) -> Result<Exit, Failure> {
     }
     let (_, model) = args.robot.load(args.quiet)?;
     let scene = args.scene.as_deref().map(Scene::load).transpose()?;
-    let configurations: Vec<Vec<f64>> = match (&args.q, &args.input) {
-        (Some(q), _) => vec![model_list(&model, q, "--q")?],
-        (None, Some(path)) => read_records(path, &flatten_state)?
+    if args.q_old.is_some() {
+        eprintln!(
+            "warning: --q is now --q-all (every independent joint of the robot; fk and ik's --q is the chain's); the old spelling goes in a later release"
+        );
+    }
+    let named: Vec<Named> = match (args.q_all.as_ref().or(args.q_old.as_ref()), &args.input) {
+        (Some(q), _) => vec![model_named(
+            &model,
+            &model_list(&model, q, "--q-all")?,
+            "--q-all",
+        )],
+        (None, Some(path)) => read_records(path)?
             .iter()
-            .map(|r| model_state(&model, r).map(|s| s.q))
+            .map(|r| Named::from_record(&model, r))
             .collect::<Result<_, _>>()?,
-        (None, None) => bail!("give the configuration with --q or --input"),
+        (None, None) if !args.joints.is_empty() => vec![Named {
+            at: "--joint".into(),
+            ..Named::default()
+        }],
+        (None, None) => bail!("give the configuration with --q-all, --joint or --input"),
     };
+    let mut notes = Notes::default();
+    let configurations: Vec<Vec<f64>> = named
+        .into_iter()
+        .map(|n| {
+            model_state(&model, &n.with_joints(&model, &args.joints)?, &mut notes).map(|s| s.q)
+        })
+        .collect::<Result<_, _>>()?;
+    notes.print(args.quiet);
     let options = CollisionOptions {
         meshes: if args.exact_meshes {
             MeshMode::TriangleMesh

@@ -37,10 +37,15 @@ pub type Failure = anyhow::Error;
 /// What `--timeout-ms` (a hidden, accepted spelling) prints.
 pub const TIMEOUT_IGNORED: &str = "warning: --timeout-ms is ignored: IK stops after --max-restarts restarts, so results do not depend on the machine's speed or load";
 
+/// Whether an output path is `-`, standard output.
+pub fn is_stdout(path: &std::path::Path) -> bool {
+    path.as_os_str() == "-"
+}
+
 /// How a robot file is found and read.
 #[derive(Debug, Clone, Args)]
 pub struct RobotArgs {
-    /// The URDF file.
+    /// The URDF (or xacro) file; `-` reads standard input.
     #[arg(value_name = "ROBOT")]
     pub robot: PathBuf,
     /// A ROS package root, a folder holding packages, or a ROS 2 install

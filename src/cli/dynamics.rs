@@ -10,7 +10,10 @@ use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
 
 use super::common::{Exit, Failure, Format, RobotArgs, joint_units, print};
-use super::input::{State, flatten_state, model_list, model_state, parse_list, read_records};
+use super::input::{
+    Named, Notes, State, model_list, model_named, model_state, parse_joint_value, parse_list,
+    read_records,
+};
 use urdf_tool::dynamics::{Dynamics, DynamicsData, DynamicsOptions, Payload, margins};
 use urdf_tool::kinematics::default_tip;
 
@@ -18,35 +21,37 @@ use urdf_tool::kinematics::default_tip;
 pub struct DynamicsArgs {
     #[command(flatten)]
     robot: RobotArgs,
-    /// CSV whose header names `q:<joint>`, `qd:<joint>`, `qdd:<joint>` (a
-    /// plain `<joint>` is a position) for the independent joints, or JSON
-    /// lines {"q": {..}, "qd": {..}, "qdd": {..}}. Missing rates are zero.
-    #[arg(
-        long,
-        value_name = "FILE",
-        conflicts_with = "q",
-        required_unless_present = "q"
-    )]
+    /// States, one per record: a CSV whose header names `q:NAME`,
+    /// `qd:NAME`, `qdd:NAME` (a plain `NAME` is a position; other columns,
+    /// such as plan's `tau:`, are ignored), JSON lines {"q": {..}, "qd":
+    /// {..}, "qdd": {..}}, or the JSON that ik and plan write. `-` reads
+    /// standard input. Missing rates are zero; a joint given no position is
+    /// held at 0 brought into its range (stderr says which).
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["q_all", "q_old"])]
     input: Option<PathBuf>,
-    /// Positions of all independent joints in model order (rad or m).
-    #[arg(long, value_name = "V1,V2,..", allow_hyphen_values = true)]
-    q: Option<String>,
-    /// Velocities with --q (rad/s or m/s) [default: zero].
+    /// Positions of every independent joint of the robot, in model order
+    /// (rad or m; `info` lists them). fk and ik's --q is the chain's.
+    #[arg(long = "q-all", value_name = "V1,V2,..", allow_hyphen_values = true)]
+    q_all: Option<String>,
+    /// Velocities of every independent joint, with --q-all (rad/s or m/s)
+    /// [default: zero].
+    #[arg(long = "qd-all", value_name = "V1,V2,..", allow_hyphen_values = true)]
+    qd_all: Option<String>,
+    /// Accelerations of every independent joint, with --q-all (rad/s² or
+    /// m/s²) [default: zero].
+    #[arg(long = "qdd-all", value_name = "V1,V2,..", allow_hyphen_values = true)]
+    qdd_all: Option<String>,
+    #[command(flatten)]
+    old: OldLists,
+    /// One joint's position, rad or m, as NAME=VALUE (repeatable): on top
+    /// of --q-all or of every --input record.
     #[arg(
-        long,
-        value_name = "V1,V2,..",
+        long = "joint",
+        value_name = "NAME=VALUE",
         allow_hyphen_values = true,
-        requires = "q"
+        value_parser = parse_joint_value
     )]
-    qd: Option<String>,
-    /// Accelerations with --q (rad/s² or m/s²) [default: zero].
-    #[arg(
-        long,
-        value_name = "V1,V2,..",
-        allow_hyphen_values = true,
-        requires = "q"
-    )]
-    qdd: Option<String>,
+    joints: Vec<(String, f64)>,
     /// A payload on the tip link: mass in kg, optionally its centre of mass
     /// in the tip frame in m, e.g. `2.5@0,0,0.1`.
     #[arg(long, value_name = "MASS[@X,Y,Z]")]
@@ -77,6 +82,58 @@ pub struct DynamicsArgs {
     /// Nothing on stderr but errors.
     #[arg(long, short)]
     quiet: bool,
+}
+
+/// The spellings before --q-all (hidden; they warn): --q meant every
+/// independent joint here but the chain's coordinates in fk and ik.
+#[derive(Debug, Args)]
+pub(super) struct OldLists {
+    #[arg(
+        long = "q",
+        hide = true,
+        allow_hyphen_values = true,
+        conflicts_with = "q_all"
+    )]
+    q_old: Option<String>,
+    #[arg(
+        long = "qd",
+        hide = true,
+        allow_hyphen_values = true,
+        conflicts_with = "qd_all"
+    )]
+    qd_old: Option<String>,
+    #[arg(
+        long = "qdd",
+        hide = true,
+        allow_hyphen_values = true,
+        conflicts_with = "qdd_all"
+    )]
+    qdd_old: Option<String>,
+}
+
+impl OldLists {
+    /// The lists given with the new or the old spelling, warning about the
+    /// old one.
+    pub(super) fn merge(
+        &self,
+        q: &Option<String>,
+        qd: &Option<String>,
+        qdd: &Option<String>,
+    ) -> [Option<String>; 3] {
+        let pick = |new: &Option<String>, old: &Option<String>, flag: &str| {
+            if old.is_some() {
+                eprintln!(
+                    "warning: --{flag} is now --{flag}-all (every independent joint of the robot; fk and ik's --q is the chain's); the old spelling goes in a later release"
+                );
+            }
+            new.clone().or_else(|| old.clone())
+        };
+        [
+            pick(q, &self.q_old, "q"),
+            pick(qd, &self.qd_old, "qd"),
+            pick(qdd, &self.qdd_old, "qdd"),
+        ]
+    }
 }
 
 #[derive(Serialize)]
@@ -242,9 +299,12 @@ pub fn run(args: DynamicsArgs) -> Result<Exit, Failure> {
     let (_, model) = args.robot.load(args.quiet)?;
     let gravity = three(&args.gravity, "--gravity")?;
     let tip = match &args.tip {
-        Some(name) => model
-            .link_index(name)
-            .ok_or_else(|| anyhow!("--tip: no link named '{name}'"))?,
+        Some(name) => model.link_index(name).ok_or_else(|| {
+            anyhow!(
+                "--tip: no link named '{name}'{}",
+                urdf_tool::names::hint(name, "links", model.links.iter().map(|l| l.name.as_str()))
+            )
+        })?,
         None => default_tip(&model, model.root_link),
     };
     let payload = args
@@ -254,24 +314,39 @@ pub fn run(args: DynamicsArgs) -> Result<Exit, Failure> {
         .transpose()?;
     let options = DynamicsOptions { gravity, payload };
     let dynamics = Dynamics::new(&model, &options)?;
-    let states: Vec<State> = match (&args.q, &args.input) {
+    let [q_all, qd_all, qdd_all] = args.old.merge(&args.q_all, &args.qd_all, &args.qdd_all);
+    let named: Vec<Named> = match (&q_all, &args.input) {
         (Some(q), _) => {
-            let rate = |s: &Option<String>, what| {
-                s.as_deref()
-                    .map_or(Ok(vec![0.0; model.nq()]), |s| model_list(&model, s, what))
-            };
-            vec![State {
-                q: model_list(&model, q, "--q")?,
-                qd: rate(&args.qd, "--qd")?,
-                qdd: rate(&args.qdd, "--qdd")?,
-            }]
+            let mut n = model_named(&model, &model_list(&model, q, "--q-all")?, "--q-all");
+            for (list, slot, what) in [
+                (&qd_all, &mut n.qd, "--qd-all"),
+                (&qdd_all, &mut n.qdd, "--qdd-all"),
+            ] {
+                if let Some(l) = list {
+                    *slot = model_named(&model, &model_list(&model, l, what)?, what).q;
+                }
+            }
+            vec![n]
         }
-        (None, Some(path)) => read_records(path, &flatten_state)?
+        (None, Some(path)) => read_records(path)?
             .iter()
-            .map(|r| model_state(&model, r))
+            .map(|r| Named::from_record(&model, r))
             .collect::<Result<_, _>>()?,
-        (None, None) => bail!("give the states with --input or --q"),
+        (None, None) if !args.joints.is_empty() => vec![Named {
+            at: "--joint".into(),
+            ..Named::default()
+        }],
+        (None, None) => bail!("give the states with --input, --q-all or --joint"),
     };
+    if q_all.is_none() && (qd_all.is_some() || qdd_all.is_some()) {
+        bail!("--qd-all and --qdd-all go with --q-all");
+    }
+    let mut notes = Notes::default();
+    let states: Vec<State> = named
+        .into_iter()
+        .map(|n| model_state(&model, &n.with_joints(&model, &args.joints)?, &mut notes))
+        .collect::<Result<_, _>>()?;
+    notes.print(args.quiet);
     let mut data = DynamicsData::new(&dynamics);
     let joints = model.coordinate_names();
     let mut over_limit = false;

@@ -72,6 +72,9 @@ pub struct FixArgs {
     /// Refuse files larger than this many bytes.
     #[arg(long, value_name = "BYTES", default_value_t = DEFAULT_MAX_FILE_SIZE)]
     max_file_size: u64,
+    /// Nothing on stderr but errors (no summary of the fixes).
+    #[arg(long, short)]
+    quiet: bool,
 }
 
 fn rules(list: &[String], flag: &str) -> Result<Vec<Rule>, Failure> {
@@ -181,15 +184,17 @@ pub fn run(args: FixArgs) -> Result<Exit, Failure> {
                         .to_string(),
                 );
             }
-            eprint!(
-                "{}",
-                summary(
-                    &outcome.applied,
-                    &outcome.unfixed,
-                    target.as_ref(),
-                    outcome.changed()
-                )
-            );
+            if !args.quiet {
+                eprint!(
+                    "{}",
+                    summary(
+                        &outcome.applied,
+                        &outcome.unfixed,
+                        target.as_ref(),
+                        outcome.changed()
+                    )
+                );
+            }
         }
     }
     Ok(if target.is_none() && outcome.changed() {
@@ -282,15 +287,17 @@ fn run_xacro(args: &FixArgs, source: &Source, run: &FixRun) -> Result<Exit, Fail
                     print(&diffs);
                 }
             }
-            eprint!(
-                "{}",
-                summary(
-                    &outcome.applied,
-                    &outcome.unfixed,
-                    target.as_ref(),
-                    outcome.changed()
-                )
-            );
+            if !args.quiet {
+                eprint!(
+                    "{}",
+                    summary(
+                        &outcome.applied,
+                        &outcome.unfixed,
+                        target.as_ref(),
+                        outcome.changed()
+                    )
+                );
+            }
         }
     }
     Ok(if target.is_none() && outcome.changed() {

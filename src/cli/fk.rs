@@ -3,16 +3,17 @@
 use std::fmt::Write;
 use std::path::PathBuf;
 
-use clap::Args;
+use clap::{ArgGroup, Args};
 use nalgebra::{Matrix6xX, UnitQuaternion};
 use serde::Serialize;
 
 use super::common::{ChainArgs, Exit, Failure, Format, RobotArgs, print};
-use super::input::{chain_q, flatten_q, q_from_list, read_records};
+use super::input::{Named, Notes, chain_list, chain_q, parse_joint_value, read_records};
 use urdf_tool::kinematics::{Chain, ChainData};
 use urdf_tool::model::Transform;
 
 #[derive(Debug, Args)]
+#[command(group(ArgGroup::new("values").required(true).multiple(true).args(["q", "joints", "input"])))]
 pub struct FkArgs {
     #[command(flatten)]
     robot: RobotArgs,
@@ -24,11 +25,23 @@ pub struct FkArgs {
         long,
         value_name = "V1,V2,..",
         allow_hyphen_values = true,
-        conflicts_with = "input",
-        required_unless_present = "input"
+        conflicts_with = "input"
     )]
     q: Option<String>,
-    /// CSV whose header names the joints, or JSON lines {"q": {"joint": value}}.
+    /// One joint's value, rad or m, as NAME=VALUE (repeatable): on top of
+    /// --q or of every --input record. A chain joint given no value is held
+    /// at 0 brought into its range (stderr says which).
+    #[arg(
+        long = "joint",
+        value_name = "NAME=VALUE",
+        allow_hyphen_values = true,
+        value_parser = parse_joint_value
+    )]
+    joints: Vec<(String, f64)>,
+    /// Configurations, one per record: a CSV whose header names the joints
+    /// (`NAME` or `q:NAME`; other columns are ignored), JSON lines
+    /// {"q": {"NAME": value}}, or the JSON that ik and plan write. `-` reads
+    /// standard input.
     #[arg(long, value_name = "FILE")]
     input: Option<PathBuf>,
     /// Also output the 6xN geometric Jacobian in the base frame.
@@ -148,14 +161,30 @@ fn render_csv(out: &Output<'_>) -> String {
 pub fn run(args: FkArgs) -> Result<Exit, Failure> {
     let (_, model) = args.robot.load(args.quiet)?;
     let chain: Chain = args.chain.select(&model, args.quiet)?;
-    let configurations = match (&args.q, &args.input) {
-        (Some(q), _) => vec![q_from_list(&chain, &model, q)?],
-        (None, Some(path)) => read_records(path, &flatten_q)?
+    let named: Vec<Named> = match (&args.q, &args.input) {
+        (Some(q), _) => vec![chain_list(&model, &chain, q, "--q")?],
+        (None, Some(path)) => read_records(path)?
             .iter()
-            .map(|r| chain_q(&model, &chain, r))
+            .map(|r| Named::from_record(&model, r))
             .collect::<Result<_, _>>()?,
-        (None, None) => anyhow::bail!("give the configuration with --q or --input"),
+        (None, None) => vec![Named {
+            at: "--joint".into(),
+            ..Named::default()
+        }],
     };
+    let mut notes = Notes::default();
+    let configurations: Vec<Vec<f64>> = named
+        .into_iter()
+        .map(|n| {
+            chain_q(
+                &model,
+                &chain,
+                &n.with_joints(&model, &args.joints)?,
+                &mut notes,
+            )
+        })
+        .collect::<Result<_, _>>()?;
+    notes.print(args.quiet);
     let mut data = ChainData::new(&chain);
     let mut jac = Matrix6xX::zeros(chain.dof());
     let poses = configurations

@@ -1,6 +1,5 @@
 //! `urdf-tool ik`: inverse kinematics of the chain for pose targets.
 
-use std::collections::HashMap;
 use std::fmt::Write;
 use std::path::PathBuf;
 
@@ -10,9 +9,12 @@ use nalgebra::{Quaternion, Translation3, UnitQuaternion};
 use serde::Serialize;
 
 use super::common::{ChainArgs, Exit, Failure, Format, RobotArgs, TIMEOUT_IGNORED, print};
-use super::input::{parse_list, read_records};
+use super::input::{
+    Named, Notes, chain_list, chain_q, parse_joint_value, parse_list, read_records,
+};
 use urdf_tool::kinematics::Chain;
 use urdf_tool::kinematics::ik::{DEFAULT_MAX_RESTARTS, IkOptions, IkResult, IkSolver};
+use urdf_tool::located::Record;
 use urdf_tool::model::{Model, Transform};
 use urdf_tool::rng::Rng;
 
@@ -31,14 +33,26 @@ pub struct IkArgs {
         required_unless_present = "input"
     )]
     target: Vec<String>,
-    /// CSV with columns x,y,z,qx,qy,qz,qw (optional seed columns named by
-    /// joint), or JSON lines {"xyz": [..], "quat_xyzw": [..], "seed": {"joint": v}}.
+    /// Targets, one per record: a CSV with columns x,y,z,qx,qy,qz,qw (also
+    /// fk's x_m.. and plan's tip_x..; seed columns named by joint, `NAME`,
+    /// `q:NAME` or `seed:NAME`; other columns ignored), JSON lines
+    /// {"xyz": [..], "quat_xyzw": [..], "seed": {"NAME": v}}, or the JSON
+    /// that fk and plan write. `-` reads standard input.
     #[arg(long, value_name = "FILE", conflicts_with = "target")]
     input: Option<PathBuf>,
     /// Starting configuration in chain order [default: the middle of each
     /// joint's range].
     #[arg(long, value_name = "V1,V2,..", allow_hyphen_values = true)]
     seed_q: Option<String>,
+    /// One joint's starting value, rad or m, as NAME=VALUE (repeatable; on
+    /// top of --seed-q).
+    #[arg(
+        long = "joint",
+        value_name = "NAME=VALUE",
+        allow_hyphen_values = true,
+        value_parser = parse_joint_value
+    )]
+    joints: Vec<(String, f64)>,
     /// Seed of the random restarts (results are reproducible for a seed).
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -55,9 +69,14 @@ pub struct IkArgs {
     /// Rotation tolerance, rad.
     #[arg(long, default_value_t = 1e-5)]
     rot_tol: f64,
-    /// Hold a joint at a value (rad or m): JOINT=VALUE. Repeatable.
-    #[arg(long, value_name = "JOINT=VALUE")]
-    lock: Vec<String>,
+    /// Hold a chain joint at a value (rad or m): NAME=VALUE. Repeatable.
+    #[arg(
+        long,
+        value_name = "NAME=VALUE",
+        allow_hyphen_values = true,
+        value_parser = parse_joint_value
+    )]
+    lock: Vec<(String, f64)>,
     /// Reach the target position only; ignore its orientation.
     #[arg(long)]
     position_only: bool,
@@ -96,66 +115,113 @@ fn pose_from(values: &[f64], at: &str) -> Result<Transform, Failure> {
     ))
 }
 
-fn flatten_target(v: &serde_json::Value) -> Result<HashMap<String, f64>, String> {
-    let mut out = HashMap::new();
-    let list = |key: &str, n: usize| -> Result<Vec<f64>, String> {
-        let a = v
-            .get(key)
-            .and_then(|a| a.as_array())
-            .ok_or_else(|| format!("expected `{key}`: an array of {n} numbers"))?;
-        let nums: Option<Vec<f64>> = a.iter().map(|x| x.as_f64()).collect();
-        nums.filter(|n2| n2.len() == n)
-            .ok_or_else(|| format!("`{key}` must hold {n} numbers"))
-    };
-    for (k, val) in ["x", "y", "z"].iter().zip(list("xyz", 3)?) {
-        out.insert(k.to_string(), val);
-    }
-    for (k, val) in ["qx", "qy", "qz", "qw"].iter().zip(list("quat_xyzw", 4)?) {
-        out.insert(k.to_string(), val);
-    }
-    if let Some(seed) = v.get("seed").and_then(|s| s.as_object()) {
-        for (k, val) in seed {
-            let x = val
-                .as_f64()
-                .ok_or_else(|| format!("seed value of `{k}` is not a number"))?;
-            out.insert(k.clone(), x);
+/// The names a pose's seven numbers go by in the files our commands write
+/// (fk's CSV `x_m` and JSON `translation`, plan's `tip_x` and
+/// `tip_xyz_m`) and in hand-written targets (`x`, `xyz`).
+const POSE_NAMES: [[&str; 6]; 7] = [
+    [
+        "x",
+        "x_m",
+        "tip_x",
+        "translation[0]",
+        "xyz[0]",
+        "tip_xyz_m[0]",
+    ],
+    [
+        "y",
+        "y_m",
+        "tip_y",
+        "translation[1]",
+        "xyz[1]",
+        "tip_xyz_m[1]",
+    ],
+    [
+        "z",
+        "z_m",
+        "tip_z",
+        "translation[2]",
+        "xyz[2]",
+        "tip_xyz_m[2]",
+    ],
+    [
+        "qx",
+        "tip_qx",
+        "quaternion_xyzw[0]",
+        "quat_xyzw[0]",
+        "tip_quat_xyzw[0]",
+        "quat[0]",
+    ],
+    [
+        "qy",
+        "tip_qy",
+        "quaternion_xyzw[1]",
+        "quat_xyzw[1]",
+        "tip_quat_xyzw[1]",
+        "quat[1]",
+    ],
+    [
+        "qz",
+        "tip_qz",
+        "quaternion_xyzw[2]",
+        "quat_xyzw[2]",
+        "tip_quat_xyzw[2]",
+        "quat[2]",
+    ],
+    [
+        "qw",
+        "tip_qw",
+        "quaternion_xyzw[3]",
+        "quat_xyzw[3]",
+        "tip_quat_xyzw[3]",
+        "quat[3]",
+    ],
+];
+
+/// A target's pose from a record, and its seed: chain joints named
+/// `seed:NAME`, else `q:NAME` or a plain `NAME` (the rest from `seed`).
+fn record_target(
+    r: &Record,
+    model: &Model,
+    chain: &Chain,
+    seed: &[f64],
+) -> Result<Target, Failure> {
+    let mut pose = Vec::with_capacity(7);
+    for names in &POSE_NAMES {
+        match r.first_number(names)? {
+            Some(v) => pose.push(v),
+            None => bail!(
+                "{}: no `{}` value (a target needs x y z qx qy qz qw; also read as {})",
+                r.at,
+                names[0],
+                names[1..].join(", ")
+            ),
         }
     }
-    Ok(out)
+    let mut seed = seed.to_vec();
+    let mut seeded = false;
+    for (i, name) in chain.coordinate_names(model).iter().enumerate() {
+        if let Some(v) = r.first_number(&[&format!("seed:{name}"), &format!("q:{name}"), name])? {
+            seed[i] = v;
+            seeded = true;
+        }
+    }
+    Ok(Target {
+        pose: pose_from(&pose, &r.at)?,
+        at: r.at.clone(),
+        seed: seeded.then_some(seed),
+    })
 }
 
-fn targets(args: &IkArgs, model: &Model, chain: &Chain) -> Result<Vec<Target>, Failure> {
+fn targets(
+    args: &IkArgs,
+    model: &Model,
+    chain: &Chain,
+    seed: &[f64],
+) -> Result<Vec<Target>, Failure> {
     if let Some(path) = &args.input {
-        let names = chain.coordinate_names(model);
-        return read_records(path, &flatten_target)?
-            .into_iter()
-            .map(|r| {
-                let get = |k: &str| {
-                    r.values
-                        .get(k)
-                        .copied()
-                        .ok_or_else(|| anyhow!("{}: no `{k}` value", r.at))
-                };
-                let values = ["x", "y", "z", "qx", "qy", "qz", "qw"]
-                    .iter()
-                    .map(|k| get(k))
-                    .collect::<Result<Vec<_>, _>>()?;
-                let present = names.iter().filter(|n| r.values.contains_key(**n)).count();
-                let seed = match present {
-                    0 => None,
-                    n if n == names.len() => Some(names.iter().map(|n| r.values[*n]).collect()),
-                    _ => bail!(
-                        "{}: seed columns must name every chain joint ({}) or none",
-                        r.at,
-                        names.join(", ")
-                    ),
-                };
-                Ok(Target {
-                    pose: pose_from(&values, &r.at)?,
-                    at: r.at,
-                    seed,
-                })
-            })
+        return read_records(path)?
+            .iter()
+            .map(|r| record_target(r, model, chain, seed))
             .collect();
     }
     args.target
@@ -172,29 +238,42 @@ fn targets(args: &IkArgs, model: &Model, chain: &Chain) -> Result<Vec<Target>, F
         .collect()
 }
 
+/// A warning for targets far beyond what the chain can reach, guessing
+/// millimetres when that would be in reach.
+fn reach_warnings(targets: &[Target], chain: &Chain) -> Vec<String> {
+    let reach = chain.reach_bound();
+    targets
+        .iter()
+        .filter_map(|t| {
+            let d = t.pose.translation.vector.norm();
+            (d > 2.0 * reach + 0.1).then(|| {
+                let guess = if d / 1000.0 <= reach {
+                    format!("; values are in m: did you mean {d:.1} mm = {:.4} m?", d / 1000.0)
+                } else {
+                    " (values are in m)".to_string()
+                };
+                format!(
+                    "warning: {}: the target is {d:.4} m from the base origin, and the chain reaches at most {reach:.4} m{guess}",
+                    t.at
+                )
+            })
+        })
+        .collect()
+}
+
 fn options(args: &IkArgs, model: &Model, chain: &Chain) -> Result<IkOptions, Failure> {
     let names = chain.coordinate_names(model);
     let locked = args
         .lock
         .iter()
-        .map(|l| {
-            let (name, value) = l
-                .split_once('=')
-                .ok_or_else(|| anyhow!("--lock {l}: expected JOINT=VALUE"))?;
-            let i = names
-                .iter()
-                .position(|n| *n == name.trim())
-                .ok_or_else(|| {
-                    anyhow!(
-                        "--lock {l}: '{name}' is not a coordinate of the chain ({})",
-                        names.join(", ")
-                    )
-                })?;
-            let v = value
-                .trim()
-                .parse::<f64>()
-                .map_err(|_| anyhow!("--lock {l}: `{value}` is not a number"))?;
-            Ok((i, v))
+        .map(|(name, v)| {
+            let i = names.iter().position(|n| n == name).ok_or_else(|| {
+                anyhow!(
+                    "--lock {name}={v}: '{name}' is not a coordinate of the chain{}",
+                    urdf_tool::names::hint(name, "chain's coordinates", names.iter().copied())
+                )
+            })?;
+            Ok((i, *v))
         })
         .collect::<Result<Vec<_>, Failure>>()?;
     if args.timeout_ms.is_some() {
@@ -281,11 +360,28 @@ pub fn run(args: IkArgs) -> Result<Exit, Failure> {
     let (_, model) = args.robot.load(args.quiet)?;
     let chain = args.chain.select(&model, args.quiet)?;
     let options = options(&args, &model, &chain)?;
-    let targets = targets(&args, &model, &chain)?;
-    let default_seed = match &args.seed_q {
-        Some(s) => super::input::q_from_list(&chain, &model, s)?,
-        None => chain.midpoint(),
-    };
+    let mut seed = match &args.seed_q {
+        Some(s) => chain_list(&model, &chain, s, "--seed-q")?,
+        None => Named {
+            at: "the seed".into(),
+            ..Named::default()
+        },
+    }
+    .with_joints(&model, &args.joints)?;
+    // Unnamed coordinates start from the middle of their range.
+    let names = chain.coordinate_names(&model);
+    for (name, mid) in names.iter().zip(chain.midpoint()) {
+        seed.q.entry(name.to_string()).or_insert(mid);
+    }
+    let mut notes = Notes::default();
+    let default_seed = chain_q(&model, &chain, &seed, &mut notes)?;
+    notes.print(args.quiet);
+    let targets = targets(&args, &model, &chain, &default_seed)?;
+    if !args.quiet {
+        for w in reach_warnings(&targets, &chain) {
+            eprintln!("{w}");
+        }
+    }
     let mut solver = IkSolver::new(&chain);
     let results: Vec<IkResult> = targets
         .iter()

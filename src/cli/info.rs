@@ -18,6 +18,9 @@ pub struct InfoArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     format: InfoFormat,
+    /// Nothing on stderr but errors.
+    #[arg(long, short)]
+    quiet: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -265,7 +268,7 @@ fn table<const N: usize>(header: &[String; N], rows: &[[String; N]]) -> String {
 }
 
 pub fn run(args: InfoArgs) -> Result<Exit, Failure> {
-    let (_, model) = args.robot.load(false)?;
+    let (_, model) = args.robot.load(args.quiet)?;
     let chain = Chain::select(
         &model,
         args.chain.base.as_deref(),

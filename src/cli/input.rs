@@ -1,22 +1,23 @@
-//! Reading configurations and targets from the command line, CSV files and
-//! JSON-lines files, with `file:line:column` in every error.
+//! Joint values and pose targets from the command line (`--q`, `--q-all`,
+//! `--joint NAME=VALUE`, `--target`) and from files (CSV, JSON lines, and
+//! the JSON documents our commands write; `-` is standard input), turned
+//! into coordinates by the model's rules (`Model::q_from_names`,
+//! `Chain::q_from_names`). Every error names its place.
+//!
+//! One rule everywhere: a joint given no value is held at its neutral value
+//! (0 brought into its range) and stderr says which; a value far outside a
+//! joint's limits gets a warning naming the unit that was expected.
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
 use anyhow::{anyhow, bail};
 
 use super::common::Failure;
 use urdf_tool::kinematics::Chain;
-use urdf_tool::model::{Coordinate, Model};
-
-/// One input record: named numbers, and where it came from.
-#[derive(Debug, Clone)]
-pub struct Record {
-    /// `file:line` of the record, for messages.
-    pub at: String,
-    pub values: HashMap<String, f64>,
-}
+use urdf_tool::located::{self, Record};
+use urdf_tool::model::{Coordinate, Model, values};
+use urdf_tool::names;
 
 /// Parses `"v1,v2,..."` (commas and/or spaces).
 pub fn parse_list(s: &str, what: &str) -> Result<Vec<f64>, Failure> {
@@ -29,284 +30,135 @@ pub fn parse_list(s: &str, what: &str) -> Result<Vec<f64>, Failure> {
         .collect()
 }
 
-fn is_json_lines(path: &Path, text: &str) -> bool {
-    matches!(
-        path.extension().and_then(|e| e.to_str()),
-        Some("json" | "jsonl" | "ndjson")
-    ) || text.trim_start().starts_with('{')
+/// `NAME=VALUE` of `--joint` and `--lock` (clap's value parser).
+pub fn parse_joint_value(s: &str) -> Result<(String, f64), String> {
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| format!("`{s}` is not NAME=VALUE"))?;
+    let v = value
+        .trim()
+        .parse::<f64>()
+        .map_err(|_| format!("`{}` is not a number", value.trim()))?;
+    if !v.is_finite() {
+        return Err(format!("`{}` is not a finite number", value.trim()));
+    }
+    Ok((name.trim().to_string(), v))
 }
 
-/// Turns one JSON-lines object into named numbers, or says why not.
-pub type Flatten = dyn Fn(&serde_json::Value) -> Result<HashMap<String, f64>, String>;
-
-/// Reads a CSV file whose header names the columns, or a JSON-lines file
-/// whose objects map names to numbers. `flatten` turns one JSON object into
-/// named numbers (the subcommand decides the object's shape).
-pub fn read_records(path: &Path, flatten: &Flatten) -> Result<Vec<Record>, Failure> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| anyhow!("{}: cannot read: {e}", path.display()))?;
-    let display = path.display();
-    let mut records = Vec::new();
-    if is_json_lines(path, &text) {
-        for (i, line) in text.lines().enumerate() {
-            if line.trim().is_empty() {
-                continue;
-            }
-            let value: serde_json::Value = serde_json::from_str(line)
-                .map_err(|e| anyhow!("{display}:{}:{}: not valid JSON: {e}", i + 1, e.column()))?;
-            let values = flatten(&value).map_err(|why| anyhow!("{display}:{}:1: {why}", i + 1))?;
-            records.push(Record {
-                at: format!("{display}:{}", i + 1),
-                values,
-            });
-        }
-        return Ok(records);
-    }
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty());
-    let Some((_, header)) = lines.next() else {
-        bail!("{display}: the file is empty (expected a header row naming the columns)");
-    };
-    let names: Vec<String> = header.split(',').map(|h| h.trim().to_string()).collect();
-    for (i, line) in lines {
-        let mut values = HashMap::new();
-        let mut column = 1;
-        let cells: Vec<&str> = line.split(',').collect();
-        if cells.len() != names.len() {
-            bail!(
-                "{display}:{}:1: {} values, but the header names {} columns",
-                i + 1,
-                cells.len(),
-                names.len()
-            );
-        }
-        for (cell, name) in cells.iter().zip(&names) {
-            let v = cell.trim().parse::<f64>().map_err(|_| {
-                anyhow!(
-                    "{display}:{}:{column}: `{}` in column `{name}` is not a number",
-                    i + 1,
-                    cell.trim()
-                )
-            })?;
-            values.insert(name.clone(), v);
-            column += cell.chars().count() + 1;
-        }
-        records.push(Record {
-            at: format!("{display}:{}", i + 1),
-            values,
-        });
-    }
-    Ok(records)
+/// The records of `path` (`-`: standard input).
+pub fn read_records(path: &Path) -> Result<Vec<Record>, Failure> {
+    let source = located::read(path)?;
+    Ok(located::read_records(&source)?)
 }
 
-/// The chain `q` from named joint values: every chain coordinate must be
-/// present; mimic joints of the chain, when present, must agree with their
-/// leader (within 1e-9).
-pub fn chain_q(model: &Model, chain: &Chain, record: &Record) -> Result<Vec<f64>, Failure> {
-    let names = chain.coordinate_names(model);
-    let missing: Vec<&str> = names
+/// Joint values by name for one configuration or state, and where they
+/// came from (for messages).
+#[derive(Debug, Clone, Default)]
+pub struct Named {
+    pub at: String,
+    pub q: HashMap<String, f64>,
+    pub qd: HashMap<String, f64>,
+    pub qdd: HashMap<String, f64>,
+}
+
+/// `'name' is not a joint` with the closest names.
+fn no_joint(model: &Model, name: &str) -> String {
+    let movable = model
+        .joints
         .iter()
-        .copied()
-        .filter(|n| !record.values.contains_key(*n))
-        .collect();
-    if !missing.is_empty() {
+        .filter(|j| !matches!(j.coordinate, Coordinate::None))
+        .map(|j| j.name.as_str());
+    format!(
+        "the robot has no moving joint named '{name}'{}",
+        names::hint(name, "moving joints", movable)
+    )
+}
+
+/// Checks that `name` is a joint of the model with a coordinate.
+fn moving_joint(model: &Model, name: &str) -> Result<(), String> {
+    match model.joint_index(name) {
+        None => Err(no_joint(model, name)),
+        Some(j) if matches!(model.joints[j].coordinate, Coordinate::None) => Err(format!(
+            "joint '{name}' is {} and has no value",
+            model.joints[j].joint_type.as_str()
+        )),
+        Some(_) => Ok(()),
+    }
+}
+
+impl Named {
+    /// The values of a record: `q:NAME` (or a plain `NAME`) positions,
+    /// `qd:NAME` and `qdd:NAME` rates, for the model's moving joints. Other
+    /// names (`t`, `tau:NAME`, `label`, a pose) are left alone; a `q:`,
+    /// `qd:` or `qdd:` name that is not a moving joint is an error, so a
+    /// typo in a header is not silently a held joint.
+    pub fn from_record(model: &Model, record: &Record) -> Result<Self, Failure> {
+        let mut named = Named {
+            at: record.at.clone(),
+            ..Named::default()
+        };
+        let mut keys: Vec<&str> = record.names().collect();
+        keys.sort_unstable();
+        for key in keys {
+            let (kind, joint) = match key.split_once(':') {
+                Some((k @ ("q" | "qd" | "qdd"), j)) => (k, j),
+                Some(_) => continue,
+                None => match model.joint_index(key) {
+                    Some(j) if !matches!(model.joints[j].coordinate, Coordinate::None) => {
+                        ("q", key)
+                    }
+                    _ => continue,
+                },
+            };
+            if let Err(why) = moving_joint(model, joint) {
+                bail!("{}: column `{key}`: {why}", record.location(key));
+            }
+            let Some(v) = record.number(key)? else {
+                continue;
+            };
+            let slot = match kind {
+                "q" => &mut named.q,
+                "qd" => &mut named.qd,
+                _ => &mut named.qdd,
+            };
+            // `q:NAME` wins over a plain `NAME` column.
+            if kind != "q" || key.contains(':') || !slot.contains_key(joint) {
+                slot.insert(joint.to_string(), v);
+            }
+        }
+        Ok(named)
+    }
+
+    /// `--joint NAME=VALUE` positions on top of these values.
+    pub fn with_joints(mut self, model: &Model, joints: &[(String, f64)]) -> Result<Self, Failure> {
+        for (name, v) in joints {
+            moving_joint(model, name).map_err(|why| anyhow!("--joint {name}={v}: {why}"))?;
+            self.q.insert(name.clone(), *v);
+        }
+        Ok(self)
+    }
+}
+
+/// A list of values in chain order (`--q`, `--seed-q`) as named values.
+pub fn chain_list(model: &Model, chain: &Chain, s: &str, what: &str) -> Result<Named, Failure> {
+    let values = parse_list(s, what)?;
+    let names = chain.coordinate_names(model);
+    if values.len() != names.len() {
         bail!(
-            "{}: missing value{} for {} (every coordinate of the chain is required: {})",
-            record.at,
-            if missing.len() == 1 { "" } else { "s" },
-            missing.join(", "),
+            "{what} has {} values, the chain has {} coordinates: {}",
+            values.len(),
+            names.len(),
             names.join(", ")
         );
     }
-    let q: Vec<f64> = names.iter().map(|n| record.values[*n]).collect();
-    for &j in &chain.path_joints {
-        let joint = &model.joints[j];
-        if let (
-            Coordinate::Mimic {
-                leader,
-                multiplier,
-                offset,
-            },
-            Some(&given),
-        ) = (joint.coordinate, record.values.get(&joint.name))
-        {
-            let i = chain.coordinates.binary_search(&leader).unwrap_or(0);
-            let expected = multiplier * q[i] + offset;
-            if (given - expected).abs() > 1e-9 {
-                bail!(
-                    "{}: mimic joint '{}' is {given} but its leader gives {expected} ({multiplier} * {} + {offset})",
-                    record.at,
-                    joint.name,
-                    names[i]
-                );
-            }
-        }
-    }
-    Ok(q)
+    Ok(Named {
+        at: what.to_string(),
+        q: names.iter().map(|n| n.to_string()).zip(values).collect(),
+        ..Named::default()
+    })
 }
 
-/// `--q` values in chain order.
-pub fn q_from_list(chain: &Chain, model: &Model, s: &str) -> Result<Vec<f64>, Failure> {
-    let q = parse_list(s, "--q")?;
-    if q.len() != chain.dof() {
-        bail!(
-            "--q has {} values, the chain has {} coordinates: {}",
-            q.len(),
-            chain.dof(),
-            chain.coordinate_names(model).join(", ")
-        );
-    }
-    Ok(q)
-}
-
-/// Flattens `{"q": {"joint": value, ...}}` or a flat `{"joint": value}`.
-pub fn flatten_q(v: &serde_json::Value) -> Result<HashMap<String, f64>, String> {
-    let obj = v.get("q").unwrap_or(v);
-    let map = obj
-        .as_object()
-        .ok_or("expected an object {\"q\": {\"joint\": value, ...}}")?;
-    map.iter()
-        .map(|(k, v)| {
-            v.as_f64()
-                .map(|x| (k.clone(), x))
-                .ok_or_else(|| format!("value of `{k}` is not a number"))
-        })
-        .collect()
-}
-
-/// Flattens `{"q": {..}, "qd": {..}, "qdd": {..}}` into `q:joint`,
-/// `qd:joint`, `qdd:joint` names, or takes a flat `{"name": value}` object.
-pub fn flatten_state(v: &serde_json::Value) -> Result<HashMap<String, f64>, String> {
-    let obj = v
-        .as_object()
-        .ok_or("expected an object {\"q\": {\"joint\": value}, \"qd\": {..}, \"qdd\": {..}}")?;
-    let mut out = HashMap::new();
-    for (key, value) in obj {
-        match (key.as_str(), value) {
-            ("q" | "qd" | "qdd", serde_json::Value::Object(map)) => {
-                for (joint, x) in map {
-                    let x = x
-                        .as_f64()
-                        .ok_or_else(|| format!("value of `{key}.{joint}` is not a number"))?;
-                    out.insert(format!("{key}:{joint}"), x);
-                }
-            }
-            (_, x) => {
-                let x = x
-                    .as_f64()
-                    .ok_or_else(|| format!("value of `{key}` is not a number"))?;
-                out.insert(key.clone(), x);
-            }
-        }
-    }
-    Ok(out)
-}
-
-/// Positions, velocities and accelerations over the model's independent
-/// coordinates (rad or m, and their rates).
-#[derive(Debug, Clone, PartialEq)]
-pub struct State {
-    pub q: Vec<f64>,
-    pub qd: Vec<f64>,
-    pub qdd: Vec<f64>,
-}
-
-/// The state of one record whose names are `q:<joint>`, `qd:<joint>`,
-/// `qdd:<joint>` or a plain `<joint>` (a position). Every independent
-/// joint's position is required; missing rates are zero. Values given for
-/// mimic joints must agree with their leader (within 1e-9); prefixed names
-/// must be joints of the model; other plain columns are ignored.
-pub fn model_state(model: &Model, record: &Record) -> Result<State, Failure> {
-    let nq = model.nq();
-    let mut state = State {
-        q: vec![f64::NAN; nq],
-        qd: vec![0.0; nq],
-        qdd: vec![0.0; nq],
-    };
-    let mut mimic_values = Vec::new();
-    let mut names: Vec<&String> = record.values.keys().collect();
-    names.sort();
-    for name in names {
-        let value = record.values[name];
-        let (kind, joint) = match name.split_once(':') {
-            Some((k @ ("q" | "qd" | "qdd"), j)) => (k, j),
-            Some((k, _)) => bail!(
-                "{}: column `{name}`: `{k}:` is not one of q:, qd:, qdd:",
-                record.at
-            ),
-            None => ("q", name.as_str()),
-        };
-        let Some(j) = model.joint_index(joint) else {
-            if name.contains(':') {
-                bail!(
-                    "{}: column `{name}` names joint '{joint}', which the robot does not have",
-                    record.at
-                );
-            }
-            continue;
-        };
-        let slot = match kind {
-            "q" => &mut state.q,
-            "qd" => &mut state.qd,
-            _ => &mut state.qdd,
-        };
-        match model.joints[j].coordinate {
-            Coordinate::Independent(k) => slot[k] = value,
-            Coordinate::Mimic { .. } => mimic_values.push((kind, j, value)),
-            Coordinate::None => bail!(
-                "{}: column `{name}`: joint '{joint}' is {} and has no coordinate",
-                record.at,
-                model.joints[j].joint_type.as_str()
-            ),
-        }
-    }
-    let missing: Vec<&str> = model
-        .coordinates
-        .iter()
-        .zip(&state.q)
-        .filter(|(_, q)| q.is_nan())
-        .map(|(&j, _)| model.joints[j].name.as_str())
-        .collect();
-    if !missing.is_empty() {
-        bail!(
-            "{}: missing position{} for {} (every independent joint is required: {})",
-            record.at,
-            if missing.len() == 1 { "" } else { "s" },
-            missing.join(", "),
-            model.coordinate_names().join(", ")
-        );
-    }
-    for (kind, j, given) in mimic_values {
-        let joint = &model.joints[j];
-        let Coordinate::Mimic {
-            leader,
-            multiplier,
-            offset,
-        } = joint.coordinate
-        else {
-            continue;
-        };
-        let (leader_value, offset) = match kind {
-            "q" => (state.q[leader], offset),
-            "qd" => (state.qd[leader], 0.0),
-            _ => (state.qdd[leader], 0.0),
-        };
-        let expected = multiplier * leader_value + offset;
-        if (given - expected).abs() > 1e-9 {
-            bail!(
-                "{}: {kind} of mimic joint '{}' is {given} but its leader '{}' gives {expected}",
-                record.at,
-                joint.name,
-                model.joints[model.coordinates[leader]].name
-            );
-        }
-    }
-    Ok(state)
-}
-
-/// A list option over the model's independent coordinates (`--q`, ...).
+/// A list over the model's independent coordinates (`--q-all`, ...).
 pub fn model_list(model: &Model, s: &str, what: &str) -> Result<Vec<f64>, Failure> {
     let v = parse_list(s, what)?;
     if v.len() != model.nq() {
@@ -318,4 +170,139 @@ pub fn model_list(model: &Model, s: &str, what: &str) -> Result<Vec<f64>, Failur
         );
     }
     Ok(v)
+}
+
+/// `--q-all`-style lists as named values (for `--joint` to override).
+pub fn model_named(model: &Model, q: &[f64], what: &str) -> Named {
+    let names = model.coordinate_names();
+    Named {
+        at: what.to_string(),
+        q: names
+            .iter()
+            .map(|n| n.to_string())
+            .zip(q.iter().copied())
+            .collect(),
+        ..Named::default()
+    }
+}
+
+/// What the values of several configurations held and where they left the
+/// limits, said once on stderr after they are all read.
+#[derive(Debug, Default)]
+pub struct Notes {
+    /// Held joint -> its neutral value and how many records held it.
+    held: BTreeMap<String, (f64, usize)>,
+    /// Joint -> the first warning and how many values left the limits.
+    outside: BTreeMap<String, (String, usize)>,
+    records: usize,
+}
+
+impl Notes {
+    fn record(&mut self, model: &Model, at: &str, q: &[(usize, f64)], held: &[usize]) {
+        self.records += 1;
+        for &i in held {
+            let (joint, value) = q[i];
+            let e = self
+                .held
+                .entry(model.joints[joint].name.clone())
+                .or_insert((value, 0));
+            e.1 += 1;
+        }
+        for (i, &(joint, value)) in q.iter().enumerate() {
+            if held.contains(&i) {
+                continue;
+            }
+            if let Some(w) = values::limit_warning(model, joint, value) {
+                let e = self
+                    .outside
+                    .entry(model.joints[joint].name.clone())
+                    .or_insert((format!("{at}: {w}"), 0));
+                e.1 += 1;
+            }
+        }
+    }
+
+    /// Prints the notes (nothing with `quiet`).
+    pub fn print(&self, quiet: bool) {
+        if quiet {
+            return;
+        }
+        if !self.held.is_empty() {
+            let list: Vec<String> = self
+                .held
+                .iter()
+                .map(|(name, (v, n))| {
+                    if *n == self.records {
+                        format!("{name} = {v}")
+                    } else {
+                        format!("{name} = {v} (in {n} of {})", self.records)
+                    }
+                })
+                .collect();
+            eprintln!(
+                "note: not given, held at the neutral value (0 brought into the joint's range): {}",
+                list.join(", ")
+            );
+        }
+        for (w, n) in self.outside.values() {
+            if *n > 1 {
+                eprintln!("warning: {w} (and {} more values)", n - 1);
+            } else {
+                eprintln!("warning: {w}");
+            }
+        }
+    }
+}
+
+/// The chain's `q` from named values (missing coordinates held, noted).
+pub fn chain_q(
+    model: &Model,
+    chain: &Chain,
+    named: &Named,
+    notes: &mut Notes,
+) -> Result<Vec<f64>, Failure> {
+    let (q, held) = chain
+        .q_from_names(model, |n| named.q.get(n).copied())
+        .map_err(|e| anyhow!("{}: {e}", named.at))?;
+    let joints: Vec<(usize, f64)> = chain
+        .coordinates
+        .iter()
+        .map(|&k| model.coordinates[k])
+        .zip(q.iter().copied())
+        .collect();
+    notes.record(model, &named.at, &joints, &held);
+    Ok(q)
+}
+
+/// Positions, velocities and accelerations over the model's independent
+/// coordinates (rad or m, and their rates).
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    pub qdd: Vec<f64>,
+}
+
+/// The model's state from named values: missing positions held (noted),
+/// missing rates zero; mimic joints given a value must agree with their
+/// leader.
+pub fn model_state(model: &Model, named: &Named, notes: &mut Notes) -> Result<State, Failure> {
+    let located = |e: values::ValuesError| anyhow!("{}: {e}", named.at);
+    let (q, held) = model
+        .q_from_names(|n| named.q.get(n).copied())
+        .map_err(located)?;
+    let qd = model
+        .rates_from_names(|n| named.qd.get(n).copied())
+        .map_err(located)?;
+    let qdd = model
+        .rates_from_names(|n| named.qdd.get(n).copied())
+        .map_err(located)?;
+    let joints: Vec<(usize, f64)> = model
+        .coordinates
+        .iter()
+        .copied()
+        .zip(q.iter().copied())
+        .collect();
+    notes.record(model, &named.at, &joints, &held);
+    Ok(State { q, qd, qdd })
 }

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 
-use super::common::{ChainArgs, Exit, Failure, RobotArgs, print};
+use super::common::{ChainArgs, Exit, Failure, RobotArgs, is_stdout, print};
 use urdf_tool::collision::acm::Acm;
 use urdf_tool::collision::scene::Scene;
 use urdf_tool::located::sha256_hex;
@@ -43,9 +43,10 @@ pub struct PlanArgs {
     #[arg(long, value_name = "S", default_value_t = 0.004)]
     dt: f64,
     /// Trajectory CSV: t, q:/qd:/qdd:(/qddd:)/tau:<joint>, tip pose,
-    /// min_distance_m (qddd: jerk, in jerk-limited plans).
-    #[arg(long, short, value_name = "FILE")]
-    out: Option<PathBuf>,
+    /// min_distance_m (qddd: jerk, in jerk-limited plans). `-` writes it on
+    /// standard output (the text summary then goes to stderr).
+    #[arg(long = "output", short = 'o', alias = "out", value_name = "FILE")]
+    output: Option<PathBuf>,
     /// Summary JSON (the numbers `report --plan-json` reads).
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
@@ -75,12 +76,23 @@ pub struct PlanArgs {
     /// Seed of every random choice (IK restarts, workspace, pair sampling).
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Write the summary JSON on stdout instead of the text.
-    #[arg(long)]
+    /// What goes to stdout: the text summary, or the summary JSON (what
+    /// --json writes).
+    #[arg(long, value_enum, default_value = "text")]
+    format: SummaryFormat,
+    /// The spelling of `--format json` before it (hidden).
+    #[arg(long, hide = true)]
     print_json: bool,
     /// Nothing on stderr but errors.
     #[arg(long, short)]
     quiet: bool,
+}
+
+/// What `plan` and `report` print on stdout.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SummaryFormat {
+    Text,
+    Json,
 }
 
 fn write_csv(trajectory: &Trajectory) -> String {
@@ -266,6 +278,25 @@ fn write(path: &std::path::Path, bytes: &[u8]) -> Result<(), Failure> {
 }
 
 pub fn run(args: PlanArgs) -> Result<Exit, Failure> {
+    let json_out = args.format == SummaryFormat::Json || args.print_json;
+    let to_stdout: Vec<&str> = [
+        ("-o", &args.output),
+        ("--json", &args.json),
+        ("--trajectory-json", &args.trajectory_json),
+        ("--path-out", &args.path_out),
+    ]
+    .into_iter()
+    .filter(|(_, p)| p.as_deref().is_some_and(is_stdout))
+    .map(|(flag, _)| flag)
+    .collect();
+    let stdout_taken = !to_stdout.is_empty();
+    if to_stdout.len() > 1 || (stdout_taken && json_out) {
+        anyhow::bail!(
+            "only one output can go to standard output (`-`): {}{}",
+            to_stdout.join(", "),
+            if json_out { ", --format json" } else { "" }
+        );
+    }
     let (doc, model) = args.robot.load(args.quiet)?;
     let chain = args.chain.select(&model, args.quiet)?;
     let waypoints = Waypoints::load(&args.waypoints)?;
@@ -348,7 +379,7 @@ pub fn run(args: PlanArgs) -> Result<Exit, Failure> {
     }
     let summary = &outcome.summary;
     let json = serde_json::to_string_pretty(summary)? + "\n";
-    if let Some(p) = &args.out {
+    if let Some(p) = &args.output {
         write(p, write_csv(&outcome.plan.trajectory).as_bytes())?;
     }
     if let Some(p) = &args.trajectory_json {
@@ -371,9 +402,13 @@ pub fn run(args: PlanArgs) -> Result<Exit, Failure> {
     if let Some(p) = &args.json {
         write(p, json.as_bytes())?;
     }
-    if args.print_json {
+    if json_out {
         let mut out = std::io::stdout().lock();
         let _ = out.write_all(json.as_bytes());
+    } else if stdout_taken {
+        if !args.quiet {
+            eprint!("{}", render_text(summary));
+        }
     } else {
         print(&render_text(summary));
     }

@@ -14,6 +14,9 @@ pub struct RulesArgs {
     /// A rule code (U101) or name (missing-inertial) to explain.
     #[arg(value_name = "CODE-OR-NAME")]
     rule: Option<String>,
+    /// Accepted by every subcommand; `rules` writes nothing on stderr.
+    #[arg(long, short)]
+    quiet: bool,
 }
 
 pub fn run(args: RulesArgs) -> Result<Exit, Failure> {
@@ -43,8 +46,16 @@ pub fn run(args: RulesArgs) -> Result<Exit, Failure> {
             }
         }
         Some(name) => {
-            let rule = Rule::from_code_or_name(name.trim())
-                .ok_or_else(|| anyhow!("no rule `{name}` (`urdf-tool rules` lists them)"))?;
+            let rule = Rule::from_code_or_name(name.trim()).ok_or_else(|| {
+                anyhow!(
+                    "no rule `{name}`{} (`urdf-tool rules` lists them)",
+                    urdf_tool::names::hint(
+                        name.trim(),
+                        "rules",
+                        Rule::ALL.iter().map(|r| r.name())
+                    )
+                )
+            })?;
             let r = spec(rule);
             let _ = writeln!(
                 s,

@@ -67,8 +67,9 @@ struct Segment {
 /// Why a chain cannot be formed.
 #[derive(Debug, Clone, thiserror::Error)]
 pub enum ChainError {
-    #[error("no link named '{0}'")]
-    UnknownLink(String),
+    /// A link name that is not in the model, with the closest names.
+    #[error("no link named '{name}'{hint}")]
+    UnknownLink { name: String, hint: String },
     #[error("link '{0}' is not connected to the root link '{1}'")]
     Detached(String, String),
     #[error("link '{base}' is not an ancestor of link '{tip}': no base->tip chain")]
@@ -221,7 +222,14 @@ impl Chain {
         let find = |name: &str| {
             model
                 .link_index(name)
-                .ok_or_else(|| ChainError::UnknownLink(name.to_string()))
+                .ok_or_else(|| ChainError::UnknownLink {
+                    name: name.to_string(),
+                    hint: crate::names::hint(
+                        name,
+                        "links",
+                        model.links.iter().map(|l| l.name.as_str()),
+                    ),
+                })
         };
         let base = match base {
             Some(b) => find(b)?,

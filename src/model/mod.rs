@@ -13,6 +13,7 @@ mod build;
 pub mod document;
 pub mod resolve;
 mod typed;
+pub mod values;
 
 use std::ops::Range;
 use std::path::PathBuf;

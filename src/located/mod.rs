@@ -3,9 +3,13 @@
 //!
 //! Owns the one located error type every such reader returns, parsing JSON,
 //! YAML and TOML from a [`Source`] with the parser's error placed at
-//! `file:line:column`, and the SHA-256 that reproducibility blocks print.
+//! `file:line:column`, tables of named numbers (CSV, JSON lines, and the
+//! JSON documents our commands write: [`read_records`]), and the SHA-256
+//! that reproducibility blocks print.
 //! What the files mean is the readers' business (`collision::scene`,
 //! `plan::input`, ...).
+
+mod records;
 
 use std::path::Path;
 
@@ -13,6 +17,8 @@ use serde::de::DeserializeOwned;
 use sha2::{Digest, Sha256};
 
 use crate::source::Source;
+
+pub use records::{Record, read_records};
 
 /// A problem in an input file: `at` is `file:line:column` (or the file
 /// alone when the problem has no place in it).
