@@ -363,6 +363,12 @@ fn bad_inputs_are_located_errors_with_exit_2() {
             "'elbow' is not a joint of the chain",
         ),
         (
+            "typo.yaml",
+            "waypoints:\n  - joints: {joint1: 0.0, joint2: 0, joint3: 0, joint4: 0, joint5: 0, joint6: 0}\n  - joints: {jiont1: 1.0}\nacceleration_limits: {joint1: 1, joint2: 1, joint3: 1, joint4: 1, joint5: 1, joint6: 1}\n",
+            "typo.yaml:3:",
+            "did you mean 'joint1'?",
+        ),
+        (
             "unreachable.json",
             "{\"waypoints\": [\n {\"joints\": {\"joint1\": 0, \"joint2\": 0, \"joint3\": 0, \"joint4\": 0, \"joint5\": 0, \"joint6\": 0}},\n {\"pose\": {\"xyz\": [5.0, 0.0, 0.3], \"quat_xyzw\": [0, 0, 0, 1]}}\n], \"acceleration_limits\": {\"joint1\": 1, \"joint2\": 1, \"joint3\": 1, \"joint4\": 1, \"joint5\": 1, \"joint6\": 1}}\n",
             "unreachable.json:3:",
@@ -1050,4 +1056,38 @@ fn jerk_limits_come_from_moveit_limits_and_the_csv_has_jerk_columns() {
     let m = &summary["joint_margins"][0];
     assert_eq!(m["jerk_limit"], 6.0);
     assert!(m["jerk_ratio"].as_f64().unwrap() <= 1.0 + 1e-9);
+}
+
+#[test]
+fn a_mimic_joint_in_a_waypoint_must_agree_with_its_leader() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = fixture("arm_7r_prismatic_mimic.urdf");
+    let limits = "acceleration_limits: {j1: 1, j2: 1, j3: 1, slide: 1, j5: 1, j7: 1, j8: 1}\n";
+    let first = "  - joints: {j1: 0, j2: 0, j3: 0, slide: 0.1, j5: 0.4, j7: 0, j8: 0";
+    // j6 = -0.5 * j5 + 0.1 = -0.1 agrees; 0.3 does not.
+    for (j6, code) in [("-0.1", 0), ("0.3", 2)] {
+        let wp = write(
+            dir.path(),
+            &format!("mimic{code}.yaml"),
+            &format!("waypoints:\n{first}, j6: {j6}}}\n  - joints: {{j1: 0.5}}\n{limits}"),
+        );
+        let out = Command::cargo_bin("urdf-tool")
+            .unwrap()
+            .arg("plan")
+            .arg(&urdf)
+            .arg("--waypoints")
+            .arg(&wp)
+            .args(["--workspace-samples", "0", "-q"])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{stderr}");
+        if code == 2 {
+            assert!(
+                stderr.contains(&format!("mimic{code}.yaml:2:"))
+                    && stderr.contains("mimic joint 'j6' is 0.3 but its leader 'j5' gives -0.1"),
+                "{stderr}"
+            );
+        }
+    }
 }

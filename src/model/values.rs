@@ -27,15 +27,18 @@ pub enum ValuesError {
 
 /// The value an independent coordinate is held at when none is given: 0
 /// brought inside the joint's range (a panda's fingers, a torso joint off
-/// the chain), as `plan` holds the joints it does not move.
+/// the chain); `plan` holds the coordinates outside its chain there too. A
+/// range written upside down (a lint finding) is read as its two ends.
 pub fn neutral(model: &Model, coordinate: usize) -> f64 {
     let joint = &model.joints[model.coordinates[coordinate]];
-    let (lo, hi) = joint.range();
-    if joint.is_bounded() && lo <= hi {
-        0.0f64.clamp(lo, hi)
-    } else {
-        0.0
+    if !joint.is_bounded() {
+        return 0.0;
     }
+    let (lo, hi) = joint.range();
+    if lo.is_nan() || hi.is_nan() {
+        return 0.0;
+    }
+    0.0f64.clamp(lo.min(hi), hi.max(lo))
 }
 
 impl Model {

@@ -28,7 +28,7 @@ use crate::dynamics::{Dynamics, DynamicsError, DynamicsOptions, Payload};
 use crate::kinematics::Chain;
 use crate::kinematics::ik::{IkOptions, IkSolver};
 use crate::located::LocatedError;
-use crate::model::{Model, Transform};
+use crate::model::{Model, Transform, values};
 pub use input::{Motion, MoveitLimits, Waypoints};
 pub use output::{
     Binding, Closest, JointMargin, RiskSpan, Sample, StepTimes, Summary, Trajectory, Violation,
@@ -231,37 +231,56 @@ fn nodes(
         let previous = out.last().map(|n| n.q.clone());
         let q = match (&w.joints, &w.pose) {
             (Some(joints), _) => {
+                // Coordinates, and the chain's mimic joints (checked
+                // against their leaders).
+                let known: Vec<&str> = chain
+                    .path_joints
+                    .iter()
+                    .map(|&j| model.joints[j].name.as_str())
+                    .filter(|n| {
+                        names.contains(n)
+                            || model.joint_index(n).is_some_and(|j| {
+                                matches!(
+                                    model.joints[j].coordinate,
+                                    crate::model::Coordinate::Mimic { .. }
+                                )
+                            })
+                    })
+                    .collect();
                 for name in joints.keys() {
-                    if !names.contains(&name.as_str()) {
+                    if !known.contains(&name.as_str()) {
                         return Err(LocatedError {
                             at: waypoints.at_text(Some(k), name),
                             message: format!(
-                                "waypoint {}: '{name}' is not a joint of the chain {} -> {} (its joints: {})",
+                                "waypoint {}: '{name}' is not a joint of the chain {} -> {}{}",
                                 k + 1,
                                 model.links[chain.base_link].name,
                                 model.links[chain.tip_link].name,
-                                names.join(", ")
+                                crate::names::hint(name, "chain's joints", names.iter().copied())
                             ),
                         }
                         .into());
                     }
                 }
-                let mut q = Vec::with_capacity(names.len());
-                for (j, name) in names.iter().enumerate() {
-                    match (joints.get(*name), &previous) {
-                        (Some(&v), _) => q.push(v),
-                        (None, Some(p)) => q.push(p[j]),
-                        (None, None) => {
-                            return Err(waypoints
-                                .error(
-                                    k,
-                                    format!(
-                                        "the first waypoint must give every joint; '{name}' is missing"
-                                    ),
-                                )
-                                .into());
-                        }
-                    }
+                let value = |name: &str| {
+                    joints.get(name).copied().or_else(|| {
+                        let j = names.iter().position(|n| *n == name)?;
+                        previous.as_ref().map(|p| p[j])
+                    })
+                };
+                let (q, held) = chain
+                    .q_from_names(model, value)
+                    .map_err(|e| waypoints.error(k, format!("waypoint {}: {e}", k + 1)))?;
+                if let Some(&j) = held.first() {
+                    return Err(waypoints
+                        .error(
+                            k,
+                            format!(
+                                "the first waypoint must give every joint; '{}' is missing",
+                                names[j]
+                            ),
+                        )
+                        .into());
                 }
                 for (j, &v) in q.iter().enumerate() {
                     if chain.bounded[j]
@@ -913,20 +932,11 @@ fn parameterise(
     })
 }
 
-/// The configuration the coordinates outside the chain are held at: 0,
-/// moved into the joint's range when 0 is outside it.
+/// The configuration the coordinates outside the chain are held at: each
+/// coordinate's [`values::neutral`] value, as every command holds a joint
+/// given no value.
 pub fn rest_configuration(model: &Model) -> Vec<f64> {
-    model
-        .coordinates
-        .iter()
-        .map(|&j| {
-            let joint = &model.joints[j];
-            match joint.limits.filter(|_| joint.is_bounded()) {
-                Some(l) => 0.0f64.clamp(l.lower.min(l.upper), l.upper.max(l.lower)),
-                None => 0.0,
-            }
-        })
-        .collect()
+    (0..model.nq()).map(|k| values::neutral(model, k)).collect()
 }
 
 /// The workspace region a plan's tip samples are checked against.
