@@ -8,6 +8,7 @@ pub mod atomic;
 pub mod cli;
 pub mod collision;
 pub mod diagnostic;
+pub mod diff;
 pub mod dynamics;
 pub mod fix;
 pub mod inertia;

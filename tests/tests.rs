@@ -3,6 +3,7 @@
 mod cli;
 mod collision;
 mod common;
+mod diff;
 mod dynamics_oracle;
 mod fix;
 mod kinematics_oracle;

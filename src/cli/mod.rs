@@ -5,6 +5,7 @@
 
 mod collide;
 mod common;
+mod diff;
 mod dynamics;
 mod fix;
 mod fk;
@@ -61,6 +62,10 @@ pub enum Command {
     /// The ISO 9283 style acceptance PDF: audit, workspace, test cube,
     /// trajectory, measured accuracy (exit 1 when a criterion fails).
     Report(report::ReportArgs),
+    /// What a change to a robot description does to the robot: semantic
+    /// changes located in both files, tip displacement, ranges, mass and
+    /// gravity torques (exit 1 on a change, or above --fail-above).
+    Diff(diff::DiffArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -77,6 +82,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Workspace(args) => workspace::run(args),
         Command::Plan(args) => plan::run(args),
         Command::Report(args) => report::run(args),
+        Command::Diff(args) => diff::run(args),
     };
     match result {
         Ok(exit) => exit.into(),

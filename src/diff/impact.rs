@@ -1,0 +1,930 @@
+//! What a change does to the robot: the tip pose of chosen chains, the
+//! joint ranges on them, the workspace (opt-in), the mass and centre of
+//! mass of the whole robot and its gravity torques, over the same seeded
+//! random configurations in both files.
+//!
+//! **The same q in both files.** The independent coordinates of the two
+//! models are paired through the joint matching (a renamed joint is the
+//! same coordinate). A pair is drawn uniformly in the range both files
+//! allow (the intersection of the two sampling ranges; the change of range
+//! itself is reported apart). A coordinate that exists in one file only (a
+//! joint added, removed, made fixed or a mimic follower, or one that
+//! changed between angular and linear) is held at its neutral value, 0
+//! clamped into its range, so that the displacement measures the shared
+//! configuration; such a chain is flagged, since no threshold can bound a
+//! change of the robot's coordinates.
+//!
+//! Sample `i` draws from `Rng::stream(seed, i)` alone and maxima keep the
+//! lowest sample index on ties, so every number is the same at any thread
+//! count.
+
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+use super::matching::Matching;
+use super::side::Side;
+use crate::dynamics::{Dynamics, DynamicsData, DynamicsError, DynamicsOptions};
+use crate::kinematics::{self, Chain, ChainError, TreeData, default_tip};
+use crate::model::{Coordinate, JointType, Model};
+use crate::rng::Rng;
+use crate::workspace::{self, WorkspaceError};
+
+/// Which chains to measure.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Chains {
+    /// The default chain (root to the end of the longest chain) of the old
+    /// file, found in the new one; else the new file's, found in the old.
+    Default,
+    /// `--base` and `--tip` (names from either file; the other default).
+    Given {
+        base: Option<String>,
+        tip: Option<String>,
+    },
+    /// Root to every leaf found in both files.
+    AllLeaves,
+}
+
+/// What to measure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    pub samples: u64,
+    pub seed: u64,
+    pub chains: Chains,
+    /// Workspace hull and reach of each chain, before and after.
+    pub workspace: Option<workspace::Options>,
+    /// Gravity in each root link frame, m/s².
+    pub gravity: Vector3<f64>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            samples: 10_000,
+            seed: 0,
+            chains: Chains::Default,
+            workspace: None,
+            gravity: Vector3::from(crate::dynamics::DEFAULT_GRAVITY),
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum ImpactError {
+    #[error("the sample count must be at least 1")]
+    NoSamples,
+    #[error("no link named '{0}' in either file")]
+    UnknownLink(String),
+    #[error(
+        "link '{name}' is only in the {which} file: a chain must exist in both (give --base/--tip)"
+    )]
+    OneSided { name: String, which: &'static str },
+    #[error("{which} file: {error}")]
+    Chain {
+        which: &'static str,
+        #[source]
+        error: ChainError,
+    },
+    #[error(
+        "no chain is in both files: the default tips ({old_tip} in the old file, {new_tip} in the new) are each missing from the other (give --base/--tip)"
+    )]
+    NoCommonChain { old_tip: String, new_tip: String },
+    #[error(transparent)]
+    Dynamics(#[from] DynamicsError),
+    #[error("workspace of {chain}: {error}")]
+    Workspace {
+        chain: String,
+        #[source]
+        error: WorkspaceError,
+    },
+}
+
+/// How one coordinate is set in the samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanCoordinate {
+    /// Independent coordinate index in the old and new model.
+    pub old: Option<usize>,
+    pub new: Option<usize>,
+    pub old_joint: Option<String>,
+    pub new_joint: Option<String>,
+    /// "rad" or "m".
+    pub unit: &'static str,
+    /// Drawn uniformly in `[lower, upper]`; held at `lower` when `held`.
+    pub lower: f64,
+    pub upper: f64,
+    pub held: bool,
+}
+
+impl PlanCoordinate {
+    /// The name to show: the new joint's, else the old one's.
+    pub fn name(&self) -> &str {
+        self.new_joint
+            .as_deref()
+            .or(self.old_joint.as_deref())
+            .unwrap_or("")
+    }
+
+    /// 0 clamped into the range: the value a held coordinate keeps.
+    pub fn neutral(&self) -> f64 {
+        0.0f64.clamp(self.lower, self.upper)
+    }
+}
+
+/// The largest value of something over the samples, and where.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Largest {
+    pub value: f64,
+    /// Index of the sample (`Rng::stream(seed, sample)`).
+    pub sample: u64,
+}
+
+impl Largest {
+    const NONE: Largest = Largest {
+        value: f64::NEG_INFINITY,
+        sample: u64::MAX,
+    };
+
+    #[inline]
+    fn add(&mut self, value: f64, sample: u64) {
+        if value > self.value || (value == self.value && sample < self.sample) {
+            *self = Largest { value, sample };
+        }
+    }
+
+    fn merge(&mut self, o: &Largest) {
+        self.add(o.value, o.sample);
+    }
+}
+
+/// A joint's range as one file has it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointRange {
+    pub joint: String,
+    pub joint_type: JointType,
+    /// rad or m (`unit`); continuous joints: [-pi, pi].
+    pub lower: f64,
+    pub upper: f64,
+    pub unit: &'static str,
+}
+
+/// A moving joint of a chain whose range or type differs (None: not a
+/// moving joint of that file's chain).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RangeChange {
+    pub old: Option<JointRange>,
+    pub new: Option<JointRange>,
+}
+
+/// Workspace hull and reach of one chain in both files.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorkspaceChange {
+    pub samples: u64,
+    pub old_hull_volume_m3: f64,
+    pub new_hull_volume_m3: f64,
+    /// Largest distance of the tip from the base origin, m.
+    pub old_max_reach_m: f64,
+    pub new_max_reach_m: f64,
+}
+
+/// The impact on one base -> tip chain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainImpact {
+    pub old_base: String,
+    pub old_tip: String,
+    pub new_base: String,
+    pub new_tip: String,
+    /// Plan coordinates (indices into [`Impact::coordinates`]) that move
+    /// either chain.
+    pub coordinates: Vec<usize>,
+    /// Chain coordinates of one file with no partner on the other chain.
+    pub only_old: Vec<String>,
+    pub only_new: Vec<String>,
+    /// Largest distance between the old and new tip origins (base frame), m.
+    pub displacement: Largest,
+    /// Largest angle between the old and new tip frames, rad.
+    pub rotation: Largest,
+    pub ranges: Vec<RangeChange>,
+    pub workspace: Option<WorkspaceChange>,
+}
+
+impl ChainImpact {
+    /// Whether the two chains are moved by the same coordinates.
+    pub fn same_coordinates(&self) -> bool {
+        self.only_old.is_empty() && self.only_new.is_empty()
+    }
+}
+
+/// Gravity torques of one coordinate in both files.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GravityChange {
+    /// Index into [`Impact::coordinates`].
+    pub coordinate: usize,
+    /// "N·m" or "N".
+    pub unit: &'static str,
+    /// Largest |g_new - g_old| (shared coordinates only).
+    pub change: Option<Largest>,
+    /// Largest |g| in each file (None: not a coordinate of that file).
+    pub old_peak: Option<f64>,
+    pub new_peak: Option<f64>,
+    /// Effort limits (None: no positive limit).
+    pub old_effort: Option<f64>,
+    pub new_effort: Option<f64>,
+}
+
+impl GravityChange {
+    /// The largest change as a fraction of the effort limit (the new one,
+    /// else the old).
+    pub fn change_of_effort(&self) -> Option<f64> {
+        let effort = self.new_effort.or(self.old_effort)?;
+        Some(self.change?.value / effort)
+    }
+}
+
+/// Mass, centre of mass and gravity torques of the whole robot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotImpact {
+    pub old_mass_kg: f64,
+    pub new_mass_kg: f64,
+    /// Centre of mass at the neutral configuration, in each root link frame, m.
+    pub old_com_m: Vector3<f64>,
+    pub new_com_m: Vector3<f64>,
+    /// Whether the old root link is the new root (so the two frames agree).
+    pub same_root: bool,
+    /// Largest distance between the two centres of mass over the samples, m
+    /// (None when the roots differ).
+    pub com_shift: Option<Largest>,
+    pub gravity: Vec<GravityChange>,
+}
+
+/// Everything [`analyse`] measures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Impact {
+    pub samples: u64,
+    pub seed: u64,
+    pub coordinates: Vec<PlanCoordinate>,
+    pub chains: Vec<ChainImpact>,
+    pub robot: RobotImpact,
+    /// How coordinates were paired or held, leaves not compared.
+    pub notes: Vec<String>,
+}
+
+impl Impact {
+    /// Values of every plan coordinate at `sample` (drawn or held).
+    pub fn configuration(&self, sample: u64) -> Vec<f64> {
+        let mut rng = Rng::stream(self.seed, sample);
+        self.coordinates
+            .iter()
+            .map(|c| {
+                if c.held {
+                    c.neutral()
+                } else {
+                    rng.uniform(c.lower, c.upper)
+                }
+            })
+            .collect()
+    }
+
+    /// The configuration of sample `sample` as (joint, value, unit) over the
+    /// plan coordinates `which`.
+    pub fn named_configuration(
+        &self,
+        sample: u64,
+        which: &[usize],
+    ) -> Vec<(String, f64, &'static str)> {
+        let q = self.configuration(sample);
+        which
+            .iter()
+            .map(|&k| {
+                let c = &self.coordinates[k];
+                (c.name().to_string(), q[k], c.unit)
+            })
+            .collect()
+    }
+
+    /// Largest tip displacement over all chains, m.
+    pub fn max_displacement_m(&self) -> f64 {
+        self.chains
+            .iter()
+            .map(|c| c.displacement.value)
+            .fold(0.0, f64::max)
+    }
+
+    /// Largest tip rotation over all chains, rad.
+    pub fn max_rotation_rad(&self) -> f64 {
+        self.chains
+            .iter()
+            .map(|c| c.rotation.value)
+            .fold(0.0, f64::max)
+    }
+}
+
+fn unit_of(t: JointType) -> &'static str {
+    if t == JointType::Prismatic {
+        "m"
+    } else {
+        "rad"
+    }
+}
+
+/// Pairs the independent coordinates of both models.
+fn plan(
+    old: &Model,
+    new: &Model,
+    matching: &Matching,
+    notes: &mut Vec<String>,
+) -> Vec<PlanCoordinate> {
+    let mut out = Vec::new();
+    let mut new_used = vec![false; new.nq()];
+    for (ko, &jo) in old.coordinates.iter().enumerate() {
+        let a = &old.joints[jo];
+        let partner =
+            matching.joints.old_to_new[jo].and_then(|jn| match new.joints[jn].coordinate {
+                Coordinate::Independent(kn)
+                    if new.joints[jn].joint_type.is_angular() == a.joint_type.is_angular() =>
+                {
+                    Some((kn, jn))
+                }
+                _ => None,
+            });
+        let (lo, hi) = a.sample_range();
+        match partner {
+            Some((kn, jn)) => {
+                new_used[kn] = true;
+                let b = &new.joints[jn];
+                let (nlo, nhi) = b.sample_range();
+                let (mut lower, mut upper) = (lo.max(nlo), hi.min(nhi));
+                if lower > upper {
+                    notes.push(format!(
+                        "joint '{}': the old range [{lo}, {hi}] and the new [{nlo}, {nhi}] {} do not overlap; sampled in the new range",
+                        b.name,
+                        unit_of(b.joint_type)
+                    ));
+                    (lower, upper) = (nlo, nhi);
+                }
+                out.push(PlanCoordinate {
+                    old: Some(ko),
+                    new: Some(kn),
+                    old_joint: Some(a.name.clone()),
+                    new_joint: Some(b.name.clone()),
+                    unit: unit_of(b.joint_type),
+                    lower,
+                    upper,
+                    held: false,
+                });
+            }
+            None => out.push(PlanCoordinate {
+                old: Some(ko),
+                new: None,
+                old_joint: Some(a.name.clone()),
+                new_joint: None,
+                unit: unit_of(a.joint_type),
+                lower: lo,
+                upper: hi,
+                held: true,
+            }),
+        }
+    }
+    for (kn, &jn) in new.coordinates.iter().enumerate() {
+        if new_used[kn] {
+            continue;
+        }
+        let b = &new.joints[jn];
+        let (lower, upper) = b.sample_range();
+        out.push(PlanCoordinate {
+            old: None,
+            new: Some(kn),
+            old_joint: None,
+            new_joint: Some(b.name.clone()),
+            unit: unit_of(b.joint_type),
+            lower,
+            upper,
+            held: true,
+        });
+    }
+    for c in out.iter().filter(|c| c.held) {
+        let which = if c.old.is_some() { "old" } else { "new" };
+        notes.push(format!(
+            "joint '{}' is an independent coordinate of the {which} file only: held at {} {} in every sample",
+            c.name(),
+            c.neutral(),
+            c.unit
+        ));
+    }
+    out
+}
+
+/// A link named in either file, as (old index, new index).
+fn find_link(
+    old: &Model,
+    new: &Model,
+    m: &Matching,
+    name: &str,
+) -> Result<(usize, usize), ImpactError> {
+    if let Some(o) = old.link_index(name) {
+        return m.links.old_to_new[o]
+            .map(|n| (o, n))
+            .ok_or(ImpactError::OneSided {
+                name: name.to_string(),
+                which: "old",
+            });
+    }
+    if let Some(n) = new.link_index(name) {
+        return m.links.new_to_old[n]
+            .map(|o| (o, n))
+            .ok_or(ImpactError::OneSided {
+                name: name.to_string(),
+                which: "new",
+            });
+    }
+    Err(ImpactError::UnknownLink(name.to_string()))
+}
+
+/// A link as (old index, new index).
+type LinkPair = (usize, usize);
+
+/// The (base, tip) link pairs to measure, with
+/// notes on leaves left out.
+fn chain_ends(
+    old: &Model,
+    new: &Model,
+    m: &Matching,
+    chains: &Chains,
+    notes: &mut Vec<String>,
+) -> Result<Vec<(LinkPair, LinkPair)>, ImpactError> {
+    let root = (old.root_link, m.links.old_to_new[old.root_link]);
+    let default_tip = |base: (usize, usize)| -> Result<(usize, usize), ImpactError> {
+        let old_tip = default_tip(old, base.0);
+        if let Some(n) = m.links.old_to_new[old_tip] {
+            return Ok((old_tip, n));
+        }
+        let new_tip = default_tip(new, base.1);
+        if let Some(o) = m.links.new_to_old[new_tip] {
+            return Ok((o, new_tip));
+        }
+        Err(ImpactError::NoCommonChain {
+            old_tip: old.links[old_tip].name.clone(),
+            new_tip: new.links[new_tip].name.clone(),
+        })
+    };
+    let root_pair = || -> Result<(usize, usize), ImpactError> {
+        match root {
+            (o, Some(n)) => Ok((o, n)),
+            (o, None) => Err(ImpactError::OneSided {
+                name: old.links[o].name.clone(),
+                which: "old",
+            }),
+        }
+    };
+    match chains {
+        Chains::Default => {
+            let base = root_pair()?;
+            Ok(vec![(base, default_tip(base)?)])
+        }
+        Chains::Given { base, tip } => {
+            let base = match base {
+                Some(name) => find_link(old, new, m, name)?,
+                None => root_pair()?,
+            };
+            let tip = match tip {
+                Some(name) => find_link(old, new, m, name)?,
+                None => default_tip(base)?,
+            };
+            Ok(vec![(base, tip)])
+        }
+        Chains::AllLeaves => {
+            let base = root_pair()?;
+            let mut tips: Vec<(usize, usize)> = Vec::new();
+            for leaf in old.leaves() {
+                match m.links.old_to_new[leaf] {
+                    Some(n) => tips.push((leaf, n)),
+                    None => notes.push(format!(
+                        "leaf '{}' is only in the old file: its chain is not compared",
+                        old.links[leaf].name
+                    )),
+                }
+            }
+            for leaf in new.leaves() {
+                match m.links.new_to_old[leaf] {
+                    Some(o) if !tips.contains(&(o, leaf)) => tips.push((o, leaf)),
+                    Some(_) => {}
+                    None => notes.push(format!(
+                        "leaf '{}' is only in the new file: its chain is not compared",
+                        new.links[leaf].name
+                    )),
+                }
+            }
+            Ok(tips.into_iter().map(|t| (base, t)).collect())
+        }
+    }
+}
+
+/// One measured chain pair.
+struct ChainPair {
+    old: Chain,
+    new: Chain,
+}
+
+/// Per-thread buffers.
+struct Worker {
+    q_old: Vec<f64>,
+    q_new: Vec<f64>,
+    chain_q: Vec<(Vec<f64>, Vec<f64>)>,
+    dyn_old: DynamicsData,
+    dyn_new: DynamicsData,
+    tree_old: TreeData,
+    tree_new: TreeData,
+}
+
+/// Maxima over a range of samples.
+#[derive(Clone)]
+struct Acc {
+    displacement: Vec<Largest>,
+    rotation: Vec<Largest>,
+    gravity: Vec<Largest>,
+    old_peak: Vec<f64>,
+    new_peak: Vec<f64>,
+    com_shift: Largest,
+}
+
+impl Acc {
+    fn new(chains: usize, coordinates: usize, nq_old: usize, nq_new: usize) -> Self {
+        Self {
+            displacement: vec![Largest::NONE; chains],
+            rotation: vec![Largest::NONE; chains],
+            gravity: vec![Largest::NONE; coordinates],
+            old_peak: vec![0.0; nq_old],
+            new_peak: vec![0.0; nq_new],
+            com_shift: Largest::NONE,
+        }
+    }
+
+    fn merge(&mut self, o: &Acc) {
+        for (a, b) in self.displacement.iter_mut().zip(&o.displacement) {
+            a.merge(b);
+        }
+        for (a, b) in self.rotation.iter_mut().zip(&o.rotation) {
+            a.merge(b);
+        }
+        for (a, b) in self.gravity.iter_mut().zip(&o.gravity) {
+            a.merge(b);
+        }
+        for (a, b) in self.old_peak.iter_mut().zip(&o.old_peak) {
+            *a = a.max(*b);
+        }
+        for (a, b) in self.new_peak.iter_mut().zip(&o.new_peak) {
+            *a = a.max(*b);
+        }
+        self.com_shift.merge(&o.com_shift);
+    }
+}
+
+/// Centre of mass of the root's tree in the root frame (after FK), m.
+fn centre_of_mass(model: &Model, tree: &TreeData) -> Vector3<f64> {
+    let mut mass = 0.0;
+    let mut moment = Vector3::zeros();
+    for (body, world_from_body) in model.bodies.iter().zip(&tree.world_from_body) {
+        mass += body.mass;
+        moment += (world_from_body * nalgebra::Point3::from(body.com)).coords * body.mass;
+    }
+    if mass > 0.0 {
+        moment / mass
+    } else {
+        Vector3::zeros()
+    }
+}
+
+/// Samples per rayon task.
+const CHUNK: u64 = 256;
+
+/// Measures the impact of the change from `old` to `new`.
+pub fn analyse(
+    old: &Side,
+    new: &Side,
+    matching: &Matching,
+    options: &Options,
+) -> Result<Impact, ImpactError> {
+    if options.samples == 0 {
+        return Err(ImpactError::NoSamples);
+    }
+    let (om, nm) = (&old.model, &new.model);
+    let mut notes = Vec::new();
+    let coordinates = plan(om, nm, matching, &mut notes);
+    let ends = chain_ends(om, nm, matching, &options.chains, &mut notes)?;
+    let mut pairs = Vec::with_capacity(ends.len());
+    for ((ob, nb), (ot, nt)) in ends {
+        pairs.push(ChainPair {
+            old: Chain::new(om, ob, ot).map_err(|error| ImpactError::Chain {
+                which: "old",
+                error,
+            })?,
+            new: Chain::new(nm, nb, nt).map_err(|error| ImpactError::Chain {
+                which: "new",
+                error,
+            })?,
+        });
+    }
+    let dyn_options = DynamicsOptions {
+        gravity: options.gravity,
+        payload: None,
+    };
+    let dyn_old = Dynamics::new(om, &dyn_options)?;
+    let dyn_new = Dynamics::new(nm, &dyn_options)?;
+    let same_root = matching.links.old_to_new[om.root_link] == Some(nm.root_link);
+
+    let mut q_old_held = vec![0.0; om.nq()];
+    let mut q_new_held = vec![0.0; nm.nq()];
+    for c in &coordinates {
+        let v = c.neutral();
+        if let Some(k) = c.old {
+            q_old_held[k] = v;
+        }
+        if let Some(k) = c.new {
+            q_new_held[k] = v;
+        }
+    }
+    let drawn: Vec<&PlanCoordinate> = coordinates.iter().filter(|c| !c.held).collect();
+    let shared: Vec<(usize, usize, usize)> = coordinates
+        .iter()
+        .enumerate()
+        .filter_map(|(i, c)| Some((i, c.old?, c.new?)))
+        .collect();
+
+    let chunks = options.samples.div_ceil(CHUNK);
+    let accs: Vec<Acc> = (0..chunks)
+        .into_par_iter()
+        .map_init(
+            || Worker {
+                q_old: q_old_held.clone(),
+                q_new: q_new_held.clone(),
+                chain_q: pairs
+                    .iter()
+                    .map(|p| (vec![0.0; p.old.dof()], vec![0.0; p.new.dof()]))
+                    .collect(),
+                dyn_old: DynamicsData::new(&dyn_old),
+                dyn_new: DynamicsData::new(&dyn_new),
+                tree_old: TreeData::new(om),
+                tree_new: TreeData::new(nm),
+            },
+            |w, chunk| {
+                let mut acc = Acc::new(pairs.len(), coordinates.len(), om.nq(), nm.nq());
+                let start = chunk * CHUNK;
+                for sample in start..(start + CHUNK).min(options.samples) {
+                    let mut rng = Rng::stream(options.seed, sample);
+                    for c in &drawn {
+                        let v = rng.uniform(c.lower, c.upper);
+                        if let Some(k) = c.old {
+                            w.q_old[k] = v;
+                        }
+                        if let Some(k) = c.new {
+                            w.q_new[k] = v;
+                        }
+                    }
+                    for (i, p) in pairs.iter().enumerate() {
+                        let (qo, qn) = &mut w.chain_q[i];
+                        for (v, &k) in qo.iter_mut().zip(&p.old.coordinates) {
+                            *v = w.q_old[k];
+                        }
+                        for (v, &k) in qn.iter_mut().zip(&p.new.coordinates) {
+                            *v = w.q_new[k];
+                        }
+                        let a = p.old.forward(qo);
+                        let b = p.new.forward(qn);
+                        acc.displacement[i]
+                            .add((b.translation.vector - a.translation.vector).norm(), sample);
+                        acc.rotation[i].add(super::changes::rotation_between(&a, &b), sample);
+                    }
+                    let g_old = dyn_old.gravity(&mut w.dyn_old, &w.q_old);
+                    for (peak, g) in acc.old_peak.iter_mut().zip(g_old) {
+                        *peak = peak.max(g.abs());
+                    }
+                    let g_new = dyn_new.gravity(&mut w.dyn_new, &w.q_new);
+                    for (peak, g) in acc.new_peak.iter_mut().zip(g_new) {
+                        *peak = peak.max(g.abs());
+                    }
+                    for &(i, ko, kn) in &shared {
+                        let change = (w.dyn_new.tau_reduced[kn] - w.dyn_old.tau_reduced[ko]).abs();
+                        acc.gravity[i].add(change, sample);
+                    }
+                    if same_root {
+                        kinematics::forward_kinematics(om, &mut w.tree_old, &w.q_old);
+                        kinematics::forward_kinematics(nm, &mut w.tree_new, &w.q_new);
+                        let shift = (centre_of_mass(nm, &w.tree_new)
+                            - centre_of_mass(om, &w.tree_old))
+                        .norm();
+                        acc.com_shift.add(shift, sample);
+                    }
+                }
+                acc
+            },
+        )
+        .collect();
+    let mut total = Acc::new(pairs.len(), coordinates.len(), om.nq(), nm.nq());
+    for a in &accs {
+        total.merge(a);
+    }
+
+    // The neutral configuration for the centres of mass.
+    let neutral = |held: &[f64], side_old: bool| {
+        let mut q = held.to_vec();
+        for c in &coordinates {
+            let k = if side_old { c.old } else { c.new };
+            if let Some(k) = k {
+                q[k] = c.neutral();
+            }
+        }
+        q
+    };
+    let com_at = |model: &Model, q: &[f64]| {
+        let mut tree = TreeData::new(model);
+        kinematics::forward_kinematics(model, &mut tree, q);
+        centre_of_mass(model, &tree)
+    };
+
+    let mut chains = Vec::with_capacity(pairs.len());
+    for (i, p) in pairs.iter().enumerate() {
+        chains.push(chain_impact(
+            old,
+            new,
+            matching,
+            &coordinates,
+            p,
+            &total,
+            i,
+            options,
+        )?);
+    }
+    let effort = |model: &Model, j: usize| {
+        model.joints[j]
+            .limits
+            .map(|l| l.effort)
+            .filter(|&e| e > 0.0 && e.is_finite())
+    };
+    let gravity = coordinates
+        .iter()
+        .enumerate()
+        .map(|(i, c)| GravityChange {
+            coordinate: i,
+            unit: if c.unit == "m" { "N" } else { "N·m" },
+            change: (c.old.is_some() && c.new.is_some()).then_some(total.gravity[i]),
+            old_peak: c.old.map(|k| total.old_peak[k]),
+            new_peak: c.new.map(|k| total.new_peak[k]),
+            old_effort: c.old.and_then(|k| effort(om, om.coordinates[k])),
+            new_effort: c.new.and_then(|k| effort(nm, nm.coordinates[k])),
+        })
+        .collect();
+    if !same_root {
+        notes.push(format!(
+            "the root link differs ('{}' in the old file, '{}' in the new): the centres of mass are in different frames and are not compared",
+            om.links[om.root_link].name, nm.links[nm.root_link].name
+        ));
+    }
+    let robot = RobotImpact {
+        old_mass_kg: om.total_mass(),
+        new_mass_kg: nm.total_mass(),
+        old_com_m: com_at(om, &neutral(&q_old_held, true)),
+        new_com_m: com_at(nm, &neutral(&q_new_held, false)),
+        same_root,
+        com_shift: same_root.then_some(total.com_shift),
+        gravity,
+    };
+    Ok(Impact {
+        samples: options.samples,
+        seed: options.seed,
+        coordinates,
+        chains,
+        robot,
+        notes,
+    })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn chain_impact(
+    old: &Side,
+    new: &Side,
+    matching: &Matching,
+    coordinates: &[PlanCoordinate],
+    p: &ChainPair,
+    total: &Acc,
+    i: usize,
+    options: &Options,
+) -> Result<ChainImpact, ImpactError> {
+    let (om, nm) = (&old.model, &new.model);
+    // Plan coordinates moving either chain.
+    let in_old: Vec<usize> = p.old.coordinates.clone();
+    let in_new: Vec<usize> = p.new.coordinates.clone();
+    let mut which: Vec<usize> = coordinates
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| {
+            c.old.is_some_and(|k| in_old.contains(&k)) || c.new.is_some_and(|k| in_new.contains(&k))
+        })
+        .map(|(i, _)| i)
+        .collect();
+    which.sort_unstable();
+    let only_old = coordinates
+        .iter()
+        .filter(|c| {
+            c.old.is_some_and(|k| in_old.contains(&k))
+                && !c.new.is_some_and(|k| in_new.contains(&k))
+        })
+        .map(|c| c.old_joint.clone().unwrap_or_default())
+        .collect();
+    let only_new = coordinates
+        .iter()
+        .filter(|c| {
+            c.new.is_some_and(|k| in_new.contains(&k))
+                && !c.old.is_some_and(|k| in_old.contains(&k))
+        })
+        .map(|c| c.new_joint.clone().unwrap_or_default())
+        .collect();
+
+    // Ranges of the moving joints on either path.
+    let range = |model: &Model, j: usize| {
+        let joint = &model.joints[j];
+        let (lower, upper) = joint.sample_range();
+        JointRange {
+            joint: joint.name.clone(),
+            joint_type: joint.joint_type,
+            lower,
+            upper,
+            unit: unit_of(joint.joint_type),
+        }
+    };
+    let moving = |model: &Model, chain: &Chain| -> Vec<usize> {
+        chain
+            .path_joints
+            .iter()
+            .copied()
+            .filter(|&j| model.joints[j].joint_type.is_moving())
+            .collect()
+    };
+    let (old_moving, new_moving) = (moving(om, &p.old), moving(nm, &p.new));
+    let mut ranges = Vec::new();
+    for &jo in &old_moving {
+        let partner = matching.joints.old_to_new[jo].filter(|jn| new_moving.contains(jn));
+        let a = range(om, jo);
+        let b = partner.map(|jn| range(nm, jn));
+        let differs = match &b {
+            Some(b) => a.joint_type != b.joint_type || a.lower != b.lower || a.upper != b.upper,
+            None => true,
+        };
+        if differs {
+            ranges.push(RangeChange {
+                old: Some(a),
+                new: b,
+            });
+        }
+    }
+    for &jn in &new_moving {
+        let partner = matching.joints.new_to_old[jn].filter(|jo| old_moving.contains(jo));
+        if partner.is_none() {
+            ranges.push(RangeChange {
+                old: None,
+                new: Some(range(nm, jn)),
+            });
+        }
+    }
+
+    let name = |model: &Model, l: usize| model.links[l].name.clone();
+    let workspace = match &options.workspace {
+        // A chain without moving joints has a single pose, no workspace.
+        Some(_) if p.old.dof() == 0 || p.new.dof() == 0 => None,
+        None => None,
+        Some(wopts) => {
+            let label = format!(
+                "{} -> {}",
+                name(nm, p.new.base_link),
+                name(nm, p.new.tip_link)
+            );
+            let run = |chain: &Chain| {
+                workspace::analyse(chain, wopts, &mut workspace::Silent).map_err(|error| {
+                    ImpactError::Workspace {
+                        chain: label.clone(),
+                        error,
+                    }
+                })
+            };
+            let a = run(&p.old)?;
+            let b = run(&p.new)?;
+            Some(WorkspaceChange {
+                samples: wopts.samples,
+                old_hull_volume_m3: a.hull.volume_m3,
+                new_hull_volume_m3: b.hull.volume_m3,
+                old_max_reach_m: a.reach.max_from_base_m,
+                new_max_reach_m: b.reach.max_from_base_m,
+            })
+        }
+    };
+    Ok(ChainImpact {
+        old_base: name(om, p.old.base_link),
+        old_tip: name(om, p.old.tip_link),
+        new_base: name(nm, p.new.base_link),
+        new_tip: name(nm, p.new.tip_link),
+        coordinates: which,
+        only_old,
+        only_new,
+        displacement: total.displacement[i],
+        rotation: total.rotation[i],
+        ranges,
+        workspace,
+    })
+}

@@ -1,0 +1,907 @@
+//! `diff`: semantic comparison, renames, mesh contents, the impact on the
+//! robot checked against FK and dynamics of both files, outputs, git.
+
+use std::path::{Path, PathBuf};
+
+use assert_cmd::Command;
+use urdf_tool::diff::{self, ElementKind, Side, Spec, Status};
+use urdf_tool::dynamics::{Dynamics, DynamicsData, DynamicsOptions};
+use urdf_tool::kinematics::{self, TreeData};
+use urdf_tool::model::PackageResolver;
+
+use crate::common;
+
+fn tool() -> Command {
+    Command::cargo_bin("urdf-tool").unwrap()
+}
+
+fn side(path: &Path) -> Side {
+    Side::load(
+        &Spec::File(path.to_path_buf()),
+        u64::MAX,
+        &PackageResolver::new(&[], false),
+    )
+    .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn compare(old: &Path, new: &Path) -> (Side, Side, diff::Diff) {
+    let (a, b) = (side(old), side(new));
+    let d = diff::compare(&a, &b, &diff::Options::default()).unwrap();
+    (a, b, d)
+}
+
+/// A copy of `robot`'s text in a temp folder beside a link to its meshes,
+/// with `edit` applied (shared/ is read-only).
+fn copy_with(dir: &Path, robot: &Path, name: &str, edit: impl Fn(&str) -> String) -> PathBuf {
+    let meshes = robot.parent().unwrap().join("meshes");
+    let link = dir.join("meshes");
+    if meshes.is_dir() && !link.exists() {
+        std::os::unix::fs::symlink(&meshes, &link).unwrap();
+    }
+    let text = std::fs::read_to_string(robot).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, edit(&text)).unwrap();
+    path
+}
+
+/// Replaces exactly one occurrence of `from`.
+fn replace_once(text: &str, from: &str, to: &str) -> String {
+    assert_eq!(text.matches(from).count(), 1, "`{from}` must occur once");
+    text.replacen(from, to, 1)
+}
+
+/// 1-based line of the first occurrence of `needle`.
+fn line_of(text: &str, needle: &str) -> usize {
+    text[..text.find(needle).unwrap()].matches('\n').count() + 1
+}
+
+/// Writes every number differently (`0.333` as `3.33e-1`), every element's
+/// children and attributes in reverse order, tabs for indentation, and
+/// comments between elements: the same robot, not the same text.
+fn reformat(text: &str) -> String {
+    fn escape(s: &str) -> String {
+        s.replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('"', "&quot;")
+    }
+    fn respell(name: &str, value: &str) -> String {
+        if matches!(name, "name" | "link" | "joint" | "type") {
+            return value.to_string();
+        }
+        let numbers: Option<Vec<f64>> = value
+            .split_whitespace()
+            .map(|t| t.parse::<f64>().ok())
+            .collect();
+        match numbers {
+            Some(v) if !v.is_empty() => v
+                .iter()
+                .map(|x| format!("{x:e}"))
+                .collect::<Vec<_>>()
+                .join("  "),
+            _ => value.to_string(),
+        }
+    }
+    fn write(node: roxmltree::Node<'_, '_>, depth: usize, out: &mut String) {
+        let indent = "\t".repeat(depth);
+        out.push_str(&format!("{indent}<{}", node.tag_name().name()));
+        if depth == 0 {
+            for ns in node.namespaces() {
+                if let Some(prefix) = ns.name() {
+                    out.push_str(&format!(" xmlns:{prefix}=\"{}\"", escape(ns.uri())));
+                }
+            }
+        }
+        let attributes: Vec<_> = node.attributes().collect();
+        for a in attributes.iter().rev() {
+            let name = match a.namespace().and_then(|uri| node.lookup_prefix(uri)) {
+                Some(prefix) => format!("{prefix}:{}", a.name()),
+                None => a.name().to_string(),
+            };
+            out.push_str(&format!(
+                "\n{indent}    {name}=\"{}\"",
+                escape(&respell(a.name(), a.value()))
+            ));
+        }
+        let children: Vec<_> = node.children().filter(|c| c.is_element()).collect();
+        let text: String = node
+            .children()
+            .filter(|c| c.is_text())
+            .filter_map(|c| c.text())
+            .collect();
+        if children.is_empty() && text.trim().is_empty() {
+            out.push_str(" />\n");
+            return;
+        }
+        out.push('>');
+        if children.is_empty() {
+            out.push_str(&escape(text.trim()));
+        } else {
+            out.push('\n');
+            for (i, c) in children.iter().rev().enumerate() {
+                if i % 2 == 1 {
+                    out.push_str(&format!("{indent}\t<!-- element {i}, reordered -->\n"));
+                }
+                write(*c, depth + 1, out);
+            }
+            out.push_str(&indent);
+        }
+        out.push_str(&format!("</{}>\n", node.tag_name().name()));
+    }
+    let doc = roxmltree::Document::parse(text).unwrap();
+    let mut out =
+        String::from("<?xml version='1.0' encoding='UTF-8'?>\n<!-- reformatted copy -->\n");
+    write(doc.root_element(), 0, &mut out);
+    out
+}
+
+#[test]
+fn identical_files_and_reformatted_copies_are_no_change() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut robots: Vec<PathBuf> = [
+        "arm_6r.urdf",
+        "arm_7r_prismatic_mimic.urdf",
+        "planar_2r.urdf",
+    ]
+    .iter()
+    .map(|f| common::fixture(f))
+    .collect();
+    if common::shared_robots().is_some() {
+        for name in common::ROBOTS {
+            robots.push(common::shared_robot(name).unwrap().0);
+        }
+    }
+    for robot in &robots {
+        let name = robot.file_stem().unwrap().to_str().unwrap();
+        let folder = dir.path().join(name);
+        std::fs::create_dir_all(&folder).unwrap();
+        let copy = copy_with(&folder, robot, "reformatted.urdf", reformat);
+        // The copy really is another text: numbers re-spelled, order reversed.
+        let (original, copied) = (
+            std::fs::read_to_string(robot).unwrap(),
+            std::fs::read_to_string(&copy).unwrap(),
+        );
+        assert!(copied.contains("e-1") && copied.contains("<!-- element 1, reordered -->"));
+        let first_link = |t: &str| t.find("<link").unwrap() as f64 / t.len() as f64;
+        assert!(
+            (first_link(&original) - first_link(&copied)).abs() > 0.01,
+            "{name}: order"
+        );
+        let (_, _, same) = compare(robot, robot);
+        assert!(
+            !same.changed(),
+            "{name}: identical files differ: {:?}",
+            same.elements
+        );
+        let (_, _, d) = compare(robot, &copy);
+        assert!(
+            !d.changed(),
+            "{name}: the reformatted copy differs: {:#?}",
+            d.elements
+        );
+        assert!(d.impact.is_none());
+    }
+    // The binary: exit 0 and says so.
+    let robot = &robots[0];
+    let copy = dir.path().join("arm_6r/reformatted.urdf");
+    let out = tool().arg("diff").arg(robot).arg(&copy).output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("no semantic change"));
+}
+
+/// The tip poses of both models at the same joint values, through the
+/// whole-tree FK (not the chain code the diff uses).
+fn tip_poses(
+    old: &Side,
+    new: &Side,
+    tip: &str,
+    values: &[(String, f64)],
+) -> (urdf_tool::model::Transform, urdf_tool::model::Transform) {
+    let pose = |s: &Side| {
+        let m = &s.model;
+        let q: Vec<f64> = m
+            .coordinates
+            .iter()
+            .map(|&j| {
+                values
+                    .iter()
+                    .find(|(n, _)| *n == m.joints[j].name)
+                    .map_or(0.0, |v| v.1)
+            })
+            .collect();
+        let mut data = TreeData::new(m);
+        kinematics::forward_kinematics(m, &mut data, &q);
+        kinematics::world_from_link(m, &data, m.link_index(tip).unwrap()).unwrap()
+    };
+    (pose(old), pose(new))
+}
+
+fn json(out: &std::process::Output) -> serde_json::Value {
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "{e}: {}\n{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    })
+}
+
+fn configuration(v: &serde_json::Value) -> Vec<(String, f64)> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|e| {
+            (
+                e["joint"].as_str().unwrap().to_string(),
+                e["value"].as_f64().unwrap(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn a_millimetre_on_one_joint_origin_moves_the_tip_by_at_most_that_plus_the_lever_arm() {
+    let Some((panda, _)) = common::shared_robot("panda") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let old_line = "<origin rpy=\"1.5707963267948966 0 0\" xyz=\"0.0825 0 0\"/>";
+    let new_line = "<origin rpy=\"1.5707963267948966 0 0\" xyz=\"0.0835 0 0\"/>";
+    let new = copy_with(dir.path(), &panda, "panda_1mm.urdf", |t| {
+        replace_once(t, old_line, new_line)
+    });
+    let text = std::fs::read_to_string(&panda).unwrap();
+    let line = line_of(&text, old_line);
+
+    let out = tool()
+        .arg("diff")
+        .arg(&panda)
+        .arg(&new)
+        .args(["--tip", "panda_link8", "--format", "json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v = json(&out);
+    let elements = v["elements"].as_array().unwrap();
+    assert_eq!(elements.len(), 1, "{elements:#?}");
+    let e = &elements[0];
+    assert_eq!(
+        (e["kind"].as_str(), e["status"].as_str()),
+        (Some("joint"), Some("changed"))
+    );
+    assert_eq!(e["new_name"], "panda_joint4");
+    let c = &e["changes"][0];
+    assert_eq!(c["field"], "origin xyz");
+    assert_eq!(c["unit"], "m");
+    let at = |key: &str, file: &Path| {
+        let s = c[key].as_str().unwrap();
+        assert!(s.starts_with(&file.display().to_string()), "{s}");
+        s.rsplit(':').nth(1).unwrap().parse::<usize>().unwrap()
+    };
+    assert_eq!(at("old_at", &panda), line);
+    assert_eq!(at("new_at", &new), line);
+
+    // A pure translation of joint 4's frame moves everything after it by the
+    // same vector: 1 mm at every configuration.
+    let chain = &v["impact"]["chains"][0];
+    let reported = chain["max_tip_displacement_m"].as_f64().unwrap();
+    assert!(reported > 0.0 && reported <= 1e-3 + 1e-12, "{reported}");
+    assert!((reported - 1e-3).abs() < 1e-12, "{reported}");
+    let (a, b) = (side(&panda), side(&new));
+    let q = configuration(&chain["max_tip_displacement_configuration"]);
+    let (pa, pb) = tip_poses(&a, &b, "panda_link8", &q);
+    let fk = (pb.translation.vector - pa.translation.vector).norm();
+    assert!(
+        (fk - reported).abs() < 1e-12,
+        "FK {fk} vs reported {reported}"
+    );
+    assert!(chain["max_tip_rotation_rad"].as_f64().unwrap() < 1e-12);
+
+    // A 1 mrad turn of the same origin: the tip moves by at most the angle
+    // times its distance from joint 4's origin (the lever arm), and exactly
+    // what FK of both files says at the reported configuration.
+    let turned = copy_with(dir.path(), &panda, "panda_1mrad.urdf", |t| {
+        replace_once(
+            t,
+            old_line,
+            "<origin rpy=\"1.5717963267948966 0 0\" xyz=\"0.0825 0 0\"/>",
+        )
+    });
+    let (a, b, d) = compare(&panda, &turned);
+    let impact = d.impact.as_ref().unwrap();
+    let chain = &impact.chains[0];
+    let q: Vec<(String, f64)> = impact
+        .named_configuration(chain.displacement.sample, &chain.coordinates)
+        .into_iter()
+        .map(|(n, v, _)| (n, v))
+        .collect();
+    let tip = chain.new_tip.clone();
+    let (pa, pb) = tip_poses(&a, &b, &tip, &q);
+    let fk = (pb.translation.vector - pa.translation.vector).norm();
+    assert!((fk - chain.displacement.value).abs() < 1e-12);
+    assert!(
+        (chain.rotation.value - 1e-3).abs() < 1e-9,
+        "{}",
+        chain.rotation.value
+    );
+    // Lever arm: the largest distance from joint 4's origin to the tip over
+    // the same samples bounds the displacement.
+    let m = &a.model;
+    let j4 = m.joint_index("panda_joint4").unwrap();
+    let mut lever: f64 = 0.0;
+    for sample in 0..impact.samples {
+        let q: Vec<(String, f64)> = impact
+            .named_configuration(sample, &chain.coordinates)
+            .into_iter()
+            .map(|(n, v, _)| (n, v))
+            .collect();
+        let qm: Vec<f64> = m
+            .coordinates
+            .iter()
+            .map(|&j| {
+                q.iter()
+                    .find(|(n, _)| *n == m.joints[j].name)
+                    .map_or(0.0, |v| v.1)
+            })
+            .collect();
+        let mut data = TreeData::new(m);
+        kinematics::forward_kinematics(m, &mut data, &qm);
+        let parent = kinematics::world_from_link(m, &data, m.joints[j4].parent_link).unwrap();
+        let joint_origin = parent * m.joints[j4].parent_from_joint;
+        let tip_pose = kinematics::world_from_link(m, &data, m.link_index(&tip).unwrap()).unwrap();
+        lever = lever.max((tip_pose.translation.vector - joint_origin.translation.vector).norm());
+    }
+    assert!(
+        chain.displacement.value > 0.0 && chain.displacement.value <= 1e-3 * lever + 1e-12,
+        "{} vs lever arm {lever}",
+        chain.displacement.value
+    );
+}
+
+#[test]
+fn a_renamed_link_and_joint_are_renames() {
+    let robot = common::fixture("arm_6r.urdf");
+    let dir = tempfile::tempdir().unwrap();
+    let new = copy_with(dir.path(), &robot, "renamed.urdf", |t| {
+        t.replace("\"link3\"", "\"forearm\"")
+            .replace("\"joint5\"", "\"wrist_2\"")
+    });
+    let (_, _, d) = compare(&robot, &new);
+    let renamed: Vec<(ElementKind, &str, &str, bool)> = d
+        .elements
+        .iter()
+        .map(|e| {
+            assert_eq!(e.status, Status::Renamed, "{e:#?}");
+            (
+                e.kind,
+                e.old_name.as_deref().unwrap(),
+                e.new_name.as_deref().unwrap(),
+                e.changes.is_empty(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        renamed,
+        vec![
+            (ElementKind::Joint, "joint5", "wrist_2", true),
+            (ElementKind::Link, "link3", "forearm", true)
+        ]
+    );
+    // Same robot under other names: nothing moves.
+    let impact = d.impact.unwrap();
+    assert_eq!(impact.max_displacement_m(), 0.0);
+    assert!(impact.chains[0].same_coordinates());
+    let out = tool().arg("diff").arg(&robot).arg(&new).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("link 'link3' renamed to 'forearm' (same values)"),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn a_renamed_tip_is_found_through_its_parent_joint() {
+    let robot = common::fixture("arm_6r.urdf");
+    let dir = tempfile::tempdir().unwrap();
+    let new = copy_with(dir.path(), &robot, "renamed.urdf", |t| {
+        t.replace("\"tool0\"", "\"flange\"")
+    });
+    let text = std::fs::read_to_string(&robot).unwrap();
+    assert!(text.contains("\"tool0\""));
+    let (_, _, d) = compare(&robot, &new);
+    assert_eq!(d.elements.len(), 1, "{:#?}", d.elements);
+    assert_eq!(d.elements[0].status, Status::Renamed);
+    // The default chain ends at the renamed tip in both files.
+    let chain = &d.impact.unwrap().chains[0];
+    assert_eq!(
+        (chain.old_tip.as_str(), chain.new_tip.as_str()),
+        ("tool0", "flange")
+    );
+}
+
+const MESH_ROBOT: &str = r#"<robot name="meshy">
+  <link name="base"/>
+  <link name="arm">
+    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    <collision><geometry><mesh filename="meshes/arm.stl"/></geometry></collision>
+  </link>
+  <joint name="j" type="revolute">
+    <parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/>
+  </joint>
+</robot>
+"#;
+
+fn stl(size: f32) -> Vec<u8> {
+    let mut b = vec![0u8; 80];
+    b.extend_from_slice(&1u32.to_le_bytes());
+    for v in [
+        0.0f32, 0.0, 1.0, 0.0, 0.0, 0.0, size, 0.0, 0.0, 0.0, size, 0.0,
+    ] {
+        b.extend_from_slice(&v.to_le_bytes());
+    }
+    b.extend_from_slice(&[0, 0]);
+    b
+}
+
+fn sha256(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+#[test]
+fn a_changed_mesh_file_is_found_by_its_content() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, mesh: &[u8]| {
+        let folder = dir.path().join(name);
+        std::fs::create_dir_all(folder.join("meshes")).unwrap();
+        std::fs::write(folder.join("meshes/arm.stl"), mesh).unwrap();
+        std::fs::write(folder.join("robot.urdf"), MESH_ROBOT).unwrap();
+        folder.join("robot.urdf")
+    };
+    let a = write("a", &stl(0.1));
+    let same = write("same", &stl(0.1));
+    let b = write("b", &stl(0.2));
+    assert!(!compare(&a, &same).2.changed());
+    let (_, _, d) = compare(&a, &b);
+    assert_eq!(d.elements.len(), 1, "{:#?}", d.elements);
+    let change = &d.elements[0].changes[0];
+    assert_eq!(change.field, "collision[0] mesh content");
+    assert_eq!(
+        change.old.to_string(),
+        format!("sha256 {}", sha256(&stl(0.1)))
+    );
+    assert_eq!(
+        change.new.to_string(),
+        format!("sha256 {}", sha256(&stl(0.2)))
+    );
+    // A mesh that cannot be read is a note, not a change.
+    std::fs::remove_file(dir.path().join("same/meshes/arm.stl")).unwrap();
+    let (_, _, d) = compare(&a, &same);
+    assert!(!d.changed());
+    assert!(
+        d.notes.iter().any(|n| n.contains("not compared")),
+        "{:?}",
+        d.notes
+    );
+}
+
+#[test]
+fn a_mass_change_shows_the_gravity_torque_change_that_dynamics_computes() {
+    let Some((panda, _)) = common::shared_robot("panda") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let new = copy_with(dir.path(), &panda, "heavier.urdf", |t| {
+        replace_once(
+            t,
+            "<mass value=\"1.225946\"/>",
+            "<mass value=\"1.725946\"/>",
+        )
+    });
+    let out = tool()
+        .arg("diff")
+        .arg(&panda)
+        .arg(&new)
+        .args(["--format", "json", "--samples", "2000"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v = json(&out);
+    let change = &v["elements"][0]["changes"][0];
+    assert_eq!(change["field"], "mass");
+    assert_eq!(
+        (change["old"].as_f64(), change["new"].as_f64()),
+        (Some(1.225946), Some(1.725946))
+    );
+    let robot = &v["impact"]["robot"];
+    let mass = |k: &str| robot[k].as_f64().unwrap();
+    assert!((mass("new_total_mass_kg") - mass("old_total_mass_kg") - 0.5).abs() < 1e-12);
+
+    // The `dynamics` command on both files at the reported configuration.
+    let (a, _) = (side(&panda), side(&new));
+    let gravity_at = |file: &Path, q: &[(String, f64)]| -> Vec<f64> {
+        let values: Vec<String> = a
+            .model
+            .coordinates
+            .iter()
+            .map(|&j| {
+                let name = &a.model.joints[j].name;
+                q.iter().find(|(n, _)| n == name).unwrap().1.to_string()
+            })
+            .collect();
+        let out = tool()
+            .arg("dynamics")
+            .arg(file)
+            .args(["--format", "json", "--q", &values.join(",")])
+            .output()
+            .unwrap();
+        let d = json(&out);
+        d["results"][0]["tau"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let mut checked = 0;
+    let mut largest: f64 = 0.0;
+    for (k, g) in robot["gravity"].as_array().unwrap().iter().enumerate() {
+        let reported = g["max_change"].as_f64().unwrap();
+        largest = largest.max(reported);
+        if reported < 1e-9 {
+            continue;
+        }
+        let q = configuration(&g["max_change_configuration"]);
+        let (ta, tb) = (gravity_at(&panda, &q), gravity_at(&new, &q));
+        let fk = (tb[k] - ta[k]).abs();
+        assert!(
+            (fk - reported).abs() < 1e-9,
+            "{}: dynamics says {fk}, diff {reported}",
+            g["new_joint"]
+        );
+        let share = g["max_change_of_effort"].as_f64().unwrap();
+        assert!((share - reported / g["new_effort"].as_f64().unwrap()).abs() < 1e-15);
+        checked += 1;
+    }
+    // 0.5 kg on a link after joint 5: joints 2, 3 and 4 feel it.
+    assert!(checked >= 3, "{checked} joints checked");
+    assert!(largest > 0.1, "{largest}");
+    // And the largest over the samples is the largest over those samples:
+    // every sample's change, from the library, stays below it.
+    let (a, b) = (side(&panda), side(&new));
+    let (da, db) = (
+        Dynamics::new(&a.model, &DynamicsOptions::default()).unwrap(),
+        Dynamics::new(&b.model, &DynamicsOptions::default()).unwrap(),
+    );
+    let (mut xa, mut xb) = (DynamicsData::new(&da), DynamicsData::new(&db));
+    let d = diff::compare(
+        &a,
+        &b,
+        &diff::Options {
+            impact: diff::impact::Options {
+                samples: 300,
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let impact = d.impact.unwrap();
+    for sample in 0..300 {
+        let q = impact.configuration(sample);
+        let ga = da.gravity(&mut xa, &q).to_vec();
+        let gb = db.gravity(&mut xb, &q).to_vec();
+        for g in &impact.robot.gravity {
+            let k = g.coordinate;
+            assert!((gb[k] - ga[k]).abs() <= g.change.unwrap().value);
+        }
+    }
+}
+
+fn arm_pair(dir: &Path) -> (PathBuf, PathBuf) {
+    let robot = common::fixture("arm_6r.urdf");
+    let old = copy_with(dir, &robot, "old.urdf", |t| t.to_string());
+    let new = copy_with(dir, &robot, "new.urdf", |t| {
+        let t = replace_once(t, "<mass value=\"2.5\"/>", "<mass value=\"2.7\"/>");
+        let t = t.replace("\"link4\"", "\"wrist_link\"");
+        let t = replace_once(
+            &t,
+            "<origin xyz=\"0 0 0.4\" rpy",
+            "<origin xyz=\"0 0 0.4015\" rpy",
+        );
+        replace_once(
+            &t,
+            "upper=\"2.0\" effort=\"20\"",
+            "upper=\"1.9\" effort=\"20\"",
+        )
+    });
+    (old, new)
+}
+
+#[test]
+fn markdown_output_snapshot() {
+    let dir = tempfile::tempdir().unwrap();
+    let (old, new) = arm_pair(dir.path());
+    let text = std::fs::read_to_string(&new).unwrap();
+    assert!(
+        text.contains("upper=\"1.9\""),
+        "the fixture changed: fix the edit"
+    );
+    let out = tool()
+        .current_dir(dir.path())
+        .args([
+            "diff",
+            "old.urdf",
+            "new.urdf",
+            "--format",
+            "markdown",
+            "--samples",
+            "1000",
+        ])
+        .args(["--fail-above", "1mm,0.1deg,1%"])
+        .output()
+        .unwrap();
+    let _ = (old, new);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    insta::assert_snapshot!(String::from_utf8_lossy(&out.stdout));
+}
+
+#[test]
+fn thresholds_decide_the_exit_code_and_threads_do_not_change_the_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = common::fixture("arm_6r.urdf");
+    let moved = copy_with(dir.path(), &robot, "moved.urdf", |t| {
+        replace_once(
+            t,
+            "<origin xyz=\"0 0 0.3\" rpy=\"0 0 0\"/>",
+            "<origin xyz=\"0 0 0.3005\" rpy=\"0 0 0\"/>",
+        )
+    });
+    let run = |extra: &[&str]| {
+        tool()
+            .arg("diff")
+            .arg(&robot)
+            .arg(&moved)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    assert_eq!(run(&[]).status.code(), Some(1));
+    assert_eq!(run(&["--fail-above", "1mm"]).status.code(), Some(0));
+    assert_eq!(run(&["--fail-above", "0.4mm,1deg"]).status.code(), Some(1));
+    let bad = run(&["--fail-above", "1 furlong"]);
+    assert_eq!(bad.status.code(), Some(2));
+    let one = run(&["--format", "json", "--threads", "1", "--samples", "3000"]);
+    let two = run(&["--format", "json", "--threads", "2", "--samples", "3000"]);
+    assert_eq!(one.stdout, two.stdout);
+    let v = json(&one);
+    assert!(v["gate"].is_null());
+    let d = v["impact"]["chains"][0]["max_tip_displacement_m"]
+        .as_f64()
+        .unwrap();
+    assert!((d - 5e-4).abs() < 1e-12, "{d}");
+}
+
+#[test]
+fn a_joint_made_fixed_is_held_and_fails_every_gate() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = common::fixture("arm_6r.urdf");
+    let fixed = copy_with(dir.path(), &robot, "fixed.urdf", |t| {
+        replace_once(
+            t,
+            "<joint name=\"joint6\" type=\"revolute\"",
+            "<joint name=\"joint6\" type=\"fixed\"",
+        )
+    });
+    let (_, _, d) = compare(&robot, &fixed);
+    let impact = d.impact.as_ref().unwrap();
+    let chain = &impact.chains[0];
+    assert_eq!(chain.only_old, vec!["joint6".to_string()]);
+    assert!(
+        impact
+            .notes
+            .iter()
+            .any(|n| n.contains("joint6") && n.contains("held at 0"))
+    );
+    // Held at 0 in the old file, fixed in the new: the same tip pose.
+    assert!(chain.displacement.value < 1e-12 && chain.rotation.value < 1e-12);
+    let out = tool()
+        .arg("diff")
+        .arg(&robot)
+        .arg(&fixed)
+        .args(["--fail-above", "1m,180deg"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("its coordinates differ"));
+}
+
+#[test]
+fn unreadable_inputs_exit_2_with_a_location() {
+    let dir = tempfile::tempdir().unwrap();
+    let broken = dir.path().join("broken.urdf");
+    std::fs::write(
+        &broken,
+        "<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n",
+    )
+    .unwrap();
+    let robot = common::fixture("arm_6r.urdf");
+    let out = tool()
+        .arg("diff")
+        .arg(&robot)
+        .arg(&broken)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains(&format!("{}:3:", broken.display())),
+        "{stderr}"
+    );
+    let out = tool()
+        .args(["diff", "no/such.urdf"])
+        .arg(&robot)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no/such.urdf"));
+}
+
+fn git(dir: &Path, args: &[&str]) {
+    let out = std::process::Command::new("git")
+        .arg("-C")
+        .arg(dir)
+        .args(["-c", "user.name=test", "-c", "user.email=test@example.com"])
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "git {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn git_revisions_are_read_with_their_meshes() {
+    let dir = tempfile::tempdir().unwrap();
+    let repo = dir.path();
+    git(repo, &["init", "-q"]);
+    std::fs::create_dir_all(repo.join("urdf/meshes")).unwrap();
+    std::fs::write(repo.join("urdf/meshes/arm.stl"), stl(0.1)).unwrap();
+    std::fs::write(repo.join("urdf/robot.urdf"), MESH_ROBOT).unwrap();
+    git(repo, &["add", "."]);
+    git(repo, &["commit", "-qm", "robot"]);
+    // The pull request: a wider joint range and a new mesh.
+    std::fs::write(
+        repo.join("urdf/robot.urdf"),
+        MESH_ROBOT.replace("upper=\"1\"", "upper=\"1.5\""),
+    )
+    .unwrap();
+    std::fs::write(repo.join("urdf/meshes/arm.stl"), stl(0.3)).unwrap();
+
+    for args in [
+        vec![
+            "diff",
+            "--git",
+            "HEAD",
+            "urdf/robot.urdf",
+            "--format",
+            "json",
+        ],
+        vec![
+            "diff",
+            "git:HEAD:urdf/robot.urdf",
+            "urdf/robot.urdf",
+            "--format",
+            "json",
+        ],
+    ] {
+        let out = tool().current_dir(repo).args(&args).output().unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(1),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v = json(&out);
+        assert_eq!(v["old"]["file"], "HEAD:urdf/robot.urdf");
+        let fields: Vec<&str> = v["elements"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|e| e["changes"].as_array().unwrap())
+            .map(|c| c["field"].as_str().unwrap())
+            .collect();
+        assert_eq!(
+            fields,
+            vec!["limit upper", "collision[0] mesh content"],
+            "{args:?}"
+        );
+        let mesh = &v["elements"][1]["changes"][0];
+        assert_eq!(mesh["old"], format!("sha256 {}", sha256(&stl(0.1))));
+        assert_eq!(mesh["new"], format!("sha256 {}", sha256(&stl(0.3))));
+        let line = line_of(MESH_ROBOT, "upper=");
+        let column = MESH_ROBOT
+            .lines()
+            .nth(line - 1)
+            .unwrap()
+            .find("upper=")
+            .unwrap()
+            + 8;
+        assert_eq!(
+            v["elements"][0]["changes"][0]["old_at"],
+            format!("HEAD:urdf/robot.urdf:{line}:{column}")
+        );
+    }
+    // Unchanged at HEAD: exit 0, from a subfolder too.
+    git(repo, &["commit", "-qam", "wider"]);
+    let out = tool()
+        .current_dir(repo.join("urdf"))
+        .args(["diff", "--git", "HEAD", "robot.urdf"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Two revisions, no working tree involved.
+    let out = tool()
+        .current_dir(repo)
+        .args([
+            "diff",
+            "git:HEAD~1:urdf/robot.urdf",
+            "git:HEAD:urdf/robot.urdf",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    // Unknown revision, and a file that is not at the revision: exit 2.
+    for (args, expect) in [
+        (
+            vec!["diff", "--git", "no-such-branch", "urdf/robot.urdf"],
+            "no-such-branch",
+        ),
+        (
+            vec!["diff", "git:HEAD:urdf/other.urdf", "urdf/robot.urdf"],
+            "no such file at HEAD",
+        ),
+    ] {
+        let out = tool().current_dir(repo).args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(expect), "{stderr}");
+    }
+    // A broken file at a revision is located there.
+    std::fs::write(
+        repo.join("urdf/robot.urdf"),
+        "<robot name=\"x\">\n<link>\n</robot>\n",
+    )
+    .unwrap();
+    git(repo, &["commit", "-qam", "broken"]);
+    std::fs::write(repo.join("urdf/robot.urdf"), MESH_ROBOT).unwrap();
+    let out = tool()
+        .current_dir(repo)
+        .args(["diff", "--git", "HEAD", "urdf/robot.urdf"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("HEAD:urdf/robot.urdf:3:"), "{stderr}");
+}
