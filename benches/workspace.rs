@@ -16,6 +16,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
+mod common;
+use common::{children_jiffies, cpu_jiffies, wait_for_idle};
+
 const RUNS: usize = 11;
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -60,50 +63,6 @@ struct Run {
     split: Vec<(String, f64)>,
     /// Other processes used the processor during the run.
     contended: bool,
-}
-
-/// Busy and total jiffies of all processors (Linux `/proc/stat`).
-fn cpu_jiffies() -> Option<(u64, u64)> {
-    let stat = std::fs::read_to_string("/proc/stat").ok()?;
-    let v: Vec<u64> = stat
-        .lines()
-        .next()?
-        .split_whitespace()
-        .skip(1)
-        .filter_map(|x| x.parse().ok())
-        .collect();
-    let total: u64 = v.iter().sum();
-    // idle and iowait
-    let idle = v.get(3)? + v.get(4).unwrap_or(&0);
-    Some((total - idle, total))
-}
-
-/// User + system jiffies of this process's waited-for children.
-fn children_jiffies() -> Option<u64> {
-    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
-    let after = &stat[stat.rfind(')')? + 1..];
-    let fields: Vec<&str> = after.split_whitespace().collect();
-    // Fields 16 and 17 of stat(5) (cutime, cstime); `after` starts at field 3.
-    Some(fields.get(13)?.parse::<u64>().ok()? + fields.get(14)?.parse::<u64>().ok()?)
-}
-
-/// Waits (up to two minutes) until the processors have been idle for
-/// 200 ms, so a run does not start beside someone else's build.
-fn wait_for_idle() {
-    let deadline = Instant::now() + std::time::Duration::from_secs(120);
-    while Instant::now() < deadline {
-        let Some((b0, t0)) = cpu_jiffies() else {
-            return;
-        };
-        std::thread::sleep(std::time::Duration::from_millis(200));
-        let Some((b1, t1)) = cpu_jiffies() else {
-            return;
-        };
-        if (b1 - b0) * 20 <= (t1 - t0).max(1) {
-            return;
-        }
-        std::thread::sleep(std::time::Duration::from_secs(1));
-    }
 }
 
 fn run(tool: &Path, urdf: &Path, out: &Path, samples: u64, threads: usize) -> Run {

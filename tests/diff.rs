@@ -607,50 +607,20 @@ fn a_mass_change_shows_the_gravity_torque_change_that_dynamics_computes() {
     }
 }
 
-fn arm_pair(dir: &Path) -> (PathBuf, PathBuf) {
-    let robot = common::fixture("arm_6r.urdf");
-    let old = copy_with(dir, &robot, "old.urdf", |t| t.to_string());
-    let new = copy_with(dir, &robot, "new.urdf", |t| {
-        let t = replace_once(t, "<mass value=\"2.5\"/>", "<mass value=\"2.7\"/>");
-        let t = t.replace("\"link4\"", "\"wrist_link\"");
-        let t = replace_once(
-            &t,
-            "<origin xyz=\"0 0 0.4\" rpy",
-            "<origin xyz=\"0 0 0.4015\" rpy",
-        );
-        replace_once(
-            &t,
-            "upper=\"2.0\" effort=\"20\"",
-            "upper=\"1.9\" effort=\"20\"",
-        )
-    });
-    (old, new)
-}
-
 #[test]
 fn markdown_output_snapshot() {
-    let dir = tempfile::tempdir().unwrap();
-    let (old, new) = arm_pair(dir.path());
-    let text = std::fs::read_to_string(&new).unwrap();
-    assert!(
-        text.contains("upper=\"1.9\""),
-        "the fixture changed: fix the edit"
-    );
+    // fixtures/diff: a longer upper arm, a heavier link, a rename and a
+    // narrower range, among re-spelled numbers, comments and reordering.
     let out = tool()
-        .current_dir(dir.path())
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
         .args([
             "diff",
-            "old.urdf",
-            "new.urdf",
-            "--format",
-            "markdown",
-            "--samples",
-            "1000",
+            "fixtures/diff/arm_v1.urdf",
+            "fixtures/diff/arm_v2.urdf",
         ])
-        .args(["--fail-above", "1mm,0.1deg,1%"])
+        .args(["--format", "markdown", "--fail-above", "1mm,0.1deg,1%"])
         .output()
         .unwrap();
-    let _ = (old, new);
     assert_eq!(
         out.status.code(),
         Some(1),

@@ -249,9 +249,6 @@ pub struct RobotImpact {
     pub new_com_m: Vector3<f64>,
     /// Whether the old root link is the new root (so the two frames agree).
     pub same_root: bool,
-    /// Largest distance between the two centres of mass over the samples, m
-    /// (None when the roots differ).
-    pub com_shift: Option<Largest>,
     pub gravity: Vec<GravityChange>,
 }
 
@@ -530,8 +527,6 @@ struct Worker {
     chain_q: Vec<(Vec<f64>, Vec<f64>)>,
     dyn_old: DynamicsData,
     dyn_new: DynamicsData,
-    tree_old: TreeData,
-    tree_new: TreeData,
 }
 
 /// Maxima over a range of samples.
@@ -542,7 +537,6 @@ struct Acc {
     gravity: Vec<Largest>,
     old_peak: Vec<f64>,
     new_peak: Vec<f64>,
-    com_shift: Largest,
 }
 
 impl Acc {
@@ -553,7 +547,6 @@ impl Acc {
             gravity: vec![Largest::NONE; coordinates],
             old_peak: vec![0.0; nq_old],
             new_peak: vec![0.0; nq_new],
-            com_shift: Largest::NONE,
         }
     }
 
@@ -573,7 +566,6 @@ impl Acc {
         for (a, b) in self.new_peak.iter_mut().zip(&o.new_peak) {
             *a = a.max(*b);
         }
-        self.com_shift.merge(&o.com_shift);
     }
 }
 
@@ -661,8 +653,6 @@ pub fn analyse(
                     .collect(),
                 dyn_old: DynamicsData::new(&dyn_old),
                 dyn_new: DynamicsData::new(&dyn_new),
-                tree_old: TreeData::new(om),
-                tree_new: TreeData::new(nm),
             },
             |w, chunk| {
                 let mut acc = Acc::new(pairs.len(), coordinates.len(), om.nq(), nm.nq());
@@ -703,14 +693,6 @@ pub fn analyse(
                     for &(i, ko, kn) in &shared {
                         let change = (w.dyn_new.tau_reduced[kn] - w.dyn_old.tau_reduced[ko]).abs();
                         acc.gravity[i].add(change, sample);
-                    }
-                    if same_root {
-                        kinematics::forward_kinematics(om, &mut w.tree_old, &w.q_old);
-                        kinematics::forward_kinematics(nm, &mut w.tree_new, &w.q_new);
-                        let shift = (centre_of_mass(nm, &w.tree_new)
-                            - centre_of_mass(om, &w.tree_old))
-                        .norm();
-                        acc.com_shift.add(shift, sample);
                     }
                 }
                 acc
@@ -783,7 +765,6 @@ pub fn analyse(
         old_com_m: com_at(om, &neutral(&q_old_held, true)),
         new_com_m: com_at(nm, &neutral(&q_new_held, false)),
         same_root,
-        com_shift: same_root.then_some(total.com_shift),
         gravity,
     };
     Ok(Impact {

@@ -164,8 +164,6 @@ struct RobotJson<'a> {
     old_com_m: [f64; 3],
     new_com_m: [f64; 3],
     same_root: bool,
-    max_com_shift_m: Option<f64>,
-    max_com_shift_sample: Option<u64>,
     gravity: Vec<GravityJson<'a>>,
 }
 
@@ -299,8 +297,6 @@ fn impact_json(impact: &Impact) -> ImpactJson<'_> {
             old_com_m: r.old_com_m.into(),
             new_com_m: r.new_com_m.into(),
             same_root: r.same_root,
-            max_com_shift_m: r.com_shift.map(|x| x.value),
-            max_com_shift_sample: r.com_shift.map(|x| x.sample),
             gravity,
         },
         notes: &impact.notes,

@@ -294,12 +294,11 @@ pub fn text(r: &Report<'_>) -> String {
             vector(&robot.old_com_m),
             vector(&robot.new_com_m)
         );
-        if let Some(shift) = &robot.com_shift {
+        if robot.same_root {
             let _ = write!(
                 s,
-                "; largest shift {} at sample {}",
-                length(shift.value),
-                shift.sample
+                " (moved {})",
+                length((robot.new_com_m - robot.old_com_m).norm())
             );
         }
         s.push('\n');
@@ -572,11 +571,11 @@ pub fn markdown(r: &Report<'_>) -> String {
         vector(&robot.old_com_m),
         vector(&robot.new_com_m)
     );
-    if let Some(shift) = &robot.com_shift {
+    if robot.same_root {
         let _ = write!(
             s,
-            "; largest shift over the samples {}",
-            length(shift.value)
+            " (moved {})",
+            length((robot.new_com_m - robot.old_com_m).norm())
         );
     }
     s.push_str("\n\n");

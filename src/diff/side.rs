@@ -153,30 +153,6 @@ impl Side {
         }
     }
 
-    /// Builds a side from text in memory (a file that was read elsewhere).
-    pub fn from_text(
-        path: &Path,
-        text: String,
-        packages: &PackageResolver,
-    ) -> Result<Self, SideError> {
-        let source = Source::new(path, text);
-        let doc = Document::parse(source)
-            .map_err(|u| ModelError::Load(LoadError::Invalid(Box::new(u))))?;
-        let options = BuildOptions {
-            packages: packages.clone(),
-        };
-        let model = Model::build(&doc, &options).map_err(|diagnostics| ModelError::Build {
-            text: doc.source.clone(),
-            diagnostics,
-        })?;
-        Ok(Self {
-            origin: Origin::File(path.to_path_buf()),
-            doc,
-            model,
-            packages: packages.clone(),
-        })
-    }
-
     /// The name locations in this file print with.
     pub fn label(&self) -> String {
         self.doc.source.path().display().to_string()
