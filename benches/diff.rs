@@ -1,30 +1,32 @@
 //! `diff` of two versions of the shared panda with 10 000 configurations
 //! (the default): the library pipeline in-process (read both files, match,
-//! compare, sample FK, gravity and centre of mass in both models, render
-//! markdown and JSON) and the release binary as CI runs it. Prints medians
-//! over RUNS runs, on all cores and on one; the target is a median of at
+//! compare, sample FK and gravity in both models, render markdown and
+//! JSON) and the release binary as CI runs it. The target is a median of at
 //! most 50 ms.
 //!
 //! The new version: joint 4's origin 1 mm further out, 0.5 kg on link 5,
 //! the flange renamed, and the whole text re-indented.
 //!
-//! Each run waits for idle processors; a run during which other processes
-//! used the processor (more than one jiffy, from `/proc/stat`, less our
-//! own time) is dropped and counted, so the medians are of runs that had
-//! the machine to themselves.
+//! The machine may be shared: each run waits (a few seconds at most) for
+//! idle processors, and a run during which other processes used the
+//! processor (more than one jiffy, from `/proc/stat`, less our own time)
+//! counts as contended. Wall medians are of the uncontended runs when there
+//! are at least five, else of all runs (said so). The processor time of the
+//! in-process runs (all threads, from schedstat) is printed beside: it does
+//! not depend on the load.
 //!
 //! Run with `cargo bench --bench diff` (release profile). Needs
 //! `../shared/robots`; says so and stops when it is absent.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use urdf_tool::diff::{self, Side, Spec};
 use urdf_tool::model::PackageResolver;
 
 mod common;
-use common::{Window, wait_for_idle};
+use common::{Window, process_cpu_s, wait_for_idle_up_to};
 
 const RUNS: usize = 31;
 const TARGET_MS: f64 = 50.0;
@@ -32,32 +34,6 @@ const TARGET_MS: f64 = 50.0;
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
-}
-
-/// RUNS uncontended results of `f` (at most 3 x RUNS attempts), and how
-/// many were dropped.
-fn series<T>(mut f: impl FnMut() -> T) -> (Vec<T>, usize) {
-    let mut kept = Vec::new();
-    let mut dropped = 0;
-    for _ in 0..3 * RUNS {
-        wait_for_idle();
-        let window = Window::open();
-        let r = f();
-        if window.others().is_some_and(|j| j > 1) {
-            dropped += 1;
-        } else {
-            kept.push(r);
-        }
-        if kept.len() == RUNS {
-            break;
-        }
-    }
-    if kept.is_empty() {
-        eprintln!(
-            "every run shared the machine with other processes: timings are not representative"
-        );
-    }
-    (kept, dropped)
 }
 
 /// The two files, in a temp folder beside a link to the meshes.
@@ -85,8 +61,16 @@ fn versions(dir: &Path, panda: &Path) -> (PathBuf, PathBuf) {
     (old, new)
 }
 
-/// One in-process run: (total, load, compare) in ms.
-fn library(old: &Path, new: &Path) -> (f64, f64, f64) {
+/// One in-process run's times, ms.
+struct Times {
+    wall: f64,
+    load: f64,
+    compare: f64,
+    cpu: f64,
+}
+
+fn library(old: &Path, new: &Path) -> Times {
+    let cpu0 = process_cpu_s().unwrap_or(0.0);
     let start = Instant::now();
     let packages = PackageResolver::new(&[], false);
     let a = Side::load(&Spec::File(old.to_path_buf()), u64::MAX, &packages).unwrap();
@@ -102,9 +86,14 @@ fn library(old: &Path, new: &Path) -> (f64, f64, f64) {
     };
     std::hint::black_box(diff::render::markdown(&report));
     std::hint::black_box(diff::json::to_json(&report).unwrap());
-    let total = start.elapsed().as_secs_f64();
+    let wall = start.elapsed().as_secs_f64();
     assert_eq!(d.impact.as_ref().unwrap().samples, 10_000);
-    (total * 1e3, loaded * 1e3, (compared - loaded) * 1e3)
+    Times {
+        wall: wall * 1e3,
+        load: loaded * 1e3,
+        compare: (compared - loaded) * 1e3,
+        cpu: (process_cpu_s().unwrap_or(0.0) - cpu0) * 1e3,
+    }
 }
 
 fn process(args: &[&str]) -> f64 {
@@ -121,6 +110,35 @@ fn process(args: &[&str]) -> f64 {
         String::from_utf8_lossy(&out.stderr)
     );
     ms
+}
+
+/// RUNS results of `f`, each with whether the machine was shared.
+fn series<T>(mut f: impl FnMut() -> T) -> Vec<(T, bool)> {
+    (0..RUNS)
+        .map(|_| {
+            wait_for_idle_up_to(Duration::from_secs(3));
+            let window = Window::open();
+            let r = f();
+            (r, window.others().is_some_and(|j| j > 1))
+        })
+        .collect()
+}
+
+/// The median wall time and how it was taken.
+fn wall_median(runs: &[(f64, bool)]) -> (f64, String) {
+    let quiet: Vec<f64> = runs.iter().filter(|r| !r.1).map(|r| r.0).collect();
+    if quiet.len() >= 5 {
+        let n = quiet.len();
+        (median(quiet), format!("{n} uncontended runs of {RUNS}"))
+    } else {
+        (
+            median(runs.iter().map(|r| r.0).collect()),
+            format!(
+                "all {RUNS} runs: {} shared the machine with other processes",
+                RUNS - quiet.len()
+            ),
+        )
+    }
 }
 
 fn verdict(ms: f64) -> &'static str {
@@ -144,40 +162,31 @@ fn main() {
         rayon::current_num_threads()
     );
     library(&old, &new); // warm the page cache and the thread pool
-    let (runs, dropped) = series(|| library(&old, &new));
-    if runs.is_empty() {
-        return;
-    }
-    let total = median(runs.iter().map(|r| r.0).collect());
+    let runs = series(|| library(&old, &new));
+    let walls: Vec<(f64, bool)> = runs.iter().map(|(t, c)| (t.wall, *c)).collect();
+    let (wall, how) = wall_median(&walls);
+    println!("library: load both files, compare, sample, render markdown and JSON");
     println!(
-        "{:<46} median {total:>7.2} ms (load both {:.2} ms, compare and sample {:.2} ms; {} runs, {dropped} dropped): {}",
-        "library: load, compare, markdown + JSON",
-        median(runs.iter().map(|r| r.1).collect()),
-        median(runs.iter().map(|r| r.2).collect()),
-        runs.len(),
-        verdict(total)
+        "  median {wall:.2} ms wall ({how}): {}; load {:.2} ms, compare and sample {:.2} ms; processor time {:.2} ms (all threads)",
+        verdict(wall),
+        median(runs.iter().map(|r| r.0.load).collect()),
+        median(runs.iter().map(|r| r.0.compare).collect()),
+        median(runs.iter().map(|r| r.0.cpu).collect()),
     );
     let (o, n) = (old.to_str().unwrap(), new.to_str().unwrap());
     for (name, args) in [
         (
-            "process: diff --format markdown",
+            "process: urdf-tool diff OLD NEW --format markdown",
             vec!["diff", o, n, "--format", "markdown", "-q"],
         ),
         (
-            "process: diff --format markdown --threads 1",
+            "process: the same with --threads 1",
             vec!["diff", o, n, "--format", "markdown", "-q", "--threads", "1"],
         ),
     ] {
         process(&args);
-        let (runs, dropped) = series(|| process(&args));
-        if runs.is_empty() {
-            return;
-        }
-        let n = runs.len();
-        let ms = median(runs);
-        println!(
-            "{name:<46} median {ms:>7.2} ms wall ({n} runs, {dropped} dropped): {}",
-            verdict(ms)
-        );
+        let runs = series(|| process(&args));
+        let (ms, how) = wall_median(&runs);
+        println!("{name}\n  median {ms:.2} ms wall ({how}): {}", verdict(ms));
     }
 }

@@ -875,3 +875,152 @@ fn git_revisions_are_read_with_their_meshes() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("HEAD:urdf/robot.urdf:3:"), "{stderr}");
 }
+
+/// Writes `text` as `name` in `dir` and loads it.
+fn inline(dir: &Path, name: &str, text: &str) -> Side {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    side(&path)
+}
+
+const TWO_FRAMES: &str = r#"<robot name="r">
+  <link name="base"><inertial><mass value="2"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <link name="arm">
+    <inertial>
+      <origin xyz="0.1 0 0" rpy="0 0 0"/>
+      <mass value="1"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.03"/>
+    </inertial>
+    <visual><geometry><box size="0.1 0.1 0.1"/></geometry><material name="red"/></visual>
+  </link>
+  <link name="cam_a"/>
+  <link name="cam_b"/>
+  <joint name="j" type="revolute">
+    <parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/>
+  </joint>
+  <joint name="fa" type="fixed"><parent link="arm"/><child link="cam_a"/></joint>
+  <joint name="fb" type="fixed"><parent link="arm"/><child link="cam_b"/></joint>
+  <material name="red"><color rgba="1 0 0 1"/></material>
+</robot>
+"#;
+
+#[test]
+fn renames_found_through_the_tree_and_ambiguous_ones_left_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let old = inline(dir.path(), "old.urdf", TWO_FRAMES);
+    // A joint and its child link renamed at once: a rename of both.
+    let both = inline(
+        dir.path(),
+        "both.urdf",
+        &TWO_FRAMES
+            .replace("\"arm\"", "\"upper_arm\"")
+            .replace("name=\"j\"", "name=\"shoulder\""),
+    );
+    let d = diff::compare(&old, &both, &diff::Options::default()).unwrap();
+    let statuses: Vec<(ElementKind, Status, &str)> = d
+        .elements
+        .iter()
+        .map(|e| (e.kind, e.status, e.name()))
+        .collect();
+    assert_eq!(
+        statuses,
+        vec![
+            (ElementKind::Joint, Status::Renamed, "shoulder"),
+            (ElementKind::Link, Status::Renamed, "upper_arm")
+        ]
+    );
+    // Two identical frames and their identical fixed joints all renamed:
+    // nothing says which is which, so they are removed and added.
+    let frames = inline(
+        dir.path(),
+        "frames.urdf",
+        &TWO_FRAMES
+            .replace("cam_a", "camera_1")
+            .replace("cam_b", "camera_2")
+            .replace("\"fa\"", "\"f1\"")
+            .replace("\"fb\"", "\"f2\""),
+    );
+    let d = diff::compare(&old, &frames, &diff::Options::default()).unwrap();
+    let count = |s: Status| d.elements.iter().filter(|e| e.status == s).count();
+    assert_eq!(
+        (count(Status::Added), count(Status::Removed)),
+        (4, 4),
+        "{:#?}",
+        d.elements
+    );
+    assert_eq!(count(Status::Renamed), 0);
+    // Neither default tip is in the other file: the longest chain both
+    // files have is measured, and a note says so.
+    let impact = d.impact.unwrap();
+    assert_eq!(impact.chains.len(), 1);
+    assert_eq!(impact.chains[0].new_tip, "arm");
+    assert!(
+        impact
+            .notes
+            .iter()
+            .any(|n| n.contains("longest chain in both")),
+        "{:?}",
+        impact.notes
+    );
+}
+
+#[test]
+fn inertia_is_compared_in_the_link_frame_and_materials_only_when_asked() {
+    let dir = tempfile::tempdir().unwrap();
+    let old = inline(dir.path(), "old.urdf", TWO_FRAMES);
+    // The inertial frame turned a quarter about z with the tensor turned
+    // back: the same body.
+    let turned = inline(
+        dir.path(),
+        "turned.urdf",
+        &TWO_FRAMES.replace(
+            "<origin xyz=\"0.1 0 0\" rpy=\"0 0 0\"/>\n      <mass value=\"1\"/>\n      <inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.02\"",
+            "<origin xyz=\"0.1 0 0\" rpy=\"0 0 1.5707963267948966\"/>\n      <mass value=\"1\"/>\n      <inertia ixx=\"0.02\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\"",
+        ),
+    );
+    let d = diff::compare(&old, &turned, &diff::Options::default()).unwrap();
+    assert!(!d.changed(), "{:#?}", d.elements);
+    // A changed tensor: the principal moments, ascending.
+    let heavier = inline(
+        dir.path(),
+        "heavier.urdf",
+        &TWO_FRAMES.replace("izz=\"0.03\"", "izz=\"0.04\""),
+    );
+    let d = diff::compare(&old, &heavier, &diff::Options::default()).unwrap();
+    let c = &d.elements[0].changes[0];
+    assert_eq!(c.field, "inertia");
+    let moments = |v: &diff::Value| match v {
+        diff::Value::Numbers(n, "kg·m²") => n.clone(),
+        other => panic!("{other:?}"),
+    };
+    let (a, b) = (moments(&c.old), moments(&c.new));
+    for (x, y) in a.iter().zip([0.01, 0.02, 0.03]) {
+        assert!((x - y).abs() < 1e-15);
+    }
+    assert!((b[2] - 0.04).abs() < 1e-15);
+    // A colour change: not a change unless asked; a renamed material with
+    // the same colour is no change even then.
+    let blue = inline(
+        dir.path(),
+        "blue.urdf",
+        &TWO_FRAMES.replace("rgba=\"1 0 0 1\"", "rgba=\"0 0 1 1\""),
+    );
+    assert!(
+        !diff::compare(&old, &blue, &diff::Options::default())
+            .unwrap()
+            .changed()
+    );
+    let materials = diff::Options {
+        materials: true,
+        ..Default::default()
+    };
+    let d = diff::compare(&old, &blue, &materials).unwrap();
+    assert_eq!(d.elements[0].changes[0].field, "visual[0] material");
+    let renamed = inline(
+        dir.path(),
+        "renamed_material.urdf",
+        &TWO_FRAMES.replace("\"red\"", "\"crimson\""),
+    );
+    assert!(!diff::compare(&old, &renamed, &materials).unwrap().changed());
+}

@@ -36,7 +36,12 @@ pub fn children_jiffies() -> Option<u64> {
 /// Waits (up to two minutes) until the processors have been idle for
 /// 200 ms, so a run does not start beside someone else's build.
 pub fn wait_for_idle() {
-    let deadline = Instant::now() + std::time::Duration::from_secs(120);
+    wait_for_idle_up_to(std::time::Duration::from_secs(120));
+}
+
+/// [`wait_for_idle`] giving up after `limit`.
+pub fn wait_for_idle_up_to(limit: std::time::Duration) {
+    let deadline = Instant::now() + limit;
     while Instant::now() < deadline {
         let Some((b0, t0)) = cpu_jiffies() else {
             return;
@@ -59,6 +64,18 @@ pub fn own_jiffies() -> Option<u64> {
     let fields: Vec<&str> = after.split_whitespace().collect();
     // Fields 14 to 17 of stat(5) (utime, stime, cutime, cstime).
     (11..15).map(|i| fields.get(i)?.parse::<u64>().ok()).sum()
+}
+
+/// Processor time of all threads of this process so far, s (from
+/// `/proc/self/task/*/schedstat`, nanoseconds, so a short run is measured
+/// even on a busy machine).
+pub fn process_cpu_s() -> Option<f64> {
+    let mut ns: u64 = 0;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
+        ns += stat.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(ns as f64 * 1e-9)
 }
 
 /// The processor time of everyone but this process (and its children)

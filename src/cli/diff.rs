@@ -1,5 +1,6 @@
 //! `urdf-tool diff`: what a change to a robot description does to the robot.
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
@@ -157,7 +158,19 @@ pub fn run(args: DiffArgs) -> Result<Exit, Failure> {
         pool = pool.num_threads(usize::from(n));
     }
     let pool = pool.build().context("cannot start the worker threads")?;
-    let result = pool.install(|| diff::compare(&old, &new, &options))?;
+    // The workspaces are the one part that can take seconds (--all-chains
+    // on a large tree): a spinner on a terminal.
+    let spinner = (args.workspace && !args.quiet && std::io::stderr().is_terminal()).then(|| {
+        let bar = indicatif::ProgressBar::new_spinner();
+        bar.set_message("sampling and comparing the workspaces");
+        bar.enable_steady_tick(std::time::Duration::from_millis(100));
+        bar
+    });
+    let result = pool.install(|| diff::compare(&old, &new, &options));
+    if let Some(bar) = spinner {
+        bar.finish_and_clear();
+    }
+    let result = result?;
     let gate = args
         .fail_above
         .as_ref()

@@ -260,6 +260,8 @@ pub struct Impact {
     pub coordinates: Vec<PlanCoordinate>,
     pub chains: Vec<ChainImpact>,
     pub robot: RobotImpact,
+    /// Chains that could not be measured, and why (a gate fails on them).
+    pub unmeasured: Vec<String>,
     /// How coordinates were paired or held, leaves not compared.
     pub notes: Vec<String>,
 }
@@ -438,58 +440,104 @@ fn find_link(
 /// A link as (old index, new index).
 type LinkPair = (usize, usize);
 
-/// The (base, tip) link pairs to measure, with
-/// notes on leaves left out.
+/// The chains to measure as (base, tip) link pairs. Chains that cannot be
+/// measured are said in `unmeasured`; only links the user named and that
+/// are missing are errors.
 fn chain_ends(
     old: &Model,
     new: &Model,
     m: &Matching,
     chains: &Chains,
     notes: &mut Vec<String>,
+    unmeasured: &mut Vec<String>,
 ) -> Result<Vec<(LinkPair, LinkPair)>, ImpactError> {
-    let root = (old.root_link, m.links.old_to_new[old.root_link]);
-    let default_tip = |base: (usize, usize)| -> Result<(usize, usize), ImpactError> {
+    let root = match m.links.old_to_new[old.root_link] {
+        Some(n) => Some((old.root_link, n)),
+        None => m.links.new_to_old[new.root_link].map(|o| (o, new.root_link)),
+    };
+    let no_root = || {
+        format!(
+            "no chain: the root link ('{}' in the old file, '{}' in the new) is in one file only (give --base)",
+            old.links[old.root_link].name, new.links[new.root_link].name
+        )
+    };
+    // The old file's default tip, else the new file's, else the end of the
+    // longest chain (most moving joints, then most joints, then name) of
+    // links both files have.
+    let mut tip_below = |base: LinkPair| -> Option<LinkPair> {
         let old_tip = default_tip(old, base.0);
         if let Some(n) = m.links.old_to_new[old_tip] {
-            return Ok((old_tip, n));
+            return Some((old_tip, n));
         }
         let new_tip = default_tip(new, base.1);
         if let Some(o) = m.links.new_to_old[new_tip] {
-            return Ok((o, new_tip));
+            return Some((o, new_tip));
         }
-        Err(ImpactError::NoCommonChain {
-            old_tip: old.links[old_tip].name.clone(),
-            new_tip: new.links[new_tip].name.clone(),
-        })
-    };
-    let root_pair = || -> Result<(usize, usize), ImpactError> {
-        match root {
-            (o, Some(n)) => Ok((o, n)),
-            (o, None) => Err(ImpactError::OneSided {
-                name: old.links[o].name.clone(),
-                which: "old",
-            }),
+        let mut best: Option<(usize, usize, usize)> = None;
+        let mut stack = vec![(base.0, 0usize, 0usize)];
+        while let Some((link, moving, depth)) = stack.pop() {
+            if link != base.0 && m.links.old_to_new[link].is_some() {
+                let better = best.is_none_or(|(bm, bd, bl)| {
+                    (moving, depth) > (bm, bd)
+                        || ((moving, depth) == (bm, bd)
+                            && old.links[link].name < old.links[bl].name)
+                });
+                if better {
+                    best = Some((moving, depth, link));
+                }
+            }
+            for &j in &old.child_joints[link] {
+                let step = usize::from(old.joints[j].joint_type.is_moving());
+                stack.push((old.joints[j].child_link, moving + step, depth + 1));
+            }
         }
+        let (_, _, link) = best?;
+        notes.push(format!(
+            "the default tips ('{}' in the old file, '{}' in the new) are each in one file only: measuring the chain to '{}', the end of the longest chain in both",
+            old.links[old_tip].name, new.links[new_tip].name, old.links[link].name
+        ));
+        m.links.old_to_new[link].map(|n| (link, n))
     };
     match chains {
         Chains::Default => {
-            let base = root_pair()?;
-            Ok(vec![(base, default_tip(base)?)])
+            let Some(base) = root else {
+                unmeasured.push(no_root());
+                return Ok(Vec::new());
+            };
+            match tip_below(base) {
+                Some(tip) => Ok(vec![(base, tip)]),
+                None => {
+                    unmeasured.push(format!(
+                        "no chain: no link below '{}' is in both files",
+                        old.links[base.0].name
+                    ));
+                    Ok(Vec::new())
+                }
+            }
         }
         Chains::Given { base, tip } => {
             let base = match base {
                 Some(name) => find_link(old, new, m, name)?,
-                None => root_pair()?,
+                None => root.ok_or_else(|| ImpactError::OneSided {
+                    name: old.links[old.root_link].name.clone(),
+                    which: "old",
+                })?,
             };
             let tip = match tip {
                 Some(name) => find_link(old, new, m, name)?,
-                None => default_tip(base)?,
+                None => tip_below(base).ok_or_else(|| ImpactError::NoCommonChain {
+                    old_tip: old.links[default_tip(old, base.0)].name.clone(),
+                    new_tip: new.links[default_tip(new, base.1)].name.clone(),
+                })?,
             };
             Ok(vec![(base, tip)])
         }
         Chains::AllLeaves => {
-            let base = root_pair()?;
-            let mut tips: Vec<(usize, usize)> = Vec::new();
+            let Some(base) = root else {
+                unmeasured.push(no_root());
+                return Ok(Vec::new());
+            };
+            let mut tips: Vec<LinkPair> = Vec::new();
             for leaf in old.leaves() {
                 match m.links.old_to_new[leaf] {
                     Some(n) => tips.push((leaf, n)),
@@ -600,19 +648,41 @@ pub fn analyse(
     let (om, nm) = (&old.model, &new.model);
     let mut notes = Vec::new();
     let coordinates = plan(om, nm, matching, &mut notes);
-    let ends = chain_ends(om, nm, matching, &options.chains, &mut notes)?;
+    let mut unmeasured = Vec::new();
+    let ends = chain_ends(
+        om,
+        nm,
+        matching,
+        &options.chains,
+        &mut notes,
+        &mut unmeasured,
+    )?;
+    let given = matches!(options.chains, Chains::Given { .. });
     let mut pairs = Vec::with_capacity(ends.len());
     for ((ob, nb), (ot, nt)) in ends {
-        pairs.push(ChainPair {
-            old: Chain::new(om, ob, ot).map_err(|error| ImpactError::Chain {
-                which: "old",
-                error,
-            })?,
-            new: Chain::new(nm, nb, nt).map_err(|error| ImpactError::Chain {
-                which: "new",
-                error,
-            })?,
-        });
+        match (Chain::new(om, ob, ot), Chain::new(nm, nb, nt)) {
+            (Ok(old), Ok(new)) => pairs.push(ChainPair { old, new }),
+            (Err(error), _) if given => {
+                return Err(ImpactError::Chain {
+                    which: "old",
+                    error,
+                });
+            }
+            (_, Err(error)) if given => {
+                return Err(ImpactError::Chain {
+                    which: "new",
+                    error,
+                });
+            }
+            (Err(error), _) => unmeasured.push(format!(
+                "chain {} -> {} of the old file: {error}",
+                om.links[ob].name, om.links[ot].name
+            )),
+            (_, Err(error)) => unmeasured.push(format!(
+                "chain {} -> {} of the new file: {error}",
+                nm.links[nb].name, nm.links[nt].name
+            )),
+        }
     }
     let dyn_options = DynamicsOptions {
         gravity: options.gravity,
@@ -773,6 +843,7 @@ pub fn analyse(
         coordinates,
         chains,
         robot,
+        unmeasured,
         notes,
     })
 }

@@ -173,6 +173,7 @@ struct ImpactJson<'a> {
     seed: u64,
     coordinates: Vec<CoordinateJson<'a>>,
     chains: Vec<ChainJson<'a>>,
+    unmeasured: &'a [String],
     robot: RobotJson<'a>,
     notes: &'a [String],
 }
@@ -291,6 +292,7 @@ fn impact_json(impact: &Impact) -> ImpactJson<'_> {
             })
             .collect(),
         chains,
+        unmeasured: &impact.unmeasured,
         robot: RobotJson {
             old_total_mass_kg: r.old_mass_kg,
             new_total_mass_kg: r.new_mass_kg,

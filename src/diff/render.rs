@@ -227,20 +227,33 @@ pub fn text(r: &Report<'_>) -> String {
             "impact over {} configurations (seed {}), the same joint values in both files:",
             impact.samples, impact.seed
         );
+        for why in &impact.unmeasured {
+            let _ = writeln!(s, "not measured: {why}");
+        }
         for c in &impact.chains {
             let _ = writeln!(
                 s,
-                "chain {} ({} coordinates)",
+                "chain {} ({} coordinate{})",
                 chain_title(c),
-                c.coordinates.len()
+                c.coordinates.len(),
+                if c.coordinates.len() == 1 { "" } else { "s" }
             );
-            let _ = writeln!(
-                s,
-                "  tip displacement: largest {} at sample {}: {}",
-                length(c.displacement.value),
-                c.displacement.sample,
-                configuration(impact, c, c.displacement.sample)
-            );
+            if c.coordinates.is_empty() {
+                // A fixed chain: the same (changed or not) pose at every sample.
+                let _ = writeln!(
+                    s,
+                    "  tip displacement: {} (no moving joint)",
+                    length(c.displacement.value)
+                );
+            } else {
+                let _ = writeln!(
+                    s,
+                    "  tip displacement: largest {} at sample {}: {}",
+                    length(c.displacement.value),
+                    c.displacement.sample,
+                    configuration(impact, c, c.displacement.sample)
+                );
+            }
             let _ = writeln!(
                 s,
                 "  tip rotation:     largest {} at sample {}",
@@ -398,6 +411,15 @@ fn code(s: &str) -> String {
     }
 }
 
+/// `sha256 <64 hex>` cut to its first 12 digits, for a table cell (the JSON
+/// and text outputs keep all of it).
+fn short_digest(v: &str) -> String {
+    match v.strip_prefix("sha256 ") {
+        Some(hex) if hex.len() > 12 => format!("sha256 {}…", &hex[..12]),
+        _ => v.to_string(),
+    }
+}
+
 /// The pull-request comment: a summary line, the kinematic impact table,
 /// and the details collapsed.
 pub fn markdown(r: &Report<'_>) -> String {
@@ -480,6 +502,9 @@ pub fn markdown(r: &Report<'_>) -> String {
         "\n{} random configurations (seed {}), the same joint values in both files.",
         impact.samples, impact.seed
     );
+    for why in &impact.unmeasured {
+        let _ = writeln!(s, "\n**Not measured**: {}.", cell(why));
+    }
     for c in impact.chains.iter().filter(|c| !c.same_coordinates()) {
         let _ = write!(s, "\n**{}**: the coordinates differ", code(&chain_title(c)));
         if !c.only_old.is_empty() {
@@ -549,8 +574,8 @@ pub fn markdown(r: &Report<'_>) -> String {
             let _ = writeln!(
                 s,
                 "| {element} | {what} | {} | {} | {} | {} |",
-                code(&c.old.to_string()),
-                code(&c.new.to_string()),
+                code(&short_digest(&c.old.to_string())),
+                code(&short_digest(&c.new.to_string())),
                 at(old, &c.old_span),
                 at(new, &c.new_span)
             );

@@ -12,7 +12,8 @@
 //! - a mass (`kg`, `g`): the change of the total mass.
 //!
 //! A chain whose coordinates differ between the files (a joint added,
-//! removed or made fixed on it) exceeds every limit: no number bounds it.
+//! removed or made fixed on it), and a chain that could not be measured,
+//! exceed every limit: no number bounds them.
 
 use std::fmt::Write as _;
 
@@ -117,6 +118,9 @@ pub fn exceeded(diff: &Diff, t: &Thresholds) -> Vec<Exceeded> {
         return out;
     }
     let mut say = |s: String| out.push(Exceeded(s));
+    for why in &impact.unmeasured {
+        say(format!("not measured: {why}"));
+    }
     for c in &impact.chains {
         let chain = format!("{} -> {}", c.new_base, c.new_tip);
         if !c.same_coordinates() {
