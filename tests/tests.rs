@@ -3,6 +3,7 @@
 mod cli;
 mod collision;
 mod common;
+mod corpus;
 mod diff;
 mod dynamics_oracle;
 mod fix;

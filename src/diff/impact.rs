@@ -344,12 +344,12 @@ fn plan(
                 }
                 _ => None,
             });
-        let (lo, hi) = a.sample_range();
+        let (lo, hi) = a.sampling_range();
         match partner {
             Some((kn, jn)) => {
                 new_used[kn] = true;
                 let b = &new.joints[jn];
-                let (nlo, nhi) = b.sample_range();
+                let (nlo, nhi) = b.sampling_range();
                 let (mut lower, mut upper) = (lo.max(nlo), hi.min(nhi));
                 if lower > upper {
                     notes.push(format!(
@@ -387,7 +387,7 @@ fn plan(
             continue;
         }
         let b = &new.joints[jn];
-        let (lower, upper) = b.sample_range();
+        let (lower, upper) = b.sampling_range();
         out.push(PlanCoordinate {
             old: None,
             new: Some(kn),
@@ -804,12 +804,7 @@ pub fn analyse(
             options,
         )?);
     }
-    let effort = |model: &Model, j: usize| {
-        model.joints[j]
-            .limits
-            .map(|l| l.effort)
-            .filter(|&e| e > 0.0 && e.is_finite())
-    };
+    let effort = |model: &Model, j: usize| model.joints[j].usable_effort();
     let gravity = coordinates
         .iter()
         .enumerate()
@@ -892,7 +887,7 @@ fn chain_impact(
     // Ranges of the moving joints on either path.
     let range = |model: &Model, j: usize| {
         let joint = &model.joints[j];
-        let (lower, upper) = joint.sample_range();
+        let (lower, upper) = joint.range();
         JointRange {
             joint: joint.name.clone(),
             joint_type: joint.joint_type,

@@ -12,12 +12,11 @@
 
 use std::cell::RefCell;
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
-
-use sha2::{Digest, Sha256};
+use std::path::PathBuf;
 
 use super::git::{Blob, GitError};
 use super::side::{Origin, Side};
+use crate::located::sha256_hex;
 use crate::model::{MeshResolution, Shape};
 
 /// Where a side's mesh URI leads.
@@ -28,10 +27,10 @@ enum Location {
     Unavailable(String),
 }
 
-/// The content of one mesh file.
+/// The content of one mesh file: its SHA-256 (lowercase hex), or why not.
 #[derive(Debug, Clone, PartialEq, Eq)]
 enum Content {
-    Sha256([u8; 32]),
+    Sha256(String),
     Unavailable(String),
 }
 
@@ -54,14 +53,6 @@ pub struct Meshes {
     disk: RefCell<HashMap<PathBuf, Content>>,
     /// Meshes read from disk for a side at a git revision.
     pub notes: Vec<String>,
-}
-
-fn hex(digest: &[u8; 32]) -> String {
-    digest.iter().map(|b| format!("{b:02x}")).collect()
-}
-
-fn digest(bytes: &[u8]) -> [u8; 32] {
-    Sha256::digest(bytes).into()
 }
 
 fn mesh_uris(side: &Side) -> Vec<(&str, &MeshResolution)> {
@@ -88,8 +79,8 @@ fn unavailable(resolution: &MeshResolution) -> String {
     match resolution {
         MeshResolution::Found(p) => format!("{} could not be read", p.display()),
         MeshResolution::NotFound(p) => format!("no file at {}", p.display()),
-        MeshResolution::UnresolvedPackage(name) => {
-            format!("package '{name}' not found (give --package-path)")
+        MeshResolution::UnresolvedPackage { name, searched } => {
+            format!("package '{name}' not found: {searched}")
         }
         MeshResolution::UnsupportedUri(uri) => format!("`{uri}` is not a file URI"),
         MeshResolution::OutsideSandbox(p) => {
@@ -102,6 +93,14 @@ fn unavailable(resolution: &MeshResolution) -> String {
 /// reads from disk.
 fn locations(side: &Side, notes: &mut Vec<String>) -> HashMap<String, Location> {
     let mut out = HashMap::new();
+    // A side at a revision resolves from where the file is in the working
+    // tree: its folder and the packages around it are the revision's layout.
+    let git_resolver = match &side.origin {
+        Origin::Git {
+            repo, path_in_repo, ..
+        } => Some(side.packages.for_file(&repo.toplevel.join(path_in_repo))),
+        Origin::File(_) => None,
+    };
     for (uri, resolution) in mesh_uris(side) {
         let location = match &side.origin {
             Origin::File(_) => match resolution {
@@ -111,15 +110,12 @@ fn locations(side: &Side, notes: &mut Vec<String>) -> HashMap<String, Location> 
                 other => Location::Unavailable(unavailable(other)),
             },
             Origin::Git {
-                repo,
-                commit,
-                path_in_repo,
-                rev,
+                repo, commit, rev, ..
             } => {
-                let dir = Path::new(path_in_repo)
-                    .parent()
-                    .map_or(repo.toplevel.clone(), |d| repo.toplevel.join(d));
-                match side.packages.resolve(uri, &dir) {
+                let Some(resolver) = &git_resolver else {
+                    continue;
+                };
+                match resolver.resolve(uri) {
                     MeshResolution::Found(p) | MeshResolution::NotFound(p)
                         if repo.path_in_repo(&p).is_ok() =>
                     {
@@ -172,7 +168,7 @@ impl Meshes {
             let blobs = repo.read(commit, &paths, max_file_size)?;
             for (path, blob) in paths.into_iter().zip(blobs) {
                 let content = match blob {
-                    Blob::Content(bytes) => Content::Sha256(digest(&bytes)),
+                    Blob::Content(bytes) => Content::Sha256(sha256_hex(&bytes)),
                     Blob::Missing => Content::Unavailable(format!("no file {path} at {commit}")),
                     Blob::OutsideTree => {
                         // Through a symbolic link out of the repository:
@@ -182,7 +178,7 @@ impl Meshes {
                             "mesh {path} at {commit} leads out of the repository through a symbolic link: read from disk"
                         ));
                         match std::fs::read(&on_disk) {
-                            Ok(bytes) => Content::Sha256(digest(&bytes)),
+                            Ok(bytes) => Content::Sha256(sha256_hex(&bytes)),
                             Err(e) => Content::Unavailable(format!("{}: {e}", on_disk.display())),
                         }
                     }
@@ -214,7 +210,7 @@ impl Meshes {
                 .borrow_mut()
                 .entry(path.clone())
                 .or_insert_with(|| match std::fs::read(path) {
-                    Ok(bytes) => Content::Sha256(digest(&bytes)),
+                    Ok(bytes) => Content::Sha256(sha256_hex(&bytes)),
                     Err(e) => Content::Unavailable(format!("{}: {e}", path.display())),
                 })
                 .clone(),
@@ -233,10 +229,7 @@ impl Meshes {
         }
         match (self.content(a), self.content(b)) {
             (Content::Sha256(x), Content::Sha256(y)) if x == y => Comparison::Same,
-            (Content::Sha256(x), Content::Sha256(y)) => Comparison::Changed {
-                old: hex(&x),
-                new: hex(&y),
-            },
+            (Content::Sha256(old), Content::Sha256(new)) => Comparison::Changed { old, new },
             (Content::Unavailable(why), _) => Comparison::Unknown(format!("old: {why}")),
             (_, Content::Unavailable(why)) => Comparison::Unknown(format!("new: {why}")),
         }

@@ -170,7 +170,7 @@ impl Side {
 
     /// SHA-256 of the text, lowercase hex.
     pub fn sha256(&self) -> String {
-        crate::workspace::summary::sha256_hex(self.doc.source.text().as_bytes())
+        crate::located::sha256_hex(self.doc.source.text().as_bytes())
     }
 }
 

@@ -21,7 +21,7 @@ mod sections;
 pub mod template;
 
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 
@@ -38,9 +38,6 @@ use crate::workspace::{self, Workspace};
 
 /// Round-trip samples of the model audit.
 pub const ROUND_TRIP_SAMPLES: usize = 100;
-/// IK restarts per round-trip sample (a cap, so results do not depend on
-/// the machine's speed).
-pub const ROUND_TRIP_MAX_RESTARTS: usize = 200;
 
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
@@ -419,7 +416,7 @@ fn mesh_files(model: &Model) -> Vec<HashedFile> {
             path: p.display().to_string(),
             sha256: std::fs::read(&p).map_or_else(
                 |_| "unreadable".to_string(),
-                |b| workspace::summary::sha256_hex(&b),
+                |b| crate::located::sha256_hex(&b),
             ),
         })
         .collect()
@@ -434,8 +431,6 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
     let rt_options = RoundTripOptions {
         samples: ROUND_TRIP_SAMPLES,
         seed: inputs.workspace.seed,
-        timeout: Duration::from_secs(3600),
-        max_restarts: ROUND_TRIP_MAX_RESTARTS,
         ..RoundTripOptions::default()
     };
     let validate_options = ValidateOptions {
@@ -506,7 +501,7 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
         .unwrap_or(Status::NotRun);
     let o = &template.organisation;
     let urdf = inputs.urdf.display().to_string();
-    let urdf_sha256 = workspace::summary::sha256_hex(inputs.urdf_text.as_bytes());
+    let urdf_sha256 = crate::located::sha256_hex(inputs.urdf_text.as_bytes());
     let mut files = vec![HashedFile {
         role: "urdf".into(),
         path: urdf.clone(),
