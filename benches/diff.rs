@@ -11,9 +11,9 @@
 //! idle processors, and a run during which other processes used the
 //! processor (more than one jiffy, from `/proc/stat`, less our own time)
 //! counts as contended. Wall medians are of the uncontended runs when there
-//! are at least five, else of all runs (said so). The processor time of the
-//! in-process runs (all threads, from schedstat) is printed beside: it does
-//! not depend on the load.
+//! are at least five, else of all runs (said so). Processor time is printed
+//! beside (in-process: all threads, from schedstat; processes: the mean of
+//! their jiffies, assuming 100 Hz): it hardly depends on the load.
 //!
 //! Run with `cargo bench --bench diff` (release profile). Needs
 //! `../shared/robots`; says so and stops when it is absent.
@@ -26,7 +26,7 @@ use urdf_tool::diff::{self, Side, Spec};
 use urdf_tool::model::PackageResolver;
 
 mod common;
-use common::{Window, process_cpu_s, wait_for_idle_up_to};
+use common::{Window, children_jiffies, process_cpu_s, wait_for_idle_up_to};
 
 const RUNS: usize = 31;
 const TARGET_MS: f64 = 50.0;
@@ -165,13 +165,21 @@ fn main() {
     let runs = series(|| library(&old, &new));
     let walls: Vec<(f64, bool)> = runs.iter().map(|(t, c)| (t.wall, *c)).collect();
     let (wall, how) = wall_median(&walls);
+    // The split from the same runs as the wall median.
+    let quiet = runs.iter().filter(|r| !r.1).count() >= 5;
+    let used: Vec<&Times> = runs
+        .iter()
+        .filter(|r| !quiet || !r.1)
+        .map(|r| &r.0)
+        .collect();
+    let of = |f: fn(&Times) -> f64| median(used.iter().map(|t| f(t)).collect());
     println!("library: load both files, compare, sample, render markdown and JSON");
     println!(
         "  median {wall:.2} ms wall ({how}): {}; load {:.2} ms, compare and sample {:.2} ms; processor time {:.2} ms (all threads)",
         verdict(wall),
-        median(runs.iter().map(|r| r.0.load).collect()),
-        median(runs.iter().map(|r| r.0.compare).collect()),
-        median(runs.iter().map(|r| r.0.cpu).collect()),
+        of(|t| t.load),
+        of(|t| t.compare),
+        of(|t| t.cpu),
     );
     let (o, n) = (old.to_str().unwrap(), new.to_str().unwrap());
     for (name, args) in [
@@ -185,8 +193,17 @@ fn main() {
         ),
     ] {
         process(&args);
+        let before = children_jiffies();
         let runs = series(|| process(&args));
         let (ms, how) = wall_median(&runs);
-        println!("{name}\n  median {ms:.2} ms wall ({how}): {}", verdict(ms));
+        // Jiffies are 10 ms: summed over the runs, their mean is close.
+        let cpu = before
+            .zip(children_jiffies())
+            .map(|(a, b)| (b - a) as f64 * 10.0 / RUNS as f64);
+        println!(
+            "{name}\n  median {ms:.2} ms wall ({how}): {}; processor time {} (mean over the runs)",
+            verdict(ms),
+            cpu.map_or("unknown".to_string(), |c| format!("{c:.1} ms"))
+        );
     }
 }

@@ -44,12 +44,19 @@ fn rnea_gravity_and_mass_matrix_match_pinocchio_on_every_shared_robot() {
         let (mut g_err, mut tau_err, mut m_rel, mut m_abs, mut reduced_err) =
             (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
         let mut reduced_checked = 0;
+        let mut rest_err = 0.0f64;
         for sample in oracle["samples"].as_array().unwrap() {
             let q = f64s(&sample["q"]);
             let v = f64s(&sample["v"]);
             let a = f64s(&sample["a"]);
             let g = dynamics.rnea_joints(&mut data, &q, &zero, &zero).to_vec();
             g_err = g_err.max(max_abs(&g, &f64s(&sample["gravity"])));
+            // The gravity pass at rest against RNEA with zero rates.
+            let qi = independent(&model, &names, &q);
+            let rest = vec![0.0; model.nq()];
+            let slow = dynamics.rnea(&mut data, &qi, &rest, &rest).to_vec();
+            let fast = dynamics.gravity(&mut data, &qi).to_vec();
+            rest_err = rest_err.max(max_abs(&fast, &slow));
             let tau = dynamics.rnea_joints(&mut data, &q, &v, &a).to_vec();
             tau_err = tau_err.max(max_abs(&tau, &f64s(&sample["tau"])));
             let expected_m = matrix(&sample["mass_matrix"]);
@@ -84,6 +91,10 @@ fn rnea_gravity_and_mass_matrix_match_pinocchio_on_every_shared_robot() {
         assert!(tau_err < 1e-8, "{name}: tau error {tau_err:e}");
         assert!(m_rel < 1e-9, "{name}: mass matrix error {m_rel:e}");
         assert!(reduced_err < 1e-8, "{name}: reduced error {reduced_err:e}");
+        assert!(
+            rest_err < 1e-12,
+            "{name}: gravity() differs from rnea() at rest by {rest_err:e}"
+        );
         if *name == "panda" {
             assert_eq!(reduced_checked, oracle["samples"].as_array().unwrap().len());
         }

@@ -426,6 +426,14 @@ impl Dynamics {
             body.dw = dw;
             body.dv = dv;
         }
+        self.backward(data);
+        &data.tau
+    }
+
+    /// The backward pass of RNEA: each body's force (set by the forward
+    /// pass) projected on its joint axis into `data.tau`, and added to its
+    /// parent's.
+    fn backward(&self, data: &mut DynamicsData) {
         for (i, s) in self.segments.iter().enumerate().rev() {
             let body = &data.bodies[i + 1];
             data.tau[i] = if s.prismatic {
@@ -439,7 +447,6 @@ impl Dynamics {
             parent.n += np;
             parent.f += fp;
         }
-        &data.tau
     }
 
     /// Inverse dynamics over independent coordinates (`q`, `qd`, `qdd`:
@@ -468,14 +475,27 @@ impl Dynamics {
 
     /// The gravity vector g(q) over independent coordinates (length `nq`,
     /// N·m or N): the forces that hold the robot still at `q`.
+    ///
+    /// RNEA at rest: with no joint velocity or acceleration, a body's
+    /// spatial acceleration is the root's `[0; -g]` carried into its frame
+    /// (`dv = Rᵀ dv_parent`), and its force is its inertia times that, with
+    /// no velocity-product terms (`n = h x dv`, `f = m dv`). The same
+    /// numbers as [`Self::rnea`] with zero rates, in about half the time.
     pub fn gravity<'d>(&self, data: &'d mut DynamicsData, q: &[f64]) -> &'d [f64] {
         let mut qj = std::mem::take(&mut data.q_joints);
-        let mut zero = std::mem::take(&mut data.qd_joints);
         self.expand(q, &mut qj, true);
-        zero.fill(0.0);
-        self.rnea_joints(data, &qj, &zero, &zero);
+        self.placements(data, &qj);
         data.q_joints = qj;
-        data.qd_joints = zero;
+        data.bodies[0].dv = -self.gravity;
+        for (i, s) in self.segments.iter().enumerate() {
+            let dvp = data.bodies[s.parent].dv;
+            let body = &mut data.bodies[i + 1];
+            let dv = body.rotation.tr_mul(&dvp);
+            body.n = s.inertia.h.cross(&dv);
+            body.f = dv * s.inertia.mass;
+            body.dv = dv;
+        }
+        self.backward(data);
         self.reduce(&data.tau, &mut data.tau_reduced);
         &data.tau_reduced
     }
