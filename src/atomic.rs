@@ -38,7 +38,7 @@ pub fn write(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     write_with(path, |f| f.write_all(bytes))
 }
 
-/// Like [`write`], with the content produced by `fill` (which may fail, in
+/// Like [`write()`], with the content produced by `fill` (which may fail, in
 /// which case the target is untouched and the temporary file removed).
 pub fn write_with(
     path: &Path,
