@@ -23,7 +23,7 @@ use std::process::Command;
 use std::time::{Duration, Instant};
 
 use urdf_tool::diff::{self, Side, Spec};
-use urdf_tool::model::PackageResolver;
+use urdf_tool::model::{BuildOptions, PackageResolver};
 
 mod common;
 use common::{Window, children_jiffies, process_cpu_s, wait_for_idle_up_to};
@@ -72,9 +72,12 @@ struct Times {
 fn library(old: &Path, new: &Path) -> Times {
     let cpu0 = process_cpu_s().unwrap_or(0.0);
     let start = Instant::now();
-    let packages = PackageResolver::new(&[], false);
-    let a = Side::load(&Spec::File(old.to_path_buf()), u64::MAX, &packages).unwrap();
-    let b = Side::load(&Spec::File(new.to_path_buf()), u64::MAX, &packages).unwrap();
+    let options = BuildOptions {
+        packages: PackageResolver::new(&[], false),
+        ..BuildOptions::default()
+    };
+    let a = Side::load(&Spec::File(old.to_path_buf()), u64::MAX, &options).unwrap();
+    let b = Side::load(&Spec::File(new.to_path_buf()), u64::MAX, &options).unwrap();
     let loaded = start.elapsed().as_secs_f64();
     let d = diff::compare(&a, &b, &diff::Options::default()).unwrap();
     let compared = start.elapsed().as_secs_f64();

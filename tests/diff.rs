@@ -7,7 +7,7 @@ use assert_cmd::Command;
 use urdf_tool::diff::{self, ElementKind, Side, Spec, Status};
 use urdf_tool::dynamics::{Dynamics, DynamicsData, DynamicsOptions};
 use urdf_tool::kinematics::{self, TreeData};
-use urdf_tool::model::PackageResolver;
+use urdf_tool::model::{BuildOptions, PackageResolver};
 
 use crate::common;
 
@@ -19,7 +19,10 @@ fn side(path: &Path) -> Side {
     Side::load(
         &Spec::File(path.to_path_buf()),
         u64::MAX,
-        &PackageResolver::new(&[], false),
+        &BuildOptions {
+            packages: PackageResolver::new(&[], false),
+            ..BuildOptions::default()
+        },
     )
     .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
@@ -1023,4 +1026,82 @@ fn inertia_is_compared_in_the_link_frame_and_materials_only_when_asked() {
         &TWO_FRAMES.replace("\"red\"", "\"crimson\""),
     );
     assert!(!diff::compare(&old, &renamed, &materials).unwrap().changed());
+}
+
+#[test]
+fn xacro_inputs_are_expanded_and_located_in_their_source_at_both_revisions() {
+    let dir = tempfile::tempdir().unwrap();
+    let repo = dir.path();
+    git(repo, &["init", "-q"]);
+    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/xacro/locations");
+    let arm = std::fs::read_to_string(fixture.join("arm.xacro")).unwrap();
+    std::fs::create_dir_all(repo.join("urdf")).unwrap();
+    std::fs::copy(
+        fixture.join("robot.urdf.xacro"),
+        repo.join("urdf/robot.urdf.xacro"),
+    )
+    .unwrap();
+    std::fs::write(repo.join("urdf/arm.xacro"), &arm).unwrap();
+    git(repo, &["add", "."]);
+    git(repo, &["commit", "-qm", "robot"]);
+    // The change is in the included macro library, not in the top file.
+    let changed = arm.replace("<mass value=\"1\"/>", "<mass value=\"1.5\"/>");
+    std::fs::write(repo.join("urdf/arm.xacro"), &changed).unwrap();
+
+    let out = tool()
+        .current_dir(repo)
+        .args([
+            "diff",
+            "--git",
+            "HEAD",
+            "urdf/robot.urdf.xacro",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = json(&out);
+    let changes: Vec<&serde_json::Value> = v["elements"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|e| e["changes"].as_array().unwrap())
+        .filter(|c| c["field"] == "mass")
+        .collect();
+    // Both links made by the macro change mass, each located at the one
+    // line of the macro that made it, in the revision's file and in the
+    // working tree's.
+    assert_eq!(changes.len(), 2, "{v:#}");
+    let line = line_of(&arm, "<mass value");
+    for c in changes {
+        let old_at = c["old_at"].as_str().unwrap();
+        let new_at = c["new_at"].as_str().unwrap();
+        assert!(
+            old_at.starts_with(&format!("HEAD:urdf/arm.xacro:{line}:")),
+            "{old_at}"
+        );
+        assert!(
+            new_at.starts_with(&format!("urdf/arm.xacro:{line}:")),
+            "{new_at}"
+        );
+    }
+    // Committed: no change between the revision and the working tree.
+    git(repo, &["commit", "-qam", "heavier"]);
+    let out = tool()
+        .current_dir(repo)
+        .args(["diff", "--git", "HEAD", "urdf/robot.urdf.xacro"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }

@@ -7,11 +7,11 @@ use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 
 use super::common::{ChainArgs, Exit, Failure, print};
-use crate::diff::render::Report;
-use crate::diff::threshold::{self, Thresholds};
-use crate::diff::{self, Chains, Side, SideError, Spec, impact};
-use crate::model::PackageResolver;
-use crate::source::DEFAULT_MAX_FILE_SIZE;
+use urdf_tool::diff::render::Report;
+use urdf_tool::diff::threshold::{self, Thresholds};
+use urdf_tool::diff::{self, Chains, Side, SideError, Spec, impact};
+use urdf_tool::model::{BuildOptions, PackageResolver};
+use urdf_tool::source::DEFAULT_MAX_FILE_SIZE;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum OutputFormat {
@@ -43,6 +43,10 @@ pub struct DiffArgs {
     /// Read no mesh outside this folder (for CI on untrusted files).
     #[arg(long, value_name = "DIR")]
     sandbox: Option<PathBuf>,
+    /// An argument of a xacro input (`<xacro:arg>`), as NAME:=VALUE, given
+    /// to both files. Repeatable.
+    #[arg(long = "arg", value_name = "NAME:=VALUE", value_parser = super::common::parse_mapping)]
+    args: Vec<(String, String)>,
     #[command(flatten)]
     chain: ChainArgs,
     /// Measure the chain from the root to every leaf found in both files.
@@ -117,14 +121,17 @@ fn located(e: SideError) -> Failure {
 
 pub fn run(args: DiffArgs) -> Result<Exit, Failure> {
     let (old_spec, new_spec) = specs(&args)?;
-    let packages =
-        PackageResolver::new(&args.package_path, true).with_sandbox(args.sandbox.as_deref());
-    let old = Side::load(&old_spec, args.max_file_size, &packages).map_err(located)?;
-    let new = Side::load(&new_spec, args.max_file_size, &packages).map_err(located)?;
+    let options = BuildOptions {
+        packages: PackageResolver::new(&args.package_path, true)
+            .with_sandbox(args.sandbox.as_deref()),
+        xacro_args: args.args.clone(),
+    };
+    let old = Side::load(&old_spec, args.max_file_size, &options).map_err(located)?;
+    let new = Side::load(&new_spec, args.max_file_size, &options).map_err(located)?;
     if !args.quiet {
         for (side, which) in [(&old, "old"), (&new, "new")] {
             for note in &side.model.notes {
-                eprintln!("{which}: {}", note.render_short(&side.doc.source));
+                eprintln!("{which}: {}", side.doc.render_short(note));
             }
         }
     }
@@ -145,10 +152,10 @@ pub fn run(args: DiffArgs) -> Result<Exit, Failure> {
             samples: args.samples,
             seed: args.seed,
             chains,
-            workspace: args.workspace.then(|| crate::workspace::Options {
+            workspace: args.workspace.then(|| urdf_tool::workspace::Options {
                 samples: args.workspace_samples,
                 seed: args.seed,
-                ..crate::workspace::Options::default()
+                ..urdf_tool::workspace::Options::default()
             }),
             ..impact::Options::default()
         },
@@ -210,7 +217,7 @@ pub fn run(args: DiffArgs) -> Result<Exit, Failure> {
             if !bytes.ends_with(b"\n") {
                 bytes.push(b'\n');
             }
-            crate::atomic::write(path, &bytes)
+            urdf_tool::atomic::write(path, &bytes)
                 .with_context(|| format!("cannot write {}", path.display()))?;
         }
         _ => print(&text),

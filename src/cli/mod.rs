@@ -17,12 +17,13 @@ mod report;
 mod rules;
 mod validate;
 mod workspace;
+mod xacro;
 
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-pub use common::{Exit, Failure};
+use common::Exit;
 
 /// Audits robot descriptions (URDF): located checks, kinematics, workspace
 /// and acceptance reports.
@@ -66,6 +67,9 @@ pub enum Command {
     /// changes located in both files, tip displacement, ranges, mass and
     /// gravity torques (exit 1 on a change, or above --fail-above).
     Diff(diff::DiffArgs),
+    /// Expand a xacro file to URDF natively (no ROS, no Python), with an
+    /// optional source map.
+    Xacro(xacro::XacroArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -83,18 +87,24 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Plan(args) => plan::run(args),
         Command::Report(args) => report::run(args),
         Command::Diff(args) => diff::run(args),
+        Command::Xacro(args) => xacro::run(args),
     };
     match result {
         Ok(exit) => exit.into(),
         Err(failure) => {
             // Located errors print as diagnostics; the rest get a prefix.
-            if failure.downcast_ref::<crate::model::ModelError>().is_some()
+            if failure
+                .downcast_ref::<urdf_tool::model::ModelError>()
+                .is_some()
                 || failure
-                    .downcast_ref::<crate::located::LocatedError>()
+                    .downcast_ref::<urdf_tool::located::LocatedError>()
+                    .is_some()
+                || failure
+                    .downcast_ref::<urdf_tool::xacro::XacroError>()
                     .is_some()
                 || matches!(
-                    failure.downcast_ref::<crate::plan::PlanError>(),
-                    Some(crate::plan::PlanError::Input(_))
+                    failure.downcast_ref::<urdf_tool::plan::PlanError>(),
+                    Some(urdf_tool::plan::PlanError::Input(_))
                 )
             {
                 eprintln!("{failure}");

@@ -160,6 +160,31 @@ impl Repo {
         Ok(parts.join("/"))
     }
 
+    /// Every file of `commit` as (path relative to the top, size in bytes).
+    pub fn list(&self, commit: &str) -> Result<Vec<(String, u64)>, GitError> {
+        let out = run(&self.toplevel, &["ls-tree", "-r", "-l", "-z", commit])?;
+        if !out.status.success() {
+            return Err(GitError::Failed {
+                command: format!("git ls-tree -r -l {commit}"),
+                message: first_line(&out.stderr),
+            });
+        }
+        // "<mode> <type> <object> <size>\t<path>\0"
+        Ok(out
+            .stdout
+            .split(|&b| b == 0)
+            .filter_map(|entry| {
+                let entry = std::str::from_utf8(entry).ok()?;
+                let (meta, path) = entry.split_once('\t')?;
+                let fields: Vec<&str> = meta.split_whitespace().collect();
+                match fields.as_slice() {
+                    [_, "blob", _, size] => Some((path.to_string(), size.parse().ok()?)),
+                    _ => None,
+                }
+            })
+            .collect())
+    }
+
     /// Reads the files `paths` (relative to the top, `/` separators) at
     /// `commit`, in one `git cat-file --batch` process. Files above
     /// `max_size` bytes are an error.
@@ -324,6 +349,9 @@ mod tests {
         assert_eq!(blobs[3], Blob::Content(vec![7u8; 70_000]));
         #[cfg(unix)]
         assert_eq!(blobs[4], Blob::OutsideTree);
+        let listed = repo.list(&commit).unwrap();
+        assert!(listed.contains(&("a/x.txt".to_string(), 4)), "{listed:?}");
+        assert!(listed.contains(&("big.bin".to_string(), 70_000)));
         assert!(matches!(
             repo.commit("no-such-branch"),
             Err(GitError::UnknownRevision { .. })

@@ -123,9 +123,14 @@ impl PlanCoordinate {
             .unwrap_or("")
     }
 
-    /// 0 clamped into the range: the value a held coordinate keeps.
+    /// 0 clamped into the range: the value a held coordinate keeps. An
+    /// empty range (lower above upper, a lint finding) holds `lower`.
     pub fn neutral(&self) -> f64 {
-        0.0f64.clamp(self.lower, self.upper)
+        if self.lower <= self.upper {
+            0.0f64.clamp(self.lower, self.upper)
+        } else {
+            self.lower
+        }
     }
 }
 

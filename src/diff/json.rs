@@ -19,7 +19,7 @@ struct File {
 
 fn file(side: &Side) -> File {
     File {
-        file: side.label(),
+        file: side.label.clone(),
         robot: side.doc.robot.name.clone(),
         sha256: side.sha256(),
     }
@@ -308,9 +308,8 @@ fn impact_json(impact: &Impact) -> ImpactJson<'_> {
 /// The report as pretty-printed JSON.
 pub fn to_json(r: &Report<'_>) -> Result<String, serde_json::Error> {
     let diff: &Diff = r.diff;
-    let at = |side: &Side, span: &Option<std::ops::Range<usize>>| {
-        span.as_ref().map(|s| side.locate(s.start))
-    };
+    let at =
+        |side: &Side, span: &Option<std::ops::Range<usize>>| span.as_ref().map(|s| side.locate(s));
     let elements = diff
         .elements
         .iter()

@@ -21,7 +21,7 @@ pub struct Report<'a> {
 
 impl Report<'_> {
     fn at(&self, side: &Side, span: &Option<std::ops::Range<usize>>) -> Option<String> {
-        span.as_ref().map(|s| side.locate(s.start))
+        span.as_ref().map(|s| side.locate(s))
     }
 
     /// "1 joint changed, 1 link renamed".
@@ -197,8 +197,8 @@ fn negligible(impact: &Impact, value: f64) -> bool {
 pub fn text(r: &Report<'_>) -> String {
     let mut s = String::new();
     let (old, new) = (r.old, r.new);
-    let _ = writeln!(s, "old: {} (robot '{}')", old.label(), old.doc.robot.name);
-    let _ = writeln!(s, "new: {} (robot '{}')", new.label(), new.doc.robot.name);
+    let _ = writeln!(s, "old: {} (robot '{}')", old.label, old.doc.robot.name);
+    let _ = writeln!(s, "new: {} (robot '{}')", new.label, new.doc.robot.name);
     let _ = writeln!(s, "{}", r.headline());
     for e in &r.diff.elements {
         s.push('\n');
@@ -435,7 +435,7 @@ pub fn markdown(r: &Report<'_>) -> String {
             format!("{n} change{}", if n == 1 { "" } else { "s" })
         }
     );
-    let _ = write!(s, "{} → {}: ", code(&old.label()), code(&new.label()));
+    let _ = write!(s, "{} → {}: ", code(&old.label), code(&new.label));
     let Some(impact) = &r.diff.impact else {
         s.push_str(
             "no semantic change (formatting, comments, element order and number spelling aside).\n",

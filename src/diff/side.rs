@@ -2,11 +2,18 @@
 //! as it is at a git revision), its document and model, and how its
 //! locations print.
 
+use std::collections::HashMap;
+use std::ops::Range;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use super::git::{Blob, GitError, Repo};
+use crate::diagnostic::Diagnostic;
+use crate::model::document::Unreadable;
+use crate::model::resolve::normalize;
 use crate::model::{self, BuildOptions, Document, LoadError, Model, ModelError, PackageResolver};
 use crate::source::Source;
+use crate::xacro::{self, XacroOptions};
 
 /// Which robot file to read, as the command line names it.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -65,6 +72,10 @@ pub enum Origin {
 #[derive(Debug, Clone)]
 pub struct Side {
     pub origin: Origin,
+    /// What locations in this file print before `:line:column`.
+    pub label: String,
+    /// The URDF, or for a xacro input its expansion (with the source map
+    /// that locates everything in the .xacro files).
     pub doc: Document,
     pub model: Model,
     /// How this side's `package://` URIs resolve.
@@ -86,31 +97,47 @@ pub enum SideError {
     },
 }
 
+/// Files a xacro input may include or load, read at the revision with it:
+/// by name, since which ones it reads is known only after expanding.
+const XACRO_SOURCE_EXTENSIONS: &[&str] = &["xacro", "urdf", "yaml", "yml", "xml"];
+
+/// `d` located in the file at the revision: its file renamed `REV:path`.
+fn at_revision(d: Diagnostic, rev: &str) -> Diagnostic {
+    let mut d = d;
+    if let Some(file) = &d.file {
+        let label = format!("{rev}:{}", xacro::display_path(file.path()));
+        d.file = Some(Arc::new(Source::new(
+            Path::new(&label),
+            file.text().to_string(),
+        )));
+    }
+    d
+}
+
 impl Side {
-    /// Reads and builds one input; `packages` resolves its mesh URIs.
+    /// Reads and builds one input: a URDF or a xacro file (expanded with
+    /// `options.xacro_args`); `options.packages` resolves its URIs.
     pub fn load(
         spec: &Spec,
         max_file_size: u64,
-        packages: &PackageResolver,
+        options: &BuildOptions,
     ) -> Result<Self, SideError> {
-        let options = BuildOptions {
-            packages: packages.clone(),
-        };
+        let label = spec.label();
         match spec {
             Spec::File(path) => {
-                let (doc, model) = model::load(path, max_file_size, &options)?;
+                let (doc, model) = model::load(path, max_file_size, options)?;
                 Ok(Self {
                     origin: Origin::File(path.clone()),
+                    label,
                     doc,
                     model,
-                    packages: packages.clone(),
+                    packages: options.packages.clone(),
                 })
             }
             Spec::Git { rev, path } => {
                 let repo = Repo::discover(path)?;
                 let commit = repo.commit(rev)?;
                 let path_in_repo = repo.path_in_repo(path)?;
-                let label = spec.label();
                 let bytes = match repo
                     .read(&commit, std::slice::from_ref(&path_in_repo), max_file_size)?
                     .pop()
@@ -126,16 +153,70 @@ impl Side {
                 };
                 let source = Source::from_bytes(Path::new(&label), bytes)
                     .map_err(|e| ModelError::Load(LoadError::Source(e)))?;
-                let doc = Document::parse(source)
-                    .map_err(|u| ModelError::Load(LoadError::Invalid(Box::new(u))))?;
-                let model = match Model::build(&doc, &options) {
+                let unreadable = |u: Unreadable| {
+                    let diagnostics = u
+                        .diagnostics
+                        .into_iter()
+                        .map(|d| at_revision(d, rev))
+                        .collect();
+                    ModelError::Load(LoadError::Invalid(Box::new(Unreadable {
+                        source: u.source,
+                        diagnostics,
+                    })))
+                };
+                let doc = if xacro::is_xacro(path, source.text()) {
+                    // Expanded where the file is in the working tree, so
+                    // relative includes and `$(find)` resolve, with every
+                    // source file of the revision read in its place.
+                    let top = repo.toplevel.join(&path_in_repo);
+                    let wanted: Vec<String> = repo
+                        .list(&commit)?
+                        .into_iter()
+                        .filter(|(p, size)| {
+                            *size <= max_file_size
+                                && Path::new(p)
+                                    .extension()
+                                    .and_then(|e| e.to_str())
+                                    .is_some_and(|e| XACRO_SOURCE_EXTENSIONS.contains(&e))
+                        })
+                        .map(|(p, _)| p)
+                        .collect();
+                    let blobs = repo.read(&commit, &wanted, max_file_size)?;
+                    let mut overlay = HashMap::new();
+                    for (p, blob) in wanted.iter().zip(blobs) {
+                        if let Blob::Content(bytes) = blob
+                            && let Ok(text) = String::from_utf8(bytes)
+                        {
+                            let key = xacro::display_path(&normalize(&repo.toplevel.join(p)));
+                            overlay.insert(PathBuf::from(key), text);
+                        }
+                    }
+                    let xo = XacroOptions {
+                        args: options.xacro_args.clone(),
+                        packages: options.packages.clone(),
+                        max_file_size,
+                        overlay: Arc::new(overlay),
+                        ..XacroOptions::default()
+                    };
+                    Document::expand(Source::new(&top, source.text().to_string()), &xo)
+                        .map_err(unreadable)?
+                } else {
+                    Document::parse(source).map_err(unreadable)?
+                };
+                let model = match Model::build(&doc, options) {
                     Ok(model) => model,
                     Err(diagnostics) => {
-                        return Err(ModelError::Build {
-                            text: doc.source,
-                            diagnostics,
-                        }
-                        .into());
+                        let diagnostics = diagnostics
+                            .into_iter()
+                            .map(|d| at_revision(doc.relocate(d), rev))
+                            .collect();
+                        let text = if doc.xacro.is_some() {
+                            // The expanded text, named as the revision.
+                            Source::new(Path::new(&label), doc.source.text().to_string())
+                        } else {
+                            doc.source
+                        };
+                        return Err(ModelError::Build { text, diagnostics }.into());
                     }
                 };
                 Ok(Self {
@@ -145,32 +226,40 @@ impl Side {
                         commit,
                         path_in_repo,
                     },
+                    label,
                     doc,
                     model,
-                    packages: packages.clone(),
+                    packages: options.packages.clone(),
                 })
             }
         }
     }
 
-    /// The name locations in this file print with.
-    pub fn label(&self) -> String {
-        self.doc.source.path().display().to_string()
+    /// `file:line:column` of a span of the document: in the .xacro source
+    /// it came from for a xacro input (`REV:file` at a revision).
+    pub fn locate(&self, span: &Range<usize>) -> String {
+        if let Some(x) = &self.doc.xacro
+            && let Some(mapped) = x.locate(span)
+            && let Some(file) = x.source(mapped.file)
+        {
+            let at = file.line_column(mapped.span.start);
+            let path = xacro::display_path(file.path());
+            return match &self.origin {
+                Origin::Git { rev, .. } => format!("{rev}:{path}:{at}"),
+                Origin::File(_) => format!("{path}:{at}"),
+            };
+        }
+        format!("{}:{}", self.label, self.doc.source.line_column(span.start))
     }
 
-    /// `label:line:column` of a byte offset.
-    pub fn locate(&self, offset: usize) -> String {
-        self.doc.source.locate(offset)
-    }
-
-    /// `line:column` of a byte offset.
-    pub fn line_column(&self, offset: usize) -> crate::source::LineColumn {
-        self.doc.source.line_column(offset)
-    }
-
-    /// SHA-256 of the text, lowercase hex.
+    /// SHA-256 of the file as read (the top .xacro file for a xacro
+    /// input), lowercase hex.
     pub fn sha256(&self) -> String {
-        crate::located::sha256_hex(self.doc.source.text().as_bytes())
+        let text = match self.doc.xacro.as_ref().and_then(|x| x.source(0)) {
+            Some(top) => top.text(),
+            None => self.doc.source.text(),
+        };
+        crate::located::sha256_hex(text.as_bytes())
     }
 }
 
