@@ -4,6 +4,7 @@ mod cli;
 mod collision;
 mod common;
 mod corpus;
+mod diff;
 mod dynamics_oracle;
 mod files;
 mod fix;
