@@ -3,7 +3,7 @@
 use std::fmt::Write;
 use std::path::PathBuf;
 
-use anyhow::{anyhow, bail};
+use anyhow::anyhow;
 use clap::Args;
 use nalgebra::{Quaternion, Translation3, UnitQuaternion};
 use serde::Serialize;
@@ -14,7 +14,7 @@ use super::input::{
 };
 use urdf_tool::kinematics::Chain;
 use urdf_tool::kinematics::ik::{DEFAULT_MAX_RESTARTS, IkOptions, IkResult, IkSolver};
-use urdf_tool::located::Record;
+use urdf_tool::located::{LocatedError, Record};
 use urdf_tool::model::{Model, Transform};
 use urdf_tool::rng::Rng;
 
@@ -96,17 +96,17 @@ struct Target {
     seed: Option<Vec<f64>>,
 }
 
-fn pose_from(values: &[f64], at: &str) -> Result<Transform, Failure> {
+fn pose_from(values: &[f64]) -> Result<Transform, String> {
     let [x, y, z, qx, qy, qz, qw] = values else {
-        bail!(
-            "{at}: a target is 7 numbers x y z qx qy qz qw, got {}",
+        return Err(format!(
+            "a target is 7 numbers x y z qx qy qz qw, got {}",
             values.len()
-        );
+        ));
     };
     let q = Quaternion::new(*qw, *qx, *qy, *qz);
     let norm = q.norm();
     if !(norm.is_finite() && norm > 1e-9 && values.iter().all(|v| v.is_finite())) {
-        bail!("{at}: the target must be finite with a non-zero quaternion");
+        return Err("the target must be finite with a non-zero quaternion".into());
     }
     let rotation = UnitQuaternion::from_quaternion(q).to_rotation_matrix();
     Ok(Transform::from_parts(
@@ -189,12 +189,17 @@ fn record_target(
     for names in &POSE_NAMES {
         match r.first_number(names)? {
             Some(v) => pose.push(v),
-            None => bail!(
-                "{}: no `{}` value (a target needs x y z qx qy qz qw; also read as {})",
-                r.at,
-                names[0],
-                names[1..].join(", ")
-            ),
+            None => {
+                return Err(LocatedError {
+                    at: r.at.clone(),
+                    message: format!(
+                        "no `{}` value (a target needs x y z qx qy qz qw; also read as {})",
+                        names[0],
+                        names[1..].join(", ")
+                    ),
+                }
+                .into());
+            }
         }
     }
     let mut seed = seed.to_vec();
@@ -206,7 +211,10 @@ fn record_target(
         }
     }
     Ok(Target {
-        pose: pose_from(&pose, &r.at)?,
+        pose: pose_from(&pose).map_err(|message| LocatedError {
+            at: r.at.clone(),
+            message,
+        })?,
         at: r.at.clone(),
         seed: seeded.then_some(seed),
     })
@@ -230,7 +238,7 @@ fn targets(
         .map(|(i, t)| {
             let at = format!("--target #{}", i + 1);
             Ok(Target {
-                pose: pose_from(&parse_list(t, &at)?, &at)?,
+                pose: pose_from(&parse_list(t, &at)?).map_err(|e| anyhow!("{at}: {e}"))?,
                 at,
                 seed: None,
             })

@@ -15,7 +15,7 @@ use anyhow::{anyhow, bail};
 
 use super::common::Failure;
 use urdf_tool::kinematics::Chain;
-use urdf_tool::located::{self, Record};
+use urdf_tool::located::{self, LocatedError, Record};
 use urdf_tool::model::{Coordinate, Model, values};
 use urdf_tool::names;
 
@@ -55,7 +55,11 @@ pub fn read_records(path: &Path) -> Result<Vec<Record>, Failure> {
 /// came from (for messages).
 #[derive(Debug, Clone, Default)]
 pub struct Named {
+    /// `file:line` of a record, or the flag the values came from.
     pub at: String,
+    /// Whether `at` is a place in a file (errors then print as
+    /// `file:line: error: ...`, like every located error).
+    pub in_file: bool,
     pub q: HashMap<String, f64>,
     pub qd: HashMap<String, f64>,
     pub qdd: HashMap<String, f64>,
@@ -87,6 +91,19 @@ fn moving_joint(model: &Model, name: &str) -> Result<(), String> {
 }
 
 impl Named {
+    /// An error about these values, placed where they came from.
+    fn error(&self, message: impl std::fmt::Display) -> Failure {
+        if self.in_file {
+            LocatedError {
+                at: self.at.clone(),
+                message: message.to_string(),
+            }
+            .into()
+        } else {
+            anyhow!("{}: {message}", self.at)
+        }
+    }
+
     /// The values of a record: `q:NAME` (or a plain `NAME`) positions,
     /// `qd:NAME` and `qdd:NAME` rates, for the model's moving joints. Other
     /// names (`t`, `tau:NAME`, `label`, a pose) are left alone; a `q:`,
@@ -95,6 +112,7 @@ impl Named {
     pub fn from_record(model: &Model, record: &Record) -> Result<Self, Failure> {
         let mut named = Named {
             at: record.at.clone(),
+            in_file: true,
             ..Named::default()
         };
         let mut keys: Vec<&str> = record.names().collect();
@@ -111,7 +129,11 @@ impl Named {
                 },
             };
             if let Err(why) = moving_joint(model, joint) {
-                bail!("{}: column `{key}`: {why}", record.location(key));
+                return Err(LocatedError {
+                    at: record.location(key).to_string(),
+                    message: format!("column `{key}`: {why}"),
+                }
+                .into());
             }
             let Some(v) = record.number(key)? else {
                 continue;
@@ -263,7 +285,7 @@ pub fn chain_q(
 ) -> Result<Vec<f64>, Failure> {
     let (q, held) = chain
         .q_from_names(model, |n| named.q.get(n).copied())
-        .map_err(|e| anyhow!("{}: {e}", named.at))?;
+        .map_err(|e| named.error(e))?;
     let joints: Vec<(usize, f64)> = chain
         .coordinates
         .iter()
@@ -287,7 +309,7 @@ pub struct State {
 /// missing rates zero; mimic joints given a value must agree with their
 /// leader.
 pub fn model_state(model: &Model, named: &Named, notes: &mut Notes) -> Result<State, Failure> {
-    let located = |e: values::ValuesError| anyhow!("{}: {e}", named.at);
+    let located = |e: values::ValuesError| named.error(e);
     let (q, held) = model
         .q_from_names(|n| named.q.get(n).copied())
         .map_err(located)?;
