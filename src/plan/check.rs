@@ -29,11 +29,8 @@ pub const SATISFACTION_THRESHOLD: f64 = 0.999;
 /// Where the tip is allowed to be, in the chain's base frame.
 #[derive(Debug, Clone)]
 pub enum Region {
-    /// A convex hull as outward half-spaces n·p <= d.
-    Hull {
-        planes: Vec<(Vector3<f64>, f64)>,
-        name: String,
-    },
+    /// A solid convex hull (its own point-in-hull test).
+    Hull { hull: Box<Hull>, name: String },
     /// An axis-aligned box in the root link frame, m; `root_from_base`
     /// carries the tip position (base frame) into it.
     Cell {
@@ -45,26 +42,12 @@ pub enum Region {
 }
 
 impl Region {
-    /// The half-spaces of a solid hull; None for a flat or degenerate one.
+    /// A solid hull as a region; None for a flat or degenerate one.
     pub fn from_hull(hull: &Hull, name: String) -> Option<Self> {
-        if hull.dimension != 3 {
-            return None;
-        }
-        let tolerance = 1e-9 * hull.diameter_m.max(1e-3);
-        let planes = hull
-            .triangles
-            .iter()
-            .filter_map(|t| {
-                let [a, b, c] = t.map(|i| hull.vertices[i as usize]);
-                let n = (b - a).cross(&(c - a));
-                let len = n.norm();
-                (len > 0.0).then(|| {
-                    let n = n / len;
-                    (n, n.dot(&a) + tolerance)
-                })
-            })
-            .collect();
-        Some(Region::Hull { planes, name })
+        (hull.dimension == 3).then(|| Region::Hull {
+            hull: Box::new(hull.clone()),
+            name,
+        })
     }
 
     pub fn name(&self) -> &str {
@@ -75,7 +58,7 @@ impl Region {
 
     pub fn contains(&self, p: &Vector3<f64>) -> bool {
         match self {
-            Region::Hull { planes, .. } => planes.iter().all(|(n, d)| n.dot(p) <= *d),
+            Region::Hull { hull, .. } => hull.contains(p),
             Region::Cell {
                 min,
                 max,
@@ -149,136 +132,197 @@ fn closest_in(proximity: &[Option<Proximity>], a: usize, b: usize) -> usize {
         .expect("a span has samples")
 }
 
-/// Builds the summary and its list of violations.
-#[allow(clippy::too_many_arguments)]
-pub fn summarize(
-    model: &Model,
-    chain: &Chain,
-    cm: Option<&CollisionModel>,
-    trajectory: &Trajectory,
-    proximity: &[Option<Proximity>],
-    timing: &Timing,
-    limits: &Limits,
-    region: Option<&Region>,
-    provenance: &Provenance,
-) -> Summary {
-    let n = trajectory.joints.len();
-    let samples = &trajectory.samples;
+/// What the summary is built from.
+pub struct SummaryInputs<'a> {
+    pub model: &'a Model,
+    pub chain: &'a Chain,
+    pub cm: Option<&'a CollisionModel>,
+    pub trajectory: &'a Trajectory,
+    /// The closest pair at each sample ([`clearance`]).
+    pub proximity: &'a [Option<Proximity>],
+    pub timing: &'a Timing,
+    pub limits: &'a Limits,
+    pub region: Option<&'a Region>,
+    pub provenance: &'a Provenance,
+}
+
+/// Builds the summary and its list of violations: one function per check.
+pub fn summarize(inputs: &SummaryInputs<'_>) -> Summary {
+    let SummaryInputs {
+        model,
+        chain,
+        trajectory,
+        timing,
+        limits,
+        region,
+        provenance,
+        ..
+    } = *inputs;
     let mut violations = Vec::new();
-    // Per-joint peaks.
-    let mut joint_margins = Vec::with_capacity(n);
-    for j in 0..n {
-        let peak = |f: &dyn Fn(&super::Sample) -> f64| {
-            samples.iter().map(f).fold(0.0, |m: f64, v| m.max(v.abs()))
-        };
-        let max_v = peak(&|s| s.qd[j]);
-        let max_a = peak(&|s| s.qdd[j]);
-        let max_t = peak(&|s| s.tau[j]);
-        let vr = max_v / limits.velocity[j];
-        let ar = max_a / limits.acceleration[j];
-        let effort = limits.effort.as_ref().map(|e| e[j]);
-        let tr = effort.map(|e| max_t / e);
-        let mut binding = (vr, Binding::Velocity);
-        if ar > binding.0 {
-            binding = (ar, Binding::Acceleration);
-        }
-        if let Some(tr) = tr
-            && tr > binding.0
-        {
-            binding = (tr, Binding::Torque);
-        }
-        // Jerk: in jerk-limited plans, for joints with a jerk limit.
-        let jerk_limit = limits.jerk.as_ref().map(|l| l[j]).filter(|l| l.is_finite());
-        let max_j = limits
+    let joint_margins = joint_margins(trajectory, limits, &mut violations);
+    position_limits(chain, trajectory, &mut violations);
+    let constraint_satisfaction_rate = workspace_region(trajectory, region, &mut violations);
+    let clearance = clearance_summary(inputs, &mut violations);
+    let takt_margin = takt(timing.duration, provenance.takt_s, &mut violations);
+    violations.sort_by(|a, b| a.t_s.total_cmp(&b.t_s).then(a.kind.cmp(&b.kind)));
+    Summary {
+        tool_version: env!("CARGO_PKG_VERSION").to_string(),
+        robot: provenance.robot.clone(),
+        urdf_sha256: provenance.urdf_sha256.clone(),
+        waypoints_sha256: provenance.waypoints_sha256.clone(),
+        scene_sha256: provenance.scene_sha256.clone(),
+        limits_sha256: provenance.limits_sha256.clone(),
+        base_link: model.links[chain.base_link].name.clone(),
+        tip_link: model.links[chain.tip_link].name.clone(),
+        joints: trajectory.joints.clone(),
+        waypoints: provenance.waypoints,
+        duration_s: timing.duration,
+        compute_time_ms: 0.0,
+        step_times: Default::default(),
+        dt_s: trajectory.dt_s,
+        grid_points: timing.grid_points,
+        feasibility: timing.feasibility.clone(),
+        velocity_scale: provenance.velocity_scale,
+        effort_scale: provenance.effort_scale,
+        jerk_scale: limits
             .jerk
             .as_ref()
-            .map(|_| peak(&|s| s.qddd.get(j).copied().unwrap_or(0.0)));
-        let jr = jerk_limit.zip(max_j).map(|(l, m)| m / l);
-        if let Some(jr) = jr
-            && jr > binding.0
-        {
-            binding = (jr, Binding::Jerk);
-        }
-        if binding.0 == 0.0 {
-            binding.1 = Binding::None;
-        }
-        joint_margins.push(JointMargin {
-            joint: trajectory.joints[j].clone(),
-            velocity_limit: limits.velocity[j],
-            acceleration_limit: limits.acceleration[j],
-            effort_limit: effort,
-            max_abs_velocity: max_v,
-            max_abs_acceleration: max_a,
-            max_abs_torque: max_t,
-            velocity_ratio: vr,
-            acceleration_ratio: ar,
-            torque_ratio: tr,
-            binding: binding.1,
-            jerk_limit,
-            max_abs_jerk: max_j,
-            jerk_ratio: jr,
-        });
-        if let (Some(l), Some(jr)) = (jerk_limit, jr)
-            && jr > 1.0 + FEASIBILITY_TOLERANCE
-            && let Some(s) = samples
-                .iter()
-                .find(|s| s.qddd[j].abs() / l > 1.0 + FEASIBILITY_TOLERANCE)
-        {
-            violations.push(Violation {
-                kind: "jerk".into(),
-                t_s: s.t_s,
-                what: format!(
-                    "'{}' at {:.4} times its jerk limit",
-                    trajectory.joints[j],
-                    s.qddd[j].abs() / l
-                ),
-            });
-        }
-        for (kind, ratio, get) in [
-            (
-                "velocity",
-                vr,
-                &(|s: &super::Sample| s.qd[j].abs() / limits.velocity[j])
-                    as &dyn Fn(&super::Sample) -> f64,
-            ),
-            ("acceleration", ar, &|s: &super::Sample| {
-                s.qdd[j].abs() / limits.acceleration[j]
-            }),
-        ] {
-            if ratio > 1.0 + FEASIBILITY_TOLERANCE
-                && let Some(s) = samples
-                    .iter()
-                    .find(|s| get(s) > 1.0 + FEASIBILITY_TOLERANCE)
-            {
-                violations.push(Violation {
-                    kind: kind.into(),
-                    t_s: s.t_s,
-                    what: format!(
-                        "'{}' at {:.4} times its {kind} limit",
-                        trajectory.joints[j],
-                        get(s)
-                    ),
-                });
+            .map(|_| provenance.jerk_scale.unwrap_or(1.0)),
+        joint_margins,
+        constraint_satisfaction_rate,
+        workspace_region: region.map(|r| r.name().to_string()),
+        safety_margin_m: provenance.safety_margin_m,
+        min_distance: clearance.min_distance,
+        repaired: false,
+        cri_distance_m: provenance.cri_distance_m,
+        cri_s_per_mm: clearance.cri_s_per_mm,
+        high_risk_spans: clearance.spans,
+        takt_target_s: provenance.takt_s,
+        takt_margin,
+        violations,
+    }
+}
+
+/// The first sample where `ratio` exceeds 1 by more than the feasibility
+/// tolerance, as a violation of `kind`.
+fn first_over(
+    samples: &[super::Sample],
+    kind: &str,
+    joint: &str,
+    limit_name: &str,
+    ratio: impl Fn(&super::Sample) -> f64,
+) -> Option<Violation> {
+    let s = samples
+        .iter()
+        .find(|s| ratio(s) > 1.0 + FEASIBILITY_TOLERANCE)?;
+    Some(Violation {
+        kind: kind.into(),
+        t_s: s.t_s,
+        what: format!("'{joint}' at {:.4} times its {limit_name} limit", ratio(s)),
+    })
+}
+
+/// Per joint: peaks, limit ratios and the binding limit; a violation for
+/// each limit (jerk, velocity, acceleration, torque) a sample exceeds.
+fn joint_margins(
+    trajectory: &Trajectory,
+    limits: &Limits,
+    violations: &mut Vec<Violation>,
+) -> Vec<JointMargin> {
+    let samples = &trajectory.samples;
+    (0..trajectory.joints.len())
+        .map(|j| {
+            let name = &trajectory.joints[j];
+            let peak = |f: &dyn Fn(&super::Sample) -> f64| {
+                samples.iter().map(f).fold(0.0, |m: f64, v| m.max(v.abs()))
+            };
+            let max_v = peak(&|s| s.qd[j]);
+            let max_a = peak(&|s| s.qdd[j]);
+            let max_t = peak(&|s| s.tau[j]);
+            let vr = max_v / limits.velocity[j];
+            let ar = max_a / limits.acceleration[j];
+            let effort = limits.effort.as_ref().map(|e| e[j]);
+            let tr = effort.map(|e| max_t / e);
+            // Jerk: in jerk-limited plans, for joints with a jerk limit.
+            let jerk_limit = limits.jerk.as_ref().map(|l| l[j]).filter(|l| l.is_finite());
+            let max_j = limits
+                .jerk
+                .as_ref()
+                .map(|_| peak(&|s| s.qddd.get(j).copied().unwrap_or(0.0)));
+            let jr = jerk_limit.zip(max_j).map(|(l, m)| m / l);
+            let mut binding = (vr, Binding::Velocity);
+            for (r, b) in [
+                (Some(ar), Binding::Acceleration),
+                (tr, Binding::Torque),
+                (jr, Binding::Jerk),
+            ] {
+                if let Some(r) = r
+                    && r > binding.0
+                {
+                    binding = (r, b);
+                }
             }
-        }
-        if let (Some(e), Some(tr)) = (effort, tr)
-            && tr > 1.0 + FEASIBILITY_TOLERANCE
-            && let Some(s) = samples
-                .iter()
-                .find(|s| s.tau[j].abs() / e > 1.0 + FEASIBILITY_TOLERANCE)
-        {
-            violations.push(Violation {
-                kind: "torque".into(),
-                t_s: s.t_s,
-                what: format!(
-                    "'{}' at {:.4} times its effort limit",
-                    trajectory.joints[j],
+            if binding.0 == 0.0 {
+                binding.1 = Binding::None;
+            }
+            if let (Some(l), Some(jr)) = (jerk_limit, jr)
+                && jr > 1.0 + FEASIBILITY_TOLERANCE
+            {
+                violations.extend(first_over(samples, "jerk", name, "jerk", |s| {
+                    s.qddd[j].abs() / l
+                }));
+            }
+            for (kind, ratio, limit) in [
+                ("velocity", vr, limits.velocity[j]),
+                ("acceleration", ar, limits.acceleration[j]),
+            ] {
+                if ratio > 1.0 + FEASIBILITY_TOLERANCE {
+                    let value = |s: &super::Sample| {
+                        if kind == "velocity" {
+                            s.qd[j]
+                        } else {
+                            s.qdd[j]
+                        }
+                    };
+                    violations.extend(first_over(samples, kind, name, kind, |s| {
+                        value(s).abs() / limit
+                    }));
+                }
+            }
+            if let (Some(e), Some(tr)) = (effort, tr)
+                && tr > 1.0 + FEASIBILITY_TOLERANCE
+            {
+                violations.extend(first_over(samples, "torque", name, "effort", |s| {
                     s.tau[j].abs() / e
-                ),
-            });
-        }
+                }));
+            }
+            JointMargin {
+                joint: name.clone(),
+                velocity_limit: limits.velocity[j],
+                acceleration_limit: limits.acceleration[j],
+                effort_limit: effort,
+                max_abs_velocity: max_v,
+                max_abs_acceleration: max_a,
+                max_abs_torque: max_t,
+                velocity_ratio: vr,
+                acceleration_ratio: ar,
+                torque_ratio: tr,
+                binding: binding.1,
+                jerk_limit,
+                max_abs_jerk: max_j,
+                jerk_ratio: jr,
+            }
+        })
+        .collect()
+}
+
+/// Joint positions that leave their limits between waypoints (the spline
+/// can overshoot where the waypoints are within them).
+fn position_limits(chain: &Chain, trajectory: &Trajectory, violations: &mut Vec<Violation>) {
+    for (j, name) in trajectory.joints.iter().enumerate() {
         if chain.bounded[j]
-            && let Some(s) = samples
+            && let Some(s) = trajectory
+                .samples
                 .iter()
                 .find(|s| s.q[j] < chain.lower[j] - 1e-9 || s.q[j] > chain.upper[j] + 1e-9)
         {
@@ -286,30 +330,30 @@ pub fn summarize(
                 kind: "position".into(),
                 t_s: s.t_s,
                 what: format!(
-                    "'{}' = {:.6} leaves its limits [{}, {}] between waypoints",
-                    trajectory.joints[j], s.q[j], chain.lower[j], chain.upper[j]
+                    "'{name}' = {:.6} leaves its limits [{}, {}] between waypoints",
+                    s.q[j], chain.lower[j], chain.upper[j]
                 ),
             });
         }
     }
-    // Workspace region.
-    let constraint_satisfaction_rate = region.map(|r| {
-        let inside = samples
-            .iter()
-            .filter(|s| r.contains(&Vector3::from(s.tip_xyz_m)))
-            .count();
-        inside as f64 / samples.len() as f64
-    });
-    if let (Some(rate), Some(r)) = (constraint_satisfaction_rate, region)
-        && rate < SATISFACTION_THRESHOLD
-    {
-        let first = samples
-            .iter()
-            .find(|s| !r.contains(&Vector3::from(s.tip_xyz_m)))
-            .map_or(0.0, |s| s.t_s);
+}
+
+/// The fraction of samples with the tip inside the region (None without
+/// one); below [`SATISFACTION_THRESHOLD`] a violation at the first sample
+/// outside.
+fn workspace_region(
+    trajectory: &Trajectory,
+    region: Option<&Region>,
+    violations: &mut Vec<Violation>,
+) -> Option<f64> {
+    let r = region?;
+    let samples = &trajectory.samples;
+    let inside = |s: &super::Sample| r.contains(&Vector3::from(s.tip_xyz_m));
+    let rate = samples.iter().filter(|s| inside(s)).count() as f64 / samples.len() as f64;
+    if rate < SATISFACTION_THRESHOLD {
         violations.push(Violation {
             kind: "workspace".into(),
-            t_s: first,
+            t_s: samples.iter().find(|s| !inside(s)).map_or(0.0, |s| s.t_s),
             what: format!(
                 "{:.3} % of the samples have the tip inside the {} (threshold {:.1} %)",
                 100.0 * rate,
@@ -318,7 +362,31 @@ pub fn summarize(
             ),
         });
     }
-    // Clearance, CRI, high-risk spans.
+    Some(rate)
+}
+
+/// What the clearance check found.
+struct ClearanceNumbers {
+    min_distance: Option<Closest>,
+    cri_s_per_mm: f64,
+    spans: Vec<RiskSpan>,
+}
+
+/// The closest approach, the collision risk index, the high-risk spans, and
+/// a violation for each run of samples closer than the safety margin.
+fn clearance_summary(
+    inputs: &SummaryInputs<'_>,
+    violations: &mut Vec<Violation>,
+) -> ClearanceNumbers {
+    let SummaryInputs {
+        model,
+        cm,
+        trajectory,
+        proximity,
+        provenance,
+        ..
+    } = *inputs;
+    let samples = &trajectory.samples;
     let name = |p: &Proximity| {
         cm.map_or((String::new(), String::new()), |cm| {
             (
@@ -395,52 +463,23 @@ pub fn summarize(
             ),
         });
     }
-    let duration = timing.duration;
-    let takt_margin = provenance.takt_s.map(|t| (t - duration) / t);
-    if let (Some(t), Some(m)) = (provenance.takt_s, takt_margin)
-        && m < 0.0
-    {
+    ClearanceNumbers {
+        min_distance,
+        cri_s_per_mm: cri,
+        spans,
+    }
+}
+
+/// (target - duration) / target; over the takt is a violation.
+fn takt(duration: f64, takt_s: Option<f64>, violations: &mut Vec<Violation>) -> Option<f64> {
+    let t = takt_s?;
+    let margin = (t - duration) / t;
+    if margin < 0.0 {
         violations.push(Violation {
             kind: "takt".into(),
             t_s: duration,
             what: format!("the motion takes {duration:.3} s, over the takt time of {t} s"),
         });
     }
-    violations.sort_by(|a, b| a.t_s.total_cmp(&b.t_s).then(a.kind.cmp(&b.kind)));
-    Summary {
-        tool_version: env!("CARGO_PKG_VERSION").to_string(),
-        robot: provenance.robot.clone(),
-        urdf_sha256: provenance.urdf_sha256.clone(),
-        waypoints_sha256: provenance.waypoints_sha256.clone(),
-        scene_sha256: provenance.scene_sha256.clone(),
-        limits_sha256: provenance.limits_sha256.clone(),
-        base_link: model.links[chain.base_link].name.clone(),
-        tip_link: model.links[chain.tip_link].name.clone(),
-        joints: trajectory.joints.clone(),
-        waypoints: provenance.waypoints,
-        duration_s: duration,
-        compute_time_ms: 0.0,
-        step_times: Default::default(),
-        dt_s: trajectory.dt_s,
-        grid_points: timing.grid_points,
-        feasibility: timing.feasibility.clone(),
-        velocity_scale: provenance.velocity_scale,
-        effort_scale: provenance.effort_scale,
-        jerk_scale: limits
-            .jerk
-            .as_ref()
-            .map(|_| provenance.jerk_scale.unwrap_or(1.0)),
-        joint_margins,
-        constraint_satisfaction_rate,
-        workspace_region: region.map(|r| r.name().to_string()),
-        safety_margin_m: provenance.safety_margin_m,
-        min_distance,
-        repaired: false,
-        cri_distance_m: provenance.cri_distance_m,
-        cri_s_per_mm: cri,
-        high_risk_spans: spans,
-        takt_target_s: provenance.takt_s,
-        takt_margin,
-        violations,
-    }
+    Some(margin)
 }

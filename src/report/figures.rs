@@ -6,7 +6,10 @@
 
 use plotters::prelude::*;
 
+use nalgebra::Vector2;
+
 use crate::plan::Trajectory;
+use crate::workspace::hull::convex_hull_2d;
 use crate::workspace::{Point, Projection};
 
 /// The family name of the embedded font (its PostScript name).
@@ -62,34 +65,14 @@ fn tick(v: f64, decimals: usize) -> String {
     super::sections::num(v, decimals)
 }
 
-/// 2D convex hull (Andrew's monotone chain), counter-clockwise.
-fn hull_2d(mut points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
-    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    points.dedup();
-    if points.len() < 3 {
-        return points;
-    }
-    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
-        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
-    };
-    let mut lower: Vec<(f64, f64)> = Vec::new();
-    for &p in &points {
-        while lower.len() >= 2 && cross(lower[lower.len() - 2], lower[lower.len() - 1], p) <= 0.0 {
-            lower.pop();
-        }
-        lower.push(p);
-    }
-    let mut upper: Vec<(f64, f64)> = Vec::new();
-    for &p in points.iter().rev() {
-        while upper.len() >= 2 && cross(upper[upper.len() - 2], upper[upper.len() - 1], p) <= 0.0 {
-            upper.pop();
-        }
-        upper.push(p);
-    }
-    lower.pop();
-    upper.pop();
-    lower.extend(upper);
-    lower
+/// The convex outline of 2-D points, counter-clockwise (the crate's one
+/// 2-D hull, [`convex_hull_2d`]).
+fn outline(points: impl Iterator<Item = (f64, f64)>) -> Vec<(f64, f64)> {
+    let uv: Vec<Vector2<f64>> = points.map(|(a, b)| Vector2::new(a, b)).collect();
+    convex_hull_2d(&uv)
+        .into_iter()
+        .map(|i| (uv[i].x, uv[i].y))
+        .collect()
 }
 
 /// Ranges with equal scale on both axes for a plot area of `w` x `h` px,
@@ -128,12 +111,11 @@ pub fn projection(
         _ => [1, 2],
     };
     let seen = 3 - axes[0] - axes[1];
-    let outline = hull_2d(
+    let outline = outline(
         overlay
             .hull_vertices
             .iter()
-            .map(|v| (v[axes[0]], v[axes[1]]))
-            .collect(),
+            .map(|v| (v[axes[0]], v[axes[1]])),
     );
     let mut lo = (0.0f64, 0.0f64);
     let mut hi = (0.0f64, 0.0f64);
@@ -498,15 +480,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn hull_2d_keeps_the_corners_only() {
-        let h = hull_2d(vec![
-            (0.0, 0.0),
-            (1.0, 0.0),
-            (0.5, 0.5),
-            (1.0, 1.0),
-            (0.0, 1.0),
-            (0.5, 0.0),
-        ]);
+    fn outline_keeps_the_corners_only() {
+        let h = outline(
+            [
+                (0.0, 0.0),
+                (1.0, 0.0),
+                (0.5, 0.5),
+                (1.0, 1.0),
+                (0.0, 1.0),
+                (0.5, 0.0),
+            ]
+            .into_iter(),
+        );
         assert_eq!(h, vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]);
     }
 }

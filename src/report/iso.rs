@@ -48,40 +48,6 @@ fn ik_options() -> IkOptions {
     }
 }
 
-/// The hull as half-spaces `n . p <= d` (outward unit normals).
-struct HalfSpaces(Vec<(Vector3<f64>, f64)>);
-
-impl HalfSpaces {
-    fn of(hull: &Hull) -> Option<Self> {
-        if hull.dimension < 3 {
-            return None;
-        }
-        let centroid =
-            hull.vertices.iter().sum::<Vector3<f64>>() / hull.vertices.len().max(1) as f64;
-        let planes = hull
-            .triangles
-            .iter()
-            .filter_map(|t| {
-                let [a, b, c] = t.map(|i| hull.vertices[i as usize]);
-                let n = (b - a).cross(&(c - a));
-                let len = n.norm();
-                (len > 0.0).then(|| {
-                    let mut n = n / len;
-                    if n.dot(&(centroid - a)) > 0.0 {
-                        n = -n;
-                    }
-                    (n, n.dot(&a))
-                })
-            })
-            .collect();
-        Some(Self(planes))
-    }
-
-    fn contains(&self, p: &Point) -> bool {
-        self.0.iter().all(|(n, d)| n.dot(p) <= d + 1e-9)
-    }
-}
-
 fn target(rotation: &Rotation3<f64>, p: &Point) -> Transform {
     Transform::from_parts(nalgebra::Translation3::from(*p), *rotation)
 }
@@ -137,7 +103,7 @@ fn check_points(centre: &Point, edge: f64) -> Vec<Point> {
 /// solution of the nearest reached lattice point.
 fn all_reached(
     chain: &Chain,
-    hull: &HalfSpaces,
+    hull: &Hull,
     lattice: &Lattice,
     rotation: &Rotation3<f64>,
     points: &[Point],
@@ -193,7 +159,7 @@ impl Lattice {
 fn lattice(
     chain: &Chain,
     ws: &Workspace,
-    hull: &HalfSpaces,
+    hull: &Hull,
     rotation: &Rotation3<f64>,
     options: &CubeOptions,
 ) -> Lattice {
@@ -317,10 +283,11 @@ pub fn cube(model: &Model, chain: &Chain, ws: &Workspace, options: &CubeOptions)
         payload_com_m: options.payload_com_m,
         poses: Vec::new(),
     };
-    let Some(hull) = HalfSpaces::of(&ws.hull) else {
+    let hull = &ws.hull;
+    if hull.dimension < 3 {
         return out;
-    };
-    let l = lattice(chain, ws, &hull, &rotation, options);
+    }
+    let l = lattice(chain, ws, hull, &rotation, options);
     out.lattice_step_m = l.step;
     out.lattice_tested = l.tested;
     out.lattice_reached = l.reached.iter().filter(|&&r| r).count();
@@ -334,7 +301,7 @@ pub fn cube(model: &Model, chain: &Chain, ws: &Workspace, options: &CubeOptions)
     let pass = |e: f64| {
         all_reached(
             chain,
-            &hull,
+            hull,
             &l,
             &rotation,
             &check_points(&centre, e),

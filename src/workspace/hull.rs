@@ -8,6 +8,10 @@
 //! relative, so a thin but solid workspace is not mistaken for a flat one).
 //! A flat set (a planar arm) gets a 2D hull in its plane, a collinear set a
 //! segment. What the hull means for the robot is decided in `super`.
+//!
+//! The hull is also the one point-in-hull test of the crate
+//! ([`Hull::contains`], over its outward half-spaces [`Hull::half_spaces`]),
+//! and [`convex_hull_2d`] the one 2-D hull (the report's outlines use it).
 
 use std::collections::HashMap;
 
@@ -61,6 +65,9 @@ pub struct Hull {
     pub plane_normal: Option<Vector3<f64>>,
     /// The largest extent of the set along its principal axes, m.
     pub diameter_m: f64,
+    /// Dimension 3: one outward half-space `n . p <= d` per triangle (unit
+    /// `n`, from the triangles' outward winding). Empty below dimension 3.
+    planes: Vec<(Vector3<f64>, f64)>,
 }
 
 /// Principal axes of a point set (columns, by decreasing spread), its mean
@@ -137,6 +144,7 @@ impl Hull {
             area_m2: 0.0,
             plane_normal: None,
             diameter_m,
+            planes: Vec::new(),
         };
         match frame.dimension() {
             0 => Ok(base),
@@ -154,6 +162,28 @@ impl Hull {
             2 => Ok(planar_hull(points, &frame)),
             _ => solid_hull(points, &frame),
         }
+    }
+}
+
+impl Hull {
+    /// The outward half-spaces `n . p <= d` of a solid hull (unit `n`, one
+    /// per triangle; empty below dimension 3).
+    pub fn half_spaces(&self) -> &[(Vector3<f64>, f64)] {
+        &self.planes
+    }
+
+    /// How far outside a face a point may be and still count as inside, m:
+    /// rounding in the hull's own vertices, relative to its size.
+    pub fn tolerance_m(&self) -> f64 {
+        FLAT_TOLERANCE * self.diameter_m.max(1e-3)
+    }
+
+    /// Whether `p` (same frame as the hull, m) is inside a solid hull or on
+    /// its boundary, within [`Hull::tolerance_m`]. A hull below dimension 3
+    /// has no inside: false.
+    pub fn contains(&self, p: &Point) -> bool {
+        let tolerance = self.tolerance_m();
+        !self.planes.is_empty() && self.planes.iter().all(|(n, d)| n.dot(p) <= d + tolerance)
     }
 }
 
@@ -196,12 +226,13 @@ fn planar_hull(points: &[Point], frame: &Frame) -> Hull {
         // `+ 0.0` turns -0.0 into 0.0 for the reports.
         plane_normal: Some(e0.cross(&e1).normalize().map(|v| v + 0.0)),
         diameter_m: frame.extents[0],
+        planes: Vec::new(),
     }
 }
 
-/// Andrew's monotone chain: indices of the hull vertices, counter-clockwise,
-/// collinear points dropped.
-fn convex_hull_2d(uv: &[Vector2<f64>]) -> Vec<usize> {
+/// The 2-D convex hull of `uv` by Andrew's monotone chain: indices of the
+/// hull vertices, counter-clockwise, collinear and repeated points dropped.
+pub fn convex_hull_2d(uv: &[Vector2<f64>]) -> Vec<usize> {
     let mut order: Vec<usize> = (0..uv.len()).collect();
     order.sort_by(|&a, &b| {
         uv[a]
@@ -310,6 +341,18 @@ fn solid_hull(points: &[Point], frame: &Frame) -> Result<Hull, HullError> {
             (b - a).cross(&(c - a)).norm() * 0.5
         })
         .sum();
+    let planes = triangles
+        .iter()
+        .filter_map(|t| {
+            let [a, b, c] = t.map(|i| vertices[i as usize]);
+            let n = (b - a).cross(&(c - a));
+            let len = n.norm();
+            (len > 0.0).then(|| {
+                let n = n / len;
+                (n, n.dot(&a))
+            })
+        })
+        .collect();
     Ok(Hull {
         dimension: 3,
         vertices,
@@ -318,6 +361,7 @@ fn solid_hull(points: &[Point], frame: &Frame) -> Result<Hull, HullError> {
         area_m2,
         plane_normal: None,
         diameter_m: frame.extents[0],
+        planes,
     })
 }
 

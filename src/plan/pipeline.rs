@@ -1,0 +1,375 @@
+//! The pipeline as library calls: [`plan`] (limits, nodes, pieces,
+//! parameterisation, sampling) and [`run`] (plan, then clearance with its
+//! null-space repair, the workspace region, collision risk and takt).
+
+use std::time::Instant;
+
+use super::feasibility::{Timing, time_parameterise};
+use super::path::Path;
+use super::topp::{Limits, Torques};
+use super::{
+    MoveitLimits, Options, PlanError, StepTimes, Summary, Trajectory, Waypoints, check, limits,
+    nodes, repair,
+};
+use crate::dynamics::{Dynamics, DynamicsOptions, Payload};
+use crate::kinematics::Chain;
+use crate::model::{Model, Transform};
+
+/// Everything `plan` computed, ready to be written.
+pub struct Plan {
+    pub path: Path,
+    pub timing: Timing,
+    pub trajectory: Trajectory,
+    pub limits: Limits,
+    pub step_times: StepTimes,
+}
+
+/// Plans `waypoints` on `chain`: path, time parameterisation and the
+/// resampled trajectory with torques and tip poses (no collision or
+/// workspace checks: [`check`] adds those).
+pub fn plan(
+    model: &Model,
+    chain: &Chain,
+    waypoints: &Waypoints,
+    moveit: Option<&MoveitLimits>,
+    options: &Options,
+) -> Result<Plan, PlanError> {
+    if !(options.dt > 0.0 && options.dt.is_finite()) {
+        return Err(PlanError::Limits(format!(
+            "--dt must be a positive time step in s, not {}",
+            options.dt
+        )));
+    }
+    let start = Instant::now();
+    let limits = limits::resolve_limits(model, chain, waypoints, moveit)?;
+    let dynamics = dynamics_of(model, chain, waypoints, options)?;
+    let nodes = nodes::nodes(model, chain, waypoints, options.seed)?;
+    let path = nodes::pieces(&nodes);
+    if path.pieces.is_empty() {
+        return Err(waypoints
+            .error(
+                0,
+                "every waypoint is the same configuration: there is no path".into(),
+            )
+            .into());
+    }
+    let path_ms = start.elapsed().as_secs_f64() * 1e3;
+    let mut plan = parameterise(model, chain, path, limits, &dynamics, options)?;
+    plan.step_times.path_ms = path_ms;
+    Ok(plan)
+}
+
+/// The dynamics with the payload of the options (or else the waypoint file).
+fn dynamics_of(
+    model: &Model,
+    chain: &Chain,
+    waypoints: &Waypoints,
+    options: &Options,
+) -> Result<Dynamics, PlanError> {
+    let payload = options.payload.or_else(|| {
+        waypoints.file.payload.as_ref().map(|p| Payload {
+            link: chain.tip_link,
+            mass: p.mass_kg,
+            com: p.com_m.into(),
+            inertia: nalgebra::Matrix3::zeros(),
+        })
+    });
+    Ok(Dynamics::new(
+        model,
+        &DynamicsOptions {
+            payload,
+            ..DynamicsOptions::default()
+        },
+    )?)
+}
+
+/// Time parameterisation and sampling of a given path.
+fn parameterise(
+    model: &Model,
+    chain: &Chain,
+    path: Path,
+    limits: Limits,
+    dynamics: &Dynamics,
+    options: &Options,
+) -> Result<Plan, PlanError> {
+    let q_rest = rest_configuration(model);
+    let torques = Torques {
+        dynamics,
+        coordinates: &chain.coordinates,
+        q_rest: &q_rest,
+    };
+    let t1 = Instant::now();
+    let mut timing = time_parameterise(chain, &path, &limits, &torques, options)?;
+    let resample_ms = timing.last_pass_ms;
+    let parameterisation_ms = t1.elapsed().as_secs_f64() * 1e3 - resample_ms;
+    let trajectory = Trajectory {
+        joints: chain
+            .coordinate_names(model)
+            .into_iter()
+            .map(String::from)
+            .collect(),
+        dt_s: options.dt,
+        samples: std::mem::take(&mut timing.samples),
+    };
+    Ok(Plan {
+        path,
+        timing,
+        trajectory,
+        limits,
+        step_times: StepTimes {
+            path_ms: 0.0,
+            parameterisation_ms,
+            resample_ms,
+            collision_ms: 0.0,
+            workspace_ms: 0.0,
+        },
+    })
+}
+
+/// The configuration the coordinates outside the chain are held at: 0,
+/// moved into the joint's range when 0 is outside it.
+pub fn rest_configuration(model: &Model) -> Vec<f64> {
+    model
+        .coordinates
+        .iter()
+        .map(|&j| {
+            let joint = &model.joints[j];
+            match joint.limits.filter(|_| joint.is_bounded()) {
+                Some(l) => 0.0f64.clamp(l.lower.min(l.upper), l.upper.max(l.lower)),
+                None => 0.0,
+            }
+        })
+        .collect()
+}
+
+/// The workspace region a plan's tip samples are checked against.
+#[derive(Debug, Clone)]
+pub enum RegionSpec {
+    /// Not checked.
+    None,
+    /// The hull of this many workspace samples (seeded): `workspace`'s
+    /// hull, computed in-process.
+    Sampled {
+        samples: u64,
+        seed: u64,
+    },
+    Given(check::Region),
+}
+
+/// How the collision pairs are chosen.
+#[derive(Debug, Clone)]
+pub enum PairSpec {
+    /// Adjacent pairs off, plus pairs always or never in contact over this
+    /// many random configurations (as `collide` does).
+    Sampled { samples: usize, seed: u64 },
+    /// Link pairs to disable (indices), adjacent ones added.
+    Given(Vec<(usize, usize)>),
+}
+
+/// Everything besides the robot and the waypoints that a full plan needs.
+pub struct Checks<'a> {
+    pub scene: Option<&'a crate::collision::scene::Scene>,
+    pub pairs: PairSpec,
+    pub region: RegionSpec,
+    pub cri_distance_m: f64,
+    /// Filled in by the caller: robot name, SHA-256 of the URDF, scene and
+    /// limits files. The rest is filled here.
+    pub provenance: check::Provenance,
+}
+
+/// A plan with its checks.
+pub struct Outcome {
+    pub plan: Plan,
+    pub summary: Summary,
+    /// Notes worth printing (e.g. no collision geometry).
+    pub notes: Vec<String>,
+}
+
+/// The whole `plan` command as a library call: [`plan`], then clearance,
+/// workspace region, collision risk index and takt.
+pub fn run(
+    model: &Model,
+    chain: &Chain,
+    waypoints: &Waypoints,
+    moveit: Option<&MoveitLimits>,
+    options: &Options,
+    checks: &Checks,
+) -> Result<Outcome, PlanError> {
+    use crate::collision::{CollisionModel, CollisionOptions, acm};
+    let mut plan = plan(model, chain, waypoints, moveit, options)?;
+    let mut notes = Vec::new();
+    let t = Instant::now();
+    let q_rest = rest_configuration(model);
+    let cm = match CollisionModel::new(model, checks.scene, &CollisionOptions::default()) {
+        Ok(mut cm) => {
+            let disabled = match &checks.pairs {
+                PairSpec::Sampled { samples, seed } => {
+                    acm::compute(model, &cm, *samples, *seed).link_pairs(model)
+                }
+                PairSpec::Given(pairs) => {
+                    let mut p = pairs.clone();
+                    p.extend(acm::adjacent_pairs(model, &cm));
+                    p
+                }
+            };
+            cm.disable(&disabled);
+            notes.extend(cm.notes.iter().cloned());
+            // Link pairs already overlapping at the start (where the robot
+            // stands) overlap because of their collision geometry, not the
+            // motion: MoveIt's setup assistant disables them as "default".
+            let mut data = crate::collision::CollisionData::new(model, &cm);
+            let mut q = q_rest.clone();
+            for (k, &c) in chain.coordinates.iter().enumerate() {
+                q[c] = plan.trajectory.samples[0].q[k];
+            }
+            cm.update(model, &mut data, &q);
+            let overlapping: Vec<(usize, usize)> = cm
+                .within(&mut data, crate::collision::Pairs::SelfOnly, 0.0)
+                .iter()
+                .filter_map(|p| match (p.a, p.b) {
+                    (crate::collision::Owner::Link(a), crate::collision::Owner::Link(b)) => {
+                        Some((a, b))
+                    }
+                    _ => None,
+                })
+                .collect();
+            if !overlapping.is_empty() {
+                let names: Vec<String> = overlapping
+                    .iter()
+                    .map(|&(a, b)| format!("{} - {}", model.links[a].name, model.links[b].name))
+                    .collect();
+                notes.push(format!(
+                    "not checked: link pairs already in contact at the first waypoint (their collision geometry overlaps): {}",
+                    names.join(", ")
+                ));
+                let mut all = disabled;
+                all.extend(overlapping);
+                cm.disable(&all);
+            }
+            Some(cm)
+        }
+        Err(e) => {
+            notes.push(format!("no clearance check: {e}"));
+            None
+        }
+    };
+    let clearance_of = |plan: &mut Plan| match &cm {
+        Some(cm) => check::clearance(model, chain, cm, &q_rest, &mut plan.trajectory),
+        None => vec![None; plan.trajectory.samples.len()],
+    };
+    let mut proximity = clearance_of(&mut plan);
+    let margin = waypoints.file.safety_margin_m;
+    let too_close =
+        |p: &[Option<crate::collision::Proximity>]| p.iter().flatten().any(|p| p.distance < margin);
+    let mut repaired = false;
+    if let Some(cm_ref) = cm.as_ref().filter(|_| too_close(&proximity)) {
+        if chain.dof() > 6 {
+            let outcome = match repair::repair(model, chain, cm_ref, &q_rest, &plan.path, margin) {
+                Some(path) => {
+                    let dynamics = dynamics_of(model, chain, waypoints, options)?;
+                    let mut fixed =
+                        parameterise(model, chain, path, plan.limits.clone(), &dynamics, options)?;
+                    fixed.step_times.path_ms = plan.step_times.path_ms;
+                    let p = clearance_of(&mut fixed);
+                    if too_close(&p) {
+                        Err("the repaired path still comes too close")
+                    } else {
+                        Ok((fixed, p))
+                    }
+                }
+                None => Err("some configuration cannot reach the margin in the null space"),
+            };
+            match outcome {
+                Ok((fixed, p)) => {
+                    plan = fixed;
+                    proximity = p;
+                    repaired = true;
+                    notes.push(format!(
+                        "clearance repaired: the path was moved in the null space of the tip task to keep {margin} m"
+                    ));
+                }
+                Err(why) => notes.push(format!("clearance not repaired: {why}")),
+            }
+        } else {
+            notes.push(format!(
+                "clearance not repaired: the chain has {} coordinates, no null space for a 6-D tip task",
+                chain.dof()
+            ));
+        }
+    }
+    plan.step_times.collision_ms = t.elapsed().as_secs_f64() * 1e3;
+    let t = Instant::now();
+    let cell = checks.scene.and_then(|s| s.cell).map(|c| {
+        let mut tree = crate::kinematics::TreeData::new(model);
+        crate::kinematics::forward_kinematics(model, &mut tree, &q_rest);
+        let root_from_base = crate::kinematics::world_from_link(model, &tree, chain.base_link)
+            .unwrap_or_else(Transform::identity);
+        check::Region::Cell {
+            min: c.min,
+            max: c.max,
+            root_from_base,
+            name: "scene's work cell".into(),
+        }
+    });
+    let region = match &checks.region {
+        _ if cell.is_some() => cell,
+        RegionSpec::None => None,
+        RegionSpec::Given(r) => Some(r.clone()),
+        RegionSpec::Sampled { samples, seed } => {
+            let ws_options = crate::workspace::Options {
+                samples: *samples,
+                seed: *seed,
+                ..crate::workspace::Options::default()
+            };
+            match crate::workspace::analyse(chain, &ws_options, &mut crate::workspace::Silent) {
+                Ok(ws) => {
+                    let r = check::Region::from_hull(
+                        &ws.hull,
+                        format!("workspace hull of {samples} samples (seed {seed})"),
+                    );
+                    if r.is_none() {
+                        notes.push("the workspace is flat: no workspace region check".into());
+                    }
+                    r
+                }
+                Err(e) => {
+                    notes.push(format!("no workspace region check: {e}"));
+                    None
+                }
+            }
+        }
+    };
+    plan.step_times.workspace_ms = t.elapsed().as_secs_f64() * 1e3;
+    let f = &waypoints.file;
+    let provenance = check::Provenance {
+        waypoints_sha256: crate::workspace::summary::sha256_hex(waypoints.source.text().as_bytes()),
+        waypoints: f.waypoints.len(),
+        velocity_scale: f.velocity_scale,
+        effort_scale: f.effort_scale,
+        jerk_scale: f.jerk_scale,
+        safety_margin_m: f.safety_margin_m,
+        cri_distance_m: checks.cri_distance_m,
+        takt_s: f.takt_s,
+        ..checks.provenance.clone()
+    };
+    let mut summary = check::summarize(&check::SummaryInputs {
+        model,
+        chain,
+        cm: cm.as_ref(),
+        trajectory: &plan.trajectory,
+        proximity: &proximity,
+        timing: &plan.timing,
+        limits: &plan.limits,
+        region: region.as_ref(),
+        provenance: &provenance,
+    });
+    summary.repaired = repaired;
+    let st = plan.step_times;
+    summary.step_times = st;
+    summary.compute_time_ms = st.path_ms + st.parameterisation_ms + st.resample_ms;
+    Ok(Outcome {
+        plan,
+        summary,
+        notes,
+    })
+}
