@@ -137,15 +137,23 @@ pub struct Writer {
     bookmarks: Vec<(String, usize)>,
 }
 
+/// Resource names of the three faces while the pages are laid out
+/// (renamed to their subset tags when the PDF is written).
+const FONT_IDS: [&str; 3] = ["F1", "F2", "F3"];
+
 fn font_id(face: Face) -> FontId {
-    FontId(
-        match face {
-            Face::Regular => "F1",
-            Face::Bold => "F2",
-            Face::Mono => "F3",
-        }
-        .into(),
-    )
+    FontId(FONT_IDS[face as usize].into())
+}
+
+/// Six capital letters from a hash of `seed` and the face: a subset tag
+/// (ISO 32000-1, 9.6.4) that is the same for the same document.
+fn subset_tag(seed: &str, face: Face) -> String {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(format!("{seed}/{face:?}").as_bytes())
+        .iter()
+        .take(6)
+        .map(|b| char::from(b'A' + b % 26))
+        .collect()
 }
 
 impl Writer {
@@ -466,6 +474,10 @@ impl Writer {
             .map_err(PdfError::Printpdf)?;
         self.warnings
             .extend(warnings.into_iter().map(|w| format!("svg: {}", w.msg)));
+        // printpdf leaves the converted figure uncompressed; Flate takes a
+        // plot's path text (glyph outlines, polylines) to a fifth or less.
+        let mut parsed = parsed;
+        parsed.stream.compress = true;
         let svg_h = parsed.height.map_or(svg_w, |h| h.0 as f32);
         let scale = width / svg_w;
         let id = XObjectId(format!("X{}", self.xobjects.len() + 1));
@@ -518,14 +530,35 @@ impl Writer {
             doc.metadata.info.modification_date = date;
             doc.metadata.info.metadata_date = date;
         }
+        // printpdf subsets each font and takes the first six characters of
+        // its resource name as the subset tag (`ABCDEF+DejaVuSans`): the
+        // names become six capital letters from the document's hash, so
+        // the tag is valid, differs between documents and stays the same
+        // for the same inputs.
+        let tags: Vec<FontId> = [Face::Regular, Face::Bold, Face::Mono]
+            .iter()
+            .map(|&face| FontId(subset_tag(id_seed, face)))
+            .collect();
+        for page in &mut self.pages {
+            for op in page.iter_mut() {
+                if let Op::SetFont {
+                    font: PdfFontHandle::External(id),
+                    ..
+                } = op
+                    && let Some(k) = FONT_IDS.iter().position(|f| *f == id.0)
+                {
+                    *id = tags[k].clone();
+                }
+            }
+        }
         let mut parse_warnings = Vec::new();
-        for face in [Face::Regular, Face::Bold, Face::Mono] {
+        for (face, tag) in [Face::Regular, Face::Bold, Face::Mono].into_iter().zip(tags) {
             let font = ParsedFont::from_bytes(font_bytes(face), 0, &mut parse_warnings)
                 .ok_or(PdfError::Font)?;
             doc.resources
                 .fonts
                 .map
-                .insert(font_id(face), printpdf::PdfFont::new(font));
+                .insert(tag, printpdf::PdfFont::new(font));
         }
         for (id, x) in std::mem::take(&mut self.xobjects) {
             doc.resources
