@@ -736,6 +736,17 @@ fn without_jerk_limits_the_outputs_are_the_bytes_of_the_second_order_planner() {
                 .unwrap();
         let mut got = summary_without_times(&std::fs::read_to_string(&summary).unwrap());
         let mut want = summary_without_times(&expected);
+        // What the summary reports besides the plan (added for the report
+        // after 0238e0c): excluded pairs, lin segments, witness points.
+        assert!(got["excluded_pairs"].is_array() && got["lin_segments"].is_array());
+        for key in ["excluded_pairs", "lin_segments"] {
+            got.as_object_mut().unwrap().remove(key);
+        }
+        if let Some(closest) = got["min_distance"].as_object_mut() {
+            for key in ["point_a_m", "point_b_m"] {
+                assert!(closest.remove(key).is_some(), "{name}: witness points");
+            }
+        }
         // The URDF path is machine-specific only through its SHA-256, which
         // is in both; nothing else may differ.
         for v in [&mut got, &mut want] {

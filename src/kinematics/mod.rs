@@ -234,6 +234,16 @@ impl Chain {
         Self::new(model, base, tip)
     }
 
+    /// The same chain ending at a tool frame fixed to the tip link,
+    /// `tip_from_tool` (a TCP offset): forward kinematics, Jacobians and IK
+    /// of the result are those of the tool frame. `tip_link` stays the link
+    /// the tool is mounted on.
+    pub fn with_tool(&self, tip_from_tool: &Transform) -> Chain {
+        let mut chain = self.clone();
+        chain.last_from_tip *= tip_from_tool;
+        chain
+    }
+
     /// Number of chain coordinates (the length of a chain `q`).
     pub fn dof(&self) -> usize {
         self.coordinates.len()

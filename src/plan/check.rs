@@ -26,6 +26,9 @@ pub const HIGH_RISK_DURATION_S: f64 = 0.1;
 /// Constraint satisfaction rates below this are a finding.
 pub const SATISFACTION_THRESHOLD: f64 = 0.999;
 
+/// The name of the region a scene's `cell` gives.
+pub const SCENE_CELL: &str = "scene's work cell";
+
 /// Where the tip is allowed to be, in the chain's base frame.
 #[derive(Debug, Clone)]
 pub enum Region {
@@ -144,6 +147,9 @@ pub struct SummaryInputs<'a> {
     pub limits: &'a Limits,
     pub region: Option<&'a Region>,
     pub provenance: &'a Provenance,
+    /// The chain's base frame in the collision model's world (root link)
+    /// frame, for the witness points.
+    pub world_from_base: crate::model::Transform,
 }
 
 /// Builds the summary and its list of violations: one function per check.
@@ -200,6 +206,8 @@ pub fn summarize(inputs: &SummaryInputs<'_>) -> Summary {
         takt_target_s: provenance.takt_s,
         takt_margin,
         violations,
+        excluded_pairs: Vec::new(),
+        lin_segments: Vec::new(),
     }
 }
 
@@ -384,8 +392,13 @@ fn clearance_summary(
         trajectory,
         proximity,
         provenance,
+        world_from_base,
         ..
     } = *inputs;
+    let in_base = |p: &Vector3<f64>| {
+        let b = world_from_base.inverse_transform_point(&nalgebra::Point3::from(*p));
+        Some([b.x, b.y, b.z])
+    };
     let samples = &trajectory.samples;
     let name = |p: &Proximity| {
         cm.map_or((String::new(), String::new()), |cm| {
@@ -428,6 +441,8 @@ fn clearance_summary(
                 t_s: samples[k].t_s,
                 a,
                 b,
+                point_a_m: in_base(&p.point_a),
+                point_b_m: in_base(&p.point_b),
             });
         }
         if d < provenance.cri_distance_m {

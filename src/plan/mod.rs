@@ -29,7 +29,8 @@ pub use feasibility::{PieceProfile, Timing, sample_times, time_parameterise};
 pub use input::{InputError, Motion, MoveitLimits, Waypoints};
 pub use limits::resolve_limits;
 pub use output::{
-    Binding, Closest, JointMargin, RiskSpan, Sample, StepTimes, Summary, Trajectory, Violation,
+    Binding, Closest, ExcludedPair, JointMargin, LinSegment, RiskSpan, Sample, StepTimes, Summary,
+    Trajectory, Violation,
 };
 pub use pipeline::{Checks, Outcome, PairSpec, Plan, RegionSpec, plan, rest_configuration, run};
 

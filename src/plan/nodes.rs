@@ -221,8 +221,9 @@ fn lin_samples(
 }
 
 /// Splits the nodes into rest-to-rest pieces: at stops, and around every
-/// `lin` segment.
-pub(super) fn pieces(nodes: &[Node]) -> Path {
+/// `lin` segment; with (piece, waypoint) of each `lin` piece.
+pub(super) fn pieces(nodes: &[Node]) -> (Path, Vec<(usize, usize)>) {
+    let mut lin_pieces = Vec::new();
     let mut pieces = Vec::new();
     let mut run: Vec<Vec<f64>> = vec![nodes[0].q.clone()];
     let close = |run: &mut Vec<Vec<f64>>, pieces: &mut Vec<Spline>| {
@@ -231,7 +232,7 @@ pub(super) fn pieces(nodes: &[Node]) -> Path {
             pieces.push(Spline::through(points));
         }
     };
-    for node in &nodes[1..] {
+    for (k, node) in nodes.iter().enumerate().skip(1) {
         match node.motion {
             Motion::Ptp => {
                 run.push(node.q.clone());
@@ -247,6 +248,7 @@ pub(super) fn pieces(nodes: &[Node]) -> Path {
                 points.extend(node.lin.iter().cloned());
                 let points = path::dedup(points, 1e-9);
                 if points.len() >= 2 {
+                    lin_pieces.push((pieces.len(), k));
                     pieces.push(Spline::through(points));
                 }
                 run.push(node.lin.last().cloned().unwrap_or_else(|| node.q.clone()));
@@ -254,5 +256,5 @@ pub(super) fn pieces(nodes: &[Node]) -> Path {
         }
     }
     close(&mut run, &mut pieces);
-    Path { pieces }
+    (Path { pieces }, lin_pieces)
 }

@@ -92,6 +92,31 @@ pub struct Closest {
     /// Link or obstacle names.
     pub a: String,
     pub b: String,
+    /// Witness points on `a` and `b` at that instant, base frame, m (the
+    /// deepest points when overlapping; absent in older summaries).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub point_a_m: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub point_b_m: Option<[f64; 3]>,
+}
+
+/// A pair the clearance check leaves out, and why.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ExcludedPair {
+    /// Link or obstacle names.
+    pub a: String,
+    pub b: String,
+    pub reason: String,
+}
+
+/// A `lin` segment of the plan: the tip moves on a straight line (and its
+/// orientation by slerp) between these times.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LinSegment {
+    /// The waypoint the segment ends at, 1-based.
+    pub waypoint: usize,
+    pub start_s: f64,
+    pub end_s: f64,
 }
 
 /// A span where the distance stays below the high-risk threshold (5 mm)
@@ -161,6 +186,14 @@ pub struct Summary {
     pub workspace_region: Option<String>,
     pub safety_margin_m: f64,
     pub min_distance: Option<Closest>,
+    /// Pairs the clearance check leaves out (adjacent links, pairs always
+    /// or never in contact over the sampled configurations, pairs touching
+    /// at the first waypoint, links a scene obstacle ignores).
+    #[serde(default)]
+    pub excluded_pairs: Vec<ExcludedPair>,
+    /// The `lin` segments and when the trajectory runs them.
+    #[serde(default)]
+    pub lin_segments: Vec<LinSegment>,
     /// Whether the path was moved in the null space to keep the margin.
     pub repaired: bool,
     pub cri_distance_m: f64,

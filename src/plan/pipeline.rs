@@ -22,6 +22,24 @@ pub struct Plan {
     pub trajectory: Trajectory,
     pub limits: Limits,
     pub step_times: StepTimes,
+    /// (piece, waypoint index) of each `lin` piece of `path`.
+    pub lin_pieces: Vec<(usize, usize)>,
+}
+
+impl Plan {
+    /// When the trajectory runs each `lin` segment.
+    pub fn lin_segments(&self) -> Vec<super::LinSegment> {
+        let offsets = &self.timing.offsets;
+        self.lin_pieces
+            .iter()
+            .filter(|&&(k, _)| k + 1 < offsets.len())
+            .map(|&(k, w)| super::LinSegment {
+                waypoint: w + 1,
+                start_s: offsets[k],
+                end_s: offsets[k + 1],
+            })
+            .collect()
+    }
 }
 
 /// Plans `waypoints` on `chain`: path, time parameterisation and the
@@ -44,7 +62,7 @@ pub fn plan(
     let limits = limits::resolve_limits(model, chain, waypoints, moveit)?;
     let dynamics = dynamics_of(model, chain, waypoints, options)?;
     let nodes = nodes::nodes(model, chain, waypoints, options.seed)?;
-    let path = nodes::pieces(&nodes);
+    let (path, lin_pieces) = nodes::pieces(&nodes);
     if path.pieces.is_empty() {
         return Err(waypoints
             .error(
@@ -56,6 +74,7 @@ pub fn plan(
     let path_ms = start.elapsed().as_secs_f64() * 1e3;
     let mut plan = parameterise(model, chain, path, limits, &dynamics, options)?;
     plan.step_times.path_ms = path_ms;
+    plan.lin_pieces = lin_pieces;
     Ok(plan)
 }
 
@@ -123,7 +142,20 @@ fn parameterise(
             collision_ms: 0.0,
             workspace_ms: 0.0,
         },
+        lin_pieces: Vec::new(),
     })
+}
+
+/// Why a pair is excluded, in words.
+fn reason_text(reason: crate::collision::acm::Reason, samples: usize) -> String {
+    use crate::collision::acm::Reason;
+    match reason {
+        Reason::Adjacent => "adjacent links (one joint apart)".into(),
+        Reason::Always => format!("in contact in all {samples} sampled configurations"),
+        Reason::Never => format!("in contact in none of {samples} sampled configurations"),
+        Reason::Default => "in contact in the SRDF's default pose".into(),
+        Reason::User => "disabled by hand (SRDF or ACM file)".into(),
+    }
 }
 
 /// The configuration the coordinates outside the chain are held at: 0,
@@ -200,18 +232,44 @@ pub fn run(
     let mut notes = Vec::new();
     let t = Instant::now();
     let q_rest = rest_configuration(model);
+    let mut excluded: Vec<super::ExcludedPair> = Vec::new();
+    let link = |l: usize| model.links[l].name.clone();
     let cm = match CollisionModel::new(model, checks.scene, &CollisionOptions::default()) {
         Ok(mut cm) => {
             let disabled = match &checks.pairs {
                 PairSpec::Sampled { samples, seed } => {
-                    acm::compute(model, &cm, *samples, *seed).link_pairs(model)
+                    let matrix = acm::compute(model, &cm, *samples, *seed);
+                    excluded.extend(matrix.disabled.iter().map(|p| super::ExcludedPair {
+                        a: p.link1.clone(),
+                        b: p.link2.clone(),
+                        reason: reason_text(p.reason, *samples),
+                    }));
+                    matrix.link_pairs(model)
                 }
                 PairSpec::Given(pairs) => {
+                    let adjacent = acm::adjacent_pairs(model, &cm);
+                    excluded.extend(pairs.iter().map(|&(a, b)| super::ExcludedPair {
+                        a: link(a),
+                        b: link(b),
+                        reason: "given (--acm)".into(),
+                    }));
+                    excluded.extend(adjacent.iter().map(|&(a, b)| super::ExcludedPair {
+                        a: link(a),
+                        b: link(b),
+                        reason: reason_text(acm::Reason::Adjacent, 0),
+                    }));
                     let mut p = pairs.clone();
-                    p.extend(acm::adjacent_pairs(model, &cm));
+                    p.extend(adjacent);
                     p
                 }
             };
+            for o in checks.scene.iter().flat_map(|s| &s.obstacles) {
+                excluded.extend(o.ignore_links.iter().map(|l| super::ExcludedPair {
+                    a: l.clone(),
+                    b: o.name.clone(),
+                    reason: "ignored by the scene file (ignore_links)".into(),
+                }));
+            }
             cm.disable(&disabled);
             notes.extend(cm.notes.iter().cloned());
             // Link pairs already overlapping at the start (where the robot
@@ -242,6 +300,12 @@ pub fn run(
                     "not checked: link pairs already in contact at the first waypoint (their collision geometry overlaps): {}",
                     names.join(", ")
                 ));
+                excluded.extend(overlapping.iter().map(|&(a, b)| super::ExcludedPair {
+                    a: link(a),
+                    b: link(b),
+                    reason: "in contact at the first waypoint (overlapping collision geometry)"
+                        .into(),
+                }));
                 let mut all = disabled;
                 all.extend(overlapping);
                 cm.disable(&all);
@@ -270,6 +334,7 @@ pub fn run(
                     let mut fixed =
                         parameterise(model, chain, path, plan.limits.clone(), &dynamics, options)?;
                     fixed.step_times.path_ms = plan.step_times.path_ms;
+                    fixed.lin_pieces = plan.lin_pieces.clone();
                     let p = clearance_of(&mut fixed);
                     if too_close(&p) {
                         Err("the repaired path still comes too close")
@@ -299,17 +364,17 @@ pub fn run(
     }
     plan.step_times.collision_ms = t.elapsed().as_secs_f64() * 1e3;
     let t = Instant::now();
-    let cell = checks.scene.and_then(|s| s.cell).map(|c| {
+    let world_from_base = {
         let mut tree = crate::kinematics::TreeData::new(model);
         crate::kinematics::forward_kinematics(model, &mut tree, &q_rest);
-        let root_from_base = crate::kinematics::world_from_link(model, &tree, chain.base_link)
-            .unwrap_or_else(Transform::identity);
-        check::Region::Cell {
-            min: c.min,
-            max: c.max,
-            root_from_base,
-            name: "scene's work cell".into(),
-        }
+        crate::kinematics::world_from_link(model, &tree, chain.base_link)
+            .unwrap_or_else(Transform::identity)
+    };
+    let cell = checks.scene.and_then(|s| s.cell).map(|c| check::Region::Cell {
+        min: c.min,
+        max: c.max,
+        root_from_base: world_from_base,
+        name: check::SCENE_CELL.into(),
     });
     let region = match &checks.region {
         _ if cell.is_some() => cell,
@@ -362,8 +427,11 @@ pub fn run(
         limits: &plan.limits,
         region: region.as_ref(),
         provenance: &provenance,
+        world_from_base,
     });
     summary.repaired = repaired;
+    summary.excluded_pairs = excluded;
+    summary.lin_segments = plan.lin_segments();
     let st = plan.step_times;
     summary.step_times = st;
     summary.compute_time_ms = st.path_ms + st.parameterisation_ms + st.resample_ms;
