@@ -113,14 +113,18 @@ fn source_date_epoch() -> Result<Option<i64>, Failure> {
     }
 }
 
-/// Plans `--waypoints` in-process; None when the plan is infeasible (said
-/// on stderr).
+/// Plans `--waypoints` in-process with the test load on the tip link; None
+/// when the plan is infeasible (said on stderr).
 fn plan_in_process(
     args: &ReportArgs,
     waypoints_path: &Path,
     model: &crate::model::Model,
     chain: &crate::kinematics::Chain,
     urdf_text: &str,
+    (scene, test_load): (
+        Option<&crate::collision::scene::Scene>,
+        Option<(f64, [f64; 3])>,
+    ),
     files: &mut Vec<HashedFile>,
 ) -> Result<Option<PlanInput>, Failure> {
     use crate::plan::check::Provenance;
@@ -139,26 +143,20 @@ fn plan_in_process(
     if let Some(p) = &args.limits {
         files.push(hashed("limits", p, &read(p)?));
     }
-    let scene = args
-        .scene
-        .as_deref()
-        .map(crate::collision::scene::Scene::load)
-        .transpose()?;
-    let payload = args
-        .payload
-        .as_deref()
-        .map(|p| super::dynamics::parse_payload(p, None, chain.tip_link))
-        .transpose()?;
+    let payload = test_load.map(|(mass, com)| crate::dynamics::Payload {
+        link: chain.tip_link,
+        mass,
+        com: com.into(),
+        inertia: nalgebra::Matrix3::zeros(),
+    });
     let checks = Checks {
-        scene: scene.as_ref(),
+        scene,
         pairs: PairSpec::Sampled {
             samples: 2_000,
             seed: args.seed,
         },
-        region: RegionSpec::Sampled {
-            samples: args.samples,
-            seed: args.seed,
-        },
+        // The report judges the TCP against the user's region itself.
+        region: RegionSpec::None,
         cri_distance_m: 0.05,
         provenance: Provenance {
             robot: model.name.clone(),
@@ -219,9 +217,23 @@ pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
         }
         None => None,
     };
+    let scene = args
+        .scene
+        .as_deref()
+        .map(crate::collision::scene::Scene::load)
+        .transpose()?;
     let mut plan = PlanInput::default();
     if let Some(path) = &args.waypoints {
-        match plan_in_process(&args, path, &model, &chain, doc.source.text(), &mut files)? {
+        let context = (scene.as_ref(), template.test_load());
+        match plan_in_process(
+            &args,
+            path,
+            &model,
+            &chain,
+            doc.source.text(),
+            context,
+            &mut files,
+        )? {
             Some(p) => plan = p,
             None => return Ok(Exit::Findings),
         }
@@ -261,6 +273,7 @@ pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
             ..workspace::Options::default()
         },
         plan,
+        scene: scene.as_ref(),
         measurements,
         files,
         command_line: std::env::args().collect(),
@@ -284,7 +297,7 @@ pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
             rendered.pages
         );
     }
-    Ok(if r.overall == Status::Fail {
+    Ok(if matches!(r.overall, Status::Fail | Status::Incomplete) {
         Exit::Findings
     } else {
         Exit::Clean

@@ -303,8 +303,8 @@ pub fn run(
                 excluded.extend(overlapping.iter().map(|&(a, b)| super::ExcludedPair {
                     a: link(a),
                     b: link(b),
-                    reason: "in contact at the first waypoint (overlapping collision geometry)"
-                        .into(),
+                    reason:
+                        "in contact at the first waypoint (overlapping collision geometry)".into(),
                 }));
                 let mut all = disabled;
                 all.extend(overlapping);
@@ -370,12 +370,15 @@ pub fn run(
         crate::kinematics::world_from_link(model, &tree, chain.base_link)
             .unwrap_or_else(Transform::identity)
     };
-    let cell = checks.scene.and_then(|s| s.cell).map(|c| check::Region::Cell {
-        min: c.min,
-        max: c.max,
-        root_from_base: world_from_base,
-        name: check::SCENE_CELL.into(),
-    });
+    let cell = checks
+        .scene
+        .and_then(|s| s.cell)
+        .map(|c| check::Region::Cell {
+            min: c.min,
+            max: c.max,
+            root_from_base: world_from_base,
+            name: check::SCENE_CELL.into(),
+        });
     let region = match &checks.region {
         _ if cell.is_some() => cell,
         RegionSpec::None => None,

@@ -39,6 +39,7 @@ const VOXEL: RGBColor = RGBColor(189, 215, 238);
 const HULL: RGBColor = RGBColor(8, 69, 148);
 const CUBE: RGBColor = RGBColor(203, 24, 29);
 const SINGULAR: RGBColor = RGBColor(120, 120, 120);
+const TCP_PATH: RGBColor = RGBColor(31, 119, 180);
 // Light greys instead of transparency: every translucent element becomes
 // its own PDF transparency group (with a copy of the colour profile).
 const AXIS: RGBColor = RGBColor(190, 190, 190);
@@ -65,9 +66,20 @@ fn tick(v: f64, decimals: usize) -> String {
     super::sections::num(v, decimals)
 }
 
+/// Decimals that tell apart the ticks plotters puts on an axis spanning
+/// `span` with about `labels` labels (its steps are 1, 2 or 5 times a power
+/// of ten): none for steps of 1 or more, one for 0.1 .. 0.5, and so on.
+fn tick_decimals(span: f64, labels: usize) -> usize {
+    let step = span.abs() / labels.max(1) as f64;
+    if !(step.is_finite() && step > 0.0) {
+        return 1;
+    }
+    (-step.log10().floor()).clamp(0.0, 6.0) as usize
+}
+
 /// The convex outline of 2-D points, counter-clockwise (the crate's one
 /// 2-D hull, [`convex_hull_2d`]).
-fn outline(points: impl Iterator<Item = (f64, f64)>) -> Vec<(f64, f64)> {
+pub fn outline(points: impl Iterator<Item = (f64, f64)>) -> Vec<(f64, f64)> {
     let uv: Vec<Vector2<f64>> = points.map(|(a, b)| Vector2::new(a, b)).collect();
     convex_hull_2d(&uv)
         .into_iter()
@@ -154,8 +166,8 @@ pub fn projection(
             .axis_desc_style((FONT, 11))
             .x_labels(6)
             .y_labels(6)
-            .x_label_formatter(&|v| tick(*v, 1))
-            .y_label_formatter(&|v| tick(*v, 1))
+            .x_label_formatter(&|v| tick(*v, tick_decimals(xr.1 - xr.0, 6)))
+            .y_label_formatter(&|v| tick(*v, tick_decimals(yr.1 - yr.0, 6)))
             .draw()
             .map_err(|e| f(e.to_string()))?;
         // Runs of occupied cells along the second axis, one rectangle each.
@@ -347,8 +359,8 @@ pub fn time_plot(
             .axis_desc_style((FONT, 11))
             .x_labels(8)
             .y_labels(6)
-            .x_label_formatter(&|v| tick(*v, 2))
-            .y_label_formatter(&|v| tick(*v, 3))
+            .x_label_formatter(&|v| tick(*v, tick_decimals(t1 - t0, 8)))
+            .y_label_formatter(&|v| tick(*v, tick_decimals(hi - lo + 2.0 * pad, 6)))
             .draw()
             .map_err(|e| f(e.to_string()))?;
         for (k, limit) in limits.iter().enumerate() {
@@ -381,27 +393,83 @@ pub fn time_plot(
     Ok(svg)
 }
 
-/// The tip path in one plane ("xy" or "xz"), high-risk spans in red.
-pub fn tip_path(
-    trajectory: &Trajectory,
-    plane: &str,
-    risk_spans: &[(f64, f64)],
-    size: (u32, u32),
-) -> Result<String, FigureError> {
-    let name = format!("tip path {}", plane.to_uppercase());
+/// A convex outline in the figure's plane, m, and how to draw it.
+#[derive(Debug, Clone)]
+pub struct Outline {
+    pub points: Vec<(f64, f64)>,
+    pub name: String,
+}
+
+/// The boundary of a half-space that is seen edge-on in the figure's plane:
+/// `n . p <= d` is solid (n in the plane's axes).
+#[derive(Debug, Clone)]
+pub struct Boundary {
+    pub normal: (f64, f64),
+    pub offset: f64,
+    pub name: String,
+    /// Solid side shaded (an obstacle) or a dashed line (the mounting plane).
+    pub solid: bool,
+}
+
+/// What the cell view draws besides the TCP path.
+pub struct CellView<'a> {
+    /// "xy" or "xz".
+    pub plane: &'a str,
+    pub hull_outline: Vec<(f64, f64)>,
+    pub obstacles: Vec<Outline>,
+    pub boundaries: Vec<Boundary>,
+    /// The TCP path and which of its points are in high-risk spans.
+    pub path: Vec<(f64, f64)>,
+    pub risky: Vec<bool>,
+    /// Witness points of the closest approach, and its label.
+    pub closest: Option<((f64, f64), (f64, f64), String)>,
+}
+
+const OBSTACLE: RGBColor = RGBColor(150, 150, 150);
+const OBSTACLE_FILL: RGBColor = RGBColor(222, 222, 222);
+const MOUNTING: RGBColor = RGBColor(140, 90, 30);
+const CLOSEST: RGBColor = RGBColor(230, 120, 0);
+
+/// Sutherland-Hodgman: `polygon` clipped to the rectangle `x`, `y`.
+fn clip(polygon: &[(f64, f64)], x: (f64, f64), y: (f64, f64)) -> Vec<(f64, f64)> {
+    let mut out = polygon.to_vec();
+    let edges: [(usize, f64, f64); 4] =
+        [(0, x.0, 1.0), (0, x.1, -1.0), (1, y.0, 1.0), (1, y.1, -1.0)];
+    for (axis, at, sign) in edges {
+        let side = |p: &(f64, f64)| sign * ((if axis == 0 { p.0 } else { p.1 }) - at);
+        let input = std::mem::take(&mut out);
+        for (i, a) in input.iter().enumerate() {
+            let b = &input[(i + 1) % input.len()];
+            let (da, db) = (side(a), side(b));
+            if da >= 0.0 {
+                out.push(*a);
+            }
+            if (da >= 0.0) != (db >= 0.0) {
+                let t = da / (da - db);
+                out.push((a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)));
+            }
+        }
+        if out.is_empty() {
+            break;
+        }
+    }
+    out
+}
+
+/// The TCP path over the workspace hull, the scene's obstacles and the
+/// mounting plane, high-risk spans in red and the closest approach marked.
+pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, FigureError> {
+    let name = format!("cell view {}", view.plane.to_uppercase());
     let f = fail(&name);
-    let axes: [usize; 2] = if plane == "xy" { [0, 1] } else { [0, 2] };
-    let points: Vec<(f64, f64)> = trajectory
-        .samples
-        .iter()
-        .map(|s| (s.tip_xyz_m[axes[0]], s.tip_xyz_m[axes[1]]))
-        .collect();
+    let axes: [usize; 2] = if view.plane == "xy" { [0, 1] } else { [0, 2] };
     let mut lo = (0.0f64, 0.0f64);
     let mut hi = (0.0f64, 0.0f64);
-    for &(a, b) in &points {
+    let mut extend = |&(a, b): &(f64, f64)| {
         lo = (lo.0.min(a), lo.1.min(b));
         hi = (hi.0.max(a), hi.1.max(b));
-    }
+    };
+    view.hull_outline.iter().for_each(&mut extend);
+    view.path.iter().for_each(&mut extend);
     let (left, bottom, top, right) = (52u32, 40u32, 24u32, 10u32);
     let (xr, yr) = equal_ranges(
         lo,
@@ -409,13 +477,17 @@ pub fn tip_path(
         f64::from(size.0 - left - right),
         f64::from(size.1 - bottom - top),
     );
+    let rect = [(xr.0, yr.0), (xr.1, yr.0), (xr.1, yr.1), (xr.0, yr.1)];
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(|e| f(e.to_string()))?;
         let mut chart = ChartBuilder::on(&root)
             .caption(
-                format!("tip path {}, base frame", plane.to_uppercase()),
+                format!(
+                    "TCP path and cell {}, base frame",
+                    view.plane.to_uppercase()
+                ),
                 (FONT, 13),
             )
             .margin_right(right)
@@ -425,42 +497,154 @@ pub fn tip_path(
             .map_err(|e| f(e.to_string()))?;
         chart
             .configure_mesh()
-            .light_line_style(GRID_LIGHT)
-            .bold_line_style(GRID_BOLD)
+            .disable_mesh()
             .x_desc(format!("{} (m)", AXES[axes[0]]))
             .y_desc(format!("{} (m)", AXES[axes[1]]))
             .label_style((FONT, 10))
             .axis_desc_style((FONT, 11))
             .x_labels(6)
             .y_labels(6)
-            .x_label_formatter(&|v| tick(*v, 2))
-            .y_label_formatter(&|v| tick(*v, 2))
+            .x_label_formatter(&|v| tick(*v, tick_decimals(xr.1 - xr.0, 6)))
+            .y_label_formatter(&|v| tick(*v, tick_decimals(yr.1 - yr.0, 6)))
             .draw()
+            .map_err(|e| f(e.to_string()))?;
+        // Solid sides of half-spaces seen edge-on, then obstacle outlines.
+        for b in view.boundaries.iter().filter(|b| b.solid) {
+            let (n, d) = (b.normal, b.offset);
+            let solid: Vec<(f64, f64)> = clip(&rect, xr, yr).into_iter().collect::<Vec<_>>();
+            // The rectangle clipped to n . p <= d.
+            let mut poly = Vec::new();
+            for (i, a) in solid.iter().enumerate() {
+                let c = &solid[(i + 1) % solid.len()];
+                let (da, dc) = (d - n.0 * a.0 - n.1 * a.1, d - n.0 * c.0 - n.1 * c.1);
+                if da >= 0.0 {
+                    poly.push(*a);
+                }
+                if (da >= 0.0) != (dc >= 0.0) {
+                    let t = da / (da - dc);
+                    poly.push((a.0 + t * (c.0 - a.0), a.1 + t * (c.1 - a.1)));
+                }
+            }
+            if poly.len() >= 3 {
+                chart
+                    .draw_series(std::iter::once(Polygon::new(poly, OBSTACLE_FILL.filled())))
+                    .map_err(|e| f(e.to_string()))?;
+            }
+        }
+        for o in &view.obstacles {
+            let poly = clip(&o.points, xr, yr);
+            if poly.len() >= 3 {
+                let mut closed = poly.clone();
+                closed.push(poly[0]);
+                chart
+                    .draw_series(std::iter::once(Polygon::new(poly, OBSTACLE_FILL.filled())))
+                    .map_err(|e| f(e.to_string()))?;
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        closed,
+                        OBSTACLE.stroke_width(1),
+                    )))
+                    .map_err(|e| f(e.to_string()))?;
+            }
+        }
+        // Boundary lines: obstacles solid grey, the mounting plane dashed.
+        for b in &view.boundaries {
+            let (n, d) = (b.normal, b.offset);
+            let line: Vec<(f64, f64)> = if n.1.abs() >= n.0.abs() {
+                [xr.0, xr.1]
+                    .iter()
+                    .map(|&x| (x, (d - n.0 * x) / n.1))
+                    .collect()
+            } else {
+                [yr.0, yr.1]
+                    .iter()
+                    .map(|&y| ((d - n.1 * y) / n.0, y))
+                    .collect()
+            };
+            let inside = clip(&[line[0], line[1], line[1]], xr, yr);
+            if inside.len() >= 2 {
+                let ends = [inside[0], inside[inside.len() - 1]];
+                if b.solid {
+                    chart
+                        .draw_series(std::iter::once(PathElement::new(
+                            ends.to_vec(),
+                            OBSTACLE.stroke_width(2),
+                        )))
+                        .map_err(|e| f(e.to_string()))?;
+                } else {
+                    chart
+                        .draw_series(DashedLineSeries::new(ends, 6, 4, MOUNTING.stroke_width(2)))
+                        .map_err(|e| f(e.to_string()))?;
+                }
+            }
+        }
+        let mut closed = view.hull_outline.clone();
+        if let Some(&first) = view.hull_outline.first() {
+            closed.push(first);
+        }
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                closed,
+                HULL.stroke_width(1),
+            )))
             .map_err(|e| f(e.to_string()))?;
         chart
             .draw_series(LineSeries::new(
-                points.iter().copied(),
-                HULL.stroke_width(2),
+                view.path.iter().copied(),
+                TCP_PATH.stroke_width(2),
             ))
             .map_err(|e| f(e.to_string()))?;
-        for &(a, b) in risk_spans {
-            chart
-                .draw_series(LineSeries::new(
-                    trajectory
-                        .samples
-                        .iter()
-                        .filter(|s| s.t_s >= a && s.t_s <= b)
-                        .map(|s| (s.tip_xyz_m[axes[0]], s.tip_xyz_m[axes[1]])),
-                    CUBE.stroke_width(3),
-                ))
-                .map_err(|e| f(e.to_string()))?;
+        // High-risk runs of the path in red.
+        let mut k = 0;
+        while k < view.path.len() {
+            if view.risky.get(k) == Some(&true) {
+                let start = k;
+                while k < view.path.len() && view.risky[k] {
+                    k += 1;
+                }
+                chart
+                    .draw_series(LineSeries::new(
+                        view.path[start..k].iter().copied(),
+                        CUBE.stroke_width(3),
+                    ))
+                    .map_err(|e| f(e.to_string()))?;
+            } else {
+                k += 1;
+            }
         }
-        if let (Some(&first), Some(&last)) = (points.first(), points.last()) {
+        if let (Some(&first), Some(&last)) = (view.path.first(), view.path.last()) {
             chart
                 .draw_series([
                     Circle::new(first, 4, GREEN.filled()),
                     Circle::new(last, 4, BLACK.filled()),
                 ])
+                .map_err(|e| f(e.to_string()))?;
+        }
+        if let Some((a, b, label)) = &view.closest {
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![*a, *b],
+                    CLOSEST.stroke_width(2),
+                )))
+                .map_err(|e| f(e.to_string()))?;
+            chart
+                .draw_series([
+                    Circle::new(*a, 3, CLOSEST.filled()),
+                    Circle::new(*b, 3, CLOSEST.filled()),
+                ])
+                .map_err(|e| f(e.to_string()))?;
+            // The label on the side of the marker with more room.
+            let x = if a.0 > 0.5 * (xr.0 + xr.1) {
+                a.0 - 0.42 * (xr.1 - xr.0)
+            } else {
+                a.0 + 0.03 * (xr.1 - xr.0)
+            };
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    label.clone(),
+                    (x, a.1 + 0.03 * (yr.1 - yr.0)),
+                    (FONT, 10).into_font().color(&CLOSEST),
+                )))
                 .map_err(|e| f(e.to_string()))?;
         }
         chart
@@ -470,6 +654,58 @@ pub fn tip_path(
                 BLACK.filled(),
             )))
             .map_err(|e| f(e.to_string()))?;
+        root.present().map_err(|e| f(e.to_string()))?;
+    }
+    Ok(svg)
+}
+
+/// A `lin` segment's deviation from its line against the path fraction:
+/// position (mm) on the left plot, orientation (mrad) on the right.
+pub fn lin_deviation(
+    title: &str,
+    points: &[(f64, f64, f64)],
+    size: (u32, u32),
+) -> Result<String, FigureError> {
+    let f = fail(title);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| f(e.to_string()))?;
+        let halves = root.split_evenly((1, 2));
+        for (half, (what, unit, scale, pick)) in halves.iter().zip([
+            ("position", "mm", 1e3, 1usize),
+            ("orientation", "mrad", 1e3, 2usize),
+        ]) {
+            let value = |p: &(f64, f64, f64)| scale * if pick == 1 { p.1 } else { p.2 };
+            let top = points.iter().map(value).fold(0.0, f64::max).max(1e-6) * 1.1;
+            let mut chart = ChartBuilder::on(half)
+                .caption(format!("{title}: {what} deviation"), (FONT, 12))
+                .margin_right(12)
+                .x_label_area_size(34)
+                .y_label_area_size(58)
+                .build_cartesian_2d(0.0..100.0, 0.0..top)
+                .map_err(|e| f(e.to_string()))?;
+            chart
+                .configure_mesh()
+                .light_line_style(GRID_LIGHT)
+                .bold_line_style(GRID_BOLD)
+                .x_desc("path (%)")
+                .y_desc(format!("{what} ({unit})"))
+                .label_style((FONT, 10))
+                .axis_desc_style((FONT, 11))
+                .x_labels(6)
+                .y_labels(5)
+                .x_label_formatter(&|v| tick(*v, 0))
+                .y_label_formatter(&|v| tick(*v, tick_decimals(top, 5)))
+                .draw()
+                .map_err(|e| f(e.to_string()))?;
+            chart
+                .draw_series(LineSeries::new(
+                    points.iter().map(|p| (p.0, value(p))),
+                    HULL.stroke_width(2),
+                ))
+                .map_err(|e| f(e.to_string()))?;
+        }
         root.present().map_err(|e| f(e.to_string()))?;
     }
     Ok(svg)
@@ -493,5 +729,27 @@ mod tests {
             .into_iter(),
         );
         assert_eq!(h, vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]);
+    }
+
+    #[test]
+    fn tick_decimals_follow_the_step() {
+        // 300 over 6 labels: steps of 50, no decimals ("-100", not "-100.000").
+        assert_eq!(tick_decimals(300.0, 6), 0);
+        assert_eq!(tick_decimals(1.2, 6), 1);
+        assert_eq!(tick_decimals(0.03, 6), 3);
+    }
+
+    #[test]
+    fn clipping_keeps_the_part_inside() {
+        let square = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+        let c = clip(&square, (0.0, 2.0), (0.0, 2.0));
+        let area: f64 = (0..c.len())
+            .map(|i| {
+                let (a, b) = (c[i], c[(i + 1) % c.len()]);
+                a.0 * b.1 - a.1 * b.0
+            })
+            .sum::<f64>()
+            * 0.5;
+        assert!((area - 1.0).abs() < 1e-12, "{c:?}");
     }
 }

@@ -4,13 +4,63 @@
 //! The measurement file is CSV with a header naming the columns `pose`,
 //! `cycle`, `x_m`, `y_m`, `z_m` and optionally `qx`, `qy`, `qz`, `qw` (the
 //! measured tool orientation, base frame), in any order; `pose` is `P1` ..
-//! `P5` (or `1` .. `5`). Positions are in the robot's base frame, m.
+//! `P5` (or `1` .. `5`). Positions are in the robot's base frame, m, of the
+//! TCP. The file's row order is the order the poses were measured in:
+//! ISO 9283:1998 clause 6.9 asks for 30 cycles of P1, P5, P4, P3, P2, which
+//! [`sequence`] checks.
 
 use std::collections::BTreeMap;
 
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::model::{IsoPose, PoseAccuracy};
+
+/// Cycles ISO 9283:1998 clause 6.9 asks for.
+pub const ISO_CYCLES: usize = 30;
+
+/// The pose order of one cycle (ISO 9283:1998, 7.2.1), 0-based indices.
+pub const ISO_SEQUENCE: [usize; 5] = [0, 4, 3, 2, 1];
+
+/// How a measurement file follows clause 6.9.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Sequence {
+    /// Distinct cycles.
+    pub cycles: usize,
+    /// The fewest measurements of a measured pose.
+    pub fewest_cycles: usize,
+    /// Poses with no measurement, 0-based.
+    pub missing: Vec<usize>,
+    /// Cycles whose poses, in file order, are not P1, P5, P4, P3, P2.
+    pub out_of_sequence: usize,
+}
+
+/// Checks cycles, missing poses and the pose order of each cycle (rows in
+/// file order; a cycle is the rows sharing a cycle number).
+pub fn sequence(measurements: &[Measurement]) -> Sequence {
+    let mut cycles: Vec<(u64, Vec<usize>)> = Vec::new();
+    let mut per_pose = [0usize; 5];
+    for m in measurements {
+        per_pose[m.pose] += 1;
+        match cycles.iter_mut().find(|(c, _)| *c == m.cycle) {
+            Some((_, poses)) => poses.push(m.pose),
+            None => cycles.push((m.cycle, vec![m.pose])),
+        }
+    }
+    Sequence {
+        cycles: cycles.len(),
+        fewest_cycles: per_pose
+            .iter()
+            .copied()
+            .filter(|&n| n > 0)
+            .min()
+            .unwrap_or(0),
+        missing: (0..5).filter(|&k| per_pose[k] == 0).collect(),
+        out_of_sequence: cycles
+            .iter()
+            .filter(|(_, poses)| poses[..] != ISO_SEQUENCE[..])
+            .count(),
+    }
+}
 
 /// A measurement file that cannot be read, with its `file:line:column`.
 #[derive(Debug, Clone, thiserror::Error)]
@@ -183,6 +233,8 @@ pub fn accuracy(
             let ap = mean - c;
             let l: Vec<f64> = ms.iter().map(|m| (m.position_m - mean).norm()).collect();
             let (l_mean, s_l) = mean_sd(&l);
+            // One measurement has no spread: no repeatability.
+            let repeated = ms.len() >= 2;
             let (ap_abc, rp_abc) = if ms.iter().all(|m| m.orientation.is_some()) {
                 // Small rotation errors: components of log(R_c^T R_m) in
                 // base axes, about x, y, z (a, b, c).
@@ -195,7 +247,7 @@ pub fn accuracy(
                 let [a, b, cc] = [comp(0), comp(1), comp(2)];
                 (
                     Some([a.0, b.0, cc.0]),
-                    Some([3.0 * a.1, 3.0 * b.1, 3.0 * cc.1]),
+                    repeated.then_some([3.0 * a.1, 3.0 * b.1, 3.0 * cc.1]),
                 )
             } else {
                 (None, None)
@@ -208,8 +260,8 @@ pub fn accuracy(
                 ap_xyz_m: [ap.x, ap.y, ap.z],
                 ap_m: ap.norm(),
                 l_mean_m: l_mean,
-                s_l_m: s_l,
-                rp_m: l_mean + 3.0 * s_l,
+                s_l_m: repeated.then_some(s_l),
+                rp_m: repeated.then_some(l_mean + 3.0 * s_l),
                 ap_abc_rad: ap_abc,
                 rp_abc_rad: rp_abc,
             })

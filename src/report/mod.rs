@@ -7,15 +7,19 @@
 //! against the template's thresholds and lays out the PDF.
 //!
 //! Split by concern: [`model`] holds the numbers (the `--json` file),
-//! [`template`] the template, [`iso`] the cube and P1..P5, [`measure`] AP
-//! and RP, [`figures`] the plotters SVG figures, [`pdf`] the layout
-//! primitives and deterministic serialisation, `sections` what goes on
-//! each page. Command-line parsing is in `cli/report.rs`.
+//! [`template`] the template, `criteria` the summary's verdicts, [`iso`]
+//! the cube and P1..P5, [`measure`] AP and RP, [`motion`] the plan's
+//! numbers as the report judges them (TCP path, region, lin deviation),
+//! [`figures`] the plotters SVG figures, [`pdf`] the layout primitives and
+//! deterministic serialisation, `sections` what goes on each page.
+//! Command-line parsing is in `cli/report.rs`.
 
+mod criteria;
 pub mod figures;
 pub mod iso;
 pub mod measure;
 pub mod model;
+pub mod motion;
 pub mod pdf;
 mod sections;
 pub mod template;
@@ -70,6 +74,9 @@ pub struct Inputs<'a> {
     pub template: Template,
     pub workspace: workspace::Options,
     pub plan: PlanInput,
+    /// The scene of an in-process plan (its obstacles are drawn, its cell
+    /// is a work region).
+    pub scene: Option<&'a crate::collision::scene::Scene>,
     /// Measurement file name and its measurements.
     pub measurements: Option<(String, Vec<measure::Measurement>)>,
     /// Input files besides the URDF and its meshes (template, plan, ...).
@@ -83,40 +90,6 @@ pub struct Rendered {
     pub report: Report,
     pub pdf: Vec<u8>,
     pub pages: usize,
-}
-
-fn judge(value: f64, direction: Direction, l: template::Limit) -> Status {
-    let (pass, warn) = match direction {
-        Direction::LowerIsBetter => (value <= l.pass, value <= l.warn),
-        Direction::HigherIsBetter => (value >= l.pass, value >= l.warn),
-    };
-    if pass {
-        Status::Pass
-    } else if warn {
-        Status::Warn
-    } else {
-        Status::Fail
-    }
-}
-
-fn criterion(
-    name: &str,
-    value: Option<f64>,
-    unit: &str,
-    direction: Direction,
-    limit: template::Limit,
-    note: String,
-) -> Criterion {
-    Criterion {
-        name: name.to_string(),
-        value,
-        unit: unit.to_string(),
-        direction,
-        pass: limit.pass,
-        warn: limit.warn,
-        status: value.map_or(Status::NotRun, |v| judge(v, direction, limit)),
-        note,
-    }
 }
 
 /// `YYYY-MM-DD` (UTC) of a Unix time.
@@ -231,178 +204,41 @@ fn workspace_numbers(ws: &Workspace) -> WorkspaceNumbers {
     }
 }
 
-fn trajectory_numbers(plan: &PlanInput) -> Option<TrajectoryNumbers> {
-    let (source, s) = plan.summary.as_ref()?;
-    Some(TrajectoryNumbers {
-        source: source.clone(),
-        waypoints: s.waypoints,
-        duration_s: s.duration_s,
-        dt_s: s.dt_s,
-        takt_target_s: s.takt_target_s,
-        takt_margin: s.takt_margin,
-        constraint_satisfaction_rate: s.constraint_satisfaction_rate,
-        workspace_region: s.workspace_region.clone(),
-        min_distance: s.min_distance.clone(),
-        safety_margin_m: s.safety_margin_m,
-        cri_distance_m: s.cri_distance_m,
-        cri_s_per_mm: s.cri_s_per_mm,
-        high_risk_spans: s.high_risk_spans.clone(),
-        joint_margins: s.joint_margins.clone(),
-        violations: s.violations.len(),
-        trajectory_samples: plan.trajectory.as_ref().map_or(0, |t| t.1.samples.len()),
-    })
-}
-
-fn max_of(values: impl Iterator<Item = f64>) -> Option<f64> {
-    values.fold(None, |m, v| Some(m.map_or(v, |m: f64| m.max(v))))
-}
-
-fn summary(
-    t: &template::Thresholds,
-    audit: &Audit,
-    cube: Option<&IsoCube>,
-    traj: Option<&TrajectoryNumbers>,
-) -> Vec<Criterion> {
-    use Direction::{HigherIsBetter as Higher, LowerIsBetter as Lower};
-    let no_plan = || "not run: no plan (--plan-json)".to_string();
-    let mut rows = vec![criterion(
-        "Model audit errors",
-        Some(audit.errors as f64),
-        "count",
-        Lower,
-        t.audit_errors,
-        format!(
-            "validate: {} errors, {} warnings, {} infos",
-            audit.errors, audit.warnings, audit.infos
-        ),
-    )];
-    rows.push(match &audit.round_trip {
-        Some(r) => criterion(
-            "FK/IK round trip",
-            Some(r.passed as f64 / r.samples.max(1) as f64),
-            "fraction",
-            Higher,
-            t.round_trip_success,
-            format!("{} of {} samples reached", r.passed, r.samples),
-        ),
-        None => criterion(
-            "FK/IK round trip",
-            None,
-            "fraction",
-            Higher,
-            t.round_trip_success,
-            "not run: the chain has no moving joint".into(),
-        ),
-    });
-    let csr = traj.and_then(|p| p.constraint_satisfaction_rate);
-    rows.push(criterion(
-        "Constraint satisfaction",
-        csr,
-        "fraction",
-        Higher,
-        t.constraint_satisfaction,
-        match (traj, csr) {
-            (None, _) => no_plan(),
-            (Some(_), None) => "not run: the plan checked no workspace region".into(),
-            (Some(p), Some(_)) => format!(
-                "samples with the tip inside {}",
-                p.workspace_region.as_deref().unwrap_or("the workspace")
-            ),
-        },
-    ));
-    let plan_torque =
-        traj.and_then(|p| max_of(p.joint_margins.iter().filter_map(|m| m.torque_ratio)));
-    let static_torque =
-        cube.and_then(|c| max_of(c.poses.iter().filter_map(|p| p.gravity_torque_ratio)));
-    rows.push(match (plan_torque, static_torque) {
-        (Some(v), _) => criterion(
-            "Torque margin",
-            Some(v),
-            "|tau|/effort",
-            Lower,
-            t.torque_ratio,
-            "peak over the trajectory and joints".into(),
-        ),
-        (None, v) => criterion(
-            "Torque margin",
-            v,
-            "|tau|/effort",
-            Lower,
-            t.torque_ratio,
-            if v.is_some() {
-                format!(
-                    "gravity at P1..P5 with the rated payload ({} kg); {}",
-                    cube.map_or(0.0, |c| c.payload_kg),
-                    if traj.is_some() {
-                        "the plan had no torque limits"
-                    } else {
-                        "no plan"
-                    }
-                )
-            } else {
-                "not run: no plan and no effort limits at the ISO poses".into()
-            },
-        ),
-    });
-    rows.push(criterion(
-        "Velocity margin",
-        traj.and_then(|p| max_of(p.joint_margins.iter().map(|m| m.velocity_ratio))),
-        "|qd|/limit",
-        Lower,
-        t.velocity_ratio,
-        if traj.is_some() {
-            "peak over the trajectory and joints".into()
+/// The cube's options from the template: placement, test load, mounting
+/// plane and the reference configuration in chain order.
+fn cube_options(
+    model: &Model,
+    chain: &Chain,
+    template: &Template,
+) -> Result<iso::CubeOptions, ReportError> {
+    let c = &template.cube;
+    let names = chain.coordinate_names(model);
+    if let Some(unknown) = c.reference_q.keys().find(|k| !names.contains(&k.as_str())) {
+        return Err(ReportError::Input(format!(
+            "template: cube.reference_q names '{unknown}', not a joint of the chain (its joints: {})",
+            names.join(", ")
+        )));
+    }
+    let mut reference_q = chain.midpoint();
+    for (k, name) in names.iter().enumerate() {
+        if let Some(v) = c.reference_q.get(*name) {
+            reference_q[k] = *v;
+        }
+    }
+    Ok(iso::CubeOptions {
+        orientation_rpy_rad: c.orientation_rpy_rad,
+        lattice_cells: c.lattice_cells,
+        payload: template.test_load(),
+        given: c.centre_m.zip(c.edge_m),
+        search_box: c.search_min_m.zip(c.search_max_m),
+        mounting: template.mounting.clone(),
+        reference_q,
+        reference_source: if c.reference_q.is_empty() {
+            "the middle of each joint's range".into()
         } else {
-            no_plan()
+            "the template's cube.reference_q, mid-range for the joints it leaves out".into()
         },
-    ));
-    let closest = traj.and_then(|p| p.min_distance.as_ref());
-    rows.push(criterion(
-        "Minimum distance",
-        closest.map(|c| c.distance_m),
-        "m",
-        Higher,
-        t.min_distance_m,
-        match (traj, closest) {
-            (None, _) => no_plan(),
-            (Some(_), None) => "not run: the plan checked no collision geometry".into(),
-            (Some(_), Some(c)) => format!("{} to {} at t = {:.3} s", c.a, c.b, c.t_s),
-        },
-    ));
-    rows.push(criterion(
-        "Collision risk index",
-        closest.and(traj.map(|p| p.cri_s_per_mm)),
-        "s/mm",
-        Lower,
-        t.cri_s_per_mm,
-        match (traj, closest) {
-            (None, _) => no_plan(),
-            (Some(_), None) => "not run: the plan checked no collision geometry".into(),
-            (Some(p), Some(_)) => format!(
-                "sum of dt/d over samples closer than {:.3} m; {} high-risk spans",
-                p.cri_distance_m,
-                p.high_risk_spans.len()
-            ),
-        },
-    ));
-    let takt = traj.and_then(|p| p.takt_margin);
-    rows.push(criterion(
-        "Takt margin",
-        takt,
-        "fraction",
-        Higher,
-        t.takt_margin,
-        match (traj, takt) {
-            (None, _) => no_plan(),
-            (Some(_), None) => "not run: the plan had no takt target".into(),
-            (Some(p), Some(_)) => format!(
-                "(target - duration)/target, duration {:.3} s, target {:.3} s",
-                p.duration_s,
-                p.takt_target_s.unwrap_or(f64::NAN)
-            ),
-        },
-    ));
-    rows
+    })
 }
 
 fn mesh_files(model: &Model) -> Vec<HashedFile> {
@@ -450,24 +286,14 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
     let audit = audit(&file, &rt_options);
     times.validate_ms = ms(started);
 
+    // Every pose, figure and AP/RP is of the TCP.
+    let tool = chain.with_tool(&template.tool.tip_from_tcp());
     let started = Instant::now();
-    let ws = workspace::analyse(chain, &inputs.workspace, &mut workspace::Silent)?;
+    let ws = workspace::analyse(&tool, &inputs.workspace, &mut workspace::Silent)?;
     times.workspace_ms = ms(started);
 
     let started = Instant::now();
-    let (payload_kg, payload_com_m) = (template.cube.payload_kg, template.cube.payload_com_m);
-    let cube = iso::cube(
-        model,
-        chain,
-        &ws,
-        &iso::CubeOptions {
-            orientation_rpy_rad: template.cube.orientation_rpy_rad,
-            lattice_cells: template.cube.lattice_cells,
-            payload_kg,
-            payload_com_m,
-            seed: inputs.workspace.seed,
-        },
-    );
+    let cube = iso::cube(model, &tool, &cube_options(model, chain, template)?);
     times.iso_cube_ms = ms(started);
 
     let measured = match &inputs.measurements {
@@ -480,25 +306,52 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
             let [r, p, y] = cube.orientation_rpy_rad;
             let rotation =
                 UnitQuaternion::from_rotation_matrix(&Rotation3::from_euler_angles(r, p, y));
+            let sequence = measure::sequence(ms);
             Some(Measured {
                 source: source.clone(),
                 poses: measure::accuracy(ms, &cube.poses, &rotation),
+                fewest_cycles: sequence.fewest_cycles,
+                missing_poses: sequence
+                    .missing
+                    .iter()
+                    .map(|k| format!("P{}", k + 1))
+                    .collect(),
+                cycles_out_of_sequence: sequence.out_of_sequence,
+                cycles_total: sequence.cycles,
             })
         }
         None => None,
     };
-    let trajectory = trajectory_numbers(&inputs.plan);
-    let criteria = summary(
-        &template.thresholds,
-        &audit,
-        Some(&cube),
-        trajectory.as_ref(),
-    );
-    let overall = criteria
-        .iter()
-        .map(|c| c.status)
-        .max()
-        .unwrap_or(Status::NotRun);
+    let trajectory = motion::trajectory_numbers(&motion::MotionInputs {
+        model,
+        chain,
+        tool: &tool,
+        template,
+        scene: inputs.scene,
+        plan: &inputs.plan,
+    });
+    let criteria = criteria::criteria(&criteria::Context {
+        template,
+        audit: &audit,
+        cube: Some(&cube),
+        trajectory: trajectory.as_ref(),
+        measured: measured.as_ref(),
+    });
+    let overall = criteria::overall(&criteria);
+    let c = &template.conditions;
+    let conditions = TestConditions {
+        speed_percent: c.speed_percent,
+        load_percent: c.load_percent,
+        rated_payload_kg: template.cube.payload_kg,
+        test_load_kg: template.test_load().map_or(0.0, |l| l.0),
+        ambient_temperature_c: c.ambient_temperature_c,
+        warm_up: c.warm_up.clone(),
+        sequence: measure::ISO_SEQUENCE
+            .iter()
+            .map(|k| format!("P{}", k + 1))
+            .collect(),
+        cycles: measure::ISO_CYCLES,
+    };
     let o = &template.organisation;
     let urdf = inputs.urdf.display().to_string();
     let urdf_sha256 = workspace::summary::sha256_hex(inputs.urdf_text.as_bytes());
@@ -534,6 +387,11 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
                 .iter()
                 .map(|s| s.to_string())
                 .collect(),
+            prismatic: chain
+                .coordinate_joints
+                .iter()
+                .map(|&j| !model.joints[j].joint_type.is_angular())
+                .collect(),
         },
         summary: criteria,
         audit,
@@ -541,6 +399,7 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
         iso_cube: Some(cube),
         trajectory,
         measured,
+        conditions,
         reproducibility: Reproducibility {
             tool_version: env!("CARGO_PKG_VERSION").into(),
             git_commit: env!("URDF_TOOL_GIT_COMMIT").into(),
@@ -559,7 +418,15 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
         step_times_ms: times,
     };
     let started = Instant::now();
-    let (pdf, pages) = sections::render(&report, &ws, model, chain, &inputs.plan)?;
+    let (pdf, pages) = sections::render(&sections::Scene {
+        report: &report,
+        ws: &ws,
+        model,
+        chain,
+        tool: &tool,
+        plan: &inputs.plan,
+        scene: inputs.scene,
+    })?;
     report.step_times_ms.render_ms = ms(started);
     Ok(Rendered { report, pdf, pages })
 }
@@ -577,24 +444,5 @@ mod tests {
         assert_eq!(civil_date(0), "1970-01-01");
         assert_eq!(civil_date(951_782_400), "2000-02-29");
         assert_eq!(civil_date(1_798_675_200), "2026-12-31");
-    }
-
-    #[test]
-    fn thresholds_read_both_ways() {
-        let l = template::Limit {
-            pass: 0.8,
-            warn: 1.0,
-        };
-        assert_eq!(judge(0.8, Direction::LowerIsBetter, l), Status::Pass);
-        assert_eq!(judge(0.9, Direction::LowerIsBetter, l), Status::Warn);
-        assert_eq!(judge(1.1, Direction::LowerIsBetter, l), Status::Fail);
-        assert_eq!(judge(f64::NAN, Direction::LowerIsBetter, l), Status::Fail);
-        let l = template::Limit {
-            pass: 0.1,
-            warn: 0.0,
-        };
-        assert_eq!(judge(0.2, Direction::HigherIsBetter, l), Status::Pass);
-        assert_eq!(judge(0.05, Direction::HigherIsBetter, l), Status::Warn);
-        assert_eq!(judge(-0.1, Direction::HigherIsBetter, l), Status::Fail);
     }
 }

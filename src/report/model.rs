@@ -7,18 +7,20 @@
 
 use serde::Serialize;
 
-use crate::plan::{Closest, JointMargin, RiskSpan};
+use crate::plan::{Closest, ExcludedPair, JointMargin, RiskSpan, Violation};
 use crate::workspace::Checkpoint;
 use crate::workspace::dexterity::Stats;
 
-/// Outcome of one criterion.
+/// Outcome of one criterion, and the overall verdict.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Status {
-    /// Not evaluated (its input was not given); never fails the report.
+    /// Not evaluated (its input was not given).
     NotRun,
     Pass,
     Warn,
+    /// Overall only: no required criterion failed, but one did not run.
+    Incomplete,
     Fail,
 }
 
@@ -28,6 +30,7 @@ impl Status {
             Status::NotRun => "NOT RUN",
             Status::Pass => "PASS",
             Status::Warn => "WARN",
+            Status::Incomplete => "INCOMPLETE",
             Status::Fail => "FAIL",
         }
     }
@@ -46,7 +49,12 @@ pub enum Direction {
 /// One row of the summary table.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Criterion {
+    /// Its key in the template (`acceptance.criteria`).
+    pub key: String,
     pub name: String,
+    /// Whether the acceptance covers it (else informative: it does not
+    /// enter the overall verdict).
+    pub required: bool,
     /// The measured value (None: not run).
     pub value: Option<f64>,
     pub unit: String,
@@ -74,6 +82,8 @@ pub struct TitleBlock {
     pub base_link: String,
     pub tip_link: String,
     pub joints: Vec<String>,
+    /// Per chain coordinate: prismatic (m) rather than angular (rad).
+    pub prismatic: Vec<bool>,
 }
 
 /// One validate finding.
@@ -158,10 +168,14 @@ pub struct WorkspaceNumbers {
 pub struct IsoPose {
     /// "P1" .. "P5".
     pub name: String,
-    /// Commanded position, base frame, m.
+    /// Commanded TCP position, base frame, m.
     pub position_m: [f64; 3],
+    /// Whether IK reached it on the cube's branch (tolerance 1e-6 m, rad).
+    pub reached: bool,
     /// IK solution, rad or m, in `TitleBlock::joints` order.
     pub q: Vec<f64>,
+    /// Largest |q - q(P1)| over the joints, rad or m (0 for P1).
+    pub joint_change_from_p1: f64,
     pub ik_position_error_m: f64,
     pub ik_rotation_error_rad: f64,
     /// Smallest singular value of the 6 x n geometric Jacobian (linear rows
@@ -179,10 +193,25 @@ pub struct IsoPose {
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct IsoCube {
-    /// Tool orientation held over the cube, roll pitch yaw (rad) and as a
+    /// TCP orientation held over the cube, roll pitch yaw (rad) and as a
     /// unit quaternion (x, y, z, w), base frame.
     pub orientation_rpy_rad: [f64; 3],
     pub orientation_quat_xyzw: [f64; 4],
+    /// How the cube was placed: from the template's centre and edge, the
+    /// largest in the template's search box, or the largest above the
+    /// mounting plane.
+    pub placement: String,
+    /// The fixed workspace sampling the search uses (independent of
+    /// `--seed` and `--samples`).
+    pub search_samples: u64,
+    pub search_seed: u64,
+    /// The configuration P1 is solved nearest to, and where it comes from.
+    pub reference_q: Vec<f64>,
+    pub reference_source: String,
+    /// How P2..P5 share P1's IK branch, in words.
+    pub branch: String,
+    /// Lowest corner of the cube above the mounting plane, m.
+    pub mounting_clearance_m: Option<f64>,
     pub lattice_step_m: f64,
     /// Lattice points inside the hull that were tested by IK, and how many
     /// were reached at the tool orientation.
@@ -191,9 +220,50 @@ pub struct IsoCube {
     /// None when no cube of two lattice points per edge was found.
     pub centre_m: Option<[f64; 3]>,
     pub edge_m: Option<f64>,
+    /// The test load on the tool (rated payload times the load percent),
+    /// kg, at `payload_com_m` in the tip frame.
     pub payload_kg: f64,
     pub payload_com_m: [f64; 3],
     pub poses: Vec<IsoPose>,
+}
+
+/// Test conditions as recorded (template `[conditions]`) with the test
+/// load they give and the ISO 9283 test sequence.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TestConditions {
+    pub speed_percent: f64,
+    pub load_percent: f64,
+    pub rated_payload_kg: f64,
+    pub test_load_kg: f64,
+    pub ambient_temperature_c: Option<f64>,
+    pub warm_up: String,
+    /// The pose sequence of one cycle (ISO 9283:1998, 7.2.1).
+    pub sequence: Vec<String>,
+    /// Cycles ISO 9283:1998, 6.9 asks for.
+    pub cycles: usize,
+}
+
+/// One joint's peak torque over the trajectory against its URDF effort.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct JointTorque {
+    pub joint: String,
+    /// N·m or N.
+    pub max_abs_torque: f64,
+    pub effort: Option<f64>,
+    pub ratio: Option<f64>,
+}
+
+/// How far a `lin` segment's TCP leaves its straight line.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LinDeviation {
+    /// The waypoint the segment ends at, 1-based.
+    pub waypoint: usize,
+    pub start_s: f64,
+    pub end_s: f64,
+    /// Line length, m.
+    pub length_m: f64,
+    pub max_position_deviation_m: f64,
+    pub max_orientation_deviation_rad: f64,
 }
 
 /// A trajectory's numbers, from the plan summary.
@@ -213,7 +283,15 @@ pub struct TrajectoryNumbers {
     pub cri_s_per_mm: f64,
     pub high_risk_spans: Vec<RiskSpan>,
     pub joint_margins: Vec<JointMargin>,
-    pub violations: usize,
+    /// Peak |tau| against the URDF effort (what the drives are rated for).
+    pub joint_torques: Vec<JointTorque>,
+    pub violations: Vec<Violation>,
+    pub excluded_pairs: Vec<ExcludedPair>,
+    /// Lowest TCP height above the mounting plane over the samples, m, and
+    /// how many samples are below it (None: no trajectory samples).
+    pub tcp_min_height_m: Option<f64>,
+    pub tcp_samples_below_plane: usize,
+    pub lin_segments: Vec<LinDeviation>,
     /// Samples of the drawn trajectory (0: figures not drawn, summary only).
     pub trajectory_samples: usize,
 }
@@ -230,10 +308,11 @@ pub struct PoseAccuracy {
     pub ap_xyz_m: [f64; 3],
     pub ap_m: f64,
     /// Mean and sample standard deviation (n - 1) of the distances l_j to
-    /// the barycentre, m; RP = l_mean + 3 S_l.
+    /// the barycentre, m; RP = l_mean + 3 S_l (None for one cycle: no
+    /// repeatability from one measurement).
     pub l_mean_m: f64,
-    pub s_l_m: f64,
-    pub rp_m: f64,
+    pub s_l_m: Option<f64>,
+    pub rp_m: Option<f64>,
     /// With orientations: mean and 3 S of the rotation error components
     /// about base x, y, z (rad), and the angle of the mean error (rad).
     pub ap_abc_rad: Option<[f64; 3]>,
@@ -244,6 +323,13 @@ pub struct PoseAccuracy {
 pub struct Measured {
     pub source: String,
     pub poses: Vec<PoseAccuracy>,
+    /// ISO 9283:1998, 6.9: fewest cycles of a measured pose, poses never
+    /// measured, and cycles whose poses were not measured in the order
+    /// P1, P5, P4, P3, P2 (or not all five).
+    pub fewest_cycles: usize,
+    pub missing_poses: Vec<String>,
+    pub cycles_out_of_sequence: usize,
+    pub cycles_total: usize,
 }
 
 /// A hashed input file.
@@ -291,6 +377,7 @@ pub struct Report {
     pub iso_cube: Option<IsoCube>,
     pub trajectory: Option<TrajectoryNumbers>,
     pub measured: Option<Measured>,
+    pub conditions: TestConditions,
     pub reproducibility: Reproducibility,
     pub template: crate::report::Template,
     pub step_times_ms: StepTimes,

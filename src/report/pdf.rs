@@ -1,7 +1,9 @@
 //! PDF layout primitives on A4 pages: text in the embedded DejaVu fonts
-//! (selectable and searchable), wrapped paragraphs, tables that continue
-//! on the next page, SVG figures as vector XObjects, footers with page
-//! numbers, and deterministic serialisation.
+//! (selectable and searchable, subset), wrapped paragraphs that break at
+//! spaces and then after `_ / - .` before they break inside a word, tables
+//! that continue on the next page, SVG figures as compressed vector
+//! XObjects, headers with the document id and footers with page numbers,
+//! and deterministic serialisation.
 //!
 //! printpdf names fonts and XObjects with a process-wide counter and writes
 //! a random trailer /ID; here every resource gets a fixed name in order of
@@ -23,7 +25,7 @@ pub const PAGE_H: f32 = 841.89;
 pub const LEFT: f32 = 45.0;
 pub const RIGHT: f32 = PAGE_W - 45.0;
 pub const WIDTH: f32 = RIGHT - LEFT;
-const TOP: f32 = 48.0;
+const TOP: f32 = 60.0;
 /// Lowest baseline of body text, from the top.
 const BOTTOM: f32 = PAGE_H - 56.0;
 
@@ -52,6 +54,8 @@ pub const GREY: Rgb8 = (100, 100, 100);
 pub const PASS: Rgb8 = (0, 128, 0);
 pub const WARN: Rgb8 = (200, 120, 0);
 pub const FAIL: Rgb8 = (200, 0, 0);
+/// INCOMPLETE: neither a pass nor a failure.
+pub const INCOMPLETE: Rgb8 = (90, 60, 170);
 
 fn colour(c: Rgb8) -> Color {
     Color::Rgb(Rgb::new(
@@ -243,8 +247,9 @@ impl Writer {
         ops.push(Op::EndTextSection);
     }
 
-    /// Splits `text` into lines no wider than `width` pt (breaking at
-    /// spaces, or anywhere inside a word longer than a line).
+    /// Splits `text` into lines no wider than `width` pt: at spaces, then
+    /// inside a word longer than a line after its last `_`, `/`, `-`, `.`
+    /// or `,` that fits, and only then between two characters.
     pub fn wrap(&self, face: Face, size: f32, width: f32, text: &str) -> Vec<String> {
         let mut lines = Vec::new();
         for paragraph in text.split('\n') {
@@ -264,13 +269,7 @@ impl Writer {
                 }
                 let mut rest = word.to_string();
                 while self.width(face, size, &rest) > width {
-                    let mut cut = rest.len();
-                    while cut > 1 && self.width(face, size, &rest[..cut]) > width {
-                        cut = rest[..cut - 1]
-                            .char_indices()
-                            .last()
-                            .map_or(1, |(i, _)| i.max(1));
-                    }
+                    let cut = self.cut(face, size, width, &rest);
                     lines.push(rest[..cut].to_string());
                     rest = rest[cut..].to_string();
                 }
@@ -279,6 +278,30 @@ impl Writer {
             lines.push(line);
         }
         lines
+    }
+
+    /// Where to cut a word wider than `width`: after the last separator
+    /// that fits, else after the last character that fits (at least one).
+    fn cut(&self, face: Face, size: f32, width: f32, word: &str) -> usize {
+        let fits: Vec<usize> = word
+            .char_indices()
+            .map(|(i, c)| i + c.len_utf8())
+            .take_while(|&end| self.width(face, size, &word[..end]) <= width)
+            .collect();
+        let Some(&last) = fits.last() else {
+            return word.chars().next().map_or(word.len(), char::len_utf8);
+        };
+        fits.iter()
+            .rev()
+            .find(|&&end| {
+                end < word.len()
+                    && word[..end]
+                        .chars()
+                        .next_back()
+                        .is_some_and(|c| "_/-.,".contains(c))
+            })
+            .copied()
+            .unwrap_or(last)
     }
 
     /// A section title (bookmarked), starting a new page when asked.
@@ -364,6 +387,11 @@ impl Writer {
 
     /// A horizontal rule at `y` pt from the page top.
     pub fn rule(&mut self, y: f32, c: Rgb8) {
+        self.hline(LEFT, RIGHT, y, c);
+    }
+
+    /// A horizontal line from `x0` to `x1` at `y` pt from the page top.
+    pub fn hline(&mut self, x0: f32, x1: f32, y: f32, c: Rgb8) {
         let p = |x: f32| LinePoint {
             p: Point {
                 x: Pt(x),
@@ -376,7 +404,7 @@ impl Writer {
         ops.push(Op::SetOutlineThickness { pt: Pt(0.5) });
         ops.push(Op::DrawLine {
             line: Line {
-                points: vec![p(LEFT), p(RIGHT)],
+                points: vec![p(x0), p(x1)],
                 is_closed: false,
             },
         });
@@ -497,10 +525,11 @@ impl Writer {
         Ok(())
     }
 
-    /// Footers on every page, then the PDF bytes. `id_seed` (e.g. a hash of
-    /// the report's numbers) becomes the trailer /ID.
+    /// Headers and footers on every page, then the PDF bytes. `id_seed`
+    /// (e.g. a hash of the report's numbers) becomes the trailer /ID.
     pub fn finish(
         mut self,
+        header: (&str, &str),
         footer: &str,
         info: DocumentInfo,
         id_seed: &str,
@@ -509,6 +538,11 @@ impl Writer {
         for i in 0..total {
             // Drawn on a scratch page, then moved to page i.
             self.pages.push(Vec::new());
+            let y = 30.0;
+            self.text_at(LEFT, y, Face::Bold, 8.0, GREY, header.0);
+            let w = self.width(Face::Regular, 8.0, header.1);
+            self.text_at(RIGHT - w, y, Face::Regular, 8.0, GREY, header.1);
+            self.rule(y + 6.0, (180, 180, 180));
             let y = PAGE_H - 30.0;
             self.rule(y - 11.0, (180, 180, 180));
             self.text_at(LEFT, y, Face::Regular, 8.0, GREY, footer);
@@ -552,7 +586,10 @@ impl Writer {
             }
         }
         let mut parse_warnings = Vec::new();
-        for (face, tag) in [Face::Regular, Face::Bold, Face::Mono].into_iter().zip(tags) {
+        for (face, tag) in [Face::Regular, Face::Bold, Face::Mono]
+            .into_iter()
+            .zip(tags)
+        {
             let font = ParsedFont::from_bytes(font_bytes(face), 0, &mut parse_warnings)
                 .ok_or(PdfError::Font)?;
             doc.resources

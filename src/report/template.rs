@@ -1,6 +1,8 @@
-//! The report template: title and organisation fields, which sections
-//! appear, the ISO cube's tool orientation and lattice, the rated payload,
-//! and the summary's thresholds. `templates/report.toml` is the default and
+//! The report template: the document's identity and approval block, the
+//! robot, test conditions, measuring instrument and tool, the mounting
+//! plane and an optional work region, which sections appear, the ISO cube's
+//! placement and reference configuration, which criteria the acceptance
+//! covers, and their thresholds. `templates/report.toml` is the default and
 //! is compiled in; a user template overrides the keys it sets.
 
 use std::path::Path;
@@ -10,16 +12,57 @@ use serde::{Deserialize, Serialize};
 /// The default template's text (`templates/report.toml`).
 pub const DEFAULT: &str = include_str!("../../templates/report.toml");
 
+/// Every criterion of the summary: its key (in `acceptance.criteria`) and
+/// its name, in the summary's order.
+pub const CRITERIA: [(&str, &str); 14] = [
+    ("audit_errors", "Model audit errors"),
+    ("round_trip", "FK/IK round trip"),
+    ("pose_accuracy", "Pose accuracy AP"),
+    ("pose_accuracy_orientation", "Pose accuracy AP, orientation"),
+    ("pose_repeatability", "Pose repeatability RP"),
+    (
+        "pose_repeatability_orientation",
+        "Pose repeatability RP, orientation",
+    ),
+    ("gravity_torque", "Gravity torque at P1..P5"),
+    ("torque", "Torque utilisation"),
+    ("velocity", "Velocity utilisation"),
+    ("constraint_satisfaction", "Constraint satisfaction"),
+    ("mounting_plane", "TCP above the mounting plane"),
+    ("min_distance", "Minimum distance"),
+    ("cri", "Collision risk index"),
+    ("takt", "Takt margin"),
+];
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Template {
     pub title: String,
     /// Fixed date text; empty: from SOURCE_DATE_EPOCH.
     pub date: String,
+    pub document: Document,
     pub organisation: Organisation,
+    pub robot: Robot,
+    pub approval: Approval,
+    pub conditions: Conditions,
+    pub instrument: Instrument,
+    pub tool: Tool,
+    pub mounting: Mounting,
+    /// The work region the TCP must stay in (constraint satisfaction);
+    /// None: only a scene's `cell` gives one.
+    pub region: Option<Region>,
     pub sections: Sections,
     pub cube: Cube,
+    pub acceptance: Acceptance,
     pub thresholds: Thresholds,
+}
+
+/// The document's identity, printed in every page header.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Document {
+    pub id: String,
+    pub revision: String,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -29,6 +72,135 @@ pub struct Organisation {
     pub project: String,
     pub author: String,
     pub organisation: String,
+}
+
+/// The physical robot under test (the URDF describes its type).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Robot {
+    pub manufacturer: String,
+    pub model: String,
+    pub serial_number: String,
+    pub controller: String,
+    pub controller_version: String,
+}
+
+/// Names on the approval block; signatures and dates are left blank for ink.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Approval {
+    pub prepared_by: String,
+    pub checked_by: String,
+    pub approved_by: String,
+}
+
+/// Test conditions (ISO 9283:1998, 6.4 to 6.6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Conditions {
+    /// Speed of the pose tests, % of the rated speed.
+    pub speed_percent: f64,
+    /// Load of the tests, % of the rated payload (`cube.payload_kg`).
+    pub load_percent: f64,
+    /// Ambient temperature during the tests, °C (None: not recorded).
+    pub ambient_temperature_c: Option<f64>,
+    /// The warm-up before the tests, in words.
+    pub warm_up: String,
+}
+
+impl Default for Conditions {
+    fn default() -> Self {
+        Self {
+            speed_percent: 100.0,
+            load_percent: 100.0,
+            ambient_temperature_c: None,
+            warm_up: String::new(),
+        }
+    }
+}
+
+/// The measuring instrument of the pose measurements.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Instrument {
+    pub name: String,
+    pub serial_number: String,
+    /// Measurement uncertainty, mm (None: not stated).
+    pub uncertainty_mm: Option<f64>,
+    pub calibration: String,
+    /// How the instrument's frame was registered to the robot's base frame.
+    pub registration: String,
+}
+
+/// The tool: its TCP in the tip link frame. With an offset, every ISO
+/// pose, figure and AP/RP is of the TCP.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Tool {
+    pub name: String,
+    /// TCP position in the tip link frame, m.
+    pub tcp_xyz_m: [f64; 3],
+    /// TCP orientation in the tip link frame, roll pitch yaw (fixed axes), rad.
+    pub tcp_rpy_rad: [f64; 3],
+}
+
+impl Tool {
+    /// `tip_from_tcp`.
+    pub fn tip_from_tcp(&self) -> crate::model::Transform {
+        let [x, y, z] = self.tcp_xyz_m;
+        let [r, p, w] = self.tcp_rpy_rad;
+        crate::model::Transform::from_parts(
+            nalgebra::Translation3::new(x, y, z),
+            nalgebra::Rotation3::from_euler_angles(r, p, w),
+        )
+    }
+
+    /// Whether a TCP offset is given.
+    pub fn has_offset(&self) -> bool {
+        self.tcp_xyz_m != [0.0; 3] || self.tcp_rpy_rad != [0.0; 3]
+    }
+}
+
+/// The mounting plane in the base frame: the robot works on the side its
+/// normal points to.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Mounting {
+    /// A point on the plane, base frame, m.
+    pub point_m: [f64; 3],
+    /// The plane's normal, towards the working side (normalised on use).
+    pub normal: [f64; 3],
+}
+
+impl Default for Mounting {
+    fn default() -> Self {
+        Self {
+            point_m: [0.0; 3],
+            normal: [0.0, 0.0, 1.0],
+        }
+    }
+}
+
+impl Mounting {
+    /// Signed height of `p` (base frame, m) above the plane, m.
+    pub fn height(&self, p: &nalgebra::Vector3<f64>) -> f64 {
+        let n = nalgebra::Vector3::from(self.normal).normalize();
+        n.dot(&(p - nalgebra::Vector3::from(self.point_m)))
+    }
+}
+
+/// An axis-aligned box in the base frame, m.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Region {
+    pub min_m: [f64; 3],
+    pub max_m: [f64; 3],
+}
+
+impl Region {
+    pub fn contains(&self, p: &nalgebra::Vector3<f64>) -> bool {
+        (0..3).all(|i| p[i] >= self.min_m[i] && p[i] <= self.max_m[i])
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -61,14 +233,24 @@ impl Default for Sections {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Cube {
-    /// Roll, pitch, yaw of the tool in the base frame, rad (fixed axes x, y, z).
+    /// Roll, pitch, yaw of the TCP in the base frame, rad (fixed axes x, y, z).
     pub orientation_rpy_rad: [f64; 3],
-    /// Lattice cells along the longest side of the workspace bounding box.
+    /// Lattice cells along the longest side of the search box.
     pub lattice_cells: u32,
     /// Rated payload, kg.
     pub payload_kg: f64,
     /// Its centre of mass in the tip link frame, m.
     pub payload_com_m: [f64; 3],
+    /// The cube's centre and edge, base frame, m (both or neither): the
+    /// part of the workspace with the greatest anticipated use.
+    pub centre_m: Option<[f64; 3]>,
+    pub edge_m: Option<f64>,
+    /// A box to search the largest cube in, base frame, m (both or neither).
+    pub search_min_m: Option<[f64; 3]>,
+    pub search_max_m: Option<[f64; 3]>,
+    /// The configuration P1's IK solution should be nearest to, by joint
+    /// name, rad or m (joints left out: the middle of their range).
+    pub reference_q: std::collections::BTreeMap<String, f64>,
 }
 
 impl Default for Cube {
@@ -78,6 +260,27 @@ impl Default for Cube {
             lattice_cells: 14,
             payload_kg: 0.0,
             payload_com_m: [0.0; 3],
+            centre_m: None,
+            edge_m: None,
+            search_min_m: None,
+            search_max_m: None,
+            reference_q: Default::default(),
+        }
+    }
+}
+
+/// Which criteria this acceptance covers: those listed are required (they
+/// must run and pass for an overall PASS); the others are informative.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Acceptance {
+    pub criteria: Vec<String>,
+}
+
+impl Default for Acceptance {
+    fn default() -> Self {
+        Self {
+            criteria: CRITERIA.iter().map(|(k, _)| k.to_string()).collect(),
         }
     }
 }
@@ -96,9 +299,15 @@ pub struct Limit {
 pub struct Thresholds {
     pub audit_errors: Limit,
     pub round_trip_success: Limit,
-    pub constraint_satisfaction: Limit,
+    pub ap_mm: Limit,
+    pub rp_mm: Limit,
+    pub ap_mrad: Limit,
+    pub rp_mrad: Limit,
+    pub gravity_torque_ratio: Limit,
     pub torque_ratio: Limit,
     pub velocity_ratio: Limit,
+    pub constraint_satisfaction: Limit,
+    pub mounting_clearance_m: Limit,
     pub min_distance_m: Limit,
     pub cri_s_per_mm: Limit,
     pub takt_margin: Limit,
@@ -110,13 +319,41 @@ impl Default for Thresholds {
         Self {
             audit_errors: l(0.0, 0.0),
             round_trip_success: l(1.0, 0.95),
-            constraint_satisfaction: l(1.0, 0.99),
+            ap_mm: l(1.0, 2.0),
+            rp_mm: l(0.1, 0.2),
+            ap_mrad: l(2.0, 5.0),
+            rp_mrad: l(0.5, 1.0),
+            gravity_torque_ratio: l(0.8, 1.0),
             torque_ratio: l(0.8, 1.0),
-            velocity_ratio: l(0.9, 1.0),
+            velocity_ratio: l(1.0, 1.0),
+            constraint_satisfaction: l(1.0, 0.99),
+            mounting_clearance_m: l(0.0, 0.0),
             min_distance_m: l(0.02, 0.005),
             cri_s_per_mm: l(0.01, 0.1),
             takt_margin: l(0.1, 0.0),
         }
+    }
+}
+
+impl Thresholds {
+    /// Every threshold with its key.
+    fn all(&self) -> [(&'static str, Limit); 14] {
+        [
+            ("audit_errors", self.audit_errors),
+            ("round_trip_success", self.round_trip_success),
+            ("ap_mm", self.ap_mm),
+            ("rp_mm", self.rp_mm),
+            ("ap_mrad", self.ap_mrad),
+            ("rp_mrad", self.rp_mrad),
+            ("gravity_torque_ratio", self.gravity_torque_ratio),
+            ("torque_ratio", self.torque_ratio),
+            ("velocity_ratio", self.velocity_ratio),
+            ("constraint_satisfaction", self.constraint_satisfaction),
+            ("mounting_clearance_m", self.mounting_clearance_m),
+            ("min_distance_m", self.min_distance_m),
+            ("cri_s_per_mm", self.cri_s_per_mm),
+            ("takt_margin", self.takt_margin),
+        ]
     }
 }
 
@@ -125,9 +362,18 @@ impl Default for Template {
         Self {
             title: "Robot acceptance report".into(),
             date: String::new(),
+            document: Document::default(),
             organisation: Organisation::default(),
+            robot: Robot::default(),
+            approval: Approval::default(),
+            conditions: Conditions::default(),
+            instrument: Instrument::default(),
+            tool: Tool::default(),
+            mounting: Mounting::default(),
+            region: None,
             sections: Sections::default(),
             cube: Cube::default(),
+            acceptance: Acceptance::default(),
             thresholds: Thresholds::default(),
         }
     }
@@ -151,46 +397,187 @@ impl Template {
                 message: e.message().trim_end().to_string(),
             }
         })?;
-        template.check().map_err(|message| TemplateError {
-            location: path.display().to_string(),
-            message,
+        template.check().map_err(|(key, message)| {
+            // The line of the key the message is about, when it is written.
+            let at = key.and_then(|k| {
+                text.lines()
+                    .position(|l| l.trim_start().starts_with(k))
+                    .map(|i| {
+                        (
+                            i + 1,
+                            text.lines()
+                                .nth(i)
+                                .map_or(0, |l| l.len() - l.trim_start().len())
+                                + 1,
+                        )
+                    })
+            });
+            TemplateError {
+                location: match at {
+                    Some((line, column)) => format!("{}:{line}:{column}", path.display()),
+                    None => path.display().to_string(),
+                },
+                message,
+            }
         })?;
         Ok(template)
     }
 
-    fn check(&self) -> Result<(), String> {
+    /// The load of the tests: the rated payload times `load_percent`, kg,
+    /// with its centre of mass in the tip frame (None: no payload).
+    pub fn test_load(&self) -> Option<(f64, [f64; 3])> {
+        let kg = self.cube.payload_kg * self.conditions.load_percent / 100.0;
+        (kg > 0.0).then_some((kg, self.cube.payload_com_m))
+    }
+
+    /// Whether criterion `key` is one this acceptance covers.
+    pub fn required(&self, key: &str) -> bool {
+        self.acceptance.criteria.iter().any(|c| c == key)
+    }
+
+    /// The first problem, with the key it is about (to locate it).
+    fn check(&self) -> Result<(), (Option<&'static str>, String)> {
+        let finite = |v: &[f64]| v.iter().all(|a| a.is_finite());
         let c = &self.cube;
-        if !c.orientation_rpy_rad.iter().all(|a| a.is_finite()) {
-            return Err("cube.orientation_rpy_rad must be three finite angles in rad".into());
+        if !finite(&c.orientation_rpy_rad) {
+            return Err((
+                Some("orientation_rpy_rad"),
+                "cube.orientation_rpy_rad must be three finite angles in rad".into(),
+            ));
         }
         if !(2..=64).contains(&c.lattice_cells) {
-            return Err(format!(
-                "cube.lattice_cells must be between 2 and 64, got {}",
-                c.lattice_cells
+            return Err((
+                Some("lattice_cells"),
+                format!(
+                    "cube.lattice_cells must be between 2 and 64, got {}",
+                    c.lattice_cells
+                ),
             ));
         }
         if !(c.payload_kg.is_finite() && c.payload_kg >= 0.0) {
-            return Err(format!(
-                "cube.payload_kg must be a mass >= 0 kg, got {}",
-                c.payload_kg
+            return Err((
+                Some("payload_kg"),
+                format!(
+                    "cube.payload_kg must be a mass >= 0 kg, got {}",
+                    c.payload_kg
+                ),
             ));
         }
-        if !c.payload_com_m.iter().all(|a| a.is_finite()) {
-            return Err("cube.payload_com_m must be three finite lengths in m".into());
+        if !finite(&c.payload_com_m) {
+            return Err((
+                Some("payload_com_m"),
+                "cube.payload_com_m must be three finite lengths in m".into(),
+            ));
         }
-        let t = &self.thresholds;
-        for (name, l) in [
-            ("audit_errors", t.audit_errors),
-            ("round_trip_success", t.round_trip_success),
-            ("constraint_satisfaction", t.constraint_satisfaction),
-            ("torque_ratio", t.torque_ratio),
-            ("velocity_ratio", t.velocity_ratio),
-            ("min_distance_m", t.min_distance_m),
-            ("cri_s_per_mm", t.cri_s_per_mm),
-            ("takt_margin", t.takt_margin),
+        match (c.centre_m, c.edge_m) {
+            (Some(centre), Some(edge)) => {
+                if !finite(&centre) || !(edge.is_finite() && edge > 0.0) {
+                    return Err((
+                        Some("edge_m"),
+                        "cube.centre_m must be finite and cube.edge_m a length > 0 m".into(),
+                    ));
+                }
+            }
+            (None, None) => {}
+            _ => {
+                return Err((
+                    Some(if c.centre_m.is_some() {
+                        "centre_m"
+                    } else {
+                        "edge_m"
+                    }),
+                    "cube.centre_m and cube.edge_m go together: give both or neither".into(),
+                ));
+            }
+        }
+        match (c.search_min_m, c.search_max_m) {
+            (Some(lo), Some(hi)) => {
+                if !(finite(&lo) && finite(&hi) && (0..3).all(|i| lo[i] < hi[i])) {
+                    return Err((
+                        Some("search_min_m"),
+                        "cube.search_min_m must be below cube.search_max_m on every axis".into(),
+                    ));
+                }
+            }
+            (None, None) => {}
+            _ => {
+                return Err((
+                    Some("search_"),
+                    "cube.search_min_m and cube.search_max_m go together: give both or neither"
+                        .into(),
+                ));
+            }
+        }
+        if let Some((name, v)) = c.reference_q.iter().find(|(_, v)| !v.is_finite()) {
+            return Err((
+                Some("reference_q"),
+                format!("cube.reference_q.{name} = {v} is not a finite joint value"),
+            ));
+        }
+        let t = &self.tool;
+        if !finite(&t.tcp_xyz_m) || !finite(&t.tcp_rpy_rad) {
+            return Err((
+                Some("tcp_"),
+                "tool.tcp_xyz_m and tool.tcp_rpy_rad must be finite (m, rad)".into(),
+            ));
+        }
+        let m = &self.mounting;
+        let n = nalgebra::Vector3::from(m.normal);
+        if !finite(&m.point_m) || !finite(&m.normal) || n.norm() < 1e-9 {
+            return Err((
+                Some("normal"),
+                "mounting.normal must be a finite non-zero vector and mounting.point_m finite"
+                    .into(),
+            ));
+        }
+        if let Some(r) = &self.region
+            && !(finite(&r.min_m) && finite(&r.max_m) && (0..3).all(|i| r.min_m[i] < r.max_m[i]))
+        {
+            return Err((
+                Some("min_m"),
+                "region.min_m must be below region.max_m on every axis (m)".into(),
+            ));
+        }
+        let k = &self.conditions;
+        for (key, v) in [
+            ("speed_percent", Some(k.speed_percent)),
+            ("load_percent", Some(k.load_percent)),
+            ("ambient_temperature_c", k.ambient_temperature_c),
+            ("uncertainty_mm", self.instrument.uncertainty_mm),
         ] {
+            if let Some(v) = v
+                && !v.is_finite()
+            {
+                return Err((Some(key), format!("{key} must be a finite number, got {v}")));
+            }
+        }
+        if !(k.speed_percent > 0.0 && k.load_percent >= 0.0) {
+            return Err((
+                Some("speed_percent"),
+                "conditions.speed_percent must be > 0 and conditions.load_percent >= 0 (%)".into(),
+            ));
+        }
+        for key in &self.acceptance.criteria {
+            if !CRITERIA.iter().any(|(k, _)| k == key) {
+                return Err((
+                    Some("criteria"),
+                    format!(
+                        "acceptance.criteria: unknown criterion '{key}' (known: {})",
+                        CRITERIA
+                            .iter()
+                            .map(|(k, _)| *k)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                ));
+            }
+        }
+        for (name, l) in self.thresholds.all() {
             if !(l.pass.is_finite() && l.warn.is_finite()) {
-                return Err(format!("thresholds.{name}: pass and warn must be finite"));
+                return Err((
+                    Some(name),
+                    format!("thresholds.{name}: pass and warn must be finite"),
+                ));
             }
         }
         Ok(())
@@ -221,5 +608,19 @@ mod tests {
             Template::parse("title = \"x\"\n[cube]\nedge = 3\n", Path::new("t.toml")).unwrap_err();
         assert_eq!(e.location, "t.toml:3:1", "{e}");
         assert!(e.message.contains("edge"), "{e}");
+    }
+
+    #[test]
+    fn unknown_criteria_and_half_given_cubes_are_located() {
+        let e = Template::parse(
+            "[acceptance]\ncriteria = [\"takt\", \"speed\"]\n",
+            Path::new("t.toml"),
+        )
+        .unwrap_err();
+        assert_eq!(e.location, "t.toml:2:1", "{e}");
+        assert!(e.message.contains("'speed'"), "{e}");
+        let e = Template::parse("[cube]\n  edge_m = 0.3\n", Path::new("t.toml")).unwrap_err();
+        assert_eq!(e.location, "t.toml:2:3", "{e}");
+        assert!(e.message.contains("give both"), "{e}");
     }
 }
