@@ -122,11 +122,11 @@ pub(super) fn overall(criteria: &[Criterion]) -> Status {
 }
 
 fn no_plan() -> String {
-    "not run: no plan (--waypoints, or --plan-json and --trajectory)".into()
+    "not run: no plan".into()
 }
 
 fn no_measurements() -> String {
-    "not run: no pose measurements (--measurements)".into()
+    "not run: no measurements".into()
 }
 
 fn audit_errors(c: &Context<'_>) -> Criterion {
@@ -137,10 +137,7 @@ fn audit_errors(c: &Context<'_>) -> Criterion {
         "count",
         Lower,
         c.template.thresholds.audit_errors,
-        format!(
-            "validate: {} errors, {} warnings, {} infos",
-            a.errors, a.warnings, a.infos
-        ),
+        format!("{} warnings, {} infos", a.warnings, a.infos),
     )
 }
 
@@ -148,7 +145,7 @@ fn round_trip(c: &Context<'_>) -> Criterion {
     let (value, note) = match &c.audit.round_trip {
         Some(r) => (
             Some(r.passed as f64 / r.samples.max(1) as f64),
-            format!("{} of {} samples reached", r.passed, r.samples),
+            format!("{} of {} samples", r.passed, r.samples),
         ),
         None => (None, "not run: the chain has no moving joint".into()),
     };
@@ -168,13 +165,13 @@ fn sequence_problems(m: &Measured) -> Vec<String> {
     let mut problems = Vec::new();
     if m.fewest_cycles < ISO_CYCLES {
         problems.push(format!(
-            "{} cycles of the {ISO_CYCLES} ISO 9283 6.9 asks for",
+            "{} cycles of the {ISO_CYCLES} of 6.9",
             m.fewest_cycles
         ));
     }
     if !m.missing_poses.is_empty() {
         problems.push(format!(
-            "{} pose{} not measured ({})",
+            "{} pose{} missing ({})",
             m.missing_poses.len(),
             if m.missing_poses.len() == 1 { "" } else { "s" },
             m.missing_poses.join(", ")
@@ -183,7 +180,7 @@ fn sequence_problems(m: &Measured) -> Vec<String> {
     if m.cycles_out_of_sequence > 0 {
         let order: Vec<String> = ISO_SEQUENCE.iter().map(|k| format!("P{}", k + 1)).collect();
         problems.push(format!(
-            "{} of {} cycles not measured in the order {}",
+            "{} of {} cycles not in the order {}",
             m.cycles_out_of_sequence,
             m.cycles_total,
             order.join(", ")
@@ -223,10 +220,7 @@ fn measured_criterion(
 fn pose_accuracy(c: &Context<'_>) -> Criterion {
     measured_criterion(c, "pose_accuracy", "mm", c.template.thresholds.ap_mm, |m| {
         let (v, pose) = worst(&m.poses, |p| Some(p.ap_m)).ok_or("not run: no pose measured")?;
-        Ok((
-            1e3 * v,
-            format!("largest AP over the measured poses ({pose}), ISO 9283 7.2.1"),
-        ))
+        Ok((1e3 * v, format!("largest of the poses ({pose}); 7.2.1")))
     })
 }
 
@@ -244,7 +238,7 @@ fn pose_accuracy_orientation(c: &Context<'_>) -> Criterion {
             .ok_or("not run: no orientations measured (qx, qy, qz, qw)")?;
             Ok((
                 1e3 * v,
-                format!("largest |APa|, |APb|, |APc| over the poses ({pose}), ISO 9283 7.2.1"),
+                format!("largest |APa|, |APb|, |APc| ({pose}); 7.2.1"),
             ))
         },
     )
@@ -259,10 +253,7 @@ fn pose_repeatability(c: &Context<'_>) -> Criterion {
         |m| {
             let (v, pose) = worst(&m.poses, |p| p.rp_m)
                 .ok_or("not run: one cycle per pose gives no repeatability (n = 1)")?;
-            Ok((
-                1e3 * v,
-                format!("largest RP over the poses with 2 or more cycles ({pose}), ISO 9283 7.2.2"),
-            ))
+            Ok((1e3 * v, format!("largest of the poses ({pose}); 7.2.2")))
         },
     )
 }
@@ -282,10 +273,7 @@ fn pose_repeatability_orientation(c: &Context<'_>) -> Criterion {
                     .map(|a| a.iter().fold(0.0, |m: f64, v| m.max(v.abs())))
             })
             .ok_or("not run: one cycle per pose gives no repeatability (n = 1)")?;
-            Ok((
-                1e3 * v,
-                format!("largest of RPa, RPb, RPc = 3 S over the poses ({pose}), ISO 9283 7.2.2"),
-            ))
+            Ok((1e3 * v, format!("largest RPa, RPb, RPc ({pose}); 7.2.2")))
         },
     )
 }
@@ -301,9 +289,14 @@ fn gravity_torque(c: &Context<'_>) -> Criterion {
             _ => Some(x),
         });
     let load = c.cube.map_or(0.0, |k| k.payload_kg);
+    let load = if load > 0.0 {
+        format!("{} kg test load", super::sections::num(load, 3))
+    } else {
+        "no load (no rated payload)".into()
+    };
     let note = match worst {
         Some((_, p)) => format!(
-            "largest |g(q)|/effort at the reached poses ({}, {}) with the {load} kg test load",
+            "largest at the poses ({}, {}), {load}",
             p.name,
             p.gravity_torque_joint.as_deref().unwrap_or("-")
         ),
@@ -341,9 +334,9 @@ fn torque(c: &Context<'_>) -> Criterion {
         limit,
         match worst {
             Some((_, joint)) => {
-                format!("peak |tau| / URDF effort over the trajectory and joints ({joint})")
+                format!("peak over the trajectory ({joint})")
             }
-            None => "not run: the URDF has no effort limits for the chain's joints".into(),
+            None => "not run: no effort limits in the URDF".into(),
         },
     )
 }
@@ -362,9 +355,9 @@ fn velocity(c: &Context<'_>) -> Criterion {
             _ => Some(x),
         });
     let judged = if limit.pass < 1.0 {
-        "judged against the template's ceiling"
+        "against the template's ceiling"
     } else {
-        "shown, judged only against the limit (a time-optimal plan uses it by construction)"
+        "judged against the limit only"
     };
     criterion(
         "velocity",
@@ -372,10 +365,7 @@ fn velocity(c: &Context<'_>) -> Criterion {
         "|qd|/limit",
         Lower,
         limit,
-        format!(
-            "peak utilisation over the trajectory ({}); {judged}",
-            worst.map_or("-", |w| w.1)
-        ),
+        format!("peak ({}); {judged}", worst.map_or("-", |w| w.1)),
     )
 }
 
@@ -392,10 +382,8 @@ fn constraint_satisfaction(c: &Context<'_>) -> Criterion {
         );
     };
     let note = match (&t.constraint_satisfaction_rate, &t.workspace_region) {
-        (Some(_), Some(region)) => format!("samples with the TCP inside {region}"),
-        _ => "not run: no work region given (template [region] or a scene cell); the hull of \
-              the robot's own samples is not a constraint"
-            .into(),
+        (Some(_), Some(_)) => "samples with the TCP inside the work region".into(),
+        _ => "not run: no work region (template [region] or a scene cell)".into(),
     };
     criterion(
         "constraint_satisfaction",
@@ -420,11 +408,11 @@ fn mounting_plane(c: &Context<'_>) -> Criterion {
         limit,
         match t.tcp_min_height_m {
             Some(_) if t.tcp_samples_below_plane > 0 => format!(
-                "lowest TCP height above the mounting plane; {} samples below it",
+                "lowest TCP height; {} samples below the plane",
                 t.tcp_samples_below_plane
             ),
-            Some(_) => "lowest TCP height above the mounting plane over the samples".into(),
-            None => "not run: no trajectory samples (--trajectory)".into(),
+            Some(_) => "lowest TCP height over the samples".into(),
+            None => "not run: no trajectory samples".into(),
         },
     )
 }
@@ -441,8 +429,8 @@ fn min_distance(c: &Context<'_>) -> Criterion {
         limit,
         match (t, closest) {
             (None, _) => no_plan(),
-            (Some(_), None) => "not run: the plan checked no collision geometry".into(),
-            (Some(_), Some(c)) => format!("{} to {} at t = {:.3} s", c.a, c.b, c.t_s),
+            (Some(_), None) => "not run: no collision geometry".into(),
+            (Some(_), Some(c)) => format!("{} - {} at {:.3} s", c.a, c.b, c.t_s),
         },
     )
 }
@@ -459,10 +447,10 @@ fn cri(c: &Context<'_>) -> Criterion {
         limit,
         match (t, closest) {
             (None, _) => no_plan(),
-            (Some(_), None) => "not run: the plan checked no collision geometry".into(),
+            (Some(_), None) => "not run: no collision geometry".into(),
             (Some(p), Some(_)) => format!(
-                "sum of dt/d over samples closer than {} mm; {} high-risk spans",
-                super::sections::num(1e3 * p.cri_distance_m, 1),
+                "Σ dt/d below {} mm; {} high-risk spans",
+                super::sections::num(1e3 * p.cri_distance_m, 0),
                 p.high_risk_spans.len()
             ),
         },
@@ -481,9 +469,9 @@ fn takt(c: &Context<'_>) -> Criterion {
         limit,
         match (t, margin) {
             (None, _) => no_plan(),
-            (Some(_), None) => "not run: the plan had no takt target (takt_s)".into(),
+            (Some(_), None) => "not run: no takt target (takt_s)".into(),
             (Some(p), Some(_)) => format!(
-                "(target - duration)/target, duration {:.3} s, target {:.3} s",
+                "{:.3} s of {:.3} s",
                 p.duration_s,
                 p.takt_target_s.unwrap_or(f64::NAN)
             ),

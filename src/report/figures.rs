@@ -67,14 +67,21 @@ fn tick(v: f64, decimals: usize) -> String {
 }
 
 /// Decimals that tell apart the ticks plotters puts on an axis spanning
-/// `span` with about `labels` labels (its steps are 1, 2 or 5 times a power
-/// of ten): none for steps of 1 or more, one for 0.1 .. 0.5, and so on.
+/// `span` with at most `labels` labels: its step is the smallest of 1, 2
+/// or 5 times a power of ten that is at least span / labels, and the
+/// decimals are those of that step ("-100", not "-100.000").
 fn tick_decimals(span: f64, labels: usize) -> usize {
-    let step = span.abs() / labels.max(1) as f64;
-    if !(step.is_finite() && step > 0.0) {
+    let rough = span.abs() / labels.max(1) as f64;
+    if !(rough.is_finite() && rough > 0.0) {
         return 1;
     }
-    (-step.log10().floor()).clamp(0.0, 6.0) as usize
+    let power = 10f64.powf(rough.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * power)
+        .find(|&s| s >= rough * (1.0 - 1e-9))
+        .unwrap_or(10.0 * power);
+    (-(step.log10() + 1e-9).floor()).clamp(0.0, 6.0) as usize
 }
 
 /// The convex outline of 2-D points, counter-clockwise (the crate's one
@@ -254,6 +261,35 @@ pub fn projection(
     Ok(svg)
 }
 
+/// `points` (x increasing) reduced to the first, lowest, highest and last
+/// point of each of `columns` equal x intervals over `range`, in x order:
+/// the same drawn line at plot resolution.
+fn min_max_per_column(points: &[(f64, f64)], range: (f64, f64), columns: usize) -> Vec<(f64, f64)> {
+    let width = (range.1 - range.0).max(f64::MIN_POSITIVE);
+    let column = |x: f64| (((x - range.0) / width * columns as f64) as usize).min(columns);
+    let mut out = Vec::new();
+    let mut start = 0;
+    while start < points.len() {
+        let c = column(points[start].0);
+        let mut end = start;
+        while end < points.len() && column(points[end].0) == c {
+            end += 1;
+        }
+        let run = &points[start..end];
+        let lowest = (0..run.len()).min_by(|&a, &b| run[a].1.total_cmp(&run[b].1));
+        let highest = (0..run.len()).max_by(|&a, &b| run[a].1.total_cmp(&run[b].1));
+        let mut keep: Vec<usize> = [Some(0), lowest, highest, Some(run.len() - 1)]
+            .into_iter()
+            .flatten()
+            .collect();
+        keep.sort_unstable();
+        keep.dedup();
+        out.extend(keep.into_iter().map(|i| run[i]));
+        start = end;
+    }
+    out
+}
+
 /// Which quantity a time plot shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Quantity {
@@ -377,13 +413,19 @@ pub fn time_plot(
                 }
             }
         }
+        // The plot area is about 440 px wide: per half pixel of time, the
+        // lowest and highest value in time order draw the same line as every
+        // sample (plotters rounds to whole pixels) with far fewer points.
+        let columns = 2 * size.0 as usize;
         for k in 0..trajectory.joints.len() {
+            let series: Vec<(f64, f64)> = trajectory
+                .samples
+                .iter()
+                .filter_map(|s| quantity.values(s).get(k).map(|v| (s.t_s, *v)))
+                .collect();
             chart
                 .draw_series(LineSeries::new(
-                    trajectory
-                        .samples
-                        .iter()
-                        .filter_map(|s| quantity.values(s).get(k).map(|v| (s.t_s, *v))),
+                    min_max_per_column(&series, (t0, t1), columns),
                     joint_colour(k).stroke_width(2),
                 ))
                 .map_err(|e| f(e.to_string()))?;
@@ -456,20 +498,58 @@ fn clip(polygon: &[(f64, f64)], x: (f64, f64), y: (f64, f64)) -> Vec<(f64, f64)>
     out
 }
 
+/// The part of a boundary line inside the rectangle `x`, `y`.
+fn boundary_segment(b: &Boundary, x: (f64, f64), y: (f64, f64)) -> Option<[(f64, f64); 2]> {
+    let (n, d) = (b.normal, b.offset);
+    let line: Vec<(f64, f64)> = if n.1.abs() >= n.0.abs() {
+        [x.0, x.1]
+            .iter()
+            .map(|&u| (u, (d - n.0 * u) / n.1))
+            .collect()
+    } else {
+        [y.0, y.1]
+            .iter()
+            .map(|&v| ((d - n.1 * v) / n.0, v))
+            .collect()
+    };
+    let inside = clip(&[line[0], line[1], line[1]], x, y);
+    (inside.len() >= 2).then(|| [inside[0], inside[inside.len() - 1]])
+}
+
 /// The TCP path over the workspace hull, the scene's obstacles and the
 /// mounting plane, high-risk spans in red and the closest approach marked.
 pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, FigureError> {
     let name = format!("cell view {}", view.plane.to_uppercase());
     let f = fail(&name);
     let axes: [usize; 2] = if view.plane == "xy" { [0, 1] } else { [0, 2] };
-    let mut lo = (0.0f64, 0.0f64);
-    let mut hi = (0.0f64, 0.0f64);
-    let mut extend = |&(a, b): &(f64, f64)| {
-        lo = (lo.0.min(a), lo.1.min(b));
-        hi = (hi.0.max(a), hi.1.max(b));
+    let bounds = |points: &mut dyn Iterator<Item = &(f64, f64)>,
+                  lo: &mut (f64, f64),
+                  hi: &mut (f64, f64)| {
+        for &(a, b) in points {
+            *lo = (lo.0.min(a), lo.1.min(b));
+            *hi = (hi.0.max(a), hi.1.max(b));
+        }
     };
-    view.hull_outline.iter().for_each(&mut extend);
-    view.path.iter().for_each(&mut extend);
+    let (mut lo, mut hi) = ((0.0f64, 0.0f64), (0.0f64, 0.0f64));
+    bounds(
+        &mut view.hull_outline.iter().chain(&view.path),
+        &mut lo,
+        &mut hi,
+    );
+    // Obstacles and boundaries near the workspace widen the view (a fence
+    // just outside the reach shows), up to a quarter of its size.
+    let grow = (0.25 * (hi.0 - lo.0), 0.25 * (hi.1 - lo.1));
+    let near_x = (lo.0 - grow.0, hi.0 + grow.0);
+    let near_y = (lo.1 - grow.1, hi.1 + grow.1);
+    let mut nearby: Vec<(f64, f64)> = view
+        .obstacles
+        .iter()
+        .flat_map(|o| clip(&o.points, near_x, near_y))
+        .collect();
+    for b in &view.boundaries {
+        nearby.extend(boundary_segment(b, near_x, near_y).into_iter().flatten());
+    }
+    bounds(&mut nearby.iter(), &mut lo, &mut hi);
     let (left, bottom, top, right) = (52u32, 40u32, 24u32, 10u32);
     let (xr, yr) = equal_ranges(
         lo,
@@ -659,27 +739,33 @@ pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, Figure
     Ok(svg)
 }
 
-/// A `lin` segment's deviation from its line against the path fraction:
-/// position (mm) on the left plot, orientation (mrad) on the right.
+/// The `lin` segments' deviations from their lines against the path
+/// fraction, one colour per segment: position (mm) on the left, orientation
+/// (mrad) on the right. `segments`: (label, (%, m, rad) points).
 pub fn lin_deviation(
-    title: &str,
-    points: &[(f64, f64, f64)],
+    segments: &[(String, Vec<(f64, f64, f64)>)],
     size: (u32, u32),
 ) -> Result<String, FigureError> {
-    let f = fail(title);
+    let f = fail("lin deviation");
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(|e| f(e.to_string()))?;
         let halves = root.split_evenly((1, 2));
-        for (half, (what, unit, scale, pick)) in halves.iter().zip([
-            ("position", "mm", 1e3, 1usize),
-            ("orientation", "mrad", 1e3, 2usize),
-        ]) {
-            let value = |p: &(f64, f64, f64)| scale * if pick == 1 { p.1 } else { p.2 };
-            let top = points.iter().map(value).fold(0.0, f64::max).max(1e-6) * 1.1;
+        // Axes start at 0.01 mm and 0.01 mrad, so a line held to a
+        // micrometre does not look like a large deviation.
+        for (half, (what, unit, pick)) in halves
+            .iter()
+            .zip([("position", "mm", 1usize), ("orientation", "mrad", 2usize)])
+        {
+            let value = |p: &(f64, f64, f64)| 1e3 * if pick == 1 { p.1 } else { p.2 };
+            let top = segments
+                .iter()
+                .flat_map(|(_, ps)| ps.iter().map(value))
+                .fold(0.01, f64::max)
+                * 1.1;
             let mut chart = ChartBuilder::on(half)
-                .caption(format!("{title}: {what} deviation"), (FONT, 12))
+                .caption(format!("{what} deviation from the line"), (FONT, 12))
                 .margin_right(12)
                 .x_label_area_size(34)
                 .y_label_area_size(58)
@@ -699,12 +785,15 @@ pub fn lin_deviation(
                 .y_label_formatter(&|v| tick(*v, tick_decimals(top, 5)))
                 .draw()
                 .map_err(|e| f(e.to_string()))?;
-            chart
-                .draw_series(LineSeries::new(
-                    points.iter().map(|p| (p.0, value(p))),
-                    HULL.stroke_width(2),
-                ))
-                .map_err(|e| f(e.to_string()))?;
+            for (k, (_, points)) in segments.iter().enumerate() {
+                let series: Vec<(f64, f64)> = points.iter().map(|p| (p.0, value(p))).collect();
+                chart
+                    .draw_series(LineSeries::new(
+                        min_max_per_column(&series, (0.0, 100.0), 400),
+                        joint_colour(k).stroke_width(2),
+                    ))
+                    .map_err(|e| f(e.to_string()))?;
+            }
         }
         root.present().map_err(|e| f(e.to_string()))?;
     }
@@ -732,9 +821,33 @@ mod tests {
     }
 
     #[test]
+    fn min_max_per_column_keeps_the_extremes_in_order() {
+        let points: Vec<(f64, f64)> = (0..1000)
+            .map(|i| (i as f64 / 1000.0, (i as f64 * 0.37).sin()))
+            .collect();
+        let kept = min_max_per_column(&points, (0.0, 1.0), 50);
+        assert!(kept.len() <= 4 * 51 && kept.len() < points.len());
+        assert!(kept.windows(2).all(|w| w[0].0 < w[1].0));
+        for c in 0..50 {
+            let (a, b) = (c as f64 / 50.0, (c + 1) as f64 / 50.0);
+            let max = |ps: &[(f64, f64)]| {
+                ps.iter()
+                    .filter(|p| p.0 >= a && p.0 < b)
+                    .map(|p| p.1)
+                    .fold(f64::NEG_INFINITY, f64::max)
+            };
+            assert_eq!(max(&kept), max(&points));
+        }
+        assert_eq!(kept.first(), points.first());
+        assert_eq!(kept.last(), points.last());
+    }
+
+    #[test]
     fn tick_decimals_follow_the_step() {
         // 300 over 6 labels: steps of 50, no decimals ("-100", not "-100.000").
         assert_eq!(tick_decimals(300.0, 6), 0);
+        // Steps of 1 rad/s: "2", not "2.0".
+        assert_eq!(tick_decimals(5.2, 6), 0);
         assert_eq!(tick_decimals(1.2, 6), 1);
         assert_eq!(tick_decimals(0.03, 6), 3);
     }

@@ -159,12 +159,16 @@ fn title_and_summary(w: &mut Writer, r: &Report) {
         .copied()
         .collect::<Vec<_>>()
         .join(", version ");
+    let date = t
+        .date
+        .clone()
+        .unwrap_or_else(|| "undated (SOURCE_DATE_EPOCH unset, no template date)".into());
     w.pairs(
         &[
             (
                 "Document".into(),
                 format!(
-                    "{}, revision {}",
+                    "{}, revision {}, {date}",
                     if d.id.is_empty() { "no id" } else { &d.id },
                     if d.revision.is_empty() {
                         "-"
@@ -174,31 +178,29 @@ fn title_and_summary(w: &mut Writer, r: &Report) {
                 ),
             ),
             (
-                "Date".into(),
-                t.date.clone().unwrap_or_else(|| {
-                    "undated (SOURCE_DATE_EPOCH unset, no template date)".into()
-                }),
-            ),
-            (
                 "Robot".into(),
                 format!(
-                    "{}{} (URDF robot '{}')",
+                    "{}{}; controller {}",
                     if make.is_empty() { "-" } else { &make },
                     if robot.serial_number.is_empty() {
                         ", serial number not recorded".to_string()
                     } else {
                         format!(", serial number {}", robot.serial_number)
                     },
-                    t.robot
+                    or_unrecorded(&controller)
                 ),
             ),
-            ("Controller".into(), or_unrecorded(&controller)),
-            ("URDF file".into(), t.urdf.clone()),
-            ("URDF SHA-256".into(), t.urdf_sha256.clone()),
+            (
+                "URDF".into(),
+                format!(
+                    "{} (robot '{}'), SHA-256 {}",
+                    t.urdf, t.robot, t.urdf_sha256
+                ),
+            ),
             (
                 "Chain".into(),
                 format!(
-                    "{} -> {} ({} coordinates: {})",
+                    "{} -> {}, {} coordinates: {}",
                     t.base_link,
                     t.tip_link,
                     t.joints.len(),
@@ -206,12 +208,18 @@ fn title_and_summary(w: &mut Writer, r: &Report) {
                 ),
             ),
             ("Tool".into(), tcp_text(r)),
-            ("Customer".into(), dash(&t.customer)),
-            ("Project".into(), dash(&t.project)),
-            ("Organisation".into(), dash(&t.organisation)),
-            ("Tool version".into(), r.tool.clone()),
+            (
+                "Customer".into(),
+                format!(
+                    "{}, project {}; by {}, {}",
+                    dash(&t.customer),
+                    dash(&t.project),
+                    dash(&t.author),
+                    dash(&t.organisation)
+                ),
+            ),
         ],
-        95.0,
+        80.0,
     );
     w.heading("Summary", false);
     let y = w.y;
@@ -238,13 +246,13 @@ fn title_and_summary(w: &mut Writer, r: &Report) {
     w.y += 4.0;
     let columns = [
         col("Criterion", 92.0, Align::Left),
-        col("Covered", 40.0, Align::Left),
-        col("Value", 46.0, Align::Right),
-        col("Unit", 56.0, Align::Left),
-        col("Pass", 44.0, Align::Right),
-        col("Warn", 44.0, Align::Right),
+        col("Covered", 44.0, Align::Left),
+        col("Value", 44.0, Align::Right),
+        col("Unit", 54.0, Align::Left),
+        col("Pass", 42.0, Align::Right),
+        col("Warn", 42.0, Align::Right),
         col("Status", 50.0, Align::Left),
-        col("Note", WIDTH - 372.0, Align::Left),
+        col("Note", WIDTH - 368.0, Align::Left),
     ];
     let rows: Vec<Vec<Cell>> = r
         .summary
@@ -269,16 +277,14 @@ fn title_and_summary(w: &mut Writer, r: &Report) {
             ]
         })
         .collect();
-    w.table(&columns, &rows, 8.0);
+    w.table(&columns, &rows, 7.5);
     w.paragraph(
         Face::Regular,
-        8.0,
+        7.5,
         GREY,
-        "PASS within the pass threshold, WARN within the warn threshold, FAIL beyond it; NOT RUN \
-         when its input was not given. Overall: FAIL if a covered criterion failed, else \
-         INCOMPLETE if one did not run, else WARN if one warned, else PASS; criteria marked \
-         \"info\" are not covered by this acceptance (template acceptance.criteria) and do not \
-         enter it. docs/report.md defines every criterion.",
+        "Overall: FAIL if a covered criterion failed, else INCOMPLETE if one did not run, else \
+         WARN if one warned, else PASS. \"info\": not covered by this acceptance (template \
+         acceptance.criteria). Clauses: ISO 9283:1998. docs/report.md defines every criterion.",
     );
     approval(w, r);
 }
@@ -762,13 +768,13 @@ fn iso_cube(w: &mut Writer, r: &Report) {
     }
     w.subheading("Poses");
     let columns = [
-        col("Pose", 30.0, Align::Left),
-        col("Position x, y, z (mm)", 136.0, Align::Left),
-        col("Reached", 42.0, Align::Left),
+        col("Pose", 28.0, Align::Left),
+        col("Position x, y, z (mm)", 130.0, Align::Left),
+        col("Reached", 46.0, Align::Left),
         col("IK error (µm / µrad)", 80.0, Align::Left),
-        col("σmin of J", 44.0, Align::Right),
+        col("σmin of J", 50.0, Align::Right),
         col("Joint-limit margin", 86.0, Align::Left),
-        col("Gravity |tau|/effort", WIDTH - 418.0, Align::Left),
+        col("Gravity |tau|/effort", WIDTH - 420.0, Align::Left),
     ];
     let rows: Vec<Vec<Cell>> = c
         .poses
@@ -1316,8 +1322,8 @@ fn cell_views(
     Ok(())
 }
 
-/// Most `lin` segments drawn (the rest are in the table and --json).
-const MAX_LIN_PLOTS: usize = 6;
+/// Most `lin` segments drawn (the table lists every one).
+const MAX_LIN_PLOTS: usize = 10;
 
 fn lin_segments(
     w: &mut Writer,
@@ -1342,50 +1348,54 @@ fn lin_segments(
          a TCP offset and an orientation change the TCP leaves it.",
     );
     let tcp = motion::tcp_poses(s.tool, traj);
-    for (seg, dev) in summary
+    let drawn: Vec<(String, Vec<motion::LinPoint>)> = summary
         .lin_segments
         .iter()
-        .zip(&t.lin_segments)
         .take(MAX_LIN_PLOTS)
-    {
-        let points = motion::lin_deviation(traj, &tcp, seg);
-        w.room(150.0);
-        w.figure(
-            &figures::lin_deviation(
-                &format!("lin to waypoint {}", seg.waypoint),
-                &points,
-                (510, 140),
-            )?,
-            LEFT,
-            510.0,
-            WIDTH,
-        )?;
-        w.y += 146.0;
-        w.paragraph(
-            Face::Regular,
-            8.0,
-            GREY,
-            &format!(
-                "{:.3} s .. {:.3} s, {} mm long: largest deviation {} mm and {} mrad.",
-                dev.start_s,
-                dev.end_s,
-                num(1e3 * dev.length_m, 1),
-                mm(dev.max_position_deviation_m),
-                num(1e3 * dev.max_orientation_deviation_rad, 3)
-            ),
-        );
-    }
-    if t.lin_segments.len() > MAX_LIN_PLOTS {
-        w.paragraph(
-            Face::Regular,
-            8.5,
-            GREY,
-            &format!(
-                "{} more lin segments are in --json (trajectory.lin_segments).",
-                t.lin_segments.len() - MAX_LIN_PLOTS
-            ),
-        );
-    }
+        .map(|seg| {
+            (
+                format!("to waypoint {}", seg.waypoint),
+                motion::lin_deviation(traj, &tcp, seg),
+            )
+        })
+        .collect();
+    // The figure and its table together.
+    w.room(146.0 + 30.0 + 12.0 * t.lin_segments.len().min(12) as f32);
+    w.figure(
+        &figures::lin_deviation(&drawn, (510, 140))?,
+        LEFT,
+        510.0,
+        WIDTH,
+    )?;
+    w.y += 146.0;
+    let columns = [
+        col("", 14.0, Align::Left),
+        col("Segment", 110.0, Align::Left),
+        col("Time (s)", 100.0, Align::Left),
+        col("Length (mm)", 80.0, Align::Right),
+        col("Largest deviation (mm)", 100.0, Align::Right),
+        col("(mrad)", WIDTH - 404.0, Align::Right),
+    ];
+    let rows: Vec<Vec<Cell>> = t
+        .lin_segments
+        .iter()
+        .enumerate()
+        .map(|(k, d)| {
+            vec![
+                if k < MAX_LIN_PLOTS {
+                    coloured("■", rgb(figures::joint_colour(k)))
+                } else {
+                    Cell::from("")
+                },
+                format!("lin to waypoint {}", d.waypoint).into(),
+                format!("{:.3} .. {:.3}", d.start_s, d.end_s).into(),
+                num(1e3 * d.length_m, 1).into(),
+                mm(d.max_position_deviation_m).into(),
+                num(1e3 * d.max_orientation_deviation_rad, 3).into(),
+            ]
+        })
+        .collect();
+    w.table(&columns, &rows, 8.0);
     Ok(())
 }
 
@@ -1429,9 +1439,9 @@ fn measured(w: &mut Writer, r: &Report) {
     );
     w.y += 2.0;
     for f in [
-        "AP = sqrt((xm - xc)² + (ym - yc)² + (zm - zc)²), with xm = (1/n) Σ xj the mean of the n measured x (same for y, z)",
-        "RP = lm + 3 S_l, with l_j = sqrt((xj - xm)² + (yj - ym)² + (zj - zm)²) the distance of measurement j from the barycentre,",
-        "lm = (1/n) Σ l_j and S_l = sqrt(Σ (l_j - lm)² / (n - 1)) the sample standard deviation (no RP for n = 1)",
+        "AP = sqrt((xm - xc)² + (ym - yc)² + (zm - zc)²), xm = (1/n) Σ xj (the same for y, z)",
+        "RP = lm + 3 S_l, l_j = sqrt((xj - xm)² + (yj - ym)² + (zj - zm)²), lm = (1/n) Σ l_j,",
+        "S_l = sqrt(Σ (l_j - lm)² / (n - 1)) (no RP for n = 1)",
     ] {
         w.paragraph(Face::Mono, 7.5, BLACK, f);
     }
@@ -1608,9 +1618,9 @@ fn reproducibility(w: &mut Writer, r: &Report) {
     w.table(&columns, &rows, 8.0);
     w.subheading("Input files (SHA-256)");
     let columns = [
-        col("Role", 60.0, Align::Left),
-        col("Path", 175.0, Align::Left),
-        col("SHA-256", WIDTH - 235.0, Align::Left),
+        col("Role", 56.0, Align::Left),
+        col("Path", 155.0, Align::Left),
+        col("SHA-256", WIDTH - 211.0, Align::Left),
     ];
     let rows: Vec<Vec<Cell>> = p
         .files
