@@ -1,7 +1,10 @@
 //! `report`: the PDF reads back with its pages, section titles and key
 //! numbers; two runs give identical bytes; AP/RP against a hand-computed
-//! example; the ISO cube's poses are reachable and inside the workspace of
-//! every shared robot; the trajectory section from a constructed plan.
+//! example and judged with 30 and with 3 cycles; INCOMPLETE without a
+//! plan; the ISO cube does not move with the seed, stays above the
+//! mounting plane and holds one IK branch over P1..P5 on every shared
+//! robot; the template's payload reaches the plan's torques; fonts are
+//! subset; the trajectory section from a constructed plan.
 
 use std::path::{Path, PathBuf};
 
@@ -114,7 +117,15 @@ fn constructed_plan(chain: &Chain) -> (Summary, Trajectory) {
             t_s: 1.25,
             a: "link4".into(),
             b: "table".into(),
+            point_a_m: Some([0.3, 0.1, 0.4]),
+            point_b_m: Some([0.3, 0.1, 0.3877]),
         }),
+        excluded_pairs: vec![urdf_tool::plan::ExcludedPair {
+            a: "link1".into(),
+            b: "link2".into(),
+            reason: "adjacent links (one joint apart)".into(),
+        }],
+        lin_segments: Vec::new(),
         repaired: false,
         cri_distance_m: 0.05,
         cri_s_per_mm: 0.0042,
@@ -178,27 +189,55 @@ fn write_plan(dir: &Path) -> (PathBuf, PathBuf) {
     (s, t)
 }
 
-/// Measurements of P1..P5 offset from the commanded poses (3 cycles each).
+/// Measurements of P1..P5 offset from the commanded poses by (0, 0, 0),
+/// (0, 0, 3) and (0, 4, 0) mm in turn, 3 cycles each, in the order of the
+/// rows of ISO 9283 (P1, P5, P4, P3, P2).
 fn write_measurements(dir: &Path, poses: &serde_json::Value) -> PathBuf {
+    let offsets = [[0.0, 0.0, 0.0], [0.0, 0.0, 3e-3], [0.0, 4e-3, 0.0]];
+    write_cycles(dir, "measured.csv", poses, 3, &[0, 4, 3, 2, 1], |c| {
+        offsets[c % 3]
+    })
+}
+
+/// `cycles` cycles of the poses in `order` (0-based), each measured at the
+/// commanded position plus `offset(cycle)`.
+fn write_cycles(
+    dir: &Path,
+    name: &str,
+    poses: &serde_json::Value,
+    cycles: usize,
+    order: &[usize],
+    offset: impl Fn(usize) -> [f64; 3],
+) -> PathBuf {
+    let poses = poses.as_array().unwrap();
     let mut csv = String::from("pose,cycle,x_m,y_m,z_m\n");
-    for p in poses.as_array().unwrap() {
-        let name = p["name"].as_str().unwrap();
-        let c = common::f64s(&p["position_m"]);
-        for (cycle, d) in [[0.0, 0.0, 0.0], [0.0, 0.0, 3e-3], [0.0, 4e-3, 0.0]]
-            .iter()
-            .enumerate()
-        {
+    for cycle in 0..cycles {
+        for &k in order {
+            let c = common::f64s(&poses[k]["position_m"]);
+            let d = offset(cycle);
             csv.push_str(&format!(
-                "{name},{cycle},{},{},{}\n",
+                "P{},{},{},{},{}\n",
+                k + 1,
+                cycle + 1,
                 c[0] + d[0],
                 c[1] + d[1],
                 c[2] + d[2]
             ));
         }
     }
-    let path = dir.join("measured.csv");
+    let path = dir.join(name);
     std::fs::write(&path, csv).unwrap();
     path
+}
+
+/// The summary row of criterion `key`.
+fn criterion<'a>(json: &'a serde_json::Value, key: &str) -> &'a serde_json::Value {
+    json["summary"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["key"] == key)
+        .unwrap_or_else(|| panic!("no criterion {key}"))
 }
 
 #[test]
@@ -209,6 +248,14 @@ fn pdf_has_every_section_and_the_json_numbers() {
     assert_eq!(poses.as_array().unwrap().len(), 5, "arm_6r has an ISO cube");
     let measured = write_measurements(dir.path(), poses);
     let (plan, trajectory) = write_plan(dir.path());
+    // A template with a work region, so constraint satisfaction runs.
+    let template = dir.path().join("t.toml");
+    std::fs::write(
+        &template,
+        "[document]\nid = \"DOC-1\"\nrevision = \"C\"\n[robot]\nserial_number = \"SN-77\"\n\
+         [region]\nmin_m = [-2.0, -2.0, -2.0]\nmax_m = [2.0, 2.0, 2.0]\n",
+    )
+    .unwrap();
     let run = report(
         dir.path(),
         &[
@@ -218,33 +265,44 @@ fn pdf_has_every_section_and_the_json_numbers() {
             plan.to_str().unwrap(),
             "--trajectory",
             trajectory.to_str().unwrap(),
+            "--template",
+            template.to_str().unwrap(),
         ],
     );
     let pages = page_texts(&run.pdf);
-    // Title and summary, audit, workspace, ISO cube, trajectory (figures,
-    // then path, margins and spans), measured, reproducibility.
-    assert_eq!(pages.len(), 8, "{pages:#?}");
-    for (page, title) in [
-        (0, "Robot acceptance report"),
-        (0, "Summary"),
-        (1, "Model audit"),
-        (2, "Workspace"),
-        (3, "ISO 9283 test cube"),
-        (4, "Trajectory"),
-        (6, "Measured performance"),
-        (7, "Reproducibility"),
-    ] {
-        assert!(
-            pages[page].contains(title),
-            "page {}: {title}: {}",
-            page + 1,
-            pages[page]
-        );
+    // Each section starts a page, in this order; the title page carries
+    // the summary and the approval block.
+    let titles = [
+        "Robot acceptance report",
+        "Test setup and conditions",
+        "Model audit",
+        "Workspace",
+        "ISO 9283 test cube",
+        "Trajectory",
+        "Measured performance",
+        "Reproducibility",
+    ];
+    let mut from = 0;
+    for title in titles {
+        from += pages[from..]
+            .iter()
+            .position(|p| p.contains(title))
+            .unwrap_or_else(|| panic!("no page from {} on with {title}: {pages:#?}", from + 1));
+        from += 1;
+    }
+    for s in ["Summary", "Approval", "Prepared by", "Approved by"] {
+        assert!(pages[0].contains(s), "{s} on the title page");
     }
     let all = pages.join(" ");
     for (i, p) in pages.iter().enumerate() {
         assert!(
             p.contains(&format!("page {} of {}", i + 1, pages.len())),
+            "page {}",
+            i + 1
+        );
+        // The header: document id, revision and serial number.
+        assert!(
+            p.contains("DOC-1 rev. C") && p.contains("s/n SN-77"),
             "page {}",
             i + 1
         );
@@ -263,7 +321,11 @@ fn pdf_has_every_section_and_the_json_numbers() {
         let v = format!("{:.digits$}", w[key].as_f64().unwrap());
         assert!(all.contains(&v), "workspace {key} = {v}");
     }
-    let edge = format!("{:.4} m", j["iso_cube"]["edge_m"].as_f64().unwrap());
+    assert!(
+        all.contains("sampling result"),
+        "voxels labelled as a sampling result"
+    );
+    let edge = format!("{:.3} mm", 1e3 * j["iso_cube"]["edge_m"].as_f64().unwrap());
     assert!(all.contains(&edge), "cube edge {edge}");
     for c in j["summary"].as_array().unwrap() {
         assert!(
@@ -273,14 +335,29 @@ fn pdf_has_every_section_and_the_json_numbers() {
         );
     }
     // The constructed plan's numbers, and the AP of the offsets (5/3 mm).
-    for s in ["0.9950", "0.0123", "0.0042", "0.2000", "1.6667"] {
+    for s in ["0.0123", "0.0042", "0.2000", "1.667"] {
         assert!(all.contains(s), "{s} in the PDF");
     }
     let ap = j["measured"]["poses"][0]["ap_m"].as_f64().unwrap();
     assert!((ap - 5e-3 / 3.0).abs() < 1e-9, "{ap}");
-    assert_eq!(
-        j["summary"][2]["status"], "warn",
-        "CSR 0.995 is between warn and pass"
+    // The TCP stays in the template's region; every violation, the
+    // excluded pair and the span's joint values are on the pages.
+    assert_eq!(criterion(j, "constraint_satisfaction")["value"], 1.0);
+    assert_eq!(criterion(j, "constraint_satisfaction")["status"], "pass");
+    assert!(all.contains("adjacent links (one joint apart)"));
+    assert!(all.contains("Joints at the closest instant"));
+    // Torque against the URDF effort (arm_6r's efforts), not the plan's 40.
+    let torque = criterion(j, "torque");
+    let efforts: Vec<f64> = j["trajectory"]["joint_torques"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["effort"].as_f64().unwrap())
+        .collect();
+    let expected = efforts.iter().map(|e| 10.0 / e).fold(0.0, f64::max);
+    assert!(
+        (torque["value"].as_f64().unwrap() - expected).abs() < 1e-12,
+        "{torque}"
     );
     assert!(j["step_times_ms"]["workspace_ms"].as_f64().unwrap() > 0.0);
 }
@@ -309,14 +386,20 @@ fn waypoints_are_planned_in_process() {
     let t = &run.json["trajectory"];
     assert!(t["trajectory_samples"].as_u64().unwrap() > 10, "{t}");
     assert!(t["duration_s"].as_f64().unwrap() > 0.0);
-    assert_eq!(run.json["summary"][4]["name"], "Velocity margin");
-    assert!(run.json["summary"][4]["value"].as_f64().is_some());
-    let pages = page_texts(&run.pdf);
-    assert!(
-        pages
-            .iter()
-            .any(|p| p.contains("joint margins") || p.contains("Joint margins"))
+    let velocity = criterion(&run.json, "velocity");
+    assert_eq!(velocity["name"], "Velocity utilisation");
+    // A time-optimal plan runs at its limit by construction: a respected
+    // limit passes.
+    let v = velocity["value"].as_f64().unwrap();
+    assert!(v > 0.5 && v <= 1.0, "{v}");
+    assert_eq!(velocity["status"], "pass");
+    // No user region: constraint satisfaction does not run.
+    assert_eq!(
+        criterion(&run.json, "constraint_satisfaction")["status"],
+        "not_run"
     );
+    let pages = page_texts(&run.pdf);
+    assert!(pages.iter().any(|p| p.contains("Joint utilisation")));
 }
 
 #[test]
@@ -327,7 +410,9 @@ fn ap_and_rp_match_a_hand_computed_example() {
     let pose = IsoPose {
         name: "P1".into(),
         position_m: [c.x, c.y, c.z],
+        reached: true,
         q: Vec::new(),
+        joint_change_from_p1: 0.0,
         ik_position_error_m: 0.0,
         ik_rotation_error_rad: 0.0,
         min_singular_value: 1.0,
@@ -338,7 +423,7 @@ fn ap_and_rp_match_a_hand_computed_example() {
     };
     let csv = "pose,cycle,x_m,y_m,z_m\nP1,1,0.5,0,0.3\nP1,2,0.5,0,0.303\n1,3,0.5,0.004,0.3\n";
     let ms = measure::parse(csv, "m.csv").unwrap();
-    let r = measure::accuracy(&ms, &[pose], &UnitQuaternion::identity());
+    let r = measure::accuracy(&ms, &[pose.clone()], &UnitQuaternion::identity());
     let r = &r[0];
     // Barycentre offset (0, 4/3, 1) mm: AP = sqrt(16/9 + 1) = 5/3 mm.
     assert!((r.ap_m - 5.0 / 3.0 * 1e-3).abs() < 1e-12, "{}", r.ap_m);
@@ -348,10 +433,16 @@ fn ap_and_rp_match_a_hand_computed_example() {
     let lm = (5.0 + 52f64.sqrt() + 73f64.sqrt()) / 9.0;
     let s = (l.iter().map(|x| (x - lm).powi(2)).sum::<f64>() / 2.0).sqrt();
     assert!((r.l_mean_m * 1e3 - lm).abs() < 1e-9);
-    assert!((r.s_l_m * 1e3 - s).abs() < 1e-9);
+    assert!((r.s_l_m.unwrap() * 1e3 - s).abs() < 1e-9);
     // RP = lm + 3 S = 2.306122 + 3 * 0.596682 = 4.096168 mm.
-    assert!((r.rp_m * 1e3 - 4.096168).abs() < 1e-5, "{}", r.rp_m * 1e3);
+    let rp = r.rp_m.unwrap();
+    assert!((rp * 1e3 - 4.096168).abs() < 1e-5, "{}", rp * 1e3);
     assert!(r.ap_abc_rad.is_none());
+    // One measurement gives an AP but no repeatability.
+    let one = measure::parse("pose,cycle,x_m,y_m,z_m\nP1,1,0.5,0,0.301\n", "m.csv").unwrap();
+    let r = &measure::accuracy(&one, &[pose], &UnitQuaternion::identity())[0];
+    assert!((r.ap_m - 1e-3).abs() < 1e-12);
+    assert_eq!((r.rp_m, r.s_l_m), (None, None));
 }
 
 #[test]
@@ -408,8 +499,22 @@ fn inside(hull: &Hull, p: &Point) -> bool {
     })
 }
 
+/// The cube's options as the default template gives them.
+fn default_cube(chain: &Chain) -> CubeOptions {
+    CubeOptions {
+        orientation_rpy_rad: [std::f64::consts::PI, 0.0, 0.0],
+        lattice_cells: 14,
+        payload: Some((1.0, [0.0; 3])),
+        given: None,
+        search_box: None,
+        mounting: urdf_tool::report::template::Mounting::default(),
+        reference_q: chain.midpoint(),
+        reference_source: "mid-range".into(),
+    }
+}
+
 #[test]
-fn iso_poses_are_reachable_and_inside_the_workspace_of_every_shared_robot() {
+fn iso_poses_are_reachable_inside_the_workspace_above_the_mounting_plane_on_one_branch() {
     let Some(dir) = common::shared_robots() else {
         return;
     };
@@ -426,35 +531,34 @@ fn iso_poses_are_reachable_and_inside_the_workspace_of_every_shared_robot() {
             reference["tip"].as_str(),
         )
         .unwrap();
+        // The hull the search uses: its own fixed sampling.
         let options = Options {
-            samples: 50_000,
+            samples: iso::SEARCH_SAMPLES,
+            seed: iso::SEARCH_SEED,
             ..Options::default()
         };
         let ws = workspace::analyse(&chain, &options, &mut Silent).unwrap();
-        let cube = iso::cube(
-            &model,
-            &chain,
-            &ws,
-            &CubeOptions {
-                orientation_rpy_rad: [std::f64::consts::PI, 0.0, 0.0],
-                lattice_cells: 14,
-                payload_kg: 1.0,
-                payload_com_m: [0.0; 3],
-                seed: 0,
-            },
-        );
+        let cube = iso::cube(&model, &chain, &default_cube(&chain));
         let edge = cube
             .edge_m
-            .unwrap_or_else(|| panic!("{robot}: no ISO cube"));
+            .unwrap_or_else(|| panic!("{robot}: no ISO cube ({})", cube.placement));
         eprintln!(
-            "{robot}: cube edge {edge:.3} m at {:?}, {} of {} lattice points reached",
-            cube.centre_m, cube.lattice_reached, cube.lattice_tested
+            "{robot}: cube edge {edge:.3} m at {:?}, {} of {} lattice points reached; {}",
+            cube.centre_m, cube.lattice_reached, cube.lattice_tested, cube.branch
         );
         assert!(edge > 0.05, "{robot}: edge {edge} m");
         assert_eq!(cube.poses.len(), 5);
+        assert!(
+            cube.mounting_clearance_m.unwrap() >= 0.0,
+            "{robot}: below the mounting plane"
+        );
         let down = nalgebra::Rotation3::from_euler_angles(std::f64::consts::PI, 0.0, 0.0);
+        let names = chain.coordinate_names(&model);
+        let p1 = &cube.poses[0].q;
         for p in &cube.poses {
+            assert!(p.reached, "{robot} {}: not reached", p.name);
             let target = Vector3::from(p.position_m);
+            assert!(target.z >= 0.0, "{robot} {}: below z = 0", p.name);
             assert!(
                 inside(&ws.hull, &target),
                 "{robot} {}: outside the hull",
@@ -483,6 +587,307 @@ fn iso_poses_are_reachable_and_inside_the_workspace_of_every_shared_robot() {
                 );
             }
             assert!(p.min_singular_value > 0.0, "{robot} {}", p.name);
+            // One branch: no joint turns by half a turn or more between P1
+            // and another pose, and the joints whose sign picks the IK
+            // branch (elbow and wrist of a UR arm, the elbow of the
+            // 7-axis arms) keep it.
+            // (A redundant arm's self-motion may drift along the way.)
+            for (k, (a, b)) in p.q.iter().zip(p1).enumerate().filter(|_| chain.dof() <= 6) {
+                assert!(
+                    (a - b).abs() < std::f64::consts::FRAC_PI_2,
+                    "{robot} {}: {} moves {:.3} rad from P1",
+                    p.name,
+                    names[k],
+                    a - b
+                );
+            }
+            for joint in [
+                "elbow_joint",
+                "wrist_2_joint",
+                "panda_joint4",
+                "joint4",
+                "arm_4_joint",
+            ] {
+                if let Some(k) = names.iter().position(|n| *n == joint) {
+                    assert_eq!(
+                        p.q[k].sin().signum() * (p.q[k].abs() > 1e-6) as i32 as f64,
+                        p1[k].sin().signum() * (p1[k].abs() > 1e-6) as i32 as f64,
+                        "{robot} {}: {joint} changes branch ({} at P1, {} here)",
+                        p.name,
+                        p1[k],
+                        p.q[k]
+                    );
+                }
+            }
         }
     }
+}
+
+#[test]
+fn the_cube_does_not_move_with_the_seed() {
+    let dir = tempfile::tempdir().unwrap();
+    let cubes: Vec<serde_json::Value> = ["0", "1", "5"]
+        .iter()
+        .map(|seed| report(dir.path(), &["--seed", seed]).json["iso_cube"].clone())
+        .collect();
+    assert!(cubes[0]["edge_m"].as_f64().unwrap() > 0.05, "{}", cubes[0]);
+    assert_eq!(cubes[0], cubes[1], "seed 0 against seed 1");
+    assert_eq!(cubes[0], cubes[2], "seed 0 against seed 5");
+    // Above the default mounting plane, z = 0 of the base.
+    assert!(cubes[0]["mounting_clearance_m"].as_f64().unwrap() >= 0.0);
+    // The template places it where it says, and searches where it says.
+    let t = dir.path().join("t.toml");
+    std::fs::write(&t, "[cube]\ncentre_m = [0.3, -0.3, 0.5]\nedge_m = 0.2\n").unwrap();
+    let c = report(dir.path(), &["--template", t.to_str().unwrap()]).json["iso_cube"].clone();
+    assert_eq!(common::f64s(&c["centre_m"]), [0.3, -0.3, 0.5]);
+    assert_eq!(c["edge_m"], 0.2);
+    assert!(
+        c["poses"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|p| p["reached"] == true),
+        "{c}"
+    );
+    std::fs::write(
+        &t,
+        "[cube]\nsearch_min_m = [0.0, 0.0, 0.3]\nsearch_max_m = [0.8, 0.8, 1.0]\n",
+    )
+    .unwrap();
+    let c = report(dir.path(), &["--template", t.to_str().unwrap()]).json["iso_cube"].clone();
+    let (centre, h) = (
+        common::f64s(&c["centre_m"]),
+        0.5 * c["edge_m"].as_f64().unwrap(),
+    );
+    for (k, (lo, hi)) in [(0.0, 0.8), (0.0, 0.8), (0.3, 1.0)].iter().enumerate() {
+        assert!(
+            centre[k] - h >= lo - 1e-9 && centre[k] + h <= hi + 1e-9,
+            "{c}"
+        );
+    }
+}
+
+#[test]
+fn without_a_plan_the_report_is_incomplete_and_exits_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let pdf = dir.path().join("r.pdf");
+    let run = |extra: &[&str]| {
+        let out = tool()
+            .arg("report")
+            .arg(common::fixture("arm_6r.urdf"))
+            .arg("-o")
+            .arg(&pdf)
+            .args(["--samples", "20000", "--json"])
+            .arg(dir.path().join("r.json"))
+            .args(extra)
+            .output()
+            .unwrap();
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.path().join("r.json")).unwrap())
+                .unwrap();
+        (
+            out.status.code(),
+            json,
+            String::from_utf8_lossy(&out.stderr).to_string(),
+        )
+    };
+    let (code, json, stderr) = run(&[]);
+    assert_eq!(json["overall"], "incomplete", "{stderr}");
+    assert_eq!(code, Some(1), "INCOMPLETE exits 1: {stderr}");
+    assert!(stderr.contains("INCOMPLETE"), "{stderr}");
+    assert_eq!(criterion(&json, "velocity")["status"], "not_run");
+    assert!(page_texts(&std::fs::read(&pdf).unwrap())[0].contains("INCOMPLETE"));
+    // An acceptance that covers only what ran passes; the others are
+    // informative.
+    let t = dir.path().join("t.toml");
+    std::fs::write(
+        &t,
+        "[acceptance]\ncriteria = [\"audit_errors\", \"round_trip\", \"gravity_torque\"]\n",
+    )
+    .unwrap();
+    let (code, json, stderr) = run(&["--template", t.to_str().unwrap()]);
+    assert_eq!(json["overall"], "pass", "{stderr}");
+    assert_eq!(code, Some(0), "{stderr}");
+    assert_eq!(criterion(&json, "velocity")["required"], false);
+}
+
+#[test]
+fn ap_and_rp_are_judged_with_30_cycles_and_warn_with_3() {
+    let dir = tempfile::tempdir().unwrap();
+    let poses = report(dir.path(), &[]).json["iso_cube"]["poses"].clone();
+    // 0.2 mm off in x, +-0.01 mm of spread: AP 0.2 mm, RP about 0.03 mm.
+    let offset = |c: usize| [2e-4 + if c % 2 == 0 { 1e-5 } else { -1e-5 }, 0.0, 0.0];
+    let iso = [0, 4, 3, 2, 1];
+    let thirty = write_cycles(dir.path(), "30.csv", &poses, 30, &iso, offset);
+    let json = report(dir.path(), &["--measurements", thirty.to_str().unwrap()]).json;
+    let (ap, rp) = (
+        criterion(&json, "pose_accuracy"),
+        criterion(&json, "pose_repeatability"),
+    );
+    assert!((ap["value"].as_f64().unwrap() - 0.2).abs() < 1e-6, "{ap}");
+    assert_eq!(ap["unit"], "mm");
+    assert_eq!(ap["status"], "pass", "{ap}");
+    assert_eq!(rp["status"], "pass", "{rp}");
+    // Without orientations those criteria do not run.
+    assert_eq!(
+        criterion(&json, "pose_accuracy_orientation")["status"],
+        "not_run"
+    );
+    // 3 cycles: the same numbers, WARN, with the count.
+    let three = write_cycles(dir.path(), "3.csv", &poses, 3, &iso, offset);
+    let json = report(dir.path(), &["--measurements", three.to_str().unwrap()]).json;
+    for key in ["pose_accuracy", "pose_repeatability"] {
+        let c = criterion(&json, key);
+        assert_eq!(c["status"], "warn", "{c}");
+        assert!(
+            c["note"].as_str().unwrap().contains("3 cycles of the 30"),
+            "{c}"
+        );
+    }
+    // Another order and a missing pose are counted; one cycle has no RP.
+    let shuffled = write_cycles(dir.path(), "o.csv", &poses, 30, &[0, 1, 2, 3], offset);
+    let json = report(dir.path(), &["--measurements", shuffled.to_str().unwrap()]).json;
+    let note = criterion(&json, "pose_accuracy")["note"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert!(note.contains("1 pose missing (P5)"), "{note}");
+    assert!(
+        note.contains("30 of 30 cycles not in the order P1, P5, P4, P3, P2"),
+        "{note}"
+    );
+    let one = write_cycles(dir.path(), "1.csv", &poses, 1, &iso, offset);
+    let json = report(dir.path(), &["--measurements", one.to_str().unwrap()]).json;
+    assert_eq!(criterion(&json, "pose_repeatability")["status"], "not_run");
+    assert_eq!(criterion(&json, "pose_accuracy")["status"], "warn");
+    // Too far off: FAIL, however many cycles.
+    let far = write_cycles(dir.path(), "f.csv", &poses, 30, &iso, |_| [3e-3, 0.0, 0.0]);
+    let json = report(dir.path(), &["--measurements", far.to_str().unwrap()]).json;
+    assert_eq!(criterion(&json, "pose_accuracy")["status"], "fail");
+}
+
+#[test]
+fn the_template_payload_reaches_the_plan_torques() {
+    let dir = tempfile::tempdir().unwrap();
+    let waypoints = common::fixture("plan/arm_6r_ptp.json");
+    let peaks = |json: &serde_json::Value| -> Vec<f64> {
+        json["trajectory"]["joint_margins"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| m["max_abs_torque"].as_f64().unwrap())
+            .collect()
+    };
+    let unloaded = report(dir.path(), &["--waypoints", waypoints.to_str().unwrap()]).json;
+    let t = dir.path().join("t.toml");
+    std::fs::write(
+        &t,
+        "[cube]\npayload_kg = 4.0\npayload_com_m = [0.0, 0.0, 0.05]\n[conditions]\nload_percent = 50.0\n",
+    )
+    .unwrap();
+    let loaded = report(
+        dir.path(),
+        &[
+            "--waypoints",
+            waypoints.to_str().unwrap(),
+            "--template",
+            t.to_str().unwrap(),
+        ],
+    )
+    .json;
+    // The same plan as `plan --payload` with the test load: 50 % of 4 kg.
+    let summary = dir.path().join("plan.json");
+    tool()
+        .arg("plan")
+        .arg(common::fixture("arm_6r.urdf"))
+        .arg("--waypoints")
+        .arg(&waypoints)
+        .args([
+            "--payload",
+            "2@0,0,0.05",
+            "--workspace-samples",
+            "0",
+            "--quiet",
+            "--json",
+        ])
+        .arg(&summary)
+        .output()
+        .unwrap();
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    let expected: Vec<f64> = plan["joint_margins"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["max_abs_torque"].as_f64().unwrap())
+        .collect();
+    let (a, b) = (peaks(&unloaded), peaks(&loaded));
+    assert!(
+        a.iter().zip(&b).any(|(x, y)| (x - y).abs() > 0.1),
+        "{a:?} {b:?}"
+    );
+    for (got, want) in b.iter().zip(&expected) {
+        assert!(
+            (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+            "{b:?} against {expected:?}"
+        );
+    }
+    assert_eq!(
+        loaded["iso_cube"]["payload_kg"], 2.0,
+        "the gravity check at P1..P5 too"
+    );
+}
+
+#[test]
+fn fonts_are_subset_and_the_pdf_stays_small() {
+    let dir = tempfile::tempdir().unwrap();
+    let first = report(dir.path(), &[]);
+    let measured = write_measurements(dir.path(), &first.json["iso_cube"]["poses"]);
+    let (plan, trajectory) = write_plan(dir.path());
+    let run = report(
+        dir.path(),
+        &[
+            "--measurements",
+            measured.to_str().unwrap(),
+            "--plan-json",
+            plan.to_str().unwrap(),
+            "--trajectory",
+            trajectory.to_str().unwrap(),
+        ],
+    );
+    let doc = lopdf::Document::load_mem(&run.pdf).unwrap();
+    let mut fonts = 0;
+    for object in doc.objects.values() {
+        let Ok(dict) = object.as_dict() else { continue };
+        if dict.get(b"Type").and_then(|t| t.as_name()).ok() != Some(b"FontDescriptor") {
+            continue;
+        }
+        fonts += 1;
+        // A subset's name carries a tag of six capital letters (ISO
+        // 32000-1, 9.6.4), which `pdffonts` reads as "subset".
+        let name =
+            String::from_utf8_lossy(dict.get(b"FontName").unwrap().as_name().unwrap()).to_string();
+        let (tag, rest) = name.split_once('+').unwrap_or(("", ""));
+        assert!(
+            tag.len() == 6
+                && tag.bytes().all(|b| b.is_ascii_uppercase())
+                && rest.starts_with("DejaVu"),
+            "{name}"
+        );
+        let file = dict.get(b"FontFile2").unwrap().as_reference().unwrap();
+        let stream = doc.get_object(file).unwrap().as_stream().unwrap();
+        let bytes = stream
+            .decompressed_content()
+            .unwrap_or_else(|_| stream.content.clone());
+        // DejaVu Sans is 757 kB whole; the glyphs a report uses are few.
+        assert!(bytes.len() < 120_000, "{name}: {} bytes", bytes.len());
+    }
+    assert_eq!(fonts, 3, "regular, bold and mono");
+    let pages = doc.get_pages().len();
+    assert!(pages >= 7, "{pages} pages");
+    assert!(
+        run.pdf.len() < 600_000,
+        "{pages} pages in {} bytes",
+        run.pdf.len()
+    );
 }
