@@ -218,6 +218,11 @@ impl Writer {
         self.y = TOP;
     }
 
+    /// Height left on the current page below the current line, pt.
+    pub fn remaining(&self) -> f32 {
+        BOTTOM - self.y
+    }
+
     /// Makes room for `height` pt below the current line, starting a new
     /// page when it does not fit.
     pub fn room(&mut self, height: f32) {

@@ -873,70 +873,6 @@ fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportError> {
         return Ok(());
     }
     w.heading("Trajectory", true);
-    if let Some(t) = &r.trajectory {
-        let closest =
-            t.min_distance
-                .as_ref()
-                .map_or("n/a (no collision geometry)".to_string(), |c| {
-                    format!(
-                        "{} mm between {} and {} at t = {:.3} s",
-                        num(1e3 * c.distance_m, 1),
-                        c.a,
-                        c.b,
-                        c.t_s
-                    )
-                });
-        w.pairs(
-            &[
-                ("Plan".into(), format!("{} ({} waypoints)", t.source, t.waypoints)),
-                ("Duration".into(), format!("{:.3} s, sampled every {:.4} s", t.duration_s, t.dt_s)),
-                (
-                    "Takt".into(),
-                    match (t.takt_target_s, t.takt_margin) {
-                        (Some(target), Some(m)) => format!("target {target:.3} s, margin {:.1} %", 100.0 * m),
-                        _ => "no takt target".into(),
-                    },
-                ),
-                (
-                    "Constraint satisfaction".into(),
-                    match (t.constraint_satisfaction_rate, &t.workspace_region) {
-                        (Some(v), Some(region)) => format!(
-                            "{:.2} % of samples with the TCP inside {region}",
-                            100.0 * v
-                        ),
-                        _ => "not judged: no work region given (template [region] or a scene cell)".into(),
-                    },
-                ),
-                (
-                    "Mounting plane".into(),
-                    match t.tcp_min_height_m {
-                        Some(h) if t.tcp_samples_below_plane > 0 => format!(
-                            "the TCP leaves it: {} samples below, lowest {} mm",
-                            t.tcp_samples_below_plane,
-                            mm(h)
-                        ),
-                        Some(h) => format!("the TCP stays above it, lowest {} mm", mm(h)),
-                        None => "n/a (no trajectory samples)".into(),
-                    },
-                ),
-                ("Minimum distance".into(), closest),
-                (
-                    "Collision risk index".into(),
-                    format!(
-                        "{:.4} s/mm (sum of dt/d over samples closer than {} mm); safety margin {} mm",
-                        t.cri_s_per_mm,
-                        num(1e3 * t.cri_distance_m, 1),
-                        num(1e3 * t.safety_margin_m, 1)
-                    ),
-                ),
-                (
-                    "Violations".into(),
-                    format!("{} in the final trajectory (listed below)", t.violations.len()),
-                ),
-            ],
-            110.0,
-        );
-    }
     if let Some((source, traj)) = &plan.trajectory {
         let any_prismatic = traj.joints.iter().any(|n| {
             model
@@ -965,7 +901,6 @@ fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportError> {
         });
         // Jerk only for jerk-limited plans: a second-order plan has none.
         let has_jerk = traj.samples.iter().any(|s| !s.qddd.is_empty());
-        w.room(60.0 + 146.0);
         w.paragraph(
             Face::Regular,
             8.5,
@@ -976,7 +911,11 @@ fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportError> {
             ),
         );
         legend(w, &traj.joints);
-        let size = (510u32, 140u32);
+        // Every plot on the page of the legend: as tall as the page allows,
+        // 146 pt at most.
+        let plots = if has_jerk { 5.0 } else { 4.0 } + 1.0;
+        let step = (w.remaining() / plots).clamp(96.0, 146.0).floor();
+        let size = (510u32, (step - 6.0) as u32);
         for (q, limits) in [
             (Quantity::Position, &position),
             (Quantity::Velocity, &velocity),
@@ -987,17 +926,21 @@ fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportError> {
             if q == Quantity::Jerk && !has_jerk {
                 continue;
             }
-            w.room(146.0);
+            w.room(step);
             w.figure(
                 &figures::time_plot(traj, q, limits, any_prismatic, size)?,
                 LEFT,
                 510.0,
                 WIDTH,
             )?;
-            w.y += 146.0;
+            w.y += step;
         }
+        plan_numbers(w, r);
         cell_views(w, s, traj)?;
         lin_segments(w, s, traj)?;
+    }
+    if plan.trajectory.is_none() {
+        plan_numbers(w, r);
     }
     if let Some(t) = &r.trajectory {
         w.subheading("Joint utilisation (peak over the trajectory / limit)");
@@ -1146,6 +1089,74 @@ fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportError> {
         }
     }
     Ok(())
+}
+
+/// The plan's numbers: duration, takt, region, mounting plane, clearance.
+fn plan_numbers(w: &mut Writer, r: &Report) {
+    if let Some(t) = &r.trajectory {
+        let closest =
+            t.min_distance
+                .as_ref()
+                .map_or("n/a (no collision geometry)".to_string(), |c| {
+                    format!(
+                        "{} mm between {} and {} at t = {:.3} s",
+                        num(1e3 * c.distance_m, 1),
+                        c.a,
+                        c.b,
+                        c.t_s
+                    )
+                });
+        w.pairs(
+        &[
+            ("Plan".into(), format!("{} ({} waypoints)", t.source, t.waypoints)),
+            ("Duration".into(), format!("{:.3} s, sampled every {:.4} s", t.duration_s, t.dt_s)),
+            (
+                "Takt".into(),
+                match (t.takt_target_s, t.takt_margin) {
+                    (Some(target), Some(m)) => format!("target {target:.3} s, margin {:.1} %", 100.0 * m),
+                    _ => "no takt target".into(),
+                },
+            ),
+            (
+                "Constraint satisfaction".into(),
+                match (t.constraint_satisfaction_rate, &t.workspace_region) {
+                    (Some(v), Some(region)) => format!(
+                        "{:.2} % of samples with the TCP inside {region}",
+                        100.0 * v
+                    ),
+                    _ => "not judged: no work region given (template [region] or a scene cell)".into(),
+                },
+            ),
+            (
+                "Mounting plane".into(),
+                match t.tcp_min_height_m {
+                    Some(h) if t.tcp_samples_below_plane > 0 => format!(
+                        "the TCP leaves it: {} samples below, lowest {} mm",
+                        t.tcp_samples_below_plane,
+                        mm(h)
+                    ),
+                    Some(h) => format!("the TCP stays above it, lowest {} mm", mm(h)),
+                    None => "n/a (no trajectory samples)".into(),
+                },
+            ),
+            ("Minimum distance".into(), closest),
+            (
+                "Collision risk index".into(),
+                format!(
+                    "{:.4} s/mm (sum of dt/d over samples closer than {} mm); safety margin {} mm",
+                    t.cri_s_per_mm,
+                    num(1e3 * t.cri_distance_m, 1),
+                    num(1e3 * t.safety_margin_m, 1)
+                ),
+            ),
+            (
+                "Violations".into(),
+                format!("{} in the final trajectory (listed below)", t.violations.len()),
+            ),
+        ],
+        110.0,
+    );
+    }
 }
 
 /// Points sampled on an obstacle's surface (its frame), for its outline;
