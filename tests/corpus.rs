@@ -86,6 +86,7 @@ fn example_robot_data_loads_as_pinocchio_loads_it_with_only_reviewed_errors() {
     let options = ValidateOptions {
         build: BuildOptions {
             packages: PackageResolver::new(&[], false),
+            ..BuildOptions::default()
         },
         max_file_size: urdf_tool::source::DEFAULT_MAX_FILE_SIZE,
         round_trip: Some(RoundTripOptions::default()),

@@ -11,8 +11,8 @@ use serde::Serialize;
 
 use super::common::{Exit, Failure, Format, RobotArgs, joint_units, print};
 use super::input::{State, flatten_state, model_list, model_state, parse_list, read_records};
-use crate::dynamics::{Dynamics, DynamicsData, DynamicsOptions, Payload, margins};
-use crate::kinematics::default_tip;
+use urdf_tool::dynamics::{Dynamics, DynamicsData, DynamicsOptions, Payload, margins};
+use urdf_tool::kinematics::default_tip;
 
 #[derive(Debug, Args)]
 pub struct DynamicsArgs {
@@ -306,12 +306,7 @@ pub fn run(args: DynamicsArgs) -> Result<Exit, Failure> {
         effort: model
             .coordinates
             .iter()
-            .map(|&j| {
-                model.joints[j]
-                    .limits
-                    .map(|l| l.effort)
-                    .filter(|e| *e > 0.0 && e.is_finite())
-            })
+            .map(|&j| model.joints[j].usable_effort())
             .collect(),
         joints,
         results,

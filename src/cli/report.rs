@@ -6,8 +6,9 @@ use anyhow::{Context, anyhow, bail};
 use clap::Args;
 
 use super::common::{ChainArgs, Exit, Failure, RobotArgs};
-use crate::report::{self, HashedFile, Inputs, PlanInput, Status, Template};
-use crate::workspace::{self, summary::sha256_hex};
+use urdf_tool::located::sha256_hex;
+use urdf_tool::report::{self, HashedFile, Inputs, PlanInput, Status, Template};
+use urdf_tool::workspace;
 
 #[derive(Debug, Args)]
 pub struct ReportArgs {
@@ -118,17 +119,17 @@ fn source_date_epoch() -> Result<Option<i64>, Failure> {
 fn plan_in_process(
     args: &ReportArgs,
     waypoints_path: &Path,
-    model: &crate::model::Model,
-    chain: &crate::kinematics::Chain,
+    model: &urdf_tool::model::Model,
+    chain: &urdf_tool::kinematics::Chain,
     urdf_text: &str,
     (scene, test_load): (
-        Option<&crate::collision::scene::Scene>,
+        Option<&urdf_tool::collision::scene::Scene>,
         Option<(f64, [f64; 3])>,
     ),
     files: &mut Vec<HashedFile>,
 ) -> Result<Option<PlanInput>, Failure> {
-    use crate::plan::check::Provenance;
-    use crate::plan::{self, Checks, MoveitLimits, PairSpec, PlanError, RegionSpec, Waypoints};
+    use urdf_tool::plan::check::Provenance;
+    use urdf_tool::plan::{self, Checks, MoveitLimits, PairSpec, PlanError, RegionSpec, Waypoints};
     files.push(hashed("waypoints", waypoints_path, &read(waypoints_path)?));
     let waypoints = Waypoints::load(waypoints_path)?;
     let moveit = args.limits.as_deref().map(MoveitLimits::load).transpose()?;
@@ -143,7 +144,7 @@ fn plan_in_process(
     if let Some(p) = &args.limits {
         files.push(hashed("limits", p, &read(p)?));
     }
-    let payload = test_load.map(|(mass, com)| crate::dynamics::Payload {
+    let payload = test_load.map(|(mass, com)| urdf_tool::dynamics::Payload {
         link: chain.tip_link,
         mass,
         com: com.into(),
@@ -220,7 +221,7 @@ pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
     let scene = args
         .scene
         .as_deref()
-        .map(crate::collision::scene::Scene::load)
+        .map(urdf_tool::collision::scene::Scene::load)
         .transpose()?;
     let mut plan = PlanInput::default();
     if let Some(path) = &args.waypoints {
@@ -239,11 +240,11 @@ pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
         }
     }
     if let Some(path) = &args.plan_json {
-        let s: crate::plan::Summary = json_file(path, "plan summary", &mut files)?;
+        let s: urdf_tool::plan::Summary = json_file(path, "plan summary", &mut files)?;
         plan.summary = Some((path.display().to_string(), s));
     }
     if let Some(path) = &args.trajectory {
-        let t: crate::plan::Trajectory = json_file(path, "trajectory", &mut files)?;
+        let t: urdf_tool::plan::Trajectory = json_file(path, "trajectory", &mut files)?;
         if let Some(s) = t
             .samples
             .iter()
@@ -279,12 +280,12 @@ pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
         command_line: std::env::args().collect(),
         source_date_epoch: source_date_epoch()?,
     })?;
-    crate::atomic::write(&args.output, &rendered.pdf)
+    urdf_tool::atomic::write(&args.output, &rendered.pdf)
         .with_context(|| format!("cannot write {}", args.output.display()))?;
     if let Some(path) = &args.json {
         let mut json = serde_json::to_string_pretty(&rendered.report)?;
         json.push('\n');
-        crate::atomic::write(path, json.as_bytes())
+        urdf_tool::atomic::write(path, json.as_bytes())
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
     let r = &rendered.report;

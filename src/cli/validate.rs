@@ -7,14 +7,14 @@ use anyhow::{anyhow, bail};
 use clap::{Args, ValueEnum};
 
 use super::common::{Exit, Failure, TIMEOUT_IGNORED, print};
-use crate::diagnostic::{Rule, Severity};
-use crate::kinematics::ik::DEFAULT_MAX_RESTARTS;
-use crate::lint::LintOptions;
-use crate::lint::round_trip::RoundTripOptions;
-use crate::model::{BuildOptions, PackageResolver};
-use crate::render;
-use crate::source::DEFAULT_MAX_FILE_SIZE;
-use crate::validate::{ValidateOptions, collect_files, validate};
+use urdf_tool::diagnostic::{Rule, Severity};
+use urdf_tool::kinematics::ik::DEFAULT_MAX_RESTARTS;
+use urdf_tool::lint::LintOptions;
+use urdf_tool::lint::round_trip::RoundTripOptions;
+use urdf_tool::model::{BuildOptions, PackageResolver};
+use urdf_tool::render;
+use urdf_tool::source::DEFAULT_MAX_FILE_SIZE;
+use urdf_tool::validate::{ValidateOptions, collect_files, validate};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum OutputFormat {
@@ -40,15 +40,20 @@ enum Color {
 
 #[derive(Debug, Args)]
 pub struct ValidateArgs {
-    /// URDF files, or folders searched recursively for *.urdf.
+    /// URDF or xacro files, or folders searched recursively for *.urdf and
+    /// *.urdf.xacro.
     #[arg(value_name = "PATH", required = true)]
     paths: Vec<PathBuf>,
     /// A ROS package root, or a folder holding package roots (repeatable).
     #[arg(long = "package-path", value_name = "DIR")]
     package_path: Vec<PathBuf>,
-    /// Read no mesh outside this folder (for CI on untrusted files).
+    /// Read no mesh, and no file a xacro input includes or loads, outside
+    /// this folder (for CI on untrusted files).
     #[arg(long, value_name = "DIR")]
     sandbox: Option<PathBuf>,
+    /// An argument of xacro inputs (`<xacro:arg>`), as NAME:=VALUE. Repeatable.
+    #[arg(long = "arg", value_name = "NAME:=VALUE", value_parser = super::common::parse_mapping)]
+    args: Vec<(String, String)>,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     format: OutputFormat,
@@ -95,6 +100,14 @@ pub struct ValidateArgs {
     /// Refuse files larger than this many bytes.
     #[arg(long, value_name = "BYTES", default_value_t = DEFAULT_MAX_FILE_SIZE)]
     max_file_size: u64,
+    /// Leave out files and folders matching GLOB (gitignore syntax) when
+    /// walking folders. Repeatable; .gitignore, .ignore and hidden names are
+    /// left out anyway.
+    #[arg(long, value_name = "GLOB")]
+    exclude: Vec<String>,
+    /// Print nothing on stderr but errors (no note of skipped paths).
+    #[arg(short, long)]
+    quiet: bool,
     /// Colour in text output.
     #[arg(long, value_enum, default_value = "auto")]
     color: Color,
@@ -119,6 +132,7 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
         build: BuildOptions {
             packages: PackageResolver::new(&args.package_path, true)
                 .with_sandbox(args.sandbox.as_deref()),
+            xacro_args: args.args.clone(),
         },
         max_file_size: args.max_file_size,
         round_trip: (!args.no_round_trip).then_some(RoundTripOptions {
@@ -134,10 +148,14 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
         all_chains: args.all_chains,
         lint: LintOptions { ignore },
     };
-    let files = collect_files(&args.paths);
+    let collected = collect_files(&args.paths, &args.exclude).map_err(|e| anyhow!(e))?;
+    if !args.quiet && !collected.skipped.is_empty() {
+        eprintln!("{}", skipped_note(&collected.skipped));
+    }
+    let files = collected.files;
     if files.is_empty() {
         bail!(
-            "no *.urdf files under {}",
+            "no *.urdf or *.urdf.xacro files under {}",
             args.paths
                 .iter()
                 .map(|p| p.display().to_string())
@@ -146,7 +164,7 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
         );
     }
     let reports = validate(&files, &options);
-    let fixable = |rule: Rule| crate::lint::spec(rule).fix.is_some();
+    let fixable = |rule: Rule| urdf_tool::lint::spec(rule).fix.is_some();
     let text = match args.format {
         OutputFormat::Text => {
             let color = match args.color {
@@ -177,4 +195,38 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
     } else {
         Exit::Clean
     })
+}
+
+/// One line naming what a folder walk left out and why, e.g. `note:
+/// skipped build/, install/ (.gitignore), .git/ (hidden)`.
+fn skipped_note(skipped: &[urdf_tool::validate::Skipped]) -> String {
+    const SHOWN: usize = 8;
+    let mut groups: Vec<(String, Vec<String>)> = Vec::new();
+    for s in skipped.iter().take(SHOWN) {
+        let why = match &s.why {
+            urdf_tool::validate::SkipReason::Excluded(glob) => format!("--exclude {glob}"),
+            other => other.as_str().to_string(),
+        };
+        let path = s.path.strip_prefix(".").unwrap_or(&s.path);
+        let mut name = path.display().to_string();
+        if s.path.is_dir() {
+            name.push('/');
+        }
+        match groups.iter_mut().find(|(w, _)| *w == why) {
+            Some((_, names)) => names.push(name),
+            None => groups.push((why, vec![name])),
+        }
+    }
+    let mut note = format!(
+        "note: skipped {}",
+        groups
+            .iter()
+            .map(|(why, names)| format!("{} ({why})", names.join(", ")))
+            .collect::<Vec<_>>()
+            .join("; ")
+    );
+    if skipped.len() > SHOWN {
+        note.push_str(&format!(" and {} more", skipped.len() - SHOWN));
+    }
+    note
 }

@@ -152,6 +152,22 @@ impl Joint {
         }
     }
 
+    /// The effort limit if it can bound anything: positive and finite (N·m
+    /// or N). A zero, negative or absent limit (lint findings) is None.
+    pub fn usable_effort(&self) -> Option<f64> {
+        self.limits
+            .map(|l| l.effort)
+            .filter(|e| *e > 0.0 && e.is_finite())
+    }
+
+    /// The velocity limit if it can bound anything: positive and finite
+    /// (rad/s or m/s).
+    pub fn usable_velocity(&self) -> Option<f64> {
+        self.limits
+            .map(|l| l.velocity)
+            .filter(|v| *v > 0.0 && v.is_finite())
+    }
+
     /// Whether the value is bounded by lower/upper (continuous joints are not).
     pub fn is_bounded(&self) -> bool {
         matches!(self.joint_type, JointType::Revolute | JointType::Prismatic)
@@ -351,6 +367,7 @@ pub enum ModelError {
     #[error("{}", .diagnostics.iter().map(|d| d.render_short(text)).collect::<Vec<_>>().join("\n"))]
     Build {
         text: crate::source::Source,
+        /// Located where a user edits them (the .xacro sources for a xacro input).
         diagnostics: Vec<Diagnostic>,
     },
 }
@@ -361,12 +378,12 @@ pub fn load(
     max_file_size: u64,
     options: &BuildOptions,
 ) -> Result<(Document, Model), ModelError> {
-    let doc = Document::load(path, max_file_size)?;
+    let doc = Document::load_with(path, max_file_size, options)?;
     match Model::build(&doc, options) {
         Ok(model) => Ok((doc, model)),
         Err(diagnostics) => Err(ModelError::Build {
+            diagnostics: diagnostics.into_iter().map(|d| doc.relocate(d)).collect(),
             text: doc.source,
-            diagnostics,
         }),
     }
 }

@@ -3,7 +3,8 @@
 //! joint_limits.yaml and the URDF, in that order of precedence.
 
 use super::topp::Limits;
-use super::{InputError, MoveitLimits, PlanError, Waypoints};
+use super::{MoveitLimits, PlanError, Waypoints};
+use crate::located::LocatedError;
 use crate::kinematics::Chain;
 use crate::model::Model;
 
@@ -24,7 +25,7 @@ pub fn resolve_limits(
         .chain(f.jerk_limits.keys())
     {
         if !names.contains(&name.as_str()) {
-            return Err(InputError {
+            return Err(LocatedError {
                 at: waypoints.at_text(None, name),
                 message: format!(
                     "'{name}' is not a joint of the chain (its joints: {})",
@@ -41,15 +42,12 @@ pub fn resolve_limits(
     let mut missing = Vec::new();
     for (k, name) in names.iter().enumerate() {
         let joint = &model.joints[chain.coordinate_joints[k]];
-        let urdf = joint.limits;
         let v = f
             .velocity_limits
             .get(*name)
             .copied()
             .or_else(|| moveit.and_then(|m| m.velocity.get(*name).copied()))
-            .or(urdf
-                .map(|l| l.velocity)
-                .filter(|v| *v > 0.0 && v.is_finite()));
+            .or(joint.usable_velocity());
         let Some(v) = v else {
             return Err(PlanError::Limits(format!(
                 "joint '{name}' has no positive velocity limit in the URDF; give one in the waypoint file (velocity_limits) or --limits"
@@ -73,7 +71,7 @@ pub fn resolve_limits(
                 .map_or(f64::INFINITY, |v| v * f.jerk_scale.unwrap_or(1.0)),
         );
         if let Some(scale) = f.effort_scale {
-            match urdf.map(|l| l.effort).filter(|e| *e > 0.0 && e.is_finite()) {
+            match joint.usable_effort() {
                 Some(e) => effort.push(e * scale),
                 None => {
                     return Err(PlanError::Limits(format!(
@@ -95,7 +93,7 @@ pub fn resolve_limits(
     }
     let jerk_limited = jerk.iter().any(|v| v.is_finite());
     if f.jerk_scale.is_some() && !jerk_limited {
-        return Err(InputError {
+        return Err(LocatedError {
             at: waypoints.at_text(None, "jerk_scale"),
             message: "jerk_scale is set but no joint of the chain has a jerk limit (jerk_limits, or max_jerk in --limits)".into(),
         }

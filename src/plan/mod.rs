@@ -25,8 +25,9 @@ pub mod repair;
 pub mod topp;
 
 use crate::dynamics::{DynamicsError, Payload};
+use crate::located::LocatedError;
 pub use feasibility::{PieceProfile, Timing, sample_times, time_parameterise};
-pub use input::{InputError, Motion, MoveitLimits, Waypoints};
+pub use input::{Motion, MoveitLimits, Waypoints};
 pub use limits::resolve_limits;
 pub use output::{
     Binding, Closest, ExcludedPair, JointMargin, LinSegment, RiskSpan, Sample, StepTimes, Summary,
@@ -48,7 +49,7 @@ pub const LP_MARGIN: f64 = 1e-4;
 #[derive(Debug, thiserror::Error)]
 pub enum PlanError {
     #[error(transparent)]
-    Input(#[from] InputError),
+    Input(#[from] LocatedError),
     #[error("{0}")]
     Limits(String),
     #[error(transparent)]

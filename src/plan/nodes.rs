@@ -5,7 +5,8 @@
 use nalgebra::{Quaternion, Translation3, UnitQuaternion};
 
 use super::path::{self, Path, Spline};
-use super::{InputError, Motion, PlanError, Waypoints, input};
+use super::{Motion, PlanError, Waypoints, input};
+use crate::located::LocatedError;
 use crate::kinematics::Chain;
 use crate::kinematics::ik::{IkOptions, IkSolver};
 use crate::model::{Model, Transform};
@@ -58,7 +59,7 @@ pub(super) fn nodes(
             (Some(joints), _) => {
                 for name in joints.keys() {
                     if !names.contains(&name.as_str()) {
-                        return Err(InputError {
+                        return Err(LocatedError {
                             at: waypoints.at_text(Some(k), name),
                             message: format!(
                                 "waypoint {}: '{name}' is not a joint of the chain {} -> {} (its joints: {})",
@@ -92,7 +93,7 @@ pub(super) fn nodes(
                     if chain.bounded[j]
                         && (v < chain.lower[j] - 1e-12 || v > chain.upper[j] + 1e-12)
                     {
-                        return Err(InputError {
+                        return Err(LocatedError {
                             at: waypoints.at_text(Some(k), names[j]),
                             message: format!(
                                 "waypoint {}: '{}' = {v} is outside its limits [{}, {}]",

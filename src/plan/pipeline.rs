@@ -410,7 +410,7 @@ pub fn run(
     plan.step_times.workspace_ms = t.elapsed().as_secs_f64() * 1e3;
     let f = &waypoints.file;
     let provenance = check::Provenance {
-        waypoints_sha256: crate::workspace::summary::sha256_hex(waypoints.source.text().as_bytes()),
+        waypoints_sha256: crate::located::sha256_hex(waypoints.source.text().as_bytes()),
         waypoints: f.waypoints.len(),
         velocity_scale: f.velocity_scale,
         effort_scale: f.effort_scale,

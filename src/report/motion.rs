@@ -205,10 +205,7 @@ fn fraction(points: &[Point], inside: impl Fn(&Point) -> bool) -> f64 {
 /// A joint's URDF effort rating, N·m or N (None: none given).
 pub fn effort_of(model: &Model, joint: &str) -> Option<f64> {
     let j = model.joint_index(joint)?;
-    model.joints[j]
-        .limits
-        .map(|l| l.effort)
-        .filter(|e| *e > 0.0 && e.is_finite())
+    model.joints[j].usable_effort()
 }
 
 /// The TCP position of a sample's base-frame witness point etc. are in the
