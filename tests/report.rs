@@ -891,3 +891,115 @@ fn fonts_are_subset_and_the_pdf_stays_small() {
         run.pdf.len()
     );
 }
+
+/// A two-joint arm as xacro: the top file includes a macro file and loads
+/// its link length from YAML.
+fn write_xacro_arm(dir: &Path, include_note: &str) -> PathBuf {
+    std::fs::write(
+        dir.join("arm.urdf.xacro"),
+        r#"<?xml version="1.0"?>
+<robot name="xarm2" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:include filename="link.xacro"/>
+  <xacro:property name="dims" value="${xacro.load_yaml('dims.yaml')}"/>
+  <link name="base"/>
+  <xacro:arm_link name="l1" parent="base" z="0.1"/>
+  <xacro:arm_link name="l2" parent="l1" z="${dims['length']}"/>
+  <link name="tool"/>
+  <joint name="tool_joint" type="fixed">
+    <parent link="l2"/><child link="tool"/><origin xyz="${dims['length']} 0 0"/>
+  </joint>
+</robot>
+"#,
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("link.xacro"),
+        format!(
+            r#"<?xml version="1.0"?>
+<robot xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:property name="unused_note" value="{include_note}"/>
+  <xacro:macro name="arm_link" params="name parent z">
+    <link name="${{name}}">
+      <inertial>
+        <mass value="1"/>
+        <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/>
+      </inertial>
+    </link>
+    <joint name="${{name}}_joint" type="revolute">
+      <parent link="${{parent}}"/>
+      <child link="${{name}}"/>
+      <origin xyz="0 0 ${{z}}"/>
+      <axis xyz="0 1 0"/>
+      <limit lower="-2" upper="2" effort="10" velocity="1"/>
+    </joint>
+  </xacro:macro>
+</robot>
+"#
+        ),
+    )
+    .unwrap();
+    std::fs::write(dir.join("dims.yaml"), "length: 0.3\n").unwrap();
+    dir.join("arm.urdf.xacro")
+}
+
+#[test]
+fn a_xacro_input_hashes_every_file_its_expansion_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |note: &str| -> serde_json::Value {
+        let robot = write_xacro_arm(dir.path(), note);
+        let json = dir.path().join("report.json");
+        let out = tool()
+            .arg("report")
+            .arg(&robot)
+            .arg("-o")
+            .arg(dir.path().join("report.pdf"))
+            .arg("--json")
+            .arg(&json)
+            .args(["--samples", "2000", "--quiet"])
+            .output()
+            .unwrap();
+        assert!(
+            matches!(out.status.code(), Some(0 | 1)),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap()
+    };
+    let files = |j: &serde_json::Value| -> Vec<(String, String, String)> {
+        j["reproducibility"]["files"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| {
+                (
+                    f["role"].as_str().unwrap().to_string(),
+                    f["path"].as_str().unwrap().to_string(),
+                    f["sha256"].as_str().unwrap().to_string(),
+                )
+            })
+            .collect()
+    };
+    let a = run("first");
+    let fa = files(&a);
+    let sha =
+        |name: &str| urdf_tool::located::sha256_hex(&std::fs::read(dir.path().join(name)).unwrap());
+    let roles: Vec<&str> = fa.iter().map(|f| f.0.as_str()).collect();
+    assert_eq!(
+        roles,
+        ["urdf", "xacro", "xacro include", "xacro yaml"],
+        "{fa:?}"
+    );
+    for (k, name) in [(1, "arm.urdf.xacro"), (2, "link.xacro"), (3, "dims.yaml")] {
+        assert!(fa[k].1.ends_with(name), "{fa:?}");
+        assert_eq!(fa[k].2, sha(name), "{name}");
+    }
+    assert!(fa[0].1.ends_with("arm.urdf.xacro (expanded)"), "{fa:?}");
+    assert_eq!(a["title"]["urdf_sha256"], fa[0].2.as_str());
+    assert_eq!(a["title"]["xacro_sources"], 3);
+    // The included file changes, the expansion does not (an unused
+    // property): the include's hash follows the file.
+    let fb = files(&run("second"));
+    assert_eq!(fb[0].2, fa[0].2, "the expansion is the same");
+    assert_ne!(fb[2].2, fa[2].2, "the include's hash follows the file");
+    assert_eq!(fb[1].2, fa[1].2);
+}

@@ -261,7 +261,7 @@ pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
     }
     let rendered = report::run(Inputs {
         urdf: &args.robot.robot,
-        urdf_text: doc.source.text(),
+        document: &doc,
         model: &model,
         chain: &chain,
         build: args.robot.build_options(),

@@ -4,8 +4,8 @@
 
 use super::topp::Limits;
 use super::{MoveitLimits, PlanError, Waypoints};
-use crate::located::LocatedError;
 use crate::kinematics::Chain;
+use crate::located::LocatedError;
 use crate::model::Model;
 
 /// The limits used for each chain coordinate, before scaling by the

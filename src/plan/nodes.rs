@@ -6,9 +6,9 @@ use nalgebra::{Quaternion, Translation3, UnitQuaternion};
 
 use super::path::{self, Path, Spline};
 use super::{Motion, PlanError, Waypoints, input};
-use crate::located::LocatedError;
 use crate::kinematics::Chain;
 use crate::kinematics::ik::{IkOptions, IkSolver};
+use crate::located::LocatedError;
 use crate::model::{Model, Transform};
 
 /// A waypoint turned into joint values, with how the path reaches it.

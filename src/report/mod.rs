@@ -35,7 +35,7 @@ pub use template::Template;
 use crate::diagnostic::Severity;
 use crate::kinematics::Chain;
 use crate::lint::round_trip::RoundTripOptions;
-use crate::model::{BuildOptions, Model};
+use crate::model::{BuildOptions, Document, Model};
 use crate::plan::{Summary, Trajectory};
 use crate::validate::{FileReport, ValidateOptions};
 use crate::workspace::{self, Workspace};
@@ -64,9 +64,11 @@ pub struct PlanInput {
 
 /// Everything a report is made from.
 pub struct Inputs<'a> {
-    /// The URDF path as given.
+    /// The robot file as given (a URDF or a xacro file).
     pub urdf: &'a Path,
-    pub urdf_text: &'a str,
+    /// That file read: its text, or for a xacro input its expansion and
+    /// the files the expansion read.
+    pub document: &'a Document,
     pub model: &'a Model,
     pub chain: &'a Chain,
     pub build: BuildOptions,
@@ -241,6 +243,44 @@ fn cube_options(
     })
 }
 
+/// The robot's text first (for a xacro input: its expansion, the text the
+/// model was built from), then for a xacro input every xacro and YAML file
+/// the expansion read, the top file first: an include changed on disk
+/// changes the block even where the expansion comes out the same.
+fn robot_files(path: &str, document: &Document) -> Vec<HashedFile> {
+    let text = document.source.text().as_bytes();
+    let Some(expansion) = &document.xacro else {
+        return vec![HashedFile {
+            role: "urdf".into(),
+            path: path.to_string(),
+            sha256: crate::located::sha256_hex(text),
+        }];
+    };
+    let mut files = vec![HashedFile {
+        role: "urdf".into(),
+        path: format!("{path} (expanded)"),
+        sha256: crate::located::sha256_hex(text),
+    }];
+    files.extend(expansion.files.iter().enumerate().map(|(k, f)| {
+        let p = f.source.path();
+        let yaml = p
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("yaml") || e.eq_ignore_ascii_case("yml"));
+        HashedFile {
+            role: match (k, yaml) {
+                (0, _) => "xacro",
+                (_, true) => "xacro yaml",
+                (_, false) => "xacro include",
+            }
+            .into(),
+            path: crate::xacro::display_path(p),
+            sha256: crate::located::sha256_hex(f.source.text().as_bytes()),
+        }
+    }));
+    files
+}
+
 fn mesh_files(model: &Model) -> Vec<HashedFile> {
     let mut paths: Vec<PathBuf> = crate::lint::mesh_paths(model, false);
     paths.sort();
@@ -354,12 +394,9 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
     };
     let o = &template.organisation;
     let urdf = inputs.urdf.display().to_string();
-    let urdf_sha256 = crate::located::sha256_hex(inputs.urdf_text.as_bytes());
-    let mut files = vec![HashedFile {
-        role: "urdf".into(),
-        path: urdf.clone(),
-        sha256: urdf_sha256.clone(),
-    }];
+    let mut files = robot_files(&urdf, inputs.document);
+    let urdf_sha256 = files[0].sha256.clone();
+    let xacro_sources = files.len() - 1;
     files.extend(mesh_files(model));
     files.extend(inputs.files.iter().cloned());
     let date = if !template.date.is_empty() {
@@ -375,6 +412,7 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
             robot: model.name.clone(),
             urdf,
             urdf_sha256,
+            xacro_sources,
             customer: o.customer.clone(),
             project: o.project.clone(),
             author: o.author.clone(),

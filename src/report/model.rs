@@ -72,7 +72,12 @@ pub struct TitleBlock {
     pub robot: String,
     /// The URDF path as given.
     pub urdf: String,
+    /// SHA-256 of the URDF text the model was built from: for a xacro
+    /// input, of its expansion.
     pub urdf_sha256: String,
+    /// For a xacro input, how many xacro and YAML files the expansion read
+    /// (each hashed in the reproducibility block); 0 for a URDF.
+    pub xacro_sources: usize,
     pub customer: String,
     pub project: String,
     pub author: String,

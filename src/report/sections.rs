@@ -192,10 +192,17 @@ fn title_and_summary(w: &mut Writer, r: &Report) {
             ),
             (
                 "URDF".into(),
-                format!(
-                    "{} (robot '{}'), SHA-256 {}",
-                    t.urdf, t.robot, t.urdf_sha256
-                ),
+                if t.xacro_sources == 0 {
+                    format!(
+                        "{} (robot '{}'), SHA-256 {}",
+                        t.urdf, t.robot, t.urdf_sha256
+                    )
+                } else {
+                    format!(
+                        "{} (robot '{}'), expanded from xacro: SHA-256 of the expansion {}; its {} source files are hashed under Reproducibility",
+                        t.urdf, t.robot, t.urdf_sha256, t.xacro_sources
+                    )
+                },
             ),
             (
                 "Chain".into(),
