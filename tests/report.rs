@@ -363,19 +363,45 @@ fn pdf_has_every_section_and_the_json_numbers() {
 }
 
 #[test]
-fn two_runs_give_identical_bytes() {
+fn two_runs_give_identical_bytes_at_any_thread_count() {
     let dir = tempfile::tempdir().unwrap();
     let (plan, trajectory) = write_plan(dir.path());
-    let args = [
-        "--plan-json",
-        plan.to_str().unwrap(),
-        "--trajectory",
-        trajectory.to_str().unwrap(),
-    ];
-    let a = report(dir.path(), &args);
-    let b = report(dir.path(), &args);
-    assert!(a.pdf == b.pdf, "the PDF differs between two runs");
-    assert!(a.pdf.starts_with(b"%PDF-"));
+    let waypoints = common::fixture("plan/arm_6r_ptp.json");
+    for args in [
+        vec![
+            "--plan-json",
+            plan.to_str().unwrap(),
+            "--trajectory",
+            trajectory.to_str().unwrap(),
+        ],
+        vec!["--waypoints", waypoints.to_str().unwrap()],
+    ] {
+        // The same command line (it is printed in the PDF) on one and on
+        // three worker threads.
+        let run = |threads: &str| {
+            let pdf = dir.path().join("same.pdf");
+            let out = tool()
+                .env("RAYON_NUM_THREADS", threads)
+                .arg("report")
+                .arg(common::fixture("arm_6r.urdf"))
+                .arg("-o")
+                .arg(&pdf)
+                .args(["--samples", "20000", "--quiet"])
+                .args(&args)
+                .output()
+                .unwrap();
+            assert!(
+                matches!(out.status.code(), Some(0 | 1)),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            std::fs::read(&pdf).unwrap()
+        };
+        let a = run("1");
+        let b = run("3");
+        assert!(a.starts_with(b"%PDF-"));
+        assert!(a == b, "the PDF differs between 1 and 3 threads ({args:?})");
+    }
 }
 
 #[test]

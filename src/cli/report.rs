@@ -31,6 +31,10 @@ pub struct ReportArgs {
     /// Seed of the workspace, round trip and ISO cube searches.
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// Worker threads [default: one per core]; the report's bytes do not
+    /// depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    threads: Option<u16>,
     /// Voxel edge of the workspace occupancy grid, m.
     #[arg(long, value_name = "EDGE_M", default_value_t = 0.02)]
     voxel: f64,
@@ -193,6 +197,15 @@ fn plan_in_process(
 }
 
 pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = args.threads {
+        pool = pool.num_threads(usize::from(n));
+    }
+    let pool = pool.build().context("cannot start the worker threads")?;
+    pool.install(|| report_with(&args))
+}
+
+fn report_with(args: &ReportArgs) -> Result<Exit, Failure> {
     let (doc, model) = args.robot.load(args.quiet)?;
     let chain = args.chain.select(&model, args.quiet)?;
     let mut files = Vec::new();
@@ -227,7 +240,7 @@ pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
     if let Some(path) = &args.waypoints {
         let context = (scene.as_ref(), template.test_load());
         match plan_in_process(
-            &args,
+            args,
             path,
             &model,
             &chain,
