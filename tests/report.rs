@@ -230,6 +230,10 @@ fn write_cycles(
     path
 }
 
+fn csv_source(text: &str) -> urdf_tool::source::Source {
+    urdf_tool::source::Source::new(Path::new("m.csv"), text.to_string())
+}
+
 /// The summary row of criterion `key`.
 fn criterion<'a>(json: &'a serde_json::Value, key: &str) -> &'a serde_json::Value {
     json["summary"]
@@ -448,8 +452,12 @@ fn ap_and_rp_match_a_hand_computed_example() {
         gravity_torque_joint: None,
     };
     let csv = "pose,cycle,x_m,y_m,z_m\nP1,1,0.5,0,0.3\nP1,2,0.5,0,0.303\n1,3,0.5,0.004,0.3\n";
-    let ms = measure::parse(csv, "m.csv").unwrap();
-    let r = measure::accuracy(&ms, &[pose.clone()], &UnitQuaternion::identity());
+    let ms = measure::parse(&csv_source(csv)).unwrap();
+    let r = measure::accuracy(
+        &ms,
+        std::slice::from_ref(&pose),
+        &UnitQuaternion::identity(),
+    );
     let r = &r[0];
     // Barycentre offset (0, 4/3, 1) mm: AP = sqrt(16/9 + 1) = 5/3 mm.
     assert!((r.ap_m - 5.0 / 3.0 * 1e-3).abs() < 1e-12, "{}", r.ap_m);
@@ -465,7 +473,7 @@ fn ap_and_rp_match_a_hand_computed_example() {
     assert!((rp * 1e3 - 4.096168).abs() < 1e-5, "{}", rp * 1e3);
     assert!(r.ap_abc_rad.is_none());
     // One measurement gives an AP but no repeatability.
-    let one = measure::parse("pose,cycle,x_m,y_m,z_m\nP1,1,0.5,0,0.301\n", "m.csv").unwrap();
+    let one = measure::parse(&csv_source("pose,cycle,x_m,y_m,z_m\nP1,1,0.5,0,0.301\n")).unwrap();
     let r = &measure::accuracy(&one, &[pose], &UnitQuaternion::identity())[0];
     assert!((r.ap_m - 1e-3).abs() < 1e-12);
     assert_eq!((r.rp_m, r.s_l_m), (None, None));
@@ -485,19 +493,19 @@ fn bad_measurements_and_plan_files_are_located_and_exit_2() {
     for (args, expected) in [
         (
             vec!["--measurements", bad_csv.to_str().unwrap()],
-            "bad.csv:2:10: `zero` is not a finite y in m",
+            "bad.csv:2:10: error: `zero` is not a finite y in m",
         ),
         (
             vec!["--trajectory", bad_json.to_str().unwrap()],
-            "bad.json:2:13",
+            "bad.json:2:13: error: not a trajectory JSON file",
         ),
         (
             vec!["--template", bad_template.to_str().unwrap()],
-            "lattice_cells must be between 2 and 64",
+            "bad.toml:2:1: error: cube.lattice_cells must be between 2 and 64",
         ),
         (
             vec!["--waypoints", "no_such_waypoints.json"],
-            "cannot read no_such_waypoints.json",
+            "no_such_waypoints.json: error: cannot read",
         ),
     ] {
         let o = tool()
@@ -742,7 +750,13 @@ fn ap_and_rp_are_judged_with_30_cycles_and_warn_with_3() {
     let dir = tempfile::tempdir().unwrap();
     let poses = report(dir.path(), &[]).json["iso_cube"]["poses"].clone();
     // 0.2 mm off in x, +-0.01 mm of spread: AP 0.2 mm, RP about 0.03 mm.
-    let offset = |c: usize| [2e-4 + if c % 2 == 0 { 1e-5 } else { -1e-5 }, 0.0, 0.0];
+    let offset = |c: usize| {
+        [
+            2e-4 + if c.is_multiple_of(2) { 1e-5 } else { -1e-5 },
+            0.0,
+            0.0,
+        ]
+    };
     let iso = [0, 4, 3, 2, 1];
     let thirty = write_cycles(dir.path(), "30.csv", &poses, 30, &iso, offset);
     let json = report(dir.path(), &["--measurements", thirty.to_str().unwrap()]).json;

@@ -6,8 +6,9 @@ use anyhow::{Context, anyhow, bail};
 use clap::Args;
 
 use super::common::{ChainArgs, Exit, Failure, RobotArgs};
-use urdf_tool::located::sha256_hex;
+use urdf_tool::located::{self, Format, LocatedError, sha256_hex};
 use urdf_tool::report::{self, HashedFile, Inputs, PlanInput, Status, Template};
+use urdf_tool::source::Source;
 use urdf_tool::workspace;
 
 #[derive(Debug, Args)]
@@ -76,16 +77,15 @@ pub struct ReportArgs {
     quiet: bool,
 }
 
-fn read(path: &Path) -> Result<String, Failure> {
-    std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
-}
-
-fn hashed(role: &str, path: &Path, text: &str) -> HashedFile {
-    HashedFile {
+/// Reads an input file and records its hash under `role`.
+fn input_file(path: &Path, role: &str, files: &mut Vec<HashedFile>) -> Result<Source, Failure> {
+    let source = located::read(path)?;
+    files.push(HashedFile {
         role: role.into(),
         path: path.display().to_string(),
-        sha256: sha256_hex(text.as_bytes()),
-    }
+        sha256: sha256_hex(source.text().as_bytes()),
+    });
+    Ok(source)
 }
 
 /// A JSON file into `T`, errors located as `file:line:column`.
@@ -94,15 +94,13 @@ fn json_file<T: serde::de::DeserializeOwned>(
     what: &str,
     files: &mut Vec<HashedFile>,
 ) -> Result<T, Failure> {
-    let text = read(path)?;
-    files.push(hashed(what, path, &text));
-    serde_json::from_str(&text).map_err(|e| {
-        anyhow!(
-            "{}:{}:{}: not a {what} JSON file: {e}",
-            path.display(),
-            e.line(),
-            e.column()
-        )
+    let source = input_file(path, what, files)?;
+    located::parse_as(&source, Format::Json).map_err(|e| {
+        LocatedError {
+            message: format!("not a {what} JSON file: {}", e.message),
+            ..e
+        }
+        .into()
     })
 }
 
@@ -134,20 +132,15 @@ fn plan_in_process(
 ) -> Result<Option<PlanInput>, Failure> {
     use urdf_tool::plan::check::Provenance;
     use urdf_tool::plan::{self, Checks, MoveitLimits, PairSpec, PlanError, RegionSpec, Waypoints};
-    files.push(hashed("waypoints", waypoints_path, &read(waypoints_path)?));
-    let waypoints = Waypoints::load(waypoints_path)?;
-    let moveit = args.limits.as_deref().map(MoveitLimits::load).transpose()?;
+    let waypoints = Waypoints::parse(input_file(waypoints_path, "waypoints", files)?)?;
     let scene_text = match &args.scene {
-        Some(p) => {
-            let text = read(p)?;
-            files.push(hashed("scene", p, &text));
-            Some(text)
-        }
+        Some(p) => Some(input_file(p, "scene", files)?.text().to_string()),
         None => None,
     };
     if let Some(p) = &args.limits {
-        files.push(hashed("limits", p, &read(p)?));
+        input_file(p, "limits", files)?;
     }
+    let moveit = args.limits.as_deref().map(MoveitLimits::load).transpose()?;
     let payload = test_load.map(|(mass, com)| urdf_tool::dynamics::Payload {
         link: chain.tip_link,
         mass,
@@ -210,11 +203,7 @@ fn report_with(args: &ReportArgs) -> Result<Exit, Failure> {
     let chain = args.chain.select(&model, args.quiet)?;
     let mut files = Vec::new();
     let mut template = match &args.template {
-        Some(path) => {
-            let text = read(path)?;
-            files.push(hashed("template", path, &text));
-            Template::parse(&text, path)?
-        }
+        Some(path) => Template::parse(&input_file(path, "template", &mut files)?)?,
         None => Template::default(),
     };
     if let Some(spec) = &args.payload {
@@ -224,10 +213,8 @@ fn report_with(args: &ReportArgs) -> Result<Exit, Failure> {
     }
     let measurements = match &args.measurements {
         Some(path) => {
-            let text = read(path)?;
-            files.push(hashed("measurements", path, &text));
-            let name = path.display().to_string();
-            Some((name.clone(), report::measure::parse(&text, &name)?))
+            let source = input_file(path, "measurements", &mut files)?;
+            Some((path.display().to_string(), report::measure::parse(&source)?))
         }
         None => None,
     };

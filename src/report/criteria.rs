@@ -64,10 +64,7 @@ fn criterion(
 }
 
 /// The largest value over the poses and which pose has it.
-fn worst<'p>(
-    poses: &'p [PoseAccuracy],
-    f: impl Fn(&PoseAccuracy) -> Option<f64>,
-) -> Option<(f64, &'p str)> {
+fn worst(poses: &[PoseAccuracy], f: impl Fn(&PoseAccuracy) -> Option<f64>) -> Option<(f64, &str)> {
     poses
         .iter()
         .filter_map(|p| f(p).map(|v| (v, p.pose.as_str())))

@@ -463,8 +463,15 @@ pub struct CellView<'a> {
     /// The TCP path and which of its points are in high-risk spans.
     pub path: Vec<(f64, f64)>,
     pub risky: Vec<bool>,
-    /// Witness points of the closest approach, and its label.
-    pub closest: Option<((f64, f64), (f64, f64), String)>,
+    pub closest: Option<ClosestMark>,
+}
+
+/// The closest approach in a cell view: its witness points (plot plane,
+/// m) and its label.
+pub struct ClosestMark {
+    pub a: (f64, f64),
+    pub b: (f64, f64),
+    pub label: String,
 }
 
 const OBSTACLE: RGBColor = RGBColor(150, 150, 150);
@@ -700,7 +707,7 @@ pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, Figure
                 ])
                 .map_err(|e| f(e.to_string()))?;
         }
-        if let Some((a, b, label)) = &view.closest {
+        if let Some(ClosestMark { a, b, label }) = &view.closest {
             chart
                 .draw_series(std::iter::once(PathElement::new(
                     vec![*a, *b],
@@ -743,7 +750,7 @@ pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, Figure
 /// fraction, one colour per segment: position (mm) on the left, orientation
 /// (mrad) on the right. `segments`: (label, (%, m, rad) points).
 pub fn lin_deviation(
-    segments: &[(String, Vec<(f64, f64, f64)>)],
+    segments: &[(String, Vec<super::motion::LinPoint>)],
     size: (u32, u32),
 ) -> Result<String, FigureError> {
     let f = fail("lin deviation");

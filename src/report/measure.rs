@@ -14,6 +14,8 @@ use std::collections::BTreeMap;
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::model::{IsoPose, PoseAccuracy};
+use crate::located::LocatedError;
+use crate::source::Source;
 
 /// Cycles ISO 9283:1998 clause 6.9 asks for.
 pub const ISO_CYCLES: usize = 30;
@@ -62,14 +64,6 @@ pub fn sequence(measurements: &[Measurement]) -> Sequence {
     }
 }
 
-/// A measurement file that cannot be read, with its `file:line:column`.
-#[derive(Debug, Clone, thiserror::Error)]
-#[error("{location}: {message}")]
-pub struct MeasurementError {
-    pub location: String,
-    pub message: String,
-}
-
 /// One measured pose.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Measurement {
@@ -80,11 +74,11 @@ pub struct Measurement {
     pub orientation: Option<UnitQuaternion<f64>>,
 }
 
-/// Parses the CSV text; `name` locates errors.
-pub fn parse(text: &str, name: &str) -> Result<Vec<Measurement>, MeasurementError> {
-    let err = |line: usize, column: usize, message: String| MeasurementError {
-        location: format!("{name}:{line}:{column}"),
-        message,
+/// Parses measurements (CSV); errors are located in `source`.
+pub fn parse(source: &Source) -> Result<Vec<Measurement>, LocatedError> {
+    let text = source.text();
+    let err = |line: usize, column: usize, message: String| {
+        LocatedError::at_line(source, line, column, message)
     };
     let mut lines = text
         .lines()
@@ -132,7 +126,7 @@ pub fn parse(text: &str, name: &str) -> Result<Vec<Measurement>, MeasurementErro
             ));
         }
         let column_of = |k: usize| cells[..k].iter().map(|c| c.len() + 1).sum::<usize>() + 1;
-        let number = |k: usize, what: &str| -> Result<f64, MeasurementError> {
+        let number = |k: usize, what: &str| -> Result<f64, LocatedError> {
             let cell = cells[k].trim();
             cell.parse::<f64>()
                 .ok()

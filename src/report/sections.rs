@@ -1284,11 +1284,11 @@ fn cell_views(
         }
         let closest = closest.and_then(|c| {
             let (a, b) = (c.point_a_m?, c.point_b_m?);
-            Some((
-                project(&Vector3::from(a)),
-                project(&Vector3::from(b)),
-                format!("closest {} mm", num(1e3 * c.distance_m, 1)),
-            ))
+            Some(figures::ClosestMark {
+                a: project(&Vector3::from(a)),
+                b: project(&Vector3::from(b)),
+                label: format!("closest {} mm", num(1e3 * c.distance_m, 1)),
+            })
         });
         views.push(CellView {
             plane,

@@ -5,9 +5,10 @@
 //! covers, and their thresholds. `templates/report.toml` is the default and
 //! is compiled in; a user template overrides the keys it sets.
 
-use std::path::Path;
-
 use serde::{Deserialize, Serialize};
+
+use crate::located::{self, Format, LocatedError};
+use crate::source::Source;
 
 /// The default template's text (`templates/report.toml`).
 pub const DEFAULT: &str = include_str!("../../templates/report.toml");
@@ -379,45 +380,25 @@ impl Default for Template {
     }
 }
 
-/// A template that cannot be used, with its `file:line:column`.
-#[derive(Debug, Clone, thiserror::Error)]
-#[error("{location}: {message}")]
-pub struct TemplateError {
-    pub location: String,
-    pub message: String,
-}
-
 impl Template {
-    /// Parses template text; `path` names it in errors.
-    pub fn parse(text: &str, path: &Path) -> Result<Self, TemplateError> {
-        let template: Template = toml::from_str(text).map_err(|e| {
-            let (line, column) = e.span().map_or((1, 1), |s| line_column(text, s.start));
-            TemplateError {
-                location: format!("{}:{line}:{column}", path.display()),
-                message: e.message().trim_end().to_string(),
-            }
-        })?;
+    /// Parses a template (TOML); errors are located in `source`.
+    pub fn parse(source: &Source) -> Result<Self, LocatedError> {
+        let template: Template = located::parse_as(source, Format::Toml)?;
         template.check().map_err(|(key, message)| {
-            // The line of the key the message is about, when it is written.
+            // The key the message is about, where it is written.
+            let text = source.text();
             let at = key.and_then(|k| {
-                text.lines()
-                    .position(|l| l.trim_start().starts_with(k))
-                    .map(|i| {
-                        (
-                            i + 1,
-                            text.lines()
-                                .nth(i)
-                                .map_or(0, |l| l.len() - l.trim_start().len())
-                                + 1,
-                        )
-                    })
+                let mut offset = 0;
+                text.split_inclusive('\n').find_map(|l| {
+                    let indent = l.len() - l.trim_start().len();
+                    let found = l.trim_start().starts_with(k).then_some(offset + indent);
+                    offset += l.len();
+                    found
+                })
             });
-            TemplateError {
-                location: match at {
-                    Some((line, column)) => format!("{}:{line}:{column}", path.display()),
-                    None => path.display().to_string(),
-                },
-                message,
+            match at {
+                Some(offset) => LocatedError::at(source, offset, message),
+                None => LocatedError::file(source.path(), message),
             }
         })?;
         Ok(template)
@@ -471,7 +452,7 @@ impl Template {
         }
         match (c.centre_m, c.edge_m) {
             (Some(centre), Some(edge)) => {
-                if !finite(&centre) || !(edge.is_finite() && edge > 0.0) {
+                if !(finite(&centre) && edge.is_finite() && edge > 0.0) {
                     return Err((
                         Some("edge_m"),
                         "cube.centre_m must be finite and cube.edge_m a length > 0 m".into(),
@@ -584,43 +565,41 @@ impl Template {
     }
 }
 
-/// 1-based line and column (in characters) of byte `offset`.
-fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, column)
-}
-
 #[cfg(test)]
 mod tests {
+    use std::path::Path;
+
     use super::*;
+
+    fn source(name: &str, text: &str) -> Source {
+        Source::new(Path::new(name), text.to_string())
+    }
 
     #[test]
     fn the_shipped_template_is_the_default() {
-        let parsed = Template::parse(DEFAULT, Path::new("templates/report.toml")).unwrap();
+        let parsed = Template::parse(&source("templates/report.toml", DEFAULT)).unwrap();
         assert_eq!(parsed, Template::default());
     }
 
     #[test]
     fn unknown_keys_are_located() {
         let e =
-            Template::parse("title = \"x\"\n[cube]\nedge = 3\n", Path::new("t.toml")).unwrap_err();
-        assert_eq!(e.location, "t.toml:3:1", "{e}");
+            Template::parse(&source("t.toml", "title = \"x\"\n[cube]\nedge = 3\n")).unwrap_err();
+        assert_eq!(e.at, "t.toml:3:1", "{e}");
         assert!(e.message.contains("edge"), "{e}");
     }
 
     #[test]
     fn unknown_criteria_and_half_given_cubes_are_located() {
-        let e = Template::parse(
+        let e = Template::parse(&source(
+            "t.toml",
             "[acceptance]\ncriteria = [\"takt\", \"speed\"]\n",
-            Path::new("t.toml"),
-        )
+        ))
         .unwrap_err();
-        assert_eq!(e.location, "t.toml:2:1", "{e}");
+        assert_eq!(e.at, "t.toml:2:1", "{e}");
         assert!(e.message.contains("'speed'"), "{e}");
-        let e = Template::parse("[cube]\n  edge_m = 0.3\n", Path::new("t.toml")).unwrap_err();
-        assert_eq!(e.location, "t.toml:2:3", "{e}");
+        let e = Template::parse(&source("t.toml", "[cube]\n  edge_m = 0.3\n")).unwrap_err();
+        assert_eq!(e.at, "t.toml:2:3", "{e}");
         assert!(e.message.contains("give both"), "{e}");
     }
 }
