@@ -4,6 +4,8 @@
 //! `pdf.rs` answers to (a system DejaVu registers as "DejaVu Sans"), so a
 //! figure renders the same on every machine.
 
+use plotters::coord::ranged1d::{BoldPoints, Ranged};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use nalgebra::Vector2;
@@ -66,22 +68,19 @@ fn tick(v: f64, decimals: usize) -> String {
     super::sections::num(v, decimals)
 }
 
-/// Decimals that tell apart the ticks plotters puts on an axis spanning
-/// `span` with at most `labels` labels: its step is the smallest of 1, 2
-/// or 5 times a power of ten that is at least span / labels, and the
-/// decimals are those of that step ("-100", not "-100.000").
-fn tick_decimals(span: f64, labels: usize) -> usize {
-    let rough = span.abs() / labels.max(1) as f64;
-    if !(rough.is_finite() && rough > 0.0) {
-        return 1;
-    }
-    let power = 10f64.powf(rough.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|m| m * power)
-        .find(|&s| s >= rough * (1.0 - 1e-9))
-        .unwrap_or(10.0 * power);
-    (-(step.log10() + 1e-9).floor()).clamp(0.0, 6.0) as usize
+/// Decimals that print exactly the ticks plotters labels on the axis
+/// `lo..hi` with at most `labels` labels (its own key points, multiples of
+/// 1, 2 or 5 times a power of ten): "-100", not "-100.000"; "0.5", not "1".
+fn tick_decimals(lo: f64, hi: f64, labels: usize) -> usize {
+    let ticks = RangedCoordf64::from(lo..hi).key_points(BoldPoints(labels));
+    (0..6)
+        .find(|&d| {
+            let unit = 10f64.powi(-(d as i32));
+            ticks
+                .iter()
+                .all(|v| (v / unit - (v / unit).round()).abs() < 1e-6)
+        })
+        .unwrap_or(6)
 }
 
 /// The convex outline of 2-D points, counter-clockwise (the crate's one
@@ -173,8 +172,8 @@ pub fn projection(
             .axis_desc_style((FONT, 11))
             .x_labels(6)
             .y_labels(6)
-            .x_label_formatter(&|v| tick(*v, tick_decimals(xr.1 - xr.0, 6)))
-            .y_label_formatter(&|v| tick(*v, tick_decimals(yr.1 - yr.0, 6)))
+            .x_label_formatter(&|v| tick(*v, tick_decimals(xr.0, xr.1, 6)))
+            .y_label_formatter(&|v| tick(*v, tick_decimals(yr.0, yr.1, 6)))
             .draw()
             .map_err(|e| f(e.to_string()))?;
         // Runs of occupied cells along the second axis, one rectangle each.
@@ -395,8 +394,8 @@ pub fn time_plot(
             .axis_desc_style((FONT, 11))
             .x_labels(8)
             .y_labels(6)
-            .x_label_formatter(&|v| tick(*v, tick_decimals(t1 - t0, 8)))
-            .y_label_formatter(&|v| tick(*v, tick_decimals(hi - lo + 2.0 * pad, 6)))
+            .x_label_formatter(&|v| tick(*v, tick_decimals(t0, t1, 8)))
+            .y_label_formatter(&|v| tick(*v, tick_decimals(lo - pad, hi + pad, 6)))
             .draw()
             .map_err(|e| f(e.to_string()))?;
         for (k, limit) in limits.iter().enumerate() {
@@ -591,8 +590,8 @@ pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, Figure
             .axis_desc_style((FONT, 11))
             .x_labels(6)
             .y_labels(6)
-            .x_label_formatter(&|v| tick(*v, tick_decimals(xr.1 - xr.0, 6)))
-            .y_label_formatter(&|v| tick(*v, tick_decimals(yr.1 - yr.0, 6)))
+            .x_label_formatter(&|v| tick(*v, tick_decimals(xr.0, xr.1, 6)))
+            .y_label_formatter(&|v| tick(*v, tick_decimals(yr.0, yr.1, 6)))
             .draw()
             .map_err(|e| f(e.to_string()))?;
         // Solid sides of half-spaces seen edge-on, then obstacle outlines.
@@ -789,7 +788,7 @@ pub fn lin_deviation(
                 .x_labels(6)
                 .y_labels(5)
                 .x_label_formatter(&|v| tick(*v, 0))
-                .y_label_formatter(&|v| tick(*v, tick_decimals(top, 5)))
+                .y_label_formatter(&|v| tick(*v, tick_decimals(0.0, top, 5)))
                 .draw()
                 .map_err(|e| f(e.to_string()))?;
             for (k, (_, points)) in segments.iter().enumerate() {
@@ -850,13 +849,32 @@ mod tests {
     }
 
     #[test]
-    fn tick_decimals_follow_the_step() {
-        // 300 over 6 labels: steps of 50, no decimals ("-100", not "-100.000").
-        assert_eq!(tick_decimals(300.0, 6), 0);
+    fn tick_decimals_print_plotters_ticks_exactly() {
+        // Steps of 50: "-100", not "-100.000".
+        assert_eq!(tick_decimals(-150.0, 150.0, 6), 0);
         // Steps of 1 rad/s: "2", not "2.0".
-        assert_eq!(tick_decimals(5.2, 6), 0);
-        assert_eq!(tick_decimals(1.2, 6), 1);
-        assert_eq!(tick_decimals(0.03, 6), 3);
+        assert_eq!(tick_decimals(-2.6, 2.6, 6), 0);
+        assert_eq!(tick_decimals(-0.6, 0.6, 6), 1);
+        assert_eq!(tick_decimals(0.0, 0.03, 6), 2);
+        assert_eq!(tick_decimals(0.0, 0.0012, 6), 4);
+        // An axis of -0.9 .. 2.3 m that plotters labels every 0.5 m (six
+        // labels fit between -0.5 and 2.0): one decimal. The step guessed
+        // from the span alone (3.2 / 6 labels: 1 m) printed 1.5 and 0.5 as
+        // "2" and "0" beside 2 and 0.
+        let ticks = RangedCoordf64::from(-0.9..2.3).key_points(BoldPoints(6));
+        assert_eq!(ticks.len(), 6, "{ticks:?}");
+        let d = tick_decimals(-0.9, 2.3, 6);
+        assert_eq!(d, 1);
+        let printed: Vec<String> = ticks.iter().map(|v| tick(*v, d)).collect();
+        let mut unique = printed.clone();
+        unique.dedup();
+        assert_eq!(printed, unique, "{ticks:?}");
+        assert!(
+            ticks
+                .iter()
+                .zip(&printed)
+                .all(|(v, p)| p.parse::<f64>().unwrap() == (v * 1e6).round() / 1e6)
+        );
     }
 
     #[test]

@@ -26,6 +26,8 @@ pub const LEFT: f32 = 45.0;
 pub const RIGHT: f32 = PAGE_W - 45.0;
 pub const WIDTH: f32 = RIGHT - LEFT;
 const TOP: f32 = 60.0;
+/// Font size of [`Writer::pairs`], pt.
+const PAIRS_SIZE: f32 = 9.5;
 /// Lowest baseline of body text, from the top.
 const BOTTOM: f32 = PAGE_H - 56.0;
 
@@ -345,11 +347,8 @@ impl Writer {
     /// Label and value pairs in two columns; values wrap. The value column
     /// starts at `label_width` or after the widest label.
     pub fn pairs(&mut self, rows: &[(String, String)], label_width: f32) {
-        let size = 9.5;
-        let label_width = rows
-            .iter()
-            .map(|(l, _)| self.width(Face::Bold, size, l) + 10.0)
-            .fold(label_width, f32::max);
+        let size = PAIRS_SIZE;
+        let label_width = self.pairs_label_width(rows, label_width);
         for (label, value) in rows {
             let lines = self.wrap(Face::Regular, size, WIDTH - label_width, value);
             self.room(size * 1.45 * lines.len() as f32);
@@ -362,6 +361,25 @@ impl Writer {
             }
         }
         self.y += 4.0;
+    }
+
+    fn pairs_label_width(&self, rows: &[(String, String)], label_width: f32) -> f32 {
+        rows.iter()
+            .map(|(l, _)| self.width(Face::Bold, PAIRS_SIZE, l) + 10.0)
+            .fold(label_width, f32::max)
+    }
+
+    /// The height [`Writer::pairs`] takes for `rows`, pt.
+    pub fn pairs_height(&self, rows: &[(String, String)], label_width: f32) -> f32 {
+        let label_width = self.pairs_label_width(rows, label_width);
+        let lines: usize = rows
+            .iter()
+            .map(|(_, v)| {
+                self.wrap(Face::Regular, PAIRS_SIZE, WIDTH - label_width, v)
+                    .len()
+            })
+            .sum();
+        PAIRS_SIZE * 1.45 * lines as f32 + 4.0
     }
 
     fn rect(&mut self, x: f32, y_top: f32, w: f32, h: f32, c: Rgb8) {

@@ -918,10 +918,12 @@ fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportError> {
             ),
         );
         legend(w, &traj.joints);
-        // Every plot on the page of the legend: as tall as the page allows,
-        // 146 pt at most.
-        let plots = if has_jerk { 5.0 } else { 4.0 } + 1.0;
-        let step = (w.remaining() / plots).clamp(96.0, 146.0).floor();
+        // Every plot on the page of the legend, the plan's numbers below
+        // them: the plots as tall as that leaves room for, 146 pt at most.
+        let numbers = plan_numbers(r);
+        let plots = if has_jerk { 5.0 } else { 4.0 };
+        let left = w.remaining() - w.pairs_height(&numbers, 110.0);
+        let step = (left / plots).clamp(96.0, 146.0).floor();
         let size = (510u32, (step - 6.0) as u32);
         for (q, limits) in [
             (Quantity::Position, &position),
@@ -942,12 +944,11 @@ fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportError> {
             )?;
             w.y += step;
         }
-        plan_numbers(w, r);
+        w.pairs(&numbers, 110.0);
         cell_views(w, s, traj)?;
         lin_segments(w, s, traj)?;
-    }
-    if plan.trajectory.is_none() {
-        plan_numbers(w, r);
+    } else {
+        w.pairs(&plan_numbers(r), 110.0);
     }
     if let Some(t) = &r.trajectory {
         w.subheading("Joint utilisation (peak over the trajectory / limit)");
@@ -1098,72 +1099,81 @@ fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportError> {
     Ok(())
 }
 
-/// The plan's numbers: duration, takt, region, mounting plane, clearance.
-fn plan_numbers(w: &mut Writer, r: &Report) {
-    if let Some(t) = &r.trajectory {
-        let closest =
-            t.min_distance
-                .as_ref()
-                .map_or("n/a (no collision geometry)".to_string(), |c| {
-                    format!(
-                        "{} mm between {} and {} at t = {:.3} s",
-                        num(1e3 * c.distance_m, 1),
-                        c.a,
-                        c.b,
-                        c.t_s
-                    )
-                });
-        w.pairs(
-        &[
-            ("Plan".into(), format!("{} ({} waypoints)", t.source, t.waypoints)),
-            ("Duration".into(), format!("{:.3} s, sampled every {:.4} s", t.duration_s, t.dt_s)),
-            (
-                "Takt".into(),
-                match (t.takt_target_s, t.takt_margin) {
-                    (Some(target), Some(m)) => format!("target {target:.3} s, margin {:.1} %", 100.0 * m),
-                    _ => "no takt target".into(),
-                },
-            ),
-            (
-                "Constraint satisfaction".into(),
-                match (t.constraint_satisfaction_rate, &t.workspace_region) {
-                    (Some(v), Some(region)) => format!(
-                        "{:.2} % of samples with the TCP inside {region}",
-                        100.0 * v
-                    ),
-                    _ => "not judged: no work region given (template [region] or a scene cell)".into(),
-                },
-            ),
-            (
-                "Mounting plane".into(),
-                match t.tcp_min_height_m {
-                    Some(h) if t.tcp_samples_below_plane > 0 => format!(
-                        "the TCP leaves it: {} samples below, lowest {} mm",
-                        t.tcp_samples_below_plane,
-                        mm(h)
-                    ),
-                    Some(h) => format!("the TCP stays above it, lowest {} mm", mm(h)),
-                    None => "n/a (no trajectory samples)".into(),
-                },
-            ),
-            ("Minimum distance".into(), closest),
-            (
-                "Collision risk index".into(),
-                format!(
-                    "{:.4} s/mm (sum of dt/d over samples closer than {} mm); safety margin {} mm",
-                    t.cri_s_per_mm,
-                    num(1e3 * t.cri_distance_m, 1),
-                    num(1e3 * t.safety_margin_m, 1)
+/// The plan's numbers: duration, takt, region, mounting plane, clearance
+/// (none without the plan's summary).
+fn plan_numbers(r: &Report) -> Vec<(String, String)> {
+    let Some(t) = &r.trajectory else {
+        return Vec::new();
+    };
+    let closest = t
+        .min_distance
+        .as_ref()
+        .map_or("n/a (no collision geometry)".to_string(), |c| {
+            format!(
+                "{} mm between {} and {} at t = {:.3} s",
+                num(1e3 * c.distance_m, 1),
+                c.a,
+                c.b,
+                c.t_s
+            )
+        });
+    vec![
+        (
+            "Plan".into(),
+            format!("{} ({} waypoints)", t.source, t.waypoints),
+        ),
+        (
+            "Duration".into(),
+            format!("{:.3} s, sampled every {:.4} s", t.duration_s, t.dt_s),
+        ),
+        (
+            "Takt".into(),
+            match (t.takt_target_s, t.takt_margin) {
+                (Some(target), Some(m)) => {
+                    format!("target {target:.3} s, margin {:.1} %", 100.0 * m)
+                }
+                _ => "no takt target".into(),
+            },
+        ),
+        (
+            "Constraint satisfaction".into(),
+            match (t.constraint_satisfaction_rate, &t.workspace_region) {
+                (Some(v), Some(region)) => {
+                    format!("{:.2} % of samples with the TCP inside {region}", 100.0 * v)
+                }
+                _ => "not judged: no work region given (template [region] or a scene cell)".into(),
+            },
+        ),
+        (
+            "Mounting plane".into(),
+            match t.tcp_min_height_m {
+                Some(h) if t.tcp_samples_below_plane > 0 => format!(
+                    "the TCP leaves it: {} samples below, lowest {} mm",
+                    t.tcp_samples_below_plane,
+                    mm(h)
                 ),
+                Some(h) => format!("the TCP stays above it, lowest {} mm", mm(h)),
+                None => "n/a (no trajectory samples)".into(),
+            },
+        ),
+        ("Minimum distance".into(), closest),
+        (
+            "Collision risk index".into(),
+            format!(
+                "{:.4} s/mm (sum of dt/d over samples closer than {} mm); safety margin {} mm",
+                t.cri_s_per_mm,
+                num(1e3 * t.cri_distance_m, 1),
+                num(1e3 * t.safety_margin_m, 1)
             ),
-            (
-                "Violations".into(),
-                format!("{} in the final trajectory (listed below)", t.violations.len()),
+        ),
+        (
+            "Violations".into(),
+            format!(
+                "{} in the final trajectory (listed below)",
+                t.violations.len()
             ),
-        ],
-        110.0,
-    );
-    }
+        ),
+    ]
 }
 
 /// Points sampled on an obstacle's surface (its frame), for its outline;
