@@ -725,12 +725,20 @@ pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, Figure
             } else {
                 a.0 + 0.03 * (xr.1 - xr.0)
             };
+            // On a white backing, so that the path under it does not cross
+            // the text.
+            let font = (FONT, 10).into_font().color(&CLOSEST);
+            let (w, h) = chart
+                .plotting_area()
+                .estimate_text_size(label, &font)
+                .map_err(|e| f(e.to_string()))?;
+            let (w, h) = (w as i32, h as i32);
             chart
-                .draw_series(std::iter::once(Text::new(
-                    label.clone(),
-                    (x, a.1 + 0.03 * (yr.1 - yr.0)),
-                    (FONT, 10).into_font().color(&CLOSEST),
-                )))
+                .draw_series(std::iter::once(
+                    EmptyElement::at((x, a.1 + 0.03 * (yr.1 - yr.0)))
+                        + Rectangle::new([(-2, -1), (w + 2, h + 1)], WHITE.filled())
+                        + Text::new(label.clone(), (0, 0), font),
+                ))
                 .map_err(|e| f(e.to_string()))?;
         }
         chart
