@@ -21,8 +21,8 @@
 //! line to each in short steps, IK seeded by the previous step, no joint
 //! jumping. A cube whose poses cannot be reached that way is shrunk.
 //!
-//! IK runs with restart caps and no effective time budget, so the cube does
-//! not depend on the machine's speed. Not here: page layout, figures.
+//! IK ends on its restart cap ([`IK_MAX_RESTARTS`]), never on time, so the
+//! cube does not depend on the machine's speed or load. Not here: page layout, figures.
 
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 use rayon::prelude::*;

@@ -199,8 +199,14 @@ fn title_and_summary(w: &mut Writer, r: &Report) {
                     )
                 } else {
                     format!(
-                        "{} (robot '{}'), expanded from xacro: SHA-256 of the expansion {}; its {} source files are hashed under Reproducibility",
-                        t.urdf, t.robot, t.urdf_sha256, t.xacro_sources
+                        "{} (robot '{}'), expanded from xacro: SHA-256 of the expansion {}; {} under Reproducibility",
+                        t.urdf,
+                        t.robot,
+                        t.urdf_sha256,
+                        match t.xacro_sources {
+                            1 => "its one source file is hashed".to_string(),
+                            n => format!("its {n} source files are hashed"),
+                        }
                     )
                 },
             ),
