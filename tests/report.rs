@@ -1043,3 +1043,62 @@ fn a_xacro_input_hashes_every_file_its_expansion_read() {
     assert_ne!(fb[2].2, fa[2].2, "the include's hash follows the file");
     assert_eq!(fb[1].2, fa[1].2);
 }
+
+#[test]
+fn the_ur5e_acceptance_runs_every_criterion_on_its_tcp() {
+    let Some(robots) = common::shared_robots() else {
+        return;
+    };
+    let ur5e = robots.join("ur5e/ur5e.urdf");
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("ur5e.json");
+    let out = tool()
+        .arg("report")
+        .arg(&ur5e)
+        .arg("--template")
+        .arg(common::fixture("report/ur5e.toml"))
+        .arg("--waypoints")
+        .arg(common::fixture("plan/ur5e_iso_cycle.yaml"))
+        .arg("--measurements")
+        .arg(common::fixture("report/ur5e_measured.csv"))
+        .arg("-o")
+        .arg(dir.path().join("ur5e.pdf"))
+        .arg("--json")
+        .arg(&json)
+        .args(["--samples", "20000", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(
+        matches!(out.status.code(), Some(0 | 1)),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    // Template, plan and measurements together leave no criterion unrun.
+    for c in j["summary"].as_array().unwrap() {
+        assert_ne!(c["status"], "not_run", "{c}");
+    }
+    // The cube is the template's, of the TCP 0.15 m below tool0: P1 at the
+    // given centre, and the measured P1 (biased 0.04, -0.02, 0.03 mm) gives
+    // AP = 0.054 mm there.
+    let cube = &j["iso_cube"];
+    assert_eq!(common::f64s(&cube["centre_m"]), [0.35, 0.15, 0.3]);
+    let p1 = &j["measured"]["poses"][0];
+    assert_eq!(p1["pose"], "P1");
+    let ap_mm = 1e3 * p1["ap_m"].as_f64().unwrap();
+    assert!((ap_mm - 0.054).abs() < 0.01, "{p1}");
+    // Orientation: a 0.1 mrad bias about base x.
+    let apa = 1e3 * common::f64s(&p1["ap_abc_rad"])[0];
+    assert!((apa - 0.1).abs() < 0.03, "{p1}");
+    let c = criterion(&j, "pose_accuracy_orientation");
+    assert_eq!(c["status"], "pass", "{c}");
+    // The 2 kg test load is in the plan's torques and at the poses.
+    assert!(
+        criterion(&j, "gravity_torque")["note"]
+            .as_str()
+            .unwrap()
+            .contains("2.000 kg test load")
+    );
+    assert_eq!(j["conditions"]["test_load_kg"], 2.0);
+}

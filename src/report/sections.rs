@@ -83,6 +83,17 @@ fn decimals(unit: &str) -> usize {
     }
 }
 
+/// A threshold as the template wrote it: exact to 1e-6, no trailing
+/// zeros ("0.99", "1", not a rounded "1.000" for 0.9995).
+fn threshold_text(v: f64) -> String {
+    let s = num(v, 6);
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 fn value_text(c: &Criterion) -> String {
     c.value.map_or("n/a".into(), |v| num(v, decimals(&c.unit)))
 }
@@ -272,7 +283,7 @@ fn title_and_summary(w: &mut Writer, r: &Report) {
         .iter()
         .map(|c| {
             let bound = |v: f64| {
-                let s = num(v, decimals(&c.unit).min(3));
+                let s = threshold_text(v);
                 match c.direction {
                     super::Direction::LowerIsBetter => format!("≤ {s}"),
                     super::Direction::HigherIsBetter => format!("≥ {s}"),
@@ -1644,8 +1655,8 @@ fn reproducibility(w: &mut Writer, r: &Report) {
                     super::Direction::HigherIsBetter => "higher",
                 }
                 .into(),
-                num(c.pass, decimals(&c.unit)).into(),
-                num(c.warn, decimals(&c.unit)).into(),
+                threshold_text(c.pass).into(),
+                threshold_text(c.warn).into(),
             ]
         })
         .collect();
@@ -1745,4 +1756,19 @@ pub(super) fn render(s: &Scene<'_>) -> Result<(Vec<u8>, usize), ReportError> {
         w.finish((&header_left, &header_right), &footer, info, &json)?,
         pages,
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thresholds_print_as_written() {
+        assert_eq!(threshold_text(0.9995), "0.9995");
+        assert_eq!(threshold_text(0.99), "0.99");
+        assert_eq!(threshold_text(1.0), "1");
+        assert_eq!(threshold_text(0.0), "0");
+        assert_eq!(threshold_text(-0.0), "0");
+        assert_eq!(threshold_text(0.005), "0.005");
+    }
 }
