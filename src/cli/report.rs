@@ -6,8 +6,9 @@ use anyhow::{Context, anyhow, bail};
 use clap::Args;
 
 use super::common::{ChainArgs, Exit, Failure, RobotArgs};
-use urdf_tool::located::sha256_hex;
+use urdf_tool::located::{self, Format, LocatedError, sha256_hex};
 use urdf_tool::report::{self, HashedFile, Inputs, PlanInput, Status, Template};
+use urdf_tool::source::Source;
 use urdf_tool::workspace;
 
 #[derive(Debug, Args)]
@@ -31,6 +32,10 @@ pub struct ReportArgs {
     /// Seed of the workspace, round trip and ISO cube searches.
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// Worker threads [default: one per core]; the report's bytes do not
+    /// depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    threads: Option<u16>,
     /// Voxel edge of the workspace occupancy grid, m.
     #[arg(long, value_name = "EDGE_M", default_value_t = 0.02)]
     voxel: f64,
@@ -72,16 +77,15 @@ pub struct ReportArgs {
     quiet: bool,
 }
 
-fn read(path: &Path) -> Result<String, Failure> {
-    std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
-}
-
-fn hashed(role: &str, path: &Path, text: &str) -> HashedFile {
-    HashedFile {
+/// Reads an input file and records its hash under `role`.
+fn input_file(path: &Path, role: &str, files: &mut Vec<HashedFile>) -> Result<Source, Failure> {
+    let source = located::read(path)?;
+    files.push(HashedFile {
         role: role.into(),
         path: path.display().to_string(),
-        sha256: sha256_hex(text.as_bytes()),
-    }
+        sha256: sha256_hex(source.text().as_bytes()),
+    });
+    Ok(source)
 }
 
 /// A JSON file into `T`, errors located as `file:line:column`.
@@ -90,15 +94,13 @@ fn json_file<T: serde::de::DeserializeOwned>(
     what: &str,
     files: &mut Vec<HashedFile>,
 ) -> Result<T, Failure> {
-    let text = read(path)?;
-    files.push(hashed(what, path, &text));
-    serde_json::from_str(&text).map_err(|e| {
-        anyhow!(
-            "{}:{}:{}: not a {what} JSON file: {e}",
-            path.display(),
-            e.line(),
-            e.column()
-        )
+    let source = input_file(path, what, files)?;
+    located::parse_as(&source, Format::Json).map_err(|e| {
+        LocatedError {
+            message: format!("not a {what} JSON file: {}", e.message),
+            ..e
+        }
+        .into()
     })
 }
 
@@ -114,52 +116,45 @@ fn source_date_epoch() -> Result<Option<i64>, Failure> {
     }
 }
 
-/// Plans `--waypoints` in-process; None when the plan is infeasible (said
-/// on stderr).
+/// Plans `--waypoints` in-process with the test load on the tip link; None
+/// when the plan is infeasible (said on stderr).
 fn plan_in_process(
     args: &ReportArgs,
     waypoints_path: &Path,
     model: &urdf_tool::model::Model,
     chain: &urdf_tool::kinematics::Chain,
     urdf_text: &str,
+    (scene, test_load): (
+        Option<&urdf_tool::collision::scene::Scene>,
+        Option<(f64, [f64; 3])>,
+    ),
     files: &mut Vec<HashedFile>,
 ) -> Result<Option<PlanInput>, Failure> {
     use urdf_tool::plan::check::Provenance;
     use urdf_tool::plan::{self, Checks, MoveitLimits, PairSpec, PlanError, RegionSpec, Waypoints};
-    files.push(hashed("waypoints", waypoints_path, &read(waypoints_path)?));
-    let waypoints = Waypoints::load(waypoints_path)?;
-    let moveit = args.limits.as_deref().map(MoveitLimits::load).transpose()?;
+    let waypoints = Waypoints::parse(input_file(waypoints_path, "waypoints", files)?)?;
     let scene_text = match &args.scene {
-        Some(p) => {
-            let text = read(p)?;
-            files.push(hashed("scene", p, &text));
-            Some(text)
-        }
+        Some(p) => Some(input_file(p, "scene", files)?.text().to_string()),
         None => None,
     };
     if let Some(p) = &args.limits {
-        files.push(hashed("limits", p, &read(p)?));
+        input_file(p, "limits", files)?;
     }
-    let scene = args
-        .scene
-        .as_deref()
-        .map(urdf_tool::collision::scene::Scene::load)
-        .transpose()?;
-    let payload = args
-        .payload
-        .as_deref()
-        .map(|p| super::dynamics::parse_payload(p, None, chain.tip_link))
-        .transpose()?;
+    let moveit = args.limits.as_deref().map(MoveitLimits::load).transpose()?;
+    let payload = test_load.map(|(mass, com)| urdf_tool::dynamics::Payload {
+        link: chain.tip_link,
+        mass,
+        com: com.into(),
+        inertia: nalgebra::Matrix3::zeros(),
+    });
     let checks = Checks {
-        scene: scene.as_ref(),
+        scene,
         pairs: PairSpec::Sampled {
             samples: 2_000,
             seed: args.seed,
         },
-        region: RegionSpec::Sampled {
-            samples: args.samples,
-            seed: args.seed,
-        },
+        // The report judges the TCP against the user's region itself.
+        region: RegionSpec::None,
         cri_distance_m: 0.05,
         provenance: Provenance {
             robot: model.name.clone(),
@@ -195,15 +190,20 @@ fn plan_in_process(
 }
 
 pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = args.threads {
+        pool = pool.num_threads(usize::from(n));
+    }
+    let pool = pool.build().context("cannot start the worker threads")?;
+    pool.install(|| report_with(&args))
+}
+
+fn report_with(args: &ReportArgs) -> Result<Exit, Failure> {
     let (doc, model) = args.robot.load(args.quiet)?;
     let chain = args.chain.select(&model, args.quiet)?;
     let mut files = Vec::new();
     let mut template = match &args.template {
-        Some(path) => {
-            let text = read(path)?;
-            files.push(hashed("template", path, &text));
-            Template::parse(&text, path)?
-        }
+        Some(path) => Template::parse(&input_file(path, "template", &mut files)?)?,
         None => Template::default(),
     };
     if let Some(spec) = &args.payload {
@@ -213,16 +213,28 @@ pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
     }
     let measurements = match &args.measurements {
         Some(path) => {
-            let text = read(path)?;
-            files.push(hashed("measurements", path, &text));
-            let name = path.display().to_string();
-            Some((name.clone(), report::measure::parse(&text, &name)?))
+            let source = input_file(path, "measurements", &mut files)?;
+            Some((path.display().to_string(), report::measure::parse(&source)?))
         }
         None => None,
     };
+    let scene = args
+        .scene
+        .as_deref()
+        .map(urdf_tool::collision::scene::Scene::load)
+        .transpose()?;
     let mut plan = PlanInput::default();
     if let Some(path) = &args.waypoints {
-        match plan_in_process(&args, path, &model, &chain, doc.source.text(), &mut files)? {
+        let context = (scene.as_ref(), template.test_load());
+        match plan_in_process(
+            args,
+            path,
+            &model,
+            &chain,
+            doc.source.text(),
+            context,
+            &mut files,
+        )? {
             Some(p) => plan = p,
             None => return Ok(Exit::Findings),
         }
@@ -249,7 +261,7 @@ pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
     }
     let rendered = report::run(Inputs {
         urdf: &args.robot.robot,
-        urdf_text: doc.source.text(),
+        document: &doc,
         model: &model,
         chain: &chain,
         build: args.robot.build_options(),
@@ -262,6 +274,7 @@ pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
             ..workspace::Options::default()
         },
         plan,
+        scene: scene.as_ref(),
         measurements,
         files,
         command_line: std::env::args().collect(),
@@ -285,7 +298,7 @@ pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
             rendered.pages
         );
     }
-    Ok(if r.overall == Status::Fail {
+    Ok(if matches!(r.overall, Status::Fail | Status::Incomplete) {
         Exit::Findings
     } else {
         Exit::Clean

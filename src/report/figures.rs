@@ -4,9 +4,14 @@
 //! `pdf.rs` answers to (a system DejaVu registers as "DejaVu Sans"), so a
 //! figure renders the same on every machine.
 
+use plotters::coord::ranged1d::{BoldPoints, Ranged};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
+use nalgebra::Vector2;
+
 use crate::plan::Trajectory;
+use crate::workspace::hull::convex_hull_2d;
 use crate::workspace::{Point, Projection};
 
 /// The family name of the embedded font (its PostScript name).
@@ -36,6 +41,7 @@ const VOXEL: RGBColor = RGBColor(189, 215, 238);
 const HULL: RGBColor = RGBColor(8, 69, 148);
 const CUBE: RGBColor = RGBColor(203, 24, 29);
 const SINGULAR: RGBColor = RGBColor(120, 120, 120);
+const TCP_PATH: RGBColor = RGBColor(31, 119, 180);
 // Light greys instead of transparency: every translucent element becomes
 // its own PDF transparency group (with a copy of the colour profile).
 const AXIS: RGBColor = RGBColor(190, 190, 190);
@@ -62,34 +68,29 @@ fn tick(v: f64, decimals: usize) -> String {
     super::sections::num(v, decimals)
 }
 
-/// 2D convex hull (Andrew's monotone chain), counter-clockwise.
-fn hull_2d(mut points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
-    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    points.dedup();
-    if points.len() < 3 {
-        return points;
-    }
-    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
-        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
-    };
-    let mut lower: Vec<(f64, f64)> = Vec::new();
-    for &p in &points {
-        while lower.len() >= 2 && cross(lower[lower.len() - 2], lower[lower.len() - 1], p) <= 0.0 {
-            lower.pop();
-        }
-        lower.push(p);
-    }
-    let mut upper: Vec<(f64, f64)> = Vec::new();
-    for &p in points.iter().rev() {
-        while upper.len() >= 2 && cross(upper[upper.len() - 2], upper[upper.len() - 1], p) <= 0.0 {
-            upper.pop();
-        }
-        upper.push(p);
-    }
-    lower.pop();
-    upper.pop();
-    lower.extend(upper);
-    lower
+/// Decimals that print exactly the ticks plotters labels on the axis
+/// `lo..hi` with at most `labels` labels (its own key points, multiples of
+/// 1, 2 or 5 times a power of ten): "-100", not "-100.000"; "0.5", not "1".
+fn tick_decimals(lo: f64, hi: f64, labels: usize) -> usize {
+    let ticks = RangedCoordf64::from(lo..hi).key_points(BoldPoints(labels));
+    (0..6)
+        .find(|&d| {
+            let unit = 10f64.powi(-(d as i32));
+            ticks
+                .iter()
+                .all(|v| (v / unit - (v / unit).round()).abs() < 1e-6)
+        })
+        .unwrap_or(6)
+}
+
+/// The convex outline of 2-D points, counter-clockwise (the crate's one
+/// 2-D hull, [`convex_hull_2d`]).
+pub fn outline(points: impl Iterator<Item = (f64, f64)>) -> Vec<(f64, f64)> {
+    let uv: Vec<Vector2<f64>> = points.map(|(a, b)| Vector2::new(a, b)).collect();
+    convex_hull_2d(&uv)
+        .into_iter()
+        .map(|i| (uv[i].x, uv[i].y))
+        .collect()
 }
 
 /// Ranges with equal scale on both axes for a plot area of `w` x `h` px,
@@ -128,12 +129,11 @@ pub fn projection(
         _ => [1, 2],
     };
     let seen = 3 - axes[0] - axes[1];
-    let outline = hull_2d(
+    let outline = outline(
         overlay
             .hull_vertices
             .iter()
-            .map(|v| (v[axes[0]], v[axes[1]]))
-            .collect(),
+            .map(|v| (v[axes[0]], v[axes[1]])),
     );
     let mut lo = (0.0f64, 0.0f64);
     let mut hi = (0.0f64, 0.0f64);
@@ -172,8 +172,8 @@ pub fn projection(
             .axis_desc_style((FONT, 11))
             .x_labels(6)
             .y_labels(6)
-            .x_label_formatter(&|v| tick(*v, 1))
-            .y_label_formatter(&|v| tick(*v, 1))
+            .x_label_formatter(&|v| tick(*v, tick_decimals(xr.0, xr.1, 6)))
+            .y_label_formatter(&|v| tick(*v, tick_decimals(yr.0, yr.1, 6)))
             .draw()
             .map_err(|e| f(e.to_string()))?;
         // Runs of occupied cells along the second axis, one rectangle each.
@@ -258,6 +258,35 @@ pub fn projection(
         root.present().map_err(|e| f(e.to_string()))?;
     }
     Ok(svg)
+}
+
+/// `points` (x increasing) reduced to the first, lowest, highest and last
+/// point of each of `columns` equal x intervals over `range`, in x order:
+/// the same drawn line at plot resolution.
+fn min_max_per_column(points: &[(f64, f64)], range: (f64, f64), columns: usize) -> Vec<(f64, f64)> {
+    let width = (range.1 - range.0).max(f64::MIN_POSITIVE);
+    let column = |x: f64| (((x - range.0) / width * columns as f64) as usize).min(columns);
+    let mut out = Vec::new();
+    let mut start = 0;
+    while start < points.len() {
+        let c = column(points[start].0);
+        let mut end = start;
+        while end < points.len() && column(points[end].0) == c {
+            end += 1;
+        }
+        let run = &points[start..end];
+        let lowest = (0..run.len()).min_by(|&a, &b| run[a].1.total_cmp(&run[b].1));
+        let highest = (0..run.len()).max_by(|&a, &b| run[a].1.total_cmp(&run[b].1));
+        let mut keep: Vec<usize> = [Some(0), lowest, highest, Some(run.len() - 1)]
+            .into_iter()
+            .flatten()
+            .collect();
+        keep.sort_unstable();
+        keep.dedup();
+        out.extend(keep.into_iter().map(|i| run[i]));
+        start = end;
+    }
+    out
 }
 
 /// Which quantity a time plot shows.
@@ -365,8 +394,8 @@ pub fn time_plot(
             .axis_desc_style((FONT, 11))
             .x_labels(8)
             .y_labels(6)
-            .x_label_formatter(&|v| tick(*v, 2))
-            .y_label_formatter(&|v| tick(*v, 3))
+            .x_label_formatter(&|v| tick(*v, tick_decimals(t0, t1, 8)))
+            .y_label_formatter(&|v| tick(*v, tick_decimals(lo - pad, hi + pad, 6)))
             .draw()
             .map_err(|e| f(e.to_string()))?;
         for (k, limit) in limits.iter().enumerate() {
@@ -383,13 +412,19 @@ pub fn time_plot(
                 }
             }
         }
+        // The plot area is about 440 px wide: per half pixel of time, the
+        // lowest and highest value in time order draw the same line as every
+        // sample (plotters rounds to whole pixels) with far fewer points.
+        let columns = 2 * size.0 as usize;
         for k in 0..trajectory.joints.len() {
+            let series: Vec<(f64, f64)> = trajectory
+                .samples
+                .iter()
+                .filter_map(|s| quantity.values(s).get(k).map(|v| (s.t_s, *v)))
+                .collect();
             chart
                 .draw_series(LineSeries::new(
-                    trajectory
-                        .samples
-                        .iter()
-                        .filter_map(|s| quantity.values(s).get(k).map(|v| (s.t_s, *v))),
+                    min_max_per_column(&series, (t0, t1), columns),
                     joint_colour(k).stroke_width(2),
                 ))
                 .map_err(|e| f(e.to_string()))?;
@@ -399,27 +434,128 @@ pub fn time_plot(
     Ok(svg)
 }
 
-/// The tip path in one plane ("xy" or "xz"), high-risk spans in red.
-pub fn tip_path(
-    trajectory: &Trajectory,
-    plane: &str,
-    risk_spans: &[(f64, f64)],
-    size: (u32, u32),
-) -> Result<String, FigureError> {
-    let name = format!("tip path {}", plane.to_uppercase());
-    let f = fail(&name);
-    let axes: [usize; 2] = if plane == "xy" { [0, 1] } else { [0, 2] };
-    let points: Vec<(f64, f64)> = trajectory
-        .samples
-        .iter()
-        .map(|s| (s.tip_xyz_m[axes[0]], s.tip_xyz_m[axes[1]]))
-        .collect();
-    let mut lo = (0.0f64, 0.0f64);
-    let mut hi = (0.0f64, 0.0f64);
-    for &(a, b) in &points {
-        lo = (lo.0.min(a), lo.1.min(b));
-        hi = (hi.0.max(a), hi.1.max(b));
+/// A convex outline in the figure's plane, m, and how to draw it.
+#[derive(Debug, Clone)]
+pub struct Outline {
+    pub points: Vec<(f64, f64)>,
+    pub name: String,
+}
+
+/// The boundary of a half-space that is seen edge-on in the figure's plane:
+/// `n . p <= d` is solid (n in the plane's axes).
+#[derive(Debug, Clone)]
+pub struct Boundary {
+    pub normal: (f64, f64),
+    pub offset: f64,
+    pub name: String,
+    /// Solid side shaded (an obstacle) or a dashed line (the mounting plane).
+    pub solid: bool,
+}
+
+/// What the cell view draws besides the TCP path.
+pub struct CellView<'a> {
+    /// "xy" or "xz".
+    pub plane: &'a str,
+    pub hull_outline: Vec<(f64, f64)>,
+    pub obstacles: Vec<Outline>,
+    pub boundaries: Vec<Boundary>,
+    /// The TCP path and which of its points are in high-risk spans.
+    pub path: Vec<(f64, f64)>,
+    pub risky: Vec<bool>,
+    pub closest: Option<ClosestMark>,
+}
+
+/// The closest approach in a cell view: its witness points (plot plane,
+/// m) and its label.
+pub struct ClosestMark {
+    pub a: (f64, f64),
+    pub b: (f64, f64),
+    pub label: String,
+}
+
+const OBSTACLE: RGBColor = RGBColor(150, 150, 150);
+const OBSTACLE_FILL: RGBColor = RGBColor(222, 222, 222);
+const MOUNTING: RGBColor = RGBColor(140, 90, 30);
+const CLOSEST: RGBColor = RGBColor(230, 120, 0);
+
+/// Sutherland-Hodgman: `polygon` clipped to the rectangle `x`, `y`.
+fn clip(polygon: &[(f64, f64)], x: (f64, f64), y: (f64, f64)) -> Vec<(f64, f64)> {
+    let mut out = polygon.to_vec();
+    let edges: [(usize, f64, f64); 4] =
+        [(0, x.0, 1.0), (0, x.1, -1.0), (1, y.0, 1.0), (1, y.1, -1.0)];
+    for (axis, at, sign) in edges {
+        let side = |p: &(f64, f64)| sign * ((if axis == 0 { p.0 } else { p.1 }) - at);
+        let input = std::mem::take(&mut out);
+        for (i, a) in input.iter().enumerate() {
+            let b = &input[(i + 1) % input.len()];
+            let (da, db) = (side(a), side(b));
+            if da >= 0.0 {
+                out.push(*a);
+            }
+            if (da >= 0.0) != (db >= 0.0) {
+                let t = da / (da - db);
+                out.push((a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)));
+            }
+        }
+        if out.is_empty() {
+            break;
+        }
     }
+    out
+}
+
+/// The part of a boundary line inside the rectangle `x`, `y`.
+fn boundary_segment(b: &Boundary, x: (f64, f64), y: (f64, f64)) -> Option<[(f64, f64); 2]> {
+    let (n, d) = (b.normal, b.offset);
+    let line: Vec<(f64, f64)> = if n.1.abs() >= n.0.abs() {
+        [x.0, x.1]
+            .iter()
+            .map(|&u| (u, (d - n.0 * u) / n.1))
+            .collect()
+    } else {
+        [y.0, y.1]
+            .iter()
+            .map(|&v| ((d - n.1 * v) / n.0, v))
+            .collect()
+    };
+    let inside = clip(&[line[0], line[1], line[1]], x, y);
+    (inside.len() >= 2).then(|| [inside[0], inside[inside.len() - 1]])
+}
+
+/// The TCP path over the workspace hull, the scene's obstacles and the
+/// mounting plane, high-risk spans in red and the closest approach marked.
+pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, FigureError> {
+    let name = format!("cell view {}", view.plane.to_uppercase());
+    let f = fail(&name);
+    let axes: [usize; 2] = if view.plane == "xy" { [0, 1] } else { [0, 2] };
+    let bounds = |points: &mut dyn Iterator<Item = &(f64, f64)>,
+                  lo: &mut (f64, f64),
+                  hi: &mut (f64, f64)| {
+        for &(a, b) in points {
+            *lo = (lo.0.min(a), lo.1.min(b));
+            *hi = (hi.0.max(a), hi.1.max(b));
+        }
+    };
+    let (mut lo, mut hi) = ((0.0f64, 0.0f64), (0.0f64, 0.0f64));
+    bounds(
+        &mut view.hull_outline.iter().chain(&view.path),
+        &mut lo,
+        &mut hi,
+    );
+    // Obstacles and boundaries near the workspace widen the view (a fence
+    // just outside the reach shows), up to a quarter of its size.
+    let grow = (0.25 * (hi.0 - lo.0), 0.25 * (hi.1 - lo.1));
+    let near_x = (lo.0 - grow.0, hi.0 + grow.0);
+    let near_y = (lo.1 - grow.1, hi.1 + grow.1);
+    let mut nearby: Vec<(f64, f64)> = view
+        .obstacles
+        .iter()
+        .flat_map(|o| clip(&o.points, near_x, near_y))
+        .collect();
+    for b in &view.boundaries {
+        nearby.extend(boundary_segment(b, near_x, near_y).into_iter().flatten());
+    }
+    bounds(&mut nearby.iter(), &mut lo, &mut hi);
     let (left, bottom, top, right) = (52u32, 40u32, 24u32, 10u32);
     let (xr, yr) = equal_ranges(
         lo,
@@ -427,13 +563,17 @@ pub fn tip_path(
         f64::from(size.0 - left - right),
         f64::from(size.1 - bottom - top),
     );
+    let rect = [(xr.0, yr.0), (xr.1, yr.0), (xr.1, yr.1), (xr.0, yr.1)];
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(|e| f(e.to_string()))?;
         let mut chart = ChartBuilder::on(&root)
             .caption(
-                format!("tip path {}, base frame", plane.to_uppercase()),
+                format!(
+                    "TCP path and cell {}, base frame",
+                    view.plane.to_uppercase()
+                ),
                 (FONT, 13),
             )
             .margin_right(right)
@@ -443,42 +583,162 @@ pub fn tip_path(
             .map_err(|e| f(e.to_string()))?;
         chart
             .configure_mesh()
-            .light_line_style(GRID_LIGHT)
-            .bold_line_style(GRID_BOLD)
+            .disable_mesh()
             .x_desc(format!("{} (m)", AXES[axes[0]]))
             .y_desc(format!("{} (m)", AXES[axes[1]]))
             .label_style((FONT, 10))
             .axis_desc_style((FONT, 11))
             .x_labels(6)
             .y_labels(6)
-            .x_label_formatter(&|v| tick(*v, 2))
-            .y_label_formatter(&|v| tick(*v, 2))
+            .x_label_formatter(&|v| tick(*v, tick_decimals(xr.0, xr.1, 6)))
+            .y_label_formatter(&|v| tick(*v, tick_decimals(yr.0, yr.1, 6)))
             .draw()
+            .map_err(|e| f(e.to_string()))?;
+        // Solid sides of half-spaces seen edge-on, then obstacle outlines.
+        for b in view.boundaries.iter().filter(|b| b.solid) {
+            let (n, d) = (b.normal, b.offset);
+            let solid: Vec<(f64, f64)> = clip(&rect, xr, yr).into_iter().collect::<Vec<_>>();
+            // The rectangle clipped to n . p <= d.
+            let mut poly = Vec::new();
+            for (i, a) in solid.iter().enumerate() {
+                let c = &solid[(i + 1) % solid.len()];
+                let (da, dc) = (d - n.0 * a.0 - n.1 * a.1, d - n.0 * c.0 - n.1 * c.1);
+                if da >= 0.0 {
+                    poly.push(*a);
+                }
+                if (da >= 0.0) != (dc >= 0.0) {
+                    let t = da / (da - dc);
+                    poly.push((a.0 + t * (c.0 - a.0), a.1 + t * (c.1 - a.1)));
+                }
+            }
+            if poly.len() >= 3 {
+                chart
+                    .draw_series(std::iter::once(Polygon::new(poly, OBSTACLE_FILL.filled())))
+                    .map_err(|e| f(e.to_string()))?;
+            }
+        }
+        for o in &view.obstacles {
+            let poly = clip(&o.points, xr, yr);
+            if poly.len() >= 3 {
+                let mut closed = poly.clone();
+                closed.push(poly[0]);
+                chart
+                    .draw_series(std::iter::once(Polygon::new(poly, OBSTACLE_FILL.filled())))
+                    .map_err(|e| f(e.to_string()))?;
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        closed,
+                        OBSTACLE.stroke_width(1),
+                    )))
+                    .map_err(|e| f(e.to_string()))?;
+            }
+        }
+        // Boundary lines: obstacles solid grey, the mounting plane dashed.
+        for b in &view.boundaries {
+            let (n, d) = (b.normal, b.offset);
+            let line: Vec<(f64, f64)> = if n.1.abs() >= n.0.abs() {
+                [xr.0, xr.1]
+                    .iter()
+                    .map(|&x| (x, (d - n.0 * x) / n.1))
+                    .collect()
+            } else {
+                [yr.0, yr.1]
+                    .iter()
+                    .map(|&y| ((d - n.1 * y) / n.0, y))
+                    .collect()
+            };
+            let inside = clip(&[line[0], line[1], line[1]], xr, yr);
+            if inside.len() >= 2 {
+                let ends = [inside[0], inside[inside.len() - 1]];
+                if b.solid {
+                    chart
+                        .draw_series(std::iter::once(PathElement::new(
+                            ends.to_vec(),
+                            OBSTACLE.stroke_width(2),
+                        )))
+                        .map_err(|e| f(e.to_string()))?;
+                } else {
+                    chart
+                        .draw_series(DashedLineSeries::new(ends, 6, 4, MOUNTING.stroke_width(2)))
+                        .map_err(|e| f(e.to_string()))?;
+                }
+            }
+        }
+        let mut closed = view.hull_outline.clone();
+        if let Some(&first) = view.hull_outline.first() {
+            closed.push(first);
+        }
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                closed,
+                HULL.stroke_width(1),
+            )))
             .map_err(|e| f(e.to_string()))?;
         chart
             .draw_series(LineSeries::new(
-                points.iter().copied(),
-                HULL.stroke_width(2),
+                view.path.iter().copied(),
+                TCP_PATH.stroke_width(2),
             ))
             .map_err(|e| f(e.to_string()))?;
-        for &(a, b) in risk_spans {
-            chart
-                .draw_series(LineSeries::new(
-                    trajectory
-                        .samples
-                        .iter()
-                        .filter(|s| s.t_s >= a && s.t_s <= b)
-                        .map(|s| (s.tip_xyz_m[axes[0]], s.tip_xyz_m[axes[1]])),
-                    CUBE.stroke_width(3),
-                ))
-                .map_err(|e| f(e.to_string()))?;
+        // High-risk runs of the path in red.
+        let mut k = 0;
+        while k < view.path.len() {
+            if view.risky.get(k) == Some(&true) {
+                let start = k;
+                while k < view.path.len() && view.risky[k] {
+                    k += 1;
+                }
+                chart
+                    .draw_series(LineSeries::new(
+                        view.path[start..k].iter().copied(),
+                        CUBE.stroke_width(3),
+                    ))
+                    .map_err(|e| f(e.to_string()))?;
+            } else {
+                k += 1;
+            }
         }
-        if let (Some(&first), Some(&last)) = (points.first(), points.last()) {
+        if let (Some(&first), Some(&last)) = (view.path.first(), view.path.last()) {
             chart
                 .draw_series([
                     Circle::new(first, 4, GREEN.filled()),
                     Circle::new(last, 4, BLACK.filled()),
                 ])
+                .map_err(|e| f(e.to_string()))?;
+        }
+        if let Some(ClosestMark { a, b, label }) = &view.closest {
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![*a, *b],
+                    CLOSEST.stroke_width(2),
+                )))
+                .map_err(|e| f(e.to_string()))?;
+            chart
+                .draw_series([
+                    Circle::new(*a, 3, CLOSEST.filled()),
+                    Circle::new(*b, 3, CLOSEST.filled()),
+                ])
+                .map_err(|e| f(e.to_string()))?;
+            // The label on the side of the marker with more room.
+            let x = if a.0 > 0.5 * (xr.0 + xr.1) {
+                a.0 - 0.42 * (xr.1 - xr.0)
+            } else {
+                a.0 + 0.03 * (xr.1 - xr.0)
+            };
+            // On a white backing, so that the path under it does not cross
+            // the text.
+            let font = (FONT, 10).into_font().color(&CLOSEST);
+            let (w, h) = chart
+                .plotting_area()
+                .estimate_text_size(label, &font)
+                .map_err(|e| f(e.to_string()))?;
+            let (w, h) = (w as i32, h as i32);
+            chart
+                .draw_series(std::iter::once(
+                    EmptyElement::at((x, a.1 + 0.03 * (yr.1 - yr.0)))
+                        + Rectangle::new([(-2, -1), (w + 2, h + 1)], WHITE.filled())
+                        + Text::new(label.clone(), (0, 0), font),
+                ))
                 .map_err(|e| f(e.to_string()))?;
         }
         chart
@@ -493,20 +753,149 @@ pub fn tip_path(
     Ok(svg)
 }
 
+/// The `lin` segments' deviations from their lines against the path
+/// fraction, one colour per segment: position (mm) on the left, orientation
+/// (mrad) on the right. `segments`: (label, (%, m, rad) points).
+pub fn lin_deviation(
+    segments: &[(String, Vec<super::motion::LinPoint>)],
+    size: (u32, u32),
+) -> Result<String, FigureError> {
+    let f = fail("lin deviation");
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| f(e.to_string()))?;
+        let halves = root.split_evenly((1, 2));
+        // Axes start at 0.01 mm and 0.01 mrad, so a line held to a
+        // micrometre does not look like a large deviation.
+        for (half, (what, unit, pick)) in halves
+            .iter()
+            .zip([("position", "mm", 1usize), ("orientation", "mrad", 2usize)])
+        {
+            let value = |p: &(f64, f64, f64)| 1e3 * if pick == 1 { p.1 } else { p.2 };
+            let top = segments
+                .iter()
+                .flat_map(|(_, ps)| ps.iter().map(value))
+                .fold(0.01, f64::max)
+                * 1.1;
+            let mut chart = ChartBuilder::on(half)
+                .caption(format!("{what} deviation from the line"), (FONT, 12))
+                .margin_right(12)
+                .x_label_area_size(34)
+                .y_label_area_size(58)
+                .build_cartesian_2d(0.0..100.0, 0.0..top)
+                .map_err(|e| f(e.to_string()))?;
+            chart
+                .configure_mesh()
+                .light_line_style(GRID_LIGHT)
+                .bold_line_style(GRID_BOLD)
+                .x_desc("path (%)")
+                .y_desc(format!("{what} ({unit})"))
+                .label_style((FONT, 10))
+                .axis_desc_style((FONT, 11))
+                .x_labels(6)
+                .y_labels(5)
+                .x_label_formatter(&|v| tick(*v, 0))
+                .y_label_formatter(&|v| tick(*v, tick_decimals(0.0, top, 5)))
+                .draw()
+                .map_err(|e| f(e.to_string()))?;
+            for (k, (_, points)) in segments.iter().enumerate() {
+                let series: Vec<(f64, f64)> = points.iter().map(|p| (p.0, value(p))).collect();
+                chart
+                    .draw_series(LineSeries::new(
+                        min_max_per_column(&series, (0.0, 100.0), 400),
+                        joint_colour(k).stroke_width(2),
+                    ))
+                    .map_err(|e| f(e.to_string()))?;
+            }
+        }
+        root.present().map_err(|e| f(e.to_string()))?;
+    }
+    Ok(svg)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn hull_2d_keeps_the_corners_only() {
-        let h = hull_2d(vec![
-            (0.0, 0.0),
-            (1.0, 0.0),
-            (0.5, 0.5),
-            (1.0, 1.0),
-            (0.0, 1.0),
-            (0.5, 0.0),
-        ]);
+    fn outline_keeps_the_corners_only() {
+        let h = outline(
+            [
+                (0.0, 0.0),
+                (1.0, 0.0),
+                (0.5, 0.5),
+                (1.0, 1.0),
+                (0.0, 1.0),
+                (0.5, 0.0),
+            ]
+            .into_iter(),
+        );
         assert_eq!(h, vec![(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]);
+    }
+
+    #[test]
+    fn min_max_per_column_keeps_the_extremes_in_order() {
+        let points: Vec<(f64, f64)> = (0..1000)
+            .map(|i| (i as f64 / 1000.0, (i as f64 * 0.37).sin()))
+            .collect();
+        let kept = min_max_per_column(&points, (0.0, 1.0), 50);
+        assert!(kept.len() <= 4 * 51 && kept.len() < points.len());
+        assert!(kept.windows(2).all(|w| w[0].0 < w[1].0));
+        for c in 0..50 {
+            let (a, b) = (c as f64 / 50.0, (c + 1) as f64 / 50.0);
+            let max = |ps: &[(f64, f64)]| {
+                ps.iter()
+                    .filter(|p| p.0 >= a && p.0 < b)
+                    .map(|p| p.1)
+                    .fold(f64::NEG_INFINITY, f64::max)
+            };
+            assert_eq!(max(&kept), max(&points));
+        }
+        assert_eq!(kept.first(), points.first());
+        assert_eq!(kept.last(), points.last());
+    }
+
+    #[test]
+    fn tick_decimals_print_plotters_ticks_exactly() {
+        // Steps of 50: "-100", not "-100.000".
+        assert_eq!(tick_decimals(-150.0, 150.0, 6), 0);
+        // Steps of 1 rad/s: "2", not "2.0".
+        assert_eq!(tick_decimals(-2.6, 2.6, 6), 0);
+        assert_eq!(tick_decimals(-0.6, 0.6, 6), 1);
+        assert_eq!(tick_decimals(0.0, 0.03, 6), 2);
+        assert_eq!(tick_decimals(0.0, 0.0012, 6), 4);
+        // An axis of -0.9 .. 2.3 m that plotters labels every 0.5 m (six
+        // labels fit between -0.5 and 2.0): one decimal. The step guessed
+        // from the span alone (3.2 / 6 labels: 1 m) printed 1.5 and 0.5 as
+        // "2" and "0" beside 2 and 0.
+        let ticks = RangedCoordf64::from(-0.9..2.3).key_points(BoldPoints(6));
+        assert_eq!(ticks.len(), 6, "{ticks:?}");
+        let d = tick_decimals(-0.9, 2.3, 6);
+        assert_eq!(d, 1);
+        let printed: Vec<String> = ticks.iter().map(|v| tick(*v, d)).collect();
+        let mut unique = printed.clone();
+        unique.dedup();
+        assert_eq!(printed, unique, "{ticks:?}");
+        assert!(
+            ticks
+                .iter()
+                .zip(&printed)
+                .all(|(v, p)| p.parse::<f64>().unwrap() == (v * 1e6).round() / 1e6)
+        );
+    }
+
+    #[test]
+    fn clipping_keeps_the_part_inside() {
+        let square = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+        let c = clip(&square, (0.0, 2.0), (0.0, 2.0));
+        let area: f64 = (0..c.len())
+            .map(|i| {
+                let (a, b) = (c[i], c[(i + 1) % c.len()]);
+                a.0 * b.1 - a.1 * b.0
+            })
+            .sum::<f64>()
+            * 0.5;
+        assert!((area - 1.0).abs() < 1e-12, "{c:?}");
     }
 }

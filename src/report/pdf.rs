@@ -1,7 +1,9 @@
 //! PDF layout primitives on A4 pages: text in the embedded DejaVu fonts
-//! (selectable and searchable), wrapped paragraphs, tables that continue
-//! on the next page, SVG figures as vector XObjects, footers with page
-//! numbers, and deterministic serialisation.
+//! (selectable and searchable, subset), wrapped paragraphs that break at
+//! spaces and then after `_ / - .` before they break inside a word, tables
+//! that continue on the next page, SVG figures as compressed vector
+//! XObjects, headers with the document id and footers with page numbers,
+//! and deterministic serialisation.
 //!
 //! printpdf names fonts and XObjects with a process-wide counter and writes
 //! a random trailer /ID; here every resource gets a fixed name in order of
@@ -23,7 +25,9 @@ pub const PAGE_H: f32 = 841.89;
 pub const LEFT: f32 = 45.0;
 pub const RIGHT: f32 = PAGE_W - 45.0;
 pub const WIDTH: f32 = RIGHT - LEFT;
-const TOP: f32 = 48.0;
+const TOP: f32 = 60.0;
+/// Font size of [`Writer::pairs`], pt.
+const PAIRS_SIZE: f32 = 9.5;
 /// Lowest baseline of body text, from the top.
 const BOTTOM: f32 = PAGE_H - 56.0;
 
@@ -52,6 +56,8 @@ pub const GREY: Rgb8 = (100, 100, 100);
 pub const PASS: Rgb8 = (0, 128, 0);
 pub const WARN: Rgb8 = (200, 120, 0);
 pub const FAIL: Rgb8 = (200, 0, 0);
+/// INCOMPLETE: neither a pass nor a failure.
+pub const INCOMPLETE: Rgb8 = (90, 60, 170);
 
 fn colour(c: Rgb8) -> Color {
     Color::Rgb(Rgb::new(
@@ -137,15 +143,23 @@ pub struct Writer {
     bookmarks: Vec<(String, usize)>,
 }
 
+/// Resource names of the three faces while the pages are laid out
+/// (renamed to their subset tags when the PDF is written).
+const FONT_IDS: [&str; 3] = ["F1", "F2", "F3"];
+
 fn font_id(face: Face) -> FontId {
-    FontId(
-        match face {
-            Face::Regular => "F1",
-            Face::Bold => "F2",
-            Face::Mono => "F3",
-        }
-        .into(),
-    )
+    FontId(FONT_IDS[face as usize].into())
+}
+
+/// Six capital letters from a hash of `seed` and the face: a subset tag
+/// (ISO 32000-1, 9.6.4) that is the same for the same document.
+fn subset_tag(seed: &str, face: Face) -> String {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(format!("{seed}/{face:?}").as_bytes())
+        .iter()
+        .take(6)
+        .map(|b| char::from(b'A' + b % 26))
+        .collect()
 }
 
 impl Writer {
@@ -206,6 +220,11 @@ impl Writer {
         self.y = TOP;
     }
 
+    /// Height left on the current page below the current line, pt.
+    pub fn remaining(&self) -> f32 {
+        BOTTOM - self.y
+    }
+
     /// Makes room for `height` pt below the current line, starting a new
     /// page when it does not fit.
     pub fn room(&mut self, height: f32) {
@@ -235,8 +254,9 @@ impl Writer {
         ops.push(Op::EndTextSection);
     }
 
-    /// Splits `text` into lines no wider than `width` pt (breaking at
-    /// spaces, or anywhere inside a word longer than a line).
+    /// Splits `text` into lines no wider than `width` pt: at spaces, then
+    /// inside a word longer than a line after its last `_`, `/`, `-`, `.`
+    /// or `,` that fits, and only then between two characters.
     pub fn wrap(&self, face: Face, size: f32, width: f32, text: &str) -> Vec<String> {
         let mut lines = Vec::new();
         for paragraph in text.split('\n') {
@@ -256,13 +276,7 @@ impl Writer {
                 }
                 let mut rest = word.to_string();
                 while self.width(face, size, &rest) > width {
-                    let mut cut = rest.len();
-                    while cut > 1 && self.width(face, size, &rest[..cut]) > width {
-                        cut = rest[..cut - 1]
-                            .char_indices()
-                            .last()
-                            .map_or(1, |(i, _)| i.max(1));
-                    }
+                    let cut = self.cut(face, size, width, &rest);
                     lines.push(rest[..cut].to_string());
                     rest = rest[cut..].to_string();
                 }
@@ -271,6 +285,30 @@ impl Writer {
             lines.push(line);
         }
         lines
+    }
+
+    /// Where to cut a word wider than `width`: after the last separator
+    /// that fits, else after the last character that fits (at least one).
+    fn cut(&self, face: Face, size: f32, width: f32, word: &str) -> usize {
+        let fits: Vec<usize> = word
+            .char_indices()
+            .map(|(i, c)| i + c.len_utf8())
+            .take_while(|&end| self.width(face, size, &word[..end]) <= width)
+            .collect();
+        let Some(&last) = fits.last() else {
+            return word.chars().next().map_or(word.len(), char::len_utf8);
+        };
+        fits.iter()
+            .rev()
+            .find(|&&end| {
+                end < word.len()
+                    && word[..end]
+                        .chars()
+                        .next_back()
+                        .is_some_and(|c| "_/-.,".contains(c))
+            })
+            .copied()
+            .unwrap_or(last)
     }
 
     /// A section title (bookmarked), starting a new page when asked.
@@ -309,11 +347,8 @@ impl Writer {
     /// Label and value pairs in two columns; values wrap. The value column
     /// starts at `label_width` or after the widest label.
     pub fn pairs(&mut self, rows: &[(String, String)], label_width: f32) {
-        let size = 9.5;
-        let label_width = rows
-            .iter()
-            .map(|(l, _)| self.width(Face::Bold, size, l) + 10.0)
-            .fold(label_width, f32::max);
+        let size = PAIRS_SIZE;
+        let label_width = self.pairs_label_width(rows, label_width);
         for (label, value) in rows {
             let lines = self.wrap(Face::Regular, size, WIDTH - label_width, value);
             self.room(size * 1.45 * lines.len() as f32);
@@ -326,6 +361,25 @@ impl Writer {
             }
         }
         self.y += 4.0;
+    }
+
+    fn pairs_label_width(&self, rows: &[(String, String)], label_width: f32) -> f32 {
+        rows.iter()
+            .map(|(l, _)| self.width(Face::Bold, PAIRS_SIZE, l) + 10.0)
+            .fold(label_width, f32::max)
+    }
+
+    /// The height [`Writer::pairs`] takes for `rows`, pt.
+    pub fn pairs_height(&self, rows: &[(String, String)], label_width: f32) -> f32 {
+        let label_width = self.pairs_label_width(rows, label_width);
+        let lines: usize = rows
+            .iter()
+            .map(|(_, v)| {
+                self.wrap(Face::Regular, PAIRS_SIZE, WIDTH - label_width, v)
+                    .len()
+            })
+            .sum();
+        PAIRS_SIZE * 1.45 * lines as f32 + 4.0
     }
 
     fn rect(&mut self, x: f32, y_top: f32, w: f32, h: f32, c: Rgb8) {
@@ -356,6 +410,11 @@ impl Writer {
 
     /// A horizontal rule at `y` pt from the page top.
     pub fn rule(&mut self, y: f32, c: Rgb8) {
+        self.hline(LEFT, RIGHT, y, c);
+    }
+
+    /// A horizontal line from `x0` to `x1` at `y` pt from the page top.
+    pub fn hline(&mut self, x0: f32, x1: f32, y: f32, c: Rgb8) {
         let p = |x: f32| LinePoint {
             p: Point {
                 x: Pt(x),
@@ -368,7 +427,7 @@ impl Writer {
         ops.push(Op::SetOutlineThickness { pt: Pt(0.5) });
         ops.push(Op::DrawLine {
             line: Line {
-                points: vec![p(LEFT), p(RIGHT)],
+                points: vec![p(x0), p(x1)],
                 is_closed: false,
             },
         });
@@ -466,6 +525,10 @@ impl Writer {
             .map_err(PdfError::Printpdf)?;
         self.warnings
             .extend(warnings.into_iter().map(|w| format!("svg: {}", w.msg)));
+        // printpdf leaves the converted figure uncompressed; Flate takes a
+        // plot's path text (glyph outlines, polylines) to a fifth or less.
+        let mut parsed = parsed;
+        parsed.stream.compress = true;
         let svg_h = parsed.height.map_or(svg_w, |h| h.0 as f32);
         let scale = width / svg_w;
         let id = XObjectId(format!("X{}", self.xobjects.len() + 1));
@@ -485,10 +548,11 @@ impl Writer {
         Ok(())
     }
 
-    /// Footers on every page, then the PDF bytes. `id_seed` (e.g. a hash of
-    /// the report's numbers) becomes the trailer /ID.
+    /// Headers and footers on every page, then the PDF bytes. `id_seed`
+    /// (e.g. a hash of the report's numbers) becomes the trailer /ID.
     pub fn finish(
         mut self,
+        header: (&str, &str),
         footer: &str,
         info: DocumentInfo,
         id_seed: &str,
@@ -497,6 +561,11 @@ impl Writer {
         for i in 0..total {
             // Drawn on a scratch page, then moved to page i.
             self.pages.push(Vec::new());
+            let y = 30.0;
+            self.text_at(LEFT, y, Face::Bold, 8.0, GREY, header.0);
+            let w = self.width(Face::Regular, 8.0, header.1);
+            self.text_at(RIGHT - w, y, Face::Regular, 8.0, GREY, header.1);
+            self.rule(y + 6.0, (180, 180, 180));
             let y = PAGE_H - 30.0;
             self.rule(y - 11.0, (180, 180, 180));
             self.text_at(LEFT, y, Face::Regular, 8.0, GREY, footer);
@@ -518,14 +587,38 @@ impl Writer {
             doc.metadata.info.modification_date = date;
             doc.metadata.info.metadata_date = date;
         }
+        // printpdf subsets each font and takes the first six characters of
+        // its resource name as the subset tag (`ABCDEF+DejaVuSans`): the
+        // names become six capital letters from the document's hash, so
+        // the tag is valid, differs between documents and stays the same
+        // for the same inputs.
+        let tags: Vec<FontId> = [Face::Regular, Face::Bold, Face::Mono]
+            .iter()
+            .map(|&face| FontId(subset_tag(id_seed, face)))
+            .collect();
+        for page in &mut self.pages {
+            for op in page.iter_mut() {
+                if let Op::SetFont {
+                    font: PdfFontHandle::External(id),
+                    ..
+                } = op
+                    && let Some(k) = FONT_IDS.iter().position(|f| *f == id.0)
+                {
+                    *id = tags[k].clone();
+                }
+            }
+        }
         let mut parse_warnings = Vec::new();
-        for face in [Face::Regular, Face::Bold, Face::Mono] {
+        for (face, tag) in [Face::Regular, Face::Bold, Face::Mono]
+            .into_iter()
+            .zip(tags)
+        {
             let font = ParsedFont::from_bytes(font_bytes(face), 0, &mut parse_warnings)
                 .ok_or(PdfError::Font)?;
             doc.resources
                 .fonts
                 .map
-                .insert(font_id(face), printpdf::PdfFont::new(font));
+                .insert(tag, printpdf::PdfFont::new(font));
         }
         for (id, x) in std::mem::take(&mut self.xobjects) {
             doc.resources
