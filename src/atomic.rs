@@ -19,24 +19,23 @@ use std::sync::Mutex;
 static IN_FLIGHT: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
 /// Removes every temporary file still being written; called from the
-/// interrupt handler, so an interrupted run leaves nothing behind.
+/// interrupt handler just before the process exits, so an interrupted run
+/// leaves nothing behind. A temporary file is created while the list is
+/// locked, and this keeps the lock to the end: no file can appear between
+/// the list being emptied and the exit.
 pub fn remove_in_flight() {
-    let files = IN_FLIGHT
-        .lock()
-        .map(|mut v| std::mem::take(&mut *v))
-        .unwrap_or_default();
-    for f in files {
+    let mut files = IN_FLIGHT.lock().unwrap_or_else(|e| e.into_inner());
+    for f in files.drain(..) {
         let _ = std::fs::remove_file(f);
     }
+    // Held until the process exits (a writer still starting waits there).
+    std::mem::forget(files);
 }
 
-fn track(path: &Path, on: bool) {
+/// Takes a temporary file off the list (renamed, or removed by its drop).
+fn untrack(path: &Path) {
     if let Ok(mut v) = IN_FLIGHT.lock() {
-        if on {
-            v.push(path.to_path_buf());
-        } else {
-            v.retain(|p| p != path);
-        }
+        v.retain(|p| p != path);
     }
 }
 
@@ -114,9 +113,15 @@ impl AtomicFile {
             let mode = std::fs::metadata(&target).map_or(0o666, |m| m.permissions().mode());
             builder.permissions(std::fs::Permissions::from_mode(mode & 0o7777));
         }
-        let file = builder.tempfile_in(dir)?;
-        let temporary = file.path().to_path_buf();
-        track(&temporary, true);
+        // Created and listed under the lock, so an interrupt never sees a
+        // temporary file that is not yet listed.
+        let (file, temporary) = {
+            let mut in_flight = IN_FLIGHT.lock().unwrap_or_else(|e| e.into_inner());
+            let file = builder.tempfile_in(dir)?;
+            let temporary = file.path().to_path_buf();
+            in_flight.push(temporary.clone());
+            (file, temporary)
+        };
         Ok(Self {
             target,
             temporary,
@@ -141,7 +146,7 @@ impl AtomicFile {
             }
             file.persist(&self.target).map_err(|e| e.error)
         })();
-        track(&self.temporary, false);
+        untrack(&self.temporary);
         result?;
         // The rename itself is durable once the folder is synced; not every
         // platform can open a folder for that, so this part is best effort.
@@ -178,7 +183,7 @@ impl Drop for AtomicFile {
     fn drop(&mut self) {
         if let Some(Sink::Temporary(_)) = self.writer.take() {
             // The NamedTempFile removes itself; stop tracking it.
-            track(&self.temporary, false);
+            untrack(&self.temporary);
         }
     }
 }

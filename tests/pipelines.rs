@@ -438,3 +438,57 @@ fn old_spellings_still_work_and_say_what_replaces_them() {
     let piped = run(&["-o", "-"]);
     assert_eq!(piped.as_bytes(), std::fs::read(&a).unwrap());
 }
+
+#[test]
+fn report_prints_its_json_with_format_json_and_writes_the_pdf_to_dash() {
+    let dir = tempfile::tempdir().unwrap();
+    let pdf = dir.path().join("r.pdf");
+    let file = dir.path().join("r.json");
+    let run = |args: &[&str]| {
+        tool()
+            .arg("report")
+            .arg(arm())
+            .args(["--samples", "2000", "-q"])
+            .args(args)
+            .env("SOURCE_DATE_EPOCH", "0")
+            .output()
+            .unwrap()
+    };
+    let out = run(&[
+        "-o",
+        pdf.to_str().unwrap(),
+        "--json",
+        file.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert!(
+        out.status.code().unwrap() <= 1,
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.stdout == std::fs::read(&file).unwrap(),
+        "stdout is not the --json file"
+    );
+    json(&String::from_utf8(out.stdout).unwrap());
+    // -o - is the PDF on stdout (not the same bytes as the file: the
+    // reproducibility page quotes the command line).
+    let out = run(&["-o", "-"]);
+    assert!(
+        out.status.code().unwrap() <= 1,
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.stdout.starts_with(b"%PDF-") && out.stdout.ends_with(b"%%EOF"),
+        "{} bytes on stdout",
+        out.stdout.len()
+    );
+    // Two outputs cannot share stdout.
+    let out = run(&["-o", "-", "--format", "json"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("only one output can go to standard output")
+    );
+}

@@ -37,6 +37,14 @@ pub type Failure = anyhow::Error;
 /// What `--timeout-ms` (a hidden, accepted spelling) prints.
 pub const TIMEOUT_IGNORED: &str = "warning: --timeout-ms is ignored: IK stops after --max-restarts restarts, so results do not depend on the machine's speed or load";
 
+/// What `plan` and `report` print on stdout: a text summary, or the JSON
+/// their `--json FILE` writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SummaryFormat {
+    Text,
+    Json,
+}
+
 /// Whether an output path is `-`, standard output.
 pub fn is_stdout(path: &std::path::Path) -> bool {
     path.as_os_str() == "-"

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 
-use super::common::{ChainArgs, Exit, Failure, RobotArgs, is_stdout, print};
+use super::common::{ChainArgs, Exit, Failure, RobotArgs, SummaryFormat, is_stdout, print};
 use urdf_tool::collision::acm::Acm;
 use urdf_tool::collision::scene::Scene;
 use urdf_tool::located::sha256_hex;
@@ -86,13 +86,6 @@ pub struct PlanArgs {
     /// Nothing on stderr but errors.
     #[arg(long, short)]
     quiet: bool,
-}
-
-/// What `plan` and `report` print on stdout.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum SummaryFormat {
-    Text,
-    Json,
 }
 
 fn write_csv(trajectory: &Trajectory) -> String {

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, anyhow, bail};
 use clap::Args;
 
-use super::common::{ChainArgs, Exit, Failure, RobotArgs};
+use super::common::{ChainArgs, Exit, Failure, RobotArgs, SummaryFormat, is_stdout, print};
 use urdf_tool::located::{self, Format, LocatedError, sha256_hex};
 use urdf_tool::report::{self, HashedFile, Inputs, PlanInput, Status, Template};
 use urdf_tool::source::Source;
@@ -17,12 +17,16 @@ pub struct ReportArgs {
     robot: RobotArgs,
     #[command(flatten)]
     chain: ChainArgs,
-    /// The PDF to write.
+    /// The PDF to write (`-`: standard output).
     #[arg(long, short, value_name = "FILE")]
     output: PathBuf,
     /// Also write every number of the report as JSON.
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
+    /// What goes to stdout: nothing (text: the one-line summary is on
+    /// stderr), or every number of the report as JSON (what --json writes).
+    #[arg(long, value_enum, default_value = "text")]
+    format: SummaryFormat,
     /// The template (TOML) [default: templates/report.toml, built in].
     #[arg(long, value_name = "FILE")]
     template: Option<PathBuf>,
@@ -199,6 +203,18 @@ pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
 }
 
 fn report_with(args: &ReportArgs) -> Result<Exit, Failure> {
+    let to_stdout: Vec<&str> = [("-o", Some(&args.output)), ("--json", args.json.as_ref())]
+        .into_iter()
+        .filter(|(_, p)| p.is_some_and(|p| is_stdout(p)))
+        .map(|(flag, _)| flag)
+        .chain((args.format == SummaryFormat::Json).then_some("--format json"))
+        .collect();
+    if to_stdout.len() > 1 {
+        anyhow::bail!(
+            "only one output can go to standard output: {}",
+            to_stdout.join(", ")
+        );
+    }
     let (doc, model) = args.robot.load(args.quiet)?;
     let chain = args.chain.select(&model, args.quiet)?;
     let mut files = Vec::new();
@@ -282,11 +298,15 @@ fn report_with(args: &ReportArgs) -> Result<Exit, Failure> {
     })?;
     urdf_tool::atomic::write(&args.output, &rendered.pdf)
         .with_context(|| format!("cannot write {}", args.output.display()))?;
+    let json = || -> Result<String, Failure> {
+        Ok(serde_json::to_string_pretty(&rendered.report)? + "\n")
+    };
     if let Some(path) = &args.json {
-        let mut json = serde_json::to_string_pretty(&rendered.report)?;
-        json.push('\n');
-        urdf_tool::atomic::write(path, json.as_bytes())
+        urdf_tool::atomic::write(path, json()?.as_bytes())
             .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    if args.format == SummaryFormat::Json {
+        print(&json()?);
     }
     let r = &rendered.report;
     if !args.quiet {

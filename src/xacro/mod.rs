@@ -184,7 +184,29 @@ pub fn is_xacro(path: &Path, text: &str) -> bool {
     }
     let declares = text.contains("http://www.ros.org/wiki/xacro")
         || text.contains("http://ros.org/wiki/xacro");
-    declares && (text.contains("<xacro:") || text.contains("${") || text.contains("$("))
+    // Outside comments: an expanded URDF often keeps the namespace, and its
+    // comments the `${side}` of the macro that wrote it (TIAGo's does).
+    declares
+        && outside_comments(text)
+            .any(|t| t.contains("<xacro:") || t.contains("${") || t.contains("$("))
+}
+
+/// The stretches of `text` between XML comments.
+fn outside_comments(text: &str) -> impl Iterator<Item = &str> {
+    let mut rest = Some(text);
+    std::iter::from_fn(move || {
+        let t = rest?;
+        match t.find("<!--") {
+            None => {
+                rest = None;
+                Some(t)
+            }
+            Some(open) => {
+                rest = t[open..].find("-->").map(|close| &t[open + close + 3..]);
+                Some(&t[..open])
+            }
+        }
+    })
 }
 
 /// Expands the file at `top` (named by the user, so not checked against
@@ -367,5 +389,37 @@ impl Expansion {
             .iter()
             .map(|f| f.source.path().to_path_buf())
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn xacro_is_told_by_extension_or_by_constructs_outside_comments() {
+        let ns = r#"<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">"#;
+        let urdf = Path::new("r.urdf");
+        assert!(is_xacro(Path::new("r.urdf.xacro"), "<robot/>"));
+        // An expanded file keeping the namespace and, in a comment, the
+        // macro parameter that made it (TIAGo's arm).
+        let expanded =
+            format!("{ns}<!-- ${{side}} arm, from <xacro:arm> --><link name=\"a\"/></robot>");
+        assert!(!is_xacro(urdf, &expanded));
+        assert!(is_xacro(
+            urdf,
+            &format!("{ns}<link name=\"${{n}}\"/></robot>")
+        ));
+        assert!(is_xacro(
+            urdf,
+            &format!("{ns}<!-- c --><xacro:property name=\"n\" value=\"1\"/></robot>")
+        ));
+        // An unterminated comment hides the rest.
+        assert!(!is_xacro(urdf, &format!("{ns}<!-- <xacro:x/>")));
+        // No namespace: a URDF, whatever it holds.
+        assert!(!is_xacro(
+            urdf,
+            "<robot name=\"r\"><link name=\"${n}\"/></robot>"
+        ));
     }
 }
