@@ -225,9 +225,7 @@ pub fn run(args: CollideArgs) -> Result<Exit, Failure> {
     let (_, model) = args.robot.load(args.quiet)?;
     let scene = args.scene.as_deref().map(Scene::load).transpose()?;
     if args.q_old.is_some() {
-        eprintln!(
-            "warning: --q is now --q-all (every independent joint of the robot; fk and ik's --q is the chain's); the old spelling goes in a later release"
-        );
+        super::common::warn_all_joints_flag("q");
     }
     let named: Vec<Named> = match (args.q_all.as_ref().or(args.q_old.as_ref()), &args.input) {
         (Some(q), _) => vec![model_named(

@@ -45,6 +45,14 @@ pub enum SummaryFormat {
     Json,
 }
 
+/// Says that `--FLAG` (a list over every independent joint) is spelled
+/// `--FLAG-all` now.
+pub fn warn_all_joints_flag(flag: &str) {
+    eprintln!(
+        "warning: --{flag} is now --{flag}-all (every independent joint of the robot; fk and ik's --q is the chain's); the old spelling goes in a later release"
+    );
+}
+
 /// Whether an output path is `-`, standard output.
 pub fn is_stdout(path: &std::path::Path) -> bool {
     path.as_os_str() == "-"

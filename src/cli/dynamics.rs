@@ -122,9 +122,7 @@ impl OldLists {
     ) -> [Option<String>; 3] {
         let pick = |new: &Option<String>, old: &Option<String>, flag: &str| {
             if old.is_some() {
-                eprintln!(
-                    "warning: --{flag} is now --{flag}-all (every independent joint of the robot; fk and ik's --q is the chain's); the old spelling goes in a later release"
-                );
+                super::common::warn_all_joints_flag(flag);
             }
             new.clone().or_else(|| old.clone())
         };
