@@ -322,3 +322,18 @@ fn tiago_branching_tree_default_and_explicit_chains() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("not an ancestor"));
 }
+
+#[test]
+fn a_robot_without_masses_weighs_zero_not_minus_zero() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = dir.path().join("massless.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="m"><link name="a"/><link name="b"/>
+<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#,
+    )
+    .unwrap();
+    let out = tool().arg("info").arg(&urdf).arg("-q").output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("total mass: 0.000000 kg"), "{text}");
+}

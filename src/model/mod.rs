@@ -311,12 +311,13 @@ impl Model {
         path
     }
 
-    /// Sum of all `<inertial>` masses, kg.
+    /// Sum of all `<inertial>` masses, kg (0, not the -0 an empty `sum`
+    /// of f64 gives, for a robot without masses).
     pub fn total_mass(&self) -> f64 {
         self.links
             .iter()
             .filter_map(|l| l.inertial.map(|i| i.mass))
-            .sum()
+            .fold(0.0, |a, m| a + m)
     }
 
     /// Expands independent coordinates `q` (length `nq`) into one value per
