@@ -93,9 +93,12 @@ pub fn run(cli: Cli) -> ExitCode {
         Ok(exit) => exit.into(),
         Err(failure) => {
             // Located errors print as diagnostics; the rest get a prefix.
-            if failure
-                .downcast_ref::<urdf_tool::model::ModelError>()
-                .is_some()
+            use urdf_tool::model::{LoadError, ModelError};
+            let located_model = matches!(
+                failure.downcast_ref::<ModelError>(),
+                Some(ModelError::Build { .. } | ModelError::Load(LoadError::Invalid(_)))
+            );
+            if located_model
                 || failure
                     .downcast_ref::<urdf_tool::located::LocatedError>()
                     .is_some()
@@ -108,6 +111,9 @@ pub fn run(cli: Cli) -> ExitCode {
                 )
             {
                 eprintln!("{failure}");
+            } else if let Some(ModelError::Load(LoadError::Source(e))) = failure.downcast_ref() {
+                // Its message already names the I/O error it comes from.
+                eprintln!("error: {e}");
             } else {
                 eprintln!("error: {failure:#}");
             }

@@ -131,11 +131,29 @@ pub fn parse_as<T: DeserializeOwned>(source: &Source, format: Format) -> Result<
 }
 
 /// A parser's message without the ` at line L column C` it appends (the
-/// position is printed in front instead).
+/// position is printed in front instead), and with a long quoted value
+/// (serde quotes a whole document read as one string) cut short.
 fn strip_position(message: &str) -> String {
-    match message.rfind(" at line ") {
-        Some(i) => message[..i].to_string(),
-        None => message.to_string(),
+    let message = match message.rfind(" at line ") {
+        Some(i) => &message[..i],
+        None => message,
+    };
+    const QUOTED: usize = 60;
+    match (message.find('"'), message.rfind('"')) {
+        (Some(open), Some(close)) if close > open + 1 + QUOTED => {
+            let inner = &message[open + 1..close];
+            let cut = inner
+                .char_indices()
+                .nth(QUOTED)
+                .map_or(inner.len(), |(i, _)| i);
+            format!(
+                "{}\"{}...\"{}",
+                &message[..open],
+                &inner[..cut],
+                &message[close + 1..]
+            )
+        }
+        _ => message.to_string(),
     }
 }
 
@@ -152,6 +170,25 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_long_quoted_value_in_a_parser_message_is_cut_short() {
+        let long = "x".repeat(500);
+        let m = super::strip_position(&format!(
+            "invalid type: string \"{long}\", expected struct RawScene at line 1 column 1"
+        ));
+        assert_eq!(
+            m,
+            format!(
+                "invalid type: string \"{}...\", expected struct RawScene",
+                "x".repeat(60)
+            )
+        );
+        assert_eq!(
+            super::strip_position("unknown field `a` at line 2 column 3"),
+            "unknown field `a`"
+        );
+    }
+
     use super::*;
 
     #[derive(Debug, serde::Deserialize)]
