@@ -317,7 +317,16 @@ fn lint_doc(doc: &Document, run: &FixRun, meshes: &mut Option<MeshCache>) -> Vec
         meshes,
         fix: &run.fix,
     };
-    lint::check(&ctx, &build_errors, &LintOptions::default())
+    let diagnostics = lint::check(&ctx, &build_errors, &LintOptions::default());
+    // What an inline suppression silences is neither fixed nor listed.
+    let mut suppressions = lint::suppress::Suppressions::of(doc);
+    if suppressions.is_empty() {
+        return diagnostics;
+    }
+    diagnostics
+        .into_iter()
+        .filter(|d| !suppressions.silences(&doc.relocate(d.clone()), &doc.source))
+        .collect()
 }
 
 /// Repairs a xacro input by editing its sources: each fix's edits of the

@@ -7,6 +7,7 @@
 
 pub mod atomic;
 pub mod collision;
+pub mod config;
 pub mod diagnostic;
 pub mod dynamics;
 pub mod fix;

@@ -5,13 +5,15 @@
 //! `render`, the rules in `lint`.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use rayon::prelude::*;
 
+use crate::config::Configs;
 use crate::diagnostic::{Diagnostic, Rule, Severity};
 use crate::kinematics::{Chain, default_tip};
 use crate::lint::round_trip::{self, RoundTripOptions, RoundTripReport};
-use crate::lint::{self, Context, LintOptions};
+use crate::lint::{self, Check, Context, LintOptions};
 use crate::mesh::MeshCache;
 use crate::model::{BuildOptions, Document, LoadError, Model};
 use crate::source::Source;
@@ -96,6 +98,8 @@ pub enum SkipReason {
     Ignored,
     /// Matched by `--exclude GLOB`.
     Excluded(String),
+    /// Matched by a glob of the `exclude` list of a configuration file.
+    Config { glob: String, config: PathBuf },
 }
 
 impl SkipReason {
@@ -104,6 +108,7 @@ impl SkipReason {
             SkipReason::Hidden => "hidden",
             SkipReason::Ignored => ".gitignore",
             SkipReason::Excluded(_) => "--exclude",
+            SkipReason::Config { .. } => "exclude",
         }
     }
 }
@@ -124,6 +129,26 @@ pub fn is_robot_file(path: &Path) -> bool {
 /// `exclude` glob (gitignore syntax, relative to the folder). Output order
 /// is stable: as given, each folder's files sorted by path.
 pub fn collect_files(paths: &[PathBuf], exclude: &[String]) -> Result<Collected, String> {
+    collect_files_with(paths, exclude, None)
+}
+
+/// [`collect_files`], also leaving out what the `exclude` globs of the
+/// configuration governing each folder match (`configs`; a configuration
+/// that cannot be read excludes nothing here, and its error is reported
+/// when a file under it is checked).
+pub fn collect_files_with(
+    paths: &[PathBuf],
+    exclude: &[String],
+    configs: Option<&std::sync::Arc<Configs>>,
+) -> Result<Collected, String> {
+    let config_excludes = |path: &Path, is_dir: bool| -> Option<SkipReason> {
+        let c = configs?.for_folder(path.parent()?).ok()??;
+        let glob = c.excluded(path, is_dir)?;
+        Some(SkipReason::Config {
+            glob: glob.to_string(),
+            config: c.path.clone(),
+        })
+    };
     let mut out = Collected::default();
     for p in paths {
         if !p.is_dir() {
@@ -144,10 +169,25 @@ pub fn collect_files(paths: &[PathBuf], exclude: &[String]) -> Result<Collected,
             .iter()
             .map(|g| Ok((g, matcher(std::slice::from_ref(g))?)))
             .collect::<Result<_, String>>()?;
-        let walker = ignore::WalkBuilder::new(p)
+        let mut walker = ignore::WalkBuilder::new(p);
+        walker
             .overrides(overrides.clone())
-            .sort_by_file_name(|a, b| a.cmp(b))
-            .build();
+            .sort_by_file_name(|a, b| a.cmp(b));
+        if let Some(configs) = configs {
+            let configs = configs.clone();
+            walker.filter_entry(move |e| {
+                let is_dir = e.file_type().is_some_and(|t| t.is_dir());
+                e.depth() == 0
+                    || !e.path().parent().is_some_and(|parent| {
+                        configs
+                            .for_folder(parent)
+                            .ok()
+                            .flatten()
+                            .is_some_and(|c| c.excluded(e.path(), is_dir).is_some())
+                    })
+            });
+        }
+        let walker = walker.build();
         let mut visited_dirs = std::collections::BTreeSet::new();
         let mut found = Vec::new();
         for entry in walker.flatten() {
@@ -190,7 +230,7 @@ pub fn collect_files(paths: &[PathBuf], exclude: &[String]) -> Result<Collected,
                 let why = match excluded_by {
                     Some(glob) => SkipReason::Excluded(glob),
                     None if hidden => SkipReason::Hidden,
-                    None => SkipReason::Ignored,
+                    None => config_excludes(&child, is_dir).unwrap_or(SkipReason::Ignored),
                 };
                 out.skipped.push(Skipped { path: child, why });
             }
@@ -206,6 +246,14 @@ pub fn validate(paths: &[PathBuf], options: &ValidateOptions) -> Vec<FileReport>
     paths
         .par_iter()
         .map(|p| validate_file(p, options))
+        .collect()
+}
+
+/// Validates every file with its own options (a configuration file's
+/// settings differ from folder to folder), in parallel, in input order.
+pub fn validate_each(jobs: &[(PathBuf, Arc<ValidateOptions>)]) -> Vec<FileReport> {
+    jobs.par_iter()
+        .map(|(p, options)| validate_file(p, options))
         .collect()
 }
 
@@ -268,6 +316,14 @@ pub fn validate_file(path: &Path, options: &ValidateOptions) -> FileReport {
     }
     // On a xacro input, every finding points into the .xacro sources.
     let diagnostics = diagnostics.into_iter().map(|d| doc.relocate(d)).collect();
+    let round_trip_ran = model.is_some() && options.round_trip.is_some() && error.is_none();
+    let diagnostics = lint::finish(&doc, diagnostics, &options.lint, |rule| {
+        match lint::spec(rule).check {
+            Check::Model(_) => model.is_some(),
+            Check::RoundTrip => round_trip_ran,
+            _ => true,
+        }
+    });
     FileReport {
         path: path.to_path_buf(),
         robot: Some(doc.robot.name.clone()),

@@ -146,7 +146,10 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
         base: args.base.clone(),
         tip: args.tip.clone(),
         all_chains: args.all_chains,
-        lint: LintOptions { ignore },
+        lint: LintOptions {
+            ignore,
+            severity: Vec::new(),
+        },
     };
     let collected = collect_files(&args.paths, &args.exclude).map_err(|e| anyhow!(e))?;
     if !args.quiet && !collected.skipped.is_empty() {

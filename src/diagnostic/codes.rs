@@ -108,6 +108,7 @@ rules! {
     MeshOutsideRoot = "U406", "mesh-outside-root", Warning;
     MalformedPackageUri = "U407", "malformed-package-uri", Warning;
     IkRoundTrip = "U501", "ik-round-trip", Error;
+    UnusedSuppression = "U901", "unused-suppression", Info;
 }
 
 impl Rule {

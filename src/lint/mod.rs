@@ -8,6 +8,7 @@ pub mod fix;
 mod registry;
 pub mod round_trip;
 mod rules;
+pub mod suppress;
 
 use std::path::PathBuf;
 
@@ -58,6 +59,9 @@ pub enum Check {
     Model(fn(&Context<'_>, &Model, &mut Vec<Diagnostic>)),
     /// The FK/IK round trip (`round_trip.rs`).
     RoundTrip,
+    /// Inline suppression comments, judged after every other rule
+    /// (`suppress.rs`).
+    Suppressions,
 }
 
 /// Everything known about a rule.
@@ -79,6 +83,48 @@ pub struct RuleSpec {
 pub struct LintOptions {
     /// Rules not to report.
     pub ignore: Vec<Rule>,
+    /// Severities other than the rules' defaults.
+    pub severity: Vec<(Rule, Severity)>,
+}
+
+/// The last step of a lint run, on findings already located where users
+/// edit them ([`Document::relocate`]): drops what inline suppressions
+/// silence, adds `unused-suppression` findings for those that silence
+/// nothing (judging only rules for which `ran` is true), and sets the
+/// severities of `options`.
+pub fn finish(
+    doc: &Document,
+    diagnostics: Vec<Diagnostic>,
+    options: &LintOptions,
+    ran: impl Fn(Rule) -> bool,
+) -> Vec<Diagnostic> {
+    let mut suppressions = suppress::Suppressions::of(doc);
+    let mut out: Vec<Diagnostic> = if suppressions.is_empty() {
+        diagnostics
+    } else {
+        let mut kept: Vec<Diagnostic> = diagnostics
+            .into_iter()
+            .filter(|d| !suppressions.silences(d, &doc.source))
+            .collect();
+        if !options.ignore.contains(&Rule::UnusedSuppression) {
+            let enabled = |r: Rule| !options.ignore.contains(&r) && ran(r);
+            let unused = suppressions.unused(enabled);
+            kept.extend(
+                unused
+                    .into_iter()
+                    .filter(|d| !suppressions.silences(d, &doc.source)),
+            );
+        }
+        kept
+    };
+    if !options.severity.is_empty() {
+        for d in &mut out {
+            if let Some((_, s)) = options.severity.iter().find(|(r, _)| *r == d.rule) {
+                d.severity = *s;
+            }
+        }
+    }
+    out
 }
 
 /// Runs every document and model rule; `build_errors` are the model
@@ -97,7 +143,7 @@ pub fn check(
                     f(ctx, model, &mut out);
                 }
             }
-            Check::Loader | Check::RoundTrip => {}
+            Check::Loader | Check::RoundTrip | Check::Suppressions => {}
         }
     }
     out.retain(|d| !options.ignore.contains(&d.rule));

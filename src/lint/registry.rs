@@ -45,6 +45,7 @@ pub static REGISTRY: &[&RuleSpec] = &[
     &mesh_outside_root::SPEC,
     &malformed_package_uri::SPEC,
     &ik_round_trip::SPEC,
+    &unused_suppression::SPEC,
 ];
 
 /// The spec of `rule`.

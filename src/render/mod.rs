@@ -2,6 +2,7 @@
 //! and GitHub workflow annotations. Each takes the same reports; none
 //! computes anything.
 
+pub mod concise;
 pub mod github;
 pub mod json;
 pub mod sarif;

@@ -45,6 +45,7 @@ pub(crate) mod undefined_link;
 pub(crate) mod unknown_joint_type;
 pub(crate) mod unresolved_package;
 pub(crate) mod unsupported_mesh_format;
+pub(crate) mod unused_suppression;
 pub(crate) mod xacro_not_expanded;
 pub(crate) mod xml_syntax;
 pub(crate) mod zero_configuration_outside_limits;
