@@ -1040,6 +1040,63 @@ pub struct Entry {
     pub origin: Origin,
 }
 
+/// Why the settings of a path cannot be resolved.
+#[derive(Debug, thiserror::Error)]
+pub enum ResolveError {
+    #[error(transparent)]
+    Config(#[from] LocatedError),
+    #[error(transparent)]
+    Flag(#[from] FlagError),
+}
+
+/// The settings that apply to `path`: an input file, or a folder (those
+/// of a file directly in it).
+pub fn settings_for(path: &Path, choice: Choice, flags: &Flags) -> Result<Settings, ResolveError> {
+    let configs = Configs::new(choice);
+    let (config, file) = if path.is_dir() {
+        (configs.for_folder(path)?, absolute(path).join(FILE_NAME))
+    } else {
+        (configs.for_file(path)?, absolute(path))
+    };
+    Ok(Settings::resolve(config.as_deref(), &file, flags)?)
+}
+
+impl Settings {
+    /// `urdf-tool config` as text: the file used, then one `key = value`
+    /// line per setting with where it came from.
+    pub fn render_text(&self) -> String {
+        let entries = self.entries();
+        let lines: Vec<(String, String)> = entries
+            .iter()
+            .map(|e| (format!("{} = {}", e.key, e.value), e.origin.to_string()))
+            .collect();
+        let width = lines
+            .iter()
+            .map(|(l, _)| l.chars().count())
+            .max()
+            .unwrap_or(0);
+        let mut out = match &self.config {
+            Some(p) => format!("config: {}\n", p.display()),
+            None => "config: none (defaults and flags only)\n".to_string(),
+        };
+        for (line, origin) in lines {
+            let pad = width - line.chars().count();
+            out.push_str(&format!("{line}{:pad$}  # {origin}\n", ""));
+        }
+        out
+    }
+
+    /// `urdf-tool config --format json`: `{"config": PATH or null,
+    /// "settings": [{"key", "value", "origin": {"kind", ...}}]}`.
+    pub fn render_json(&self) -> String {
+        let json = serde_json::json!({
+            "config": self.config.as_ref().map(|p| p.display().to_string()),
+            "settings": self.entries(),
+        });
+        serde_json::to_string_pretty(&json).unwrap_or_default()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -13,7 +13,7 @@ use crate::lint::fix::{apply, compatible, element_path, removal_range};
 use crate::lint::{self, Context, LintOptions};
 use crate::mesh::MeshCache;
 use crate::model::{BuildOptions, Document, Model, Unreadable};
-use crate::source::Source;
+use crate::source::{Source, SourceError};
 
 /// Blocks `--strip` may remove.
 pub const STRIPPABLE: &[&str] = &["gazebo", "transmission", "ros2_control"];
@@ -281,6 +281,66 @@ fn record(
     }
 }
 
+/// What [`fix_file`] did to one input.
+#[derive(Debug)]
+pub struct Written {
+    pub applied: Vec<Applied>,
+    /// The files rewritten: the input, or the xacro sources it reads.
+    pub files: Vec<PathBuf>,
+}
+
+/// Why [`fix_file`] left an input as it was.
+#[derive(Debug, thiserror::Error)]
+pub enum FixFileError {
+    #[error(transparent)]
+    Source(#[from] SourceError),
+    /// Not a URDF (or xacro) that can be read: nothing to fix.
+    #[error("{} cannot be read as a URDF", .0.source.path().display())]
+    Unreadable(Box<Unreadable>),
+    #[error("cannot write {}: {error} (the file was not changed)", path.display())]
+    Write {
+        path: PathBuf,
+        error: std::io::Error,
+    },
+}
+
+/// Applies `run`'s fixes to the input `path` in place (a xacro input: to
+/// the sources its expansion reads), each changed file written atomically
+/// ([`crate::atomic`]: its mode kept, a symbolic link written through).
+/// Files are written one by one: should a write fail, those before it are
+/// fixed and the rest untouched.
+pub fn fix_file(path: &Path, run: &FixRun, max_file_size: u64) -> Result<Written, FixFileError> {
+    let source = Source::read(path, max_file_size)?;
+    let write = |path: &Path, text: &str| {
+        crate::atomic::write(path, text.as_bytes()).map_err(|error| FixFileError::Write {
+            path: path.to_path_buf(),
+            error,
+        })
+    };
+    if crate::xacro::is_xacro(path, source.text()) {
+        let outcome = fix_xacro(&source, run, max_file_size).map_err(FixFileError::Unreadable)?;
+        let mut files = Vec::new();
+        for f in outcome.files.iter().filter(|f| f.original != f.fixed) {
+            write(&f.path, &f.fixed)?;
+            files.push(f.path.clone());
+        }
+        return Ok(Written {
+            applied: outcome.applied,
+            files,
+        });
+    }
+    let outcome = fix(&source, run).map_err(FixFileError::Unreadable)?;
+    let mut files = Vec::new();
+    if outcome.changed() {
+        write(path, &outcome.fixed)?;
+        files.push(path.to_path_buf());
+    }
+    Ok(Written {
+        applied: outcome.applied,
+        files,
+    })
+}
+
 /// One file a xacro fix changed.
 #[derive(Debug)]
 pub struct FileChange {
@@ -318,15 +378,16 @@ fn lint_doc(doc: &Document, run: &FixRun, meshes: &mut Option<MeshCache>) -> Vec
         fix: &run.fix,
     };
     let diagnostics = lint::check(&ctx, &build_errors, &LintOptions::default());
-    // What an inline suppression silences is neither fixed nor listed.
-    let mut suppressions = lint::suppress::Suppressions::of(doc);
-    if suppressions.is_empty() {
-        return diagnostics;
-    }
-    diagnostics
-        .into_iter()
-        .filter(|d| !suppressions.silences(&doc.relocate(d.clone()), &doc.source))
-        .collect()
+    // What an inline suppression silences is neither fixed nor listed; one
+    // that silences nothing is a finding whose fix removes it (the round
+    // trip does not run here, so its suppressions are not judged).
+    lint::apply_suppressions(
+        doc,
+        diagnostics,
+        &[],
+        |rule| lint::rule_ran(rule, model.is_some(), false),
+        false,
+    )
 }
 
 /// Repairs a xacro input by editing its sources: each fix's edits of the
@@ -380,11 +441,29 @@ pub fn fix_xacro(
                 && selected(run, d.rule)
         }) {
             let Some(fix) = &d.fix else { continue };
-            let mapped: Result<Vec<_>, String> = fix
-                .edits
-                .iter()
-                .map(|e| expansion.map_edit(expanded, e))
-                .collect();
+            let mapped: Result<Vec<_>, String> = match &d.file {
+                // Placed in a source already (an unused suppression), and
+                // so are its edits.
+                Some(file) => expansion
+                    .files
+                    .iter()
+                    .position(|f| f.source.path() == file.path())
+                    .map(|i| {
+                        fix.edits
+                            .iter()
+                            .map(|e| crate::xacro::SourceEdit {
+                                file: i as u32,
+                                edit: e.clone(),
+                            })
+                            .collect()
+                    })
+                    .ok_or_else(|| "its file is not one the expansion read".to_string()),
+                None => fix
+                    .edits
+                    .iter()
+                    .map(|e| expansion.map_edit(expanded, e))
+                    .collect(),
+            };
             match mapped {
                 Ok(edits) => candidates.push((d.clone(), edits)),
                 Err(why) => refused.push((d.rule, d.span.start, why)),
@@ -471,7 +550,11 @@ pub fn fix_xacro(
                         safety: fix.safety,
                         line: at.line,
                         column: at.column,
-                        element: element_path(doc.root(), d.span.start),
+                        element: if d.file.is_some() {
+                            "comment".to_string()
+                        } else {
+                            element_path(doc.root(), d.span.start)
+                        },
                         title: fix.title.clone(),
                         before,
                         after: e.edit.content.clone(),
@@ -531,7 +614,11 @@ pub fn fix_xacro(
                         str::to_string,
                     ),
             };
-            let placed = doc.relocate(d.clone());
+            let placed = if d.file.is_some() {
+                d.clone()
+            } else {
+                doc.relocate(d.clone())
+            };
             let at = placed.start(&doc.source);
             Unfixed {
                 code: d.rule.code(),

@@ -4,18 +4,21 @@
 //! Owns the per-file pipeline and the exit-code policy; rendering is in
 //! `render`, the rules in `lint`.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use rayon::prelude::*;
 
-use crate::config::Configs;
+use crate::config::{Choice, Configs, FlagError, Flags, Settings};
 use crate::diagnostic::{Diagnostic, Rule, Severity};
+use crate::fix::FixRun;
 use crate::kinematics::{Chain, default_tip};
 use crate::lint::round_trip::{self, RoundTripOptions, RoundTripReport};
-use crate::lint::{self, Check, Context, LintOptions};
+use crate::lint::{self, Context, LintOptions};
+use crate::located::LocatedError;
 use crate::mesh::MeshCache;
-use crate::model::{BuildOptions, Document, LoadError, Model};
+use crate::model::{BuildOptions, Document, LoadError, Model, PackageResolver};
 use crate::source::Source;
 
 #[derive(Debug, Clone, Default)]
@@ -139,7 +142,7 @@ pub fn collect_files(paths: &[PathBuf], exclude: &[String]) -> Result<Collected,
 pub fn collect_files_with(
     paths: &[PathBuf],
     exclude: &[String],
-    configs: Option<&std::sync::Arc<Configs>>,
+    configs: Option<&Arc<Configs>>,
 ) -> Result<Collected, String> {
     let config_excludes = |path: &Path, is_dir: bool| -> Option<SkipReason> {
         let c = configs?.for_folder(path.parent()?).ok()??;
@@ -249,12 +252,123 @@ pub fn validate(paths: &[PathBuf], options: &ValidateOptions) -> Vec<FileReport>
         .collect()
 }
 
-/// Validates every file with its own options (a configuration file's
+/// How a run chooses each file's settings: the configuration files, the
+/// command line, and what no configuration file sets.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    pub config: Choice,
+    pub flags: Flags,
+    /// Read no file outside this folder.
+    pub sandbox: Option<PathBuf>,
+    pub max_file_size: u64,
+    pub base: Option<String>,
+    pub tip: Option<String>,
+    pub all_chains: bool,
+}
+
+/// One file to check, with the options that apply to it.
+#[derive(Debug, Clone)]
+pub struct Job {
+    pub path: PathBuf,
+    pub options: Arc<ValidateOptions>,
+    /// Lowest severity that fails this file.
+    pub fail_on: Severity,
+}
+
+/// The files of a run and their settings.
+#[derive(Debug, Clone, Default)]
+pub struct Plan {
+    pub jobs: Vec<Job>,
+    /// What the folder walks left out, and why.
+    pub skipped: Vec<Skipped>,
+}
+
+/// Why a run cannot start (exit 2).
+#[derive(Debug, thiserror::Error)]
+pub enum PlanError {
+    /// A configuration file that cannot be read or is wrong, located.
+    #[error(transparent)]
+    Config(#[from] LocatedError),
+    /// A flag that names no rule.
+    #[error(transparent)]
+    Flag(#[from] FlagError),
+    /// A bad `--exclude` glob.
+    #[error("{0}")]
+    Walk(String),
+    #[error("no *.urdf or *.urdf.xacro files under {0}")]
+    NoFiles(String),
+}
+
+/// Finds the files under `paths` and resolves each one's settings: the
+/// configuration that governs it (found from its folder up to the
+/// repository root, as `run.config` says) under the command line's flags.
+/// One package resolver is built per configuration.
+pub fn plan(paths: &[PathBuf], run: &RunOptions) -> Result<Plan, PlanError> {
+    let configs = Arc::new(Configs::new(run.config.clone()));
+    let collected =
+        collect_files_with(paths, &run.flags.exclude, Some(&configs)).map_err(PlanError::Walk)?;
+    if collected.files.is_empty() {
+        return Err(PlanError::NoFiles(
+            paths
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+        ));
+    }
+    let mut resolvers: HashMap<Option<PathBuf>, PackageResolver> = HashMap::new();
+    let mut jobs = Vec::with_capacity(collected.files.len());
+    for path in collected.files {
+        let config = configs.for_file(&path)?;
+        let settings = Settings::resolve(config.as_deref(), &path, &run.flags)?;
+        let packages = resolvers
+            .entry(settings.config.clone())
+            .or_insert_with(|| {
+                PackageResolver::new(&settings.package_paths(), true)
+                    .with_sandbox(run.sandbox.as_deref())
+            })
+            .clone();
+        let options = ValidateOptions {
+            build: BuildOptions {
+                packages,
+                xacro_args: settings.xacro_args(),
+            },
+            max_file_size: run.max_file_size,
+            round_trip: settings.round_trip_options(),
+            min_success: settings.round_trip.min_success.value,
+            base: run.base.clone(),
+            tip: run.tip.clone(),
+            all_chains: run.all_chains,
+            lint: settings.lint_options(),
+        };
+        jobs.push(Job {
+            path,
+            options: Arc::new(options),
+            fail_on: settings.fail_on.value,
+        });
+    }
+    Ok(Plan {
+        jobs,
+        skipped: collected.skipped,
+    })
+}
+
+/// Validates every job with its own options (a configuration file's
 /// settings differ from folder to folder), in parallel, in input order.
-pub fn validate_each(jobs: &[(PathBuf, Arc<ValidateOptions>)]) -> Vec<FileReport> {
+pub fn validate_each(jobs: &[Job]) -> Vec<FileReport> {
     jobs.par_iter()
-        .map(|(p, options)| validate_file(p, options))
+        .map(|job| validate_file(&job.path, &job.options))
         .collect()
+}
+
+/// The `fix` run that applies a job's safe fixes: the rules its settings
+/// enable, with its packages and xacro arguments.
+pub fn fix_run(options: &ValidateOptions) -> FixRun {
+    FixRun {
+        build: options.build.clone(),
+        ignore: options.lint.ignore.clone(),
+        ..FixRun::default()
+    }
 }
 
 pub fn validate_file(path: &Path, options: &ValidateOptions) -> FileReport {
@@ -318,11 +432,7 @@ pub fn validate_file(path: &Path, options: &ValidateOptions) -> FileReport {
     let diagnostics = diagnostics.into_iter().map(|d| doc.relocate(d)).collect();
     let round_trip_ran = model.is_some() && options.round_trip.is_some() && error.is_none();
     let diagnostics = lint::finish(&doc, diagnostics, &options.lint, |rule| {
-        match lint::spec(rule).check {
-            Check::Model(_) => model.is_some(),
-            Check::RoundTrip => round_trip_ran,
-            _ => true,
-        }
+        lint::rule_ran(rule, model.is_some(), round_trip_ran)
     });
     FileReport {
         path: path.to_path_buf(),

@@ -5,6 +5,8 @@
 
 mod collide;
 mod common;
+mod completions;
+mod config;
 mod dynamics;
 mod fix;
 mod fk;
@@ -65,6 +67,13 @@ pub enum Command {
     /// Expand a xacro file to URDF natively (no ROS, no Python), with an
     /// optional source map.
     Xacro(xacro::XacroArgs),
+    /// The settings that apply to a file (urdf-tool.toml, flags, defaults)
+    /// and where each came from.
+    Config(config::ConfigArgs),
+    /// Shell completions (bash, zsh, fish, powershell, elvish) on stdout.
+    Completions(completions::CompletionsArgs),
+    /// The man page on stdout, or every page written to a folder.
+    Man(completions::ManArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -82,6 +91,9 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Plan(args) => plan::run(args),
         Command::Report(args) => report::run(args),
         Command::Xacro(args) => xacro::run(args),
+        Command::Config(args) => config::run(args),
+        Command::Completions(args) => completions::completions(args),
+        Command::Man(args) => completions::man(args),
     };
     match result {
         Ok(exit) => exit.into(),

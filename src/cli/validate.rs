@@ -7,18 +7,18 @@ use anyhow::{anyhow, bail};
 use clap::{Args, ValueEnum};
 
 use super::common::{Exit, Failure, TIMEOUT_IGNORED, print};
+use urdf_tool::config::{Choice, Flags, RoundTripFlags};
 use urdf_tool::diagnostic::{Rule, Severity};
-use urdf_tool::kinematics::ik::DEFAULT_MAX_RESTARTS;
-use urdf_tool::lint::LintOptions;
-use urdf_tool::lint::round_trip::RoundTripOptions;
-use urdf_tool::model::{BuildOptions, PackageResolver};
+use urdf_tool::fix::{FixFileError, fix_file};
 use urdf_tool::render;
 use urdf_tool::source::DEFAULT_MAX_FILE_SIZE;
-use urdf_tool::validate::{ValidateOptions, collect_files, validate};
+use urdf_tool::validate::{PlanError, RunOptions, fix_run, plan, validate_each};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum OutputFormat {
     Text,
+    /// One line per finding: `file:line:col: CODE message`.
+    Concise,
     Json,
     Sarif,
     Github,
@@ -31,11 +31,130 @@ enum FailOn {
     Info,
 }
 
+impl From<FailOn> for Severity {
+    fn from(f: FailOn) -> Self {
+        match f {
+            FailOn::Error => Severity::Error,
+            FailOn::Warning => Severity::Warning,
+            FailOn::Info => Severity::Info,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum Color {
     Auto,
     Always,
     Never,
+}
+
+/// The flags a configuration file can also set (`urdf-tool.toml`): a flag
+/// given wins over the file, which wins over the default.
+#[derive(Debug, Args)]
+pub struct SettingsArgs {
+    /// Use this configuration file for every input, instead of the
+    /// `urdf-tool.toml` found from each input's folder up to the repository
+    /// root.
+    #[arg(long, value_name = "FILE", conflicts_with = "isolated")]
+    config: Option<PathBuf>,
+    /// Read no configuration file.
+    #[arg(long)]
+    isolated: bool,
+    /// Only these rules: codes, names, code prefixes (U1) or ALL (comma
+    /// separated, repeatable); replaces the configuration's selection.
+    #[arg(long, value_name = "RULES", value_delimiter = ',')]
+    select: Option<Vec<String>>,
+    /// Rules to add to the selection.
+    #[arg(long, value_name = "RULES", value_delimiter = ',')]
+    extend_select: Vec<String>,
+    /// Rules not to report, by code, name or prefix (comma separated,
+    /// repeatable).
+    #[arg(long, value_name = "RULES", value_delimiter = ',')]
+    ignore: Vec<String>,
+    /// Lowest severity that makes the exit code 1 [default: error].
+    #[arg(long, value_enum)]
+    fail_on: Option<FailOn>,
+    /// A ROS package root, a folder holding package roots, or a ROS 2
+    /// install prefix (repeatable); searched before the configuration's
+    /// `[packages] paths`.
+    #[arg(long = "package-path", value_name = "DIR")]
+    package_path: Vec<PathBuf>,
+    /// An argument of xacro inputs (`<xacro:arg>`), as NAME:=VALUE. Repeatable.
+    #[arg(long = "arg", value_name = "NAME:=VALUE", value_parser = super::common::parse_mapping)]
+    args: Vec<(String, String)>,
+    /// Leave out files and folders matching GLOB (gitignore syntax) when
+    /// walking folders, with the configuration's `exclude`. Repeatable;
+    /// .gitignore, .ignore and hidden names are left out anyway.
+    #[arg(long, value_name = "GLOB")]
+    exclude: Vec<String>,
+    /// Round-trip samples [default: 100].
+    #[arg(long, value_name = "N")]
+    samples: Option<usize>,
+    /// Seed of the round-trip samples [default: 0].
+    #[arg(long, value_name = "N")]
+    seed: Option<u64>,
+    /// Round-trip position tolerance, m [default: 1e-5].
+    #[arg(long, value_name = "M")]
+    pos_tol: Option<f64>,
+    /// Round-trip rotation tolerance, rad [default: 1e-5].
+    #[arg(long, value_name = "RAD")]
+    rot_tol: Option<f64>,
+    /// IK restarts per round-trip sample before it counts as failed (a count,
+    /// not a time: verdicts do not depend on the machine's load) [default: 200].
+    #[arg(long, value_name = "N")]
+    max_restarts: Option<usize>,
+    /// Fraction of round-trip samples that must pass (ik-round-trip below
+    /// it) [default: 1].
+    #[arg(long, value_name = "FRACTION")]
+    min_success: Option<f64>,
+    /// Skip the FK/IK round trip.
+    #[arg(long)]
+    no_round_trip: bool,
+}
+
+impl SettingsArgs {
+    /// Which configuration files apply.
+    pub fn choice(&self) -> Choice {
+        match (&self.config, self.isolated) {
+            (Some(file), _) => Choice::File(file.clone()),
+            (None, true) => Choice::Isolated,
+            (None, false) => Choice::Discover,
+        }
+    }
+
+    /// The flags as the library resolves them against the files.
+    pub fn flags(&self) -> Result<Flags, Failure> {
+        if let Some(m) = self.min_success
+            && !(0.0..=1.0).contains(&m)
+        {
+            bail!("--min-success must be between 0 and 1");
+        }
+        for (flag, v) in [("--pos-tol", self.pos_tol), ("--rot-tol", self.rot_tol)] {
+            if let Some(v) = v
+                && !(v.is_finite() && v > 0.0)
+            {
+                bail!("{flag} must be a positive number");
+            }
+        }
+        Ok(Flags {
+            select: self.select.clone(),
+            extend_select: self.extend_select.clone(),
+            ignore: self.ignore.clone(),
+            fail_on: self.fail_on.map(Severity::from),
+            package_paths: self.package_path.clone(),
+            xacro_args: self.args.clone(),
+            exclude: self.exclude.clone(),
+            round_trip: RoundTripFlags {
+                enabled: self.no_round_trip.then_some(false),
+                samples: self.samples,
+                seed: self.seed,
+                pos_tol: self.pos_tol,
+                rot_tol: self.rot_tol,
+                max_restarts: self.max_restarts,
+                min_success: self.min_success,
+            },
+        })
+    }
 }
 
 #[derive(Debug, Args)]
@@ -44,50 +163,22 @@ pub struct ValidateArgs {
     /// *.urdf.xacro.
     #[arg(value_name = "PATH", required = true)]
     paths: Vec<PathBuf>,
-    /// A ROS package root, or a folder holding package roots (repeatable).
-    #[arg(long = "package-path", value_name = "DIR")]
-    package_path: Vec<PathBuf>,
+    #[command(flatten)]
+    settings: SettingsArgs,
     /// Read no mesh, and no file a xacro input includes or loads, outside
     /// this folder (for CI on untrusted files).
     #[arg(long, value_name = "DIR")]
     sandbox: Option<PathBuf>,
-    /// An argument of xacro inputs (`<xacro:arg>`), as NAME:=VALUE. Repeatable.
-    #[arg(long = "arg", value_name = "NAME:=VALUE", value_parser = super::common::parse_mapping)]
-    args: Vec<(String, String)>,
+    /// Apply the safe fixes to the files (atomically), then report what is
+    /// left.
+    #[arg(long)]
+    fix: bool,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     format: OutputFormat,
-    /// Lowest severity that makes the exit code 1.
-    #[arg(long, value_enum, default_value = "error")]
-    fail_on: FailOn,
-    /// Rules not to report, by code or name (comma separated, repeatable).
-    #[arg(long, value_name = "RULES", value_delimiter = ',')]
-    ignore: Vec<String>,
-    /// Round-trip samples.
-    #[arg(long, default_value_t = 100)]
-    samples: usize,
-    /// Seed of the round-trip samples.
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    /// Round-trip position tolerance, m.
-    #[arg(long, default_value_t = 1e-5)]
-    pos_tol: f64,
-    /// Round-trip rotation tolerance, rad.
-    #[arg(long, default_value_t = 1e-5)]
-    rot_tol: f64,
-    /// IK restarts per round-trip sample before it counts as failed (a count,
-    /// not a time: verdicts do not depend on the machine's load).
-    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_RESTARTS)]
-    max_restarts: usize,
     /// Ignored (with a warning): the round trip is capped by --max-restarts.
     #[arg(long, hide = true, value_name = "MS")]
     timeout_ms: Option<f64>,
-    /// Fraction of round-trip samples that must pass (ik-round-trip below it).
-    #[arg(long, default_value_t = 1.0)]
-    min_success: f64,
-    /// Skip the FK/IK round trip.
-    #[arg(long)]
-    no_round_trip: bool,
     /// Round trip on the chain to every leaf link, not just --tip.
     #[arg(long)]
     all_chains: bool,
@@ -100,12 +191,8 @@ pub struct ValidateArgs {
     /// Refuse files larger than this many bytes.
     #[arg(long, value_name = "BYTES", default_value_t = DEFAULT_MAX_FILE_SIZE)]
     max_file_size: u64,
-    /// Leave out files and folders matching GLOB (gitignore syntax) when
-    /// walking folders. Repeatable; .gitignore, .ignore and hidden names are
-    /// left out anyway.
-    #[arg(long, value_name = "GLOB")]
-    exclude: Vec<String>,
-    /// Print nothing on stderr but errors (no note of skipped paths).
+    /// Print nothing on stderr but errors (no note of skipped paths or
+    /// fixes applied).
     #[arg(short, long)]
     quiet: bool,
     /// Colour in text output.
@@ -114,59 +201,45 @@ pub struct ValidateArgs {
 }
 
 pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
-    let ignore = args
-        .ignore
-        .iter()
-        .map(|r| {
-            Rule::from_code_or_name(r.trim())
-                .ok_or_else(|| anyhow!("--ignore {r}: no such rule (see `urdf-tool rules`)"))
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    if !(0.0..=1.0).contains(&args.min_success) {
-        bail!("--min-success must be between 0 and 1");
-    }
     if args.timeout_ms.is_some() {
         eprintln!("{TIMEOUT_IGNORED}");
     }
-    let options = ValidateOptions {
-        build: BuildOptions {
-            packages: PackageResolver::new(&args.package_path, true)
-                .with_sandbox(args.sandbox.as_deref()),
-            xacro_args: args.args.clone(),
-        },
+    let run = RunOptions {
+        config: args.settings.choice(),
+        flags: args.settings.flags()?,
+        sandbox: args.sandbox.clone(),
         max_file_size: args.max_file_size,
-        round_trip: (!args.no_round_trip).then_some(RoundTripOptions {
-            samples: args.samples,
-            seed: args.seed,
-            position_tolerance: args.pos_tol,
-            rotation_tolerance: args.rot_tol,
-            max_restarts: args.max_restarts,
-        }),
-        min_success: args.min_success,
         base: args.base.clone(),
         tip: args.tip.clone(),
         all_chains: args.all_chains,
-        lint: LintOptions {
-            ignore,
-            severity: Vec::new(),
-        },
     };
-    let collected = collect_files(&args.paths, &args.exclude).map_err(|e| anyhow!(e))?;
-    if !args.quiet && !collected.skipped.is_empty() {
-        eprintln!("{}", skipped_note(&collected.skipped));
+    let plan = plan(&args.paths, &run).map_err(|e| match e {
+        // Printed as located diagnostics, without an `error:` prefix.
+        PlanError::Config(e) => Failure::from(e),
+        other => anyhow!(other),
+    })?;
+    if !args.quiet && !plan.skipped.is_empty() {
+        eprintln!("{}", skipped_note(&plan.skipped));
     }
-    let files = collected.files;
-    if files.is_empty() {
-        bail!(
-            "no *.urdf or *.urdf.xacro files under {}",
-            args.paths
-                .iter()
-                .map(|p| p.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
+    if args.fix {
+        let mut applied = 0;
+        let mut written = Vec::new();
+        for job in &plan.jobs {
+            match fix_file(&job.path, &fix_run(&job.options), args.max_file_size) {
+                Ok(w) => {
+                    applied += w.applied.len();
+                    written.extend(w.files);
+                }
+                // Reported by the checks below, as without --fix.
+                Err(FixFileError::Source(_) | FixFileError::Unreadable(_)) => {}
+                Err(e @ FixFileError::Write { .. }) => return Err(e.into()),
+            }
+        }
+        if !args.quiet {
+            eprintln!("{}", fixed_note(applied, &written));
+        }
     }
-    let reports = validate(&files, &options);
+    let reports = validate_each(&plan.jobs);
     let fixable = |rule: Rule| urdf_tool::lint::spec(rule).fix.is_some();
     let text = match args.format {
         OutputFormat::Text => {
@@ -179,6 +252,7 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
             };
             render::text::render(&reports, render::text::Style { color })
         }
+        OutputFormat::Concise => render::concise::render(&reports),
         OutputFormat::Json => render::json::render(&reports, &fixable),
         OutputFormat::Sarif => render::sarif::render(&reports),
         OutputFormat::Github => render::github::render(&reports),
@@ -186,18 +260,35 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
     if !text.is_empty() {
         print(&text);
     }
-    let fail_on = match args.fail_on {
-        FailOn::Error => Severity::Error,
-        FailOn::Warning => Severity::Warning,
-        FailOn::Info => Severity::Info,
-    };
     Ok(if reports.iter().any(|r| r.fatal) {
         Exit::Failure
-    } else if reports.iter().any(|r| r.fails(fail_on)) {
+    } else if reports
+        .iter()
+        .zip(&plan.jobs)
+        .any(|(r, job)| r.fails(job.fail_on))
+    {
         Exit::Findings
     } else {
         Exit::Clean
     })
+}
+
+/// `fixed 3 findings in 2 files (a.urdf, b.urdf)`, or that none was.
+fn fixed_note(applied: usize, written: &[PathBuf]) -> String {
+    let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
+    if written.is_empty() {
+        return "fixed nothing: no safe fix applies".to_string();
+    }
+    format!(
+        "fixed {} in {} ({})",
+        plural(applied, "finding"),
+        plural(written.len(), "file"),
+        written
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
 }
 
 /// One line naming what a folder walk left out and why, e.g. `note:

@@ -87,36 +87,67 @@ pub struct LintOptions {
     pub severity: Vec<(Rule, Severity)>,
 }
 
+/// Whether `rule` ran on a document: model rules when the model was
+/// built, the round trip when it ran, every other rule always. A
+/// suppression of a rule that did not run is not judged (it might have
+/// silenced something).
+pub fn rule_ran(rule: Rule, model_built: bool, round_trip_ran: bool) -> bool {
+    match spec(rule).check {
+        Check::Model(_) => model_built,
+        Check::RoundTrip => round_trip_ran,
+        Check::Document(_) | Check::Loader | Check::Suppressions => true,
+    }
+}
+
+/// Drops what inline suppressions silence and adds `unused-suppression`
+/// findings (placed in their files, `Diagnostic::file`) for those that
+/// silence nothing, judging only rules for which `ran` is true and that
+/// `ignore` does not name. A finding is matched where users edit it: when
+/// `located` is false the findings are in the expanded text and are
+/// relocated for the match (their offsets, and fixes, are kept).
+pub fn apply_suppressions(
+    doc: &Document,
+    diagnostics: Vec<Diagnostic>,
+    ignore: &[Rule],
+    ran: impl Fn(Rule) -> bool,
+    located: bool,
+) -> Vec<Diagnostic> {
+    let mut suppressions = suppress::Suppressions::of(doc);
+    if suppressions.is_empty() {
+        return diagnostics;
+    }
+    let mut kept: Vec<Diagnostic> = diagnostics
+        .into_iter()
+        .filter(|d| {
+            let silenced = if located || doc.xacro.is_none() {
+                suppressions.silences(d, &doc.source)
+            } else {
+                suppressions.silences(&doc.relocate(d.clone()), &doc.source)
+            };
+            !silenced
+        })
+        .collect();
+    if !ignore.contains(&Rule::UnusedSuppression) {
+        let unused = suppressions.unused(|r| !ignore.contains(&r) && ran(r));
+        kept.extend(
+            unused
+                .into_iter()
+                .filter(|d| !suppressions.silences(d, &doc.source)),
+        );
+    }
+    kept
+}
+
 /// The last step of a lint run, on findings already located where users
-/// edit them ([`Document::relocate`]): drops what inline suppressions
-/// silence, adds `unused-suppression` findings for those that silence
-/// nothing (judging only rules for which `ran` is true), and sets the
-/// severities of `options`.
+/// edit them ([`Document::relocate`]): applies the inline suppressions
+/// ([`apply_suppressions`]) and sets the severities of `options`.
 pub fn finish(
     doc: &Document,
     diagnostics: Vec<Diagnostic>,
     options: &LintOptions,
     ran: impl Fn(Rule) -> bool,
 ) -> Vec<Diagnostic> {
-    let mut suppressions = suppress::Suppressions::of(doc);
-    let mut out: Vec<Diagnostic> = if suppressions.is_empty() {
-        diagnostics
-    } else {
-        let mut kept: Vec<Diagnostic> = diagnostics
-            .into_iter()
-            .filter(|d| !suppressions.silences(d, &doc.source))
-            .collect();
-        if !options.ignore.contains(&Rule::UnusedSuppression) {
-            let enabled = |r: Rule| !options.ignore.contains(&r) && ran(r);
-            let unused = suppressions.unused(enabled);
-            kept.extend(
-                unused
-                    .into_iter()
-                    .filter(|d| !suppressions.silences(d, &doc.source)),
-            );
-        }
-        kept
-    };
+    let mut out = apply_suppressions(doc, diagnostics, &options.ignore, ran, true);
     if !options.severity.is_empty() {
         for d in &mut out {
             if let Some((_, s)) = options.severity.iter().find(|(r, _)| *r == d.rule) {

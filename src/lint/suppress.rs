@@ -20,13 +20,16 @@
 //! A directive that silences nothing (no finding of a rule it names, where
 //! that rule ran), names something that is not a rule, or has no element
 //! after it is an `unused-suppression` finding, as ruff reports unused
-//! `noqa` comments. Owns reading the comments and matching findings to
-//! them; the rules know nothing about it.
+//! `noqa` comments; where it names rules that silence nothing its safe fix
+//! deletes those names, or the whole comment when none is left. Owns
+//! reading the comments and matching findings to them; the rules know
+//! nothing about it.
 
 use std::ops::Range;
 use std::sync::Arc;
 
-use crate::diagnostic::{Diagnostic, Rule};
+use crate::diagnostic::{Diagnostic, Edit, Rule, Safety};
+use crate::lint::fix::removal_range;
 use crate::model::Document;
 use crate::source::{LineColumn, Source};
 use crate::xml::{Element, Tree};
@@ -184,19 +187,48 @@ impl Suppressions {
                 } else {
                     "on the next element"
                 };
-                for n in &dir.rules {
-                    if n.used || !ran(n.rule) || n.rule == Rule::UnusedSuppression {
-                        continue;
-                    }
-                    push(
+                let reported =
+                    |n: &Named| !n.used && ran(n.rule) && n.rule != Rule::UnusedSuppression;
+                // Every name reported: the comment goes, with its line when
+                // it stands alone; else only the name and a separator.
+                let whole = dir.unknown.is_empty() && dir.rules.iter().all(reported);
+                let mut words: Vec<&Range<usize>> = dir
+                    .rules
+                    .iter()
+                    .map(|n| &n.span)
+                    .chain(dir.unknown.iter().map(|(_, s)| s))
+                    .collect();
+                words.sort_by_key(|r| r.start);
+                for n in dir.rules.iter().filter(|n| reported(n)) {
+                    let (range, title) = if whole || words.len() < 2 {
+                        (
+                            removal_range(f.source.text(), dir.comment.clone()),
+                            "remove the suppression comment".to_string(),
+                        )
+                    } else {
+                        let i = words.iter().position(|w| **w == n.span).unwrap_or(0);
+                        let range = match words.get(i + 1) {
+                            Some(next) => n.span.start..next.start,
+                            None => words[i - 1].end..n.span.end,
+                        };
+                        (
+                            range,
+                            format!("remove {} from the suppression", n.rule.code()),
+                        )
+                    };
+                    let mut d = Diagnostic::new(
+                        Rule::UnusedSuppression,
                         n.span.clone(),
                         format!(
                             "suppression of {} ({}) silences nothing {place}",
                             n.rule.code(),
                             n.rule.name()
                         ),
-                        "remove it, or the rule's name from it: the finding it was for is gone",
-                    );
+                    )
+                    .with_help("the finding it was for is gone; left, it would hide the defect if it came back")
+                    .with_fix(Safety::Safe, title, vec![Edit::delete(range)]);
+                    d.file = Some(f.source.clone());
+                    out.push(d);
                 }
             }
         }

@@ -1,6 +1,7 @@
 //! `unused-suppression`: an inline suppression that silences nothing.
 
 use super::prelude::*;
+use crate::diagnostic::Safety;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::UnusedSuppression,
@@ -11,12 +12,16 @@ file (docs/config.md). Once the defect is repaired the comment stays behind and 
 same defect if it came back; a misspelt code or a comment with no element after it never
 silenced anything. Like ruff's unused-noqa, each such suppression is reported, at the rule
 name that is not needed. Rules that did not run (turned off, or the round trip skipped) are
-not judged. Only `validate` reports this rule."#,
+not judged (`fix` does not run the round trip, so it never judges suppressions of U501). The
+safe fix deletes the names that silence nothing, or the whole comment when no name is left."#,
     example: r#"<!-- urdf-tool: ignore U207 -->
 <joint name="elbow" type="revolute">   <!-- 0 is inside the limits: nothing to silence -->
   <limit lower="-1" upper="1" effort="10" velocity="1"/>
   ...
 </joint>"#,
     check: Check::Suppressions,
-    fix: None,
+    fix: Some((
+        Safety::Safe,
+        "deletes the rule names that silence nothing, or the whole comment",
+    )),
 };
