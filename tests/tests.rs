@@ -3,6 +3,7 @@
 mod cli;
 mod collision;
 mod common;
+mod config;
 mod corpus;
 mod dynamics_oracle;
 mod files;

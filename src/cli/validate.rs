@@ -176,6 +176,10 @@ pub struct ValidateArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     format: OutputFormat,
+    /// Also write the findings as SARIF to this file (`-`: stdout), for
+    /// code scanning next to `--format github` in one run.
+    #[arg(long, value_name = "FILE")]
+    sarif: Option<PathBuf>,
     /// Ignored (with a warning): the round trip is capped by --max-restarts.
     #[arg(long, hide = true, value_name = "MS")]
     timeout_ms: Option<f64>,
@@ -259,6 +263,15 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
     };
     if !text.is_empty() {
         print(&text);
+    }
+    if let Some(path) = &args.sarif {
+        let sarif = render::sarif::render(&reports);
+        if path.as_os_str() == "-" {
+            print(&sarif);
+        } else {
+            urdf_tool::atomic::write(path, sarif.as_bytes())
+                .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
+        }
     }
     Ok(if reports.iter().any(|r| r.fatal) {
         Exit::Failure

@@ -10,7 +10,7 @@ pub mod round_trip;
 mod rules;
 pub mod suppress;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 pub use registry::{REGISTRY, spec};
 
@@ -128,12 +128,20 @@ pub fn apply_suppressions(
         })
         .collect();
     if !ignore.contains(&Rule::UnusedSuppression) {
-        let unused = suppressions.unused(|r| !ignore.contains(&r) && ran(r));
-        kept.extend(
-            unused
-                .into_iter()
-                .filter(|d| !suppressions.silences(d, &doc.source)),
-        );
+        let unused: Vec<Diagnostic> = suppressions
+            .unused(|r| !ignore.contains(&r) && ran(r))
+            .into_iter()
+            .filter(|d| !suppressions.silences(d, &doc.source))
+            .collect();
+        if !unused.is_empty() {
+            kept.extend(unused);
+            // In file order, as the rules' findings are.
+            let top = doc.source.path();
+            fn key<'a>(d: &'a Diagnostic, top: &'a Path) -> (&'a Path, usize) {
+                (d.file.as_ref().map_or(top, |f| f.path()), d.span.start)
+            }
+            kept.sort_by(|a, b| key(a, top).cmp(&key(b, top)));
+        }
     }
     kept
 }
