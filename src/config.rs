@@ -453,7 +453,7 @@ impl Config {
         }
         if let Some(packages) = &raw.packages {
             for p in packages.paths.iter().flat_map(|l| l.get_ref()) {
-                let path = dir.join(p.get_ref());
+                let path = absolute(&dir.join(p.get_ref()));
                 config.package_paths.push(At {
                     value: path,
                     at: at(p.span()),
@@ -924,7 +924,8 @@ impl Settings {
 
     /// Every setting as `(key, value, origin)`, in a fixed order, for
     /// `urdf-tool config`. Lists give one entry per item; rules one entry
-    /// each that is off or not at its default severity, after a count.
+    /// each that is off or not at its default severity, after the count of
+    /// rules on.
     pub fn entries(&self) -> Vec<Entry> {
         use serde_json::json;
         let mut out = Vec::new();
@@ -952,11 +953,12 @@ impl Settings {
                     .map_or(Origin::Default, |r| r.enabled.origin.clone())
             },
         );
+        // The rules that are off, each with what turned it off.
         for r in &self.rules {
-            if r.enabled.origin != Origin::Default {
+            if !r.enabled.value {
                 push(
                     format!("lint.rule.{}", r.rule.code()),
-                    json!(if r.enabled.value { "on" } else { "off" }),
+                    json!("off"),
                     &r.enabled.origin,
                 );
             }

@@ -654,3 +654,90 @@ fn action_script_installs_once_per_key() {
     assert!(first.starts_with("urdf-tool-"), "{first}");
     assert_eq!(first, key(), "the key is stable");
 }
+
+/// A xacro robot: a macro whose joint range excludes 0 (U207 on each
+/// instance), called twice; `before_call` goes before the second call,
+/// `in_body` before the macro body's `<limit>`.
+fn xacro_arm(before_call: &str, in_body: &str) -> String {
+    format!(
+        r#"<?xml version="1.0"?>
+<robot name="x" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:arg name="lower" default="0.5"/>
+  <xacro:macro name="segment" params="name parent">
+    <link name="${{name}}">
+      <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+      <collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>
+    </link>
+    <joint name="${{name}}_joint" type="revolute">
+      <parent link="${{parent}}"/>
+      <child link="${{name}}"/>
+      <axis xyz="0 0 1"/>
+      {in_body}<limit lower="$(arg lower)" upper="1.5" effort="10" velocity="1"/>
+    </joint>
+  </xacro:macro>
+{base}  <xacro:segment name="a" parent="base"/>
+  {before_call}<xacro:segment name="b" parent="a"/>
+</robot>
+"#,
+        base = link("base"),
+    )
+}
+
+#[test]
+fn suppressions_in_xacro_sources_cover_calls_and_macro_bodies() {
+    let dir = repo(&[("arm.urdf.xacro", &xacro_arm("", ""))]);
+    let (_, lines) = concise(dir.path(), &["arm.urdf.xacro"]);
+    assert_eq!(lines.len(), 2, "one per instance: {lines:?}");
+    // Before a call: that instance only.
+    write(
+        dir.path(),
+        &[(
+            "arm.urdf.xacro",
+            &xacro_arm("<!-- urdf-tool: ignore U207 -->\n  ", ""),
+        )],
+    );
+    let (_, lines) = concise(dir.path(), &["arm.urdf.xacro"]);
+    assert_eq!(lines.len(), 1, "{lines:?}");
+    assert!(lines[0].contains("joint 'a_joint'"), "{lines:?}");
+    // Before the <limit> of the macro body: every instance.
+    write(
+        dir.path(),
+        &[(
+            "arm.urdf.xacro",
+            &xacro_arm("", "<!-- urdf-tool: ignore U207 -->\n      "),
+        )],
+    );
+    let (_, lines) = concise(dir.path(), &["arm.urdf.xacro"]);
+    assert_eq!(lines.len(), 0, "{lines:?}");
+}
+
+#[test]
+fn xacro_args_come_from_the_config_per_file_and_flags_win() {
+    let dir = repo(&[
+        ("urdf/arm.urdf.xacro", &xacro_arm("", "")),
+        (
+            "urdf-tool.toml",
+            "[xacro]\nper-file-args = { \"urdf/arm.urdf.xacro\" = { lower = -0.5 } }\n",
+        ),
+    ]);
+    let (_, lines) = concise(dir.path(), &["urdf/arm.urdf.xacro"]);
+    assert_eq!(lines.len(), 0, "the range includes 0 now: {lines:?}");
+    let (_, lines) = concise(dir.path(), &["urdf/arm.urdf.xacro", "--arg", "lower:=0.25"]);
+    assert_eq!(lines.len(), 2, "{lines:?}");
+    // An unused suppression in a xacro source is fixed there.
+    write(
+        dir.path(),
+        &[(
+            "urdf/arm.urdf.xacro",
+            &xacro_arm("<!-- urdf-tool: ignore U207 -->\n  ", ""),
+        )],
+    );
+    let (code, out, err) = validate_in(
+        dir.path(),
+        &["urdf/arm.urdf.xacro", "--fix", "--format", "concise"],
+    );
+    assert_eq!((code, out.as_str()), (0, ""), "{err}");
+    assert!(err.contains("fixed 1 finding in 1 file"), "{err}");
+    let fixed = std::fs::read_to_string(dir.path().join("urdf/arm.urdf.xacro")).unwrap();
+    assert_eq!(fixed, xacro_arm("", ""));
+}
