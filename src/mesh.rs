@@ -222,20 +222,24 @@ impl TriMesh {
     /// repeat each vertex per triangle.
     pub fn is_closed(&self) -> bool {
         let ids = self.welded_ids();
-        let mut directed: HashMap<(u32, u32), u32> = HashMap::new();
+        // Sorted directed edges, not a hash map: SipHash over every edge
+        // was most of `validate`'s time on mesh-heavy robots.
+        let edge = |p: u32, q: u32| (u64::from(p) << 32) | u64::from(q);
+        let mut edges: Vec<u64> = Vec::with_capacity(3 * self.triangles.len());
         for t in &self.triangles {
             let [a, b, c] = t.map(|i| ids[i as usize]);
             if a == b || b == c || a == c {
                 continue;
             }
-            for (p, q) in [(a, b), (b, c), (c, a)] {
-                *directed.entry((p, q)).or_default() += 1;
-            }
+            edges.extend([edge(a, b), edge(b, c), edge(c, a)]);
         }
-        !directed.is_empty()
-            && directed
+        edges.sort_unstable();
+        // Each directed edge once, and its reverse there too.
+        !edges.is_empty()
+            && edges.windows(2).all(|w| w[0] != w[1])
+            && edges
                 .iter()
-                .all(|(&(p, q), &n)| n == 1 && directed.get(&(q, p)) == Some(&1))
+                .all(|&e| edges.binary_search(&e.rotate_left(32)).is_ok())
     }
 
     /// Enclosed volume of a closed mesh after scaling (divergence theorem;
@@ -250,16 +254,24 @@ impl TriMesh {
             .sum()
     }
 
+    /// One id per distinct vertex position (bit for bit), by sorting.
     fn welded_ids(&self) -> Vec<u32> {
-        let mut seen: HashMap<[u64; 3], u32> = HashMap::new();
-        self.vertices
+        let mut keyed: Vec<([u64; 3], u32)> = self
+            .vertices
             .iter()
-            .map(|v| {
-                let key = [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
-                let next = seen.len() as u32;
-                *seen.entry(key).or_insert(next)
-            })
-            .collect()
+            .zip(0..)
+            .map(|(v, i)| ([v.x.to_bits(), v.y.to_bits(), v.z.to_bits()], i))
+            .collect();
+        keyed.sort_unstable();
+        let mut ids = vec![0; keyed.len()];
+        let mut id = 0;
+        for (k, &(key, i)) in keyed.iter().enumerate() {
+            if k > 0 && keyed[k - 1].0 != key {
+                id += 1;
+            }
+            ids[i as usize] = id;
+        }
+        ids
     }
 }
 
@@ -331,6 +343,14 @@ pub(crate) mod tests {
         let mut open = m.clone();
         open.triangles.pop();
         assert!(!open.is_closed());
+        // Every edge shared by two triangles, but one wound the wrong way.
+        let mut flipped = m.clone();
+        flipped.triangles[0].swap(1, 2);
+        assert!(!flipped.is_closed());
+        // A triangle given twice: its edges are traversed twice one way.
+        let mut doubled = m.clone();
+        doubled.triangles.push(m.triangles[0]);
+        assert!(!doubled.is_closed());
     }
 
     #[test]
