@@ -92,10 +92,6 @@ impl Configs {
         }
     }
 
-    pub fn choice(&self) -> &Choice {
-        &self.choice
-    }
-
     /// The configuration that governs the input file `path`, if any.
     pub fn for_file(&self, path: &Path) -> Result<Option<Arc<Config>>, LocatedError> {
         let folder = absolute(path)

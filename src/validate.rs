@@ -129,17 +129,12 @@ pub fn is_robot_file(path: &Path) -> bool {
 /// The robot files named by `paths`: files as given (whatever their name,
 /// ignored or not), folders walked as ripgrep walks them: `.gitignore`,
 /// `.ignore` and hidden names are skipped, and so is anything matching an
-/// `exclude` glob (gitignore syntax, relative to the folder). Output order
-/// is stable: as given, each folder's files sorted by path.
-pub fn collect_files(paths: &[PathBuf], exclude: &[String]) -> Result<Collected, String> {
-    collect_files_with(paths, exclude, None)
-}
-
-/// [`collect_files`], also leaving out what the `exclude` globs of the
-/// configuration governing each folder match (`configs`; a configuration
-/// that cannot be read excludes nothing here, and its error is reported
-/// when a file under it is checked).
-pub fn collect_files_with(
+/// `exclude` glob (gitignore syntax, relative to the folder) or an
+/// `exclude` glob of the configuration governing a folder (`configs`; a
+/// configuration that cannot be read excludes nothing here, and its error
+/// is reported when a file under it is checked). Output order is stable:
+/// as given, each folder's files sorted by path.
+pub fn collect_files(
     paths: &[PathBuf],
     exclude: &[String],
     configs: Option<&Arc<Configs>>,
@@ -306,7 +301,7 @@ pub enum PlanError {
 pub fn plan(paths: &[PathBuf], run: &RunOptions) -> Result<Plan, PlanError> {
     let configs = Arc::new(Configs::new(run.config.clone()));
     let collected =
-        collect_files_with(paths, &run.flags.exclude, Some(&configs)).map_err(PlanError::Walk)?;
+        collect_files(paths, &run.flags.exclude, Some(&configs)).map_err(PlanError::Walk)?;
     if collected.files.is_empty() {
         return Err(PlanError::NoFiles(
             paths
