@@ -405,6 +405,23 @@ fn validate_fix_rewrites_a_copy_and_reports_what_is_left() {
     // Nothing left to fix: said so, nothing written.
     let (_, _, err) = validate_in(dir.path(), &["arm.urdf", "--fix"]);
     assert!(err.contains("fixed nothing"), "{err}");
+    // Plurals, here and in `fix`'s summary.
+    std::fs::copy(&original, dir.path().join("a.urdf")).unwrap();
+    std::fs::copy(&original, dir.path().join("b.urdf")).unwrap();
+    let (_, _, err) = validate_in(dir.path(), &["a.urdf", "b.urdf", "--fix"]);
+    assert!(
+        err.contains("fixed 2 findings in 2 files (a.urdf, b.urdf)"),
+        "{err}"
+    );
+    let two = two_warnings(["", ""]).replacen("upper=\"1.5\"", "upper=\"0.1\"", 2);
+    write(dir.path(), &[("two.urdf", &two)]);
+    let out = tool()
+        .current_dir(dir.path())
+        .args(["fix", "two.urdf"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("2 fixes applied, 2 findings left"), "{err}");
 }
 
 fn config_of(dir: &Path, args: &[&str]) -> String {
