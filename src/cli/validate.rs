@@ -72,7 +72,7 @@ pub struct SettingsArgs {
     #[arg(long, value_name = "RULES", value_delimiter = ',')]
     ignore: Vec<String>,
     /// Lowest severity that makes the exit code 1 [default: error].
-    #[arg(long, value_enum)]
+    #[arg(long, value_enum, value_name = "SEVERITY")]
     fail_on: Option<FailOn>,
     /// A ROS package root, a folder holding package roots, or a ROS 2
     /// install prefix (repeatable); searched before the configuration's
