@@ -7,6 +7,7 @@ mod collide;
 mod common;
 mod completions;
 mod config;
+mod diff;
 mod dynamics;
 mod fix;
 mod fk;
@@ -64,6 +65,10 @@ pub enum Command {
     /// The ISO 9283 style acceptance PDF: audit, workspace, test cube,
     /// trajectory, measured accuracy (exit 1 when a criterion fails).
     Report(report::ReportArgs),
+    /// What a change to a robot description does to the robot: semantic
+    /// changes located in both files, tip displacement, ranges, mass and
+    /// gravity torques (exit 1 on a change, or above --fail-above).
+    Diff(diff::DiffArgs),
     /// Expand a xacro file to URDF natively (no ROS, no Python), with an
     /// optional source map.
     Xacro(xacro::XacroArgs),
@@ -90,6 +95,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Workspace(args) => workspace::run(args),
         Command::Plan(args) => plan::run(args),
         Command::Report(args) => report::run(args),
+        Command::Diff(args) => diff::run(args),
         Command::Xacro(args) => xacro::run(args),
         Command::Config(args) => config::run(args),
         Command::Completions(args) => completions::completions(args),

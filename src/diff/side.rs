@@ -1,0 +1,294 @@
+//! The two inputs of a diff: where each text comes from (a file, or a file
+//! as it is at a git revision), its document and model, and how its
+//! locations print.
+
+use std::collections::HashMap;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use super::git::{Blob, GitError, Repo};
+use crate::diagnostic::Diagnostic;
+use crate::model::document::Unreadable;
+use crate::model::resolve::normalize;
+use crate::model::{self, BuildOptions, Document, LoadError, Model, ModelError, PackageResolver};
+use crate::source::Source;
+use crate::xacro::{self, XacroOptions};
+
+/// Which robot file to read, as the command line names it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Spec {
+    File(PathBuf),
+    /// `path` (relative to the current folder, or absolute) as it is in
+    /// the commit `rev` of the repository holding it.
+    Git {
+        rev: String,
+        path: PathBuf,
+    },
+}
+
+impl Spec {
+    /// `git:REV:PATH` reads PATH at revision REV; anything else is a path
+    /// (write `./git:...` for a file whose name starts with `git:`).
+    pub fn parse(arg: &str) -> Result<Self, String> {
+        let Some(rest) = arg.strip_prefix("git:") else {
+            return Ok(Spec::File(PathBuf::from(arg)));
+        };
+        match rest.split_once(':') {
+            Some((rev, path)) if !rev.is_empty() && !path.is_empty() => Ok(Spec::Git {
+                rev: rev.to_string(),
+                path: PathBuf::from(path),
+            }),
+            _ => Err(format!(
+                "`{arg}`: expected git:REV:PATH, e.g. git:origin/main:robot.urdf"
+            )),
+        }
+    }
+
+    /// What locations in this file print before `:line:column`.
+    pub fn label(&self) -> String {
+        match self {
+            Spec::File(path) => path.display().to_string(),
+            Spec::Git { rev, path } => format!("{rev}:{}", path.display()),
+        }
+    }
+}
+
+/// Where a side's text came from.
+#[derive(Debug, Clone)]
+pub enum Origin {
+    File(PathBuf),
+    Git {
+        repo: Repo,
+        rev: String,
+        /// The full commit id `rev` named when the file was read.
+        commit: String,
+        /// The file relative to the repository top, `/` separators.
+        path_in_repo: String,
+    },
+}
+
+/// One parsed input.
+#[derive(Debug, Clone)]
+pub struct Side {
+    pub origin: Origin,
+    /// What locations in this file print before `:line:column`.
+    pub label: String,
+    /// The URDF, or for a xacro input its expansion (with the source map
+    /// that locates everything in the .xacro files).
+    pub doc: Document,
+    pub model: Model,
+    /// How this side's `package://` URIs resolve.
+    pub packages: PackageResolver,
+}
+
+/// Why an input could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum SideError {
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error(transparent)]
+    Git(#[from] GitError),
+    #[error("{label}: no such file at {rev} (commit {commit})")]
+    NotAtRevision {
+        label: String,
+        rev: String,
+        commit: String,
+    },
+}
+
+/// Files a xacro input may include or load, read at the revision with it:
+/// by name, since which ones it reads is known only after expanding.
+const XACRO_SOURCE_EXTENSIONS: &[&str] = &["xacro", "urdf", "yaml", "yml", "xml"];
+
+/// `d` located in the file at the revision: its file renamed `REV:path`.
+fn at_revision(d: Diagnostic, rev: &str) -> Diagnostic {
+    let mut d = d;
+    if let Some(file) = &d.file {
+        let label = format!("{rev}:{}", xacro::display_path(file.path()));
+        d.file = Some(Arc::new(Source::new(
+            Path::new(&label),
+            file.text().to_string(),
+        )));
+    }
+    d
+}
+
+impl Side {
+    /// Reads and builds one input: a URDF or a xacro file (expanded with
+    /// `options.xacro_args`); `options.packages` resolves its URIs.
+    pub fn load(
+        spec: &Spec,
+        max_file_size: u64,
+        options: &BuildOptions,
+    ) -> Result<Self, SideError> {
+        let label = spec.label();
+        match spec {
+            Spec::File(path) => {
+                let (doc, model) = model::load(path, max_file_size, options)?;
+                Ok(Self {
+                    origin: Origin::File(path.clone()),
+                    label,
+                    doc,
+                    model,
+                    packages: options.packages.clone(),
+                })
+            }
+            Spec::Git { rev, path } => {
+                let repo = Repo::discover(path)?;
+                let commit = repo.commit(rev)?;
+                let path_in_repo = repo.path_in_repo(path)?;
+                let bytes = match repo
+                    .read(&commit, std::slice::from_ref(&path_in_repo), max_file_size)?
+                    .pop()
+                {
+                    Some(Blob::Content(bytes)) => bytes,
+                    _ => {
+                        return Err(SideError::NotAtRevision {
+                            label,
+                            rev: rev.clone(),
+                            commit,
+                        });
+                    }
+                };
+                let source = Source::from_bytes(Path::new(&label), bytes)
+                    .map_err(|e| ModelError::Load(LoadError::Source(e)))?;
+                let unreadable = |u: Unreadable| {
+                    let diagnostics = u
+                        .diagnostics
+                        .into_iter()
+                        .map(|d| at_revision(d, rev))
+                        .collect();
+                    ModelError::Load(LoadError::Invalid(Box::new(Unreadable {
+                        source: u.source,
+                        diagnostics,
+                    })))
+                };
+                let doc = if xacro::is_xacro(path, source.text()) {
+                    // Expanded where the file is in the working tree, so
+                    // relative includes and `$(find)` resolve, with every
+                    // source file of the revision read in its place.
+                    let top = repo.toplevel.join(&path_in_repo);
+                    let wanted: Vec<String> = repo
+                        .list(&commit)?
+                        .into_iter()
+                        .filter(|(p, size)| {
+                            *size <= max_file_size
+                                && Path::new(p)
+                                    .extension()
+                                    .and_then(|e| e.to_str())
+                                    .is_some_and(|e| XACRO_SOURCE_EXTENSIONS.contains(&e))
+                        })
+                        .map(|(p, _)| p)
+                        .collect();
+                    let blobs = repo.read(&commit, &wanted, max_file_size)?;
+                    let mut overlay = HashMap::new();
+                    for (p, blob) in wanted.iter().zip(blobs) {
+                        if let Blob::Content(bytes) = blob
+                            && let Ok(text) = String::from_utf8(bytes)
+                        {
+                            let key = xacro::display_path(&normalize(&repo.toplevel.join(p)));
+                            overlay.insert(PathBuf::from(key), text);
+                        }
+                    }
+                    let xo = XacroOptions {
+                        args: options.xacro_args.clone(),
+                        packages: options.packages.clone(),
+                        max_file_size,
+                        overlay: Arc::new(overlay),
+                        ..XacroOptions::default()
+                    };
+                    Document::expand(Source::new(&top, source.text().to_string()), &xo)
+                        .map_err(unreadable)?
+                } else {
+                    Document::parse(source).map_err(unreadable)?
+                };
+                let model = match Model::build(&doc, options) {
+                    Ok(model) => model,
+                    Err(diagnostics) => {
+                        let diagnostics = diagnostics
+                            .into_iter()
+                            .map(|d| at_revision(doc.relocate(d), rev))
+                            .collect();
+                        let text = if doc.xacro.is_some() {
+                            // The expanded text, named as the revision.
+                            Source::new(Path::new(&label), doc.source.text().to_string())
+                        } else {
+                            doc.source
+                        };
+                        return Err(ModelError::Build { text, diagnostics }.into());
+                    }
+                };
+                Ok(Self {
+                    origin: Origin::Git {
+                        repo,
+                        rev: rev.clone(),
+                        commit,
+                        path_in_repo,
+                    },
+                    label,
+                    doc,
+                    model,
+                    packages: options.packages.clone(),
+                })
+            }
+        }
+    }
+
+    /// `file:line:column` of a span of the document: in the .xacro source
+    /// it came from for a xacro input (`REV:file` at a revision).
+    pub fn locate(&self, span: &Range<usize>) -> String {
+        if let Some(x) = &self.doc.xacro
+            && let Some(mapped) = x.locate(span)
+            && let Some(file) = x.source(mapped.file)
+        {
+            let at = file.line_column(mapped.span.start);
+            let path = xacro::display_path(file.path());
+            return match &self.origin {
+                Origin::Git { rev, .. } => format!("{rev}:{path}:{at}"),
+                Origin::File(_) => format!("{path}:{at}"),
+            };
+        }
+        format!("{}:{}", self.label, self.doc.source.line_column(span.start))
+    }
+
+    /// SHA-256 of the file as read (the top .xacro file for a xacro
+    /// input), lowercase hex.
+    pub fn sha256(&self) -> String {
+        let text = match self.doc.xacro.as_ref().and_then(|x| x.source(0)) {
+            Some(top) => top.text(),
+            None => self.doc.source.text(),
+        };
+        crate::located::sha256_hex(text.as_bytes())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn git_specs_parse_and_plain_paths_stay_paths() {
+        assert_eq!(
+            Spec::parse("git:origin/main:urdf/robot.urdf").unwrap(),
+            Spec::Git {
+                rev: "origin/main".into(),
+                path: "urdf/robot.urdf".into()
+            }
+        );
+        assert_eq!(
+            Spec::parse("robot.urdf").unwrap(),
+            Spec::File("robot.urdf".into())
+        );
+        assert_eq!(
+            Spec::parse("./git:odd.urdf").unwrap(),
+            Spec::File("./git:odd.urdf".into())
+        );
+        assert!(Spec::parse("git:HEAD").is_err());
+        assert!(Spec::parse("git::robot.urdf").is_err());
+        assert_eq!(
+            Spec::parse("git:HEAD~1:a.urdf").unwrap().label(),
+            "HEAD~1:a.urdf"
+        );
+    }
+}
