@@ -559,8 +559,22 @@ fn matches(matcher: &Gitignore, dir: &Path, path: &Path) -> bool {
 
 fn no_rule(s: &str) -> String {
     format!(
-        "no rule `{s}` (`urdf-tool rules` lists them; a code prefix such as U1, or ALL, selects several)"
+        "no rule `{s}`{} (`urdf-tool rules` lists them; a code prefix such as U1, or ALL, selects several)",
+        rule_hint(s)
     )
+}
+
+/// `"; did you mean 'missing-inertial'?"` for a mistyped rule name or
+/// code, or nothing.
+pub fn rule_hint(typed: &str) -> String {
+    let typed = typed.trim();
+    let names = Rule::ALL.iter().map(|r| r.name());
+    let codes = Rule::ALL.iter().map(|r| r.code());
+    if typed.starts_with(['U', 'u']) && typed[1..].bytes().all(|b| b.is_ascii_digit()) {
+        crate::names::hint(&typed.to_ascii_uppercase(), "rules", codes)
+    } else {
+        crate::names::hint(typed, "rules", names)
+    }
 }
 
 /// An I/O message without the path in front (the located error prints it).
@@ -694,10 +708,12 @@ pub struct Settings {
 
 /// A flag that names no rule.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{flag} {value}: no such rule (see `urdf-tool rules`)")]
+#[error("{flag} {value}: no such rule{hint} (see `urdf-tool rules`)")]
 pub struct FlagError {
     pub flag: &'static str,
     pub value: String,
+    /// A "did you mean", or empty.
+    pub hint: String,
 }
 
 fn flag_rules(list: &[String], flag: &'static str) -> Result<Vec<Rule>, FlagError> {
@@ -706,6 +722,7 @@ fn flag_rules(list: &[String], flag: &'static str) -> Result<Vec<Rule>, FlagErro
         out.extend(rules_named(s).ok_or_else(|| FlagError {
             flag,
             value: s.clone(),
+            hint: rule_hint(s),
         })?);
     }
     Ok(out)

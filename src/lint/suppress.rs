@@ -170,7 +170,10 @@ impl Suppressions {
                 for (word, span) in &dir.unknown {
                     push(
                         span.clone(),
-                        format!("suppression names `{word}`, which is not a rule code or name"),
+                        format!(
+                            "suppression names `{word}`, which is not a rule code or name{}",
+                            crate::config::rule_hint(word)
+                        ),
                         "`urdf-tool rules` lists the codes and names",
                     );
                 }
