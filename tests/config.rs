@@ -206,7 +206,10 @@ fn unknown_keys_and_rules_are_located_errors() {
         err.starts_with("urdf-tool.toml:2:19: error: no rule `U2077`; did you mean 'U207'?"),
         "{err}"
     );
-    let (code, _, err) = validate_in(dir.path(), &["arm.urdf", "--select", "missing-inertia"]);
+    let (code, _, err) = validate_in(
+        dir.path(),
+        &["arm.urdf", "--isolated", "--select", "missing-inertia"],
+    );
     assert_eq!(code, 2);
     assert!(err.contains("did you mean 'missing-inertial'?"), "{err}");
 }
