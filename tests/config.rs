@@ -408,6 +408,10 @@ fn validate_fix_rewrites_a_copy_and_reports_what_is_left() {
         before,
         "fixture untouched"
     );
+    // Standard input is no file to rewrite.
+    let (code, _, err) = validate_in(dir.path(), &["-", "--fix"]);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: --fix rewrites files"), "{err}");
     // Nothing left to fix: said so, nothing written.
     let (_, _, err) = validate_in(dir.path(), &["arm.urdf", "--fix"]);
     assert!(err.contains("fixed nothing"), "{err}");

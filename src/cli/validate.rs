@@ -208,6 +208,11 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
     if args.timeout_ms.is_some() {
         eprintln!("{TIMEOUT_IGNORED}");
     }
+    if args.fix && args.paths.iter().any(|p| p.as_os_str() == "-") {
+        bail!(
+            "--fix rewrites files, and `-` (stdin) is none: `urdf-tool fix - -o -` prints the fixed text"
+        );
+    }
     let run = RunOptions {
         config: args.settings.choice(),
         flags: args.settings.flags()?,
