@@ -4,16 +4,21 @@
 //! Owns the per-file pipeline and the exit-code policy; rendering is in
 //! `render`, the rules in `lint`.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use rayon::prelude::*;
 
+use crate::config::{Choice, Configs, FlagError, Flags, Settings};
 use crate::diagnostic::{Diagnostic, Rule, Severity};
+use crate::fix::FixRun;
 use crate::kinematics::{Chain, default_tip};
 use crate::lint::round_trip::{self, RoundTripOptions, RoundTripReport};
 use crate::lint::{self, Context, LintOptions};
+use crate::located::LocatedError;
 use crate::mesh::MeshCache;
-use crate::model::{BuildOptions, Document, LoadError, Model};
+use crate::model::{BuildOptions, Document, LoadError, Model, PackageResolver};
 use crate::source::Source;
 
 #[derive(Debug, Clone, Default)]
@@ -96,6 +101,8 @@ pub enum SkipReason {
     Ignored,
     /// Matched by `--exclude GLOB`.
     Excluded(String),
+    /// Matched by a glob of the `exclude` list of a configuration file.
+    Config { glob: String, config: PathBuf },
 }
 
 impl SkipReason {
@@ -104,6 +111,7 @@ impl SkipReason {
             SkipReason::Hidden => "hidden",
             SkipReason::Ignored => ".gitignore",
             SkipReason::Excluded(_) => "--exclude",
+            SkipReason::Config { .. } => "exclude",
         }
     }
 }
@@ -121,9 +129,24 @@ pub fn is_robot_file(path: &Path) -> bool {
 /// The robot files named by `paths`: files as given (whatever their name,
 /// ignored or not), folders walked as ripgrep walks them: `.gitignore`,
 /// `.ignore` and hidden names are skipped, and so is anything matching an
-/// `exclude` glob (gitignore syntax, relative to the folder). Output order
-/// is stable: as given, each folder's files sorted by path.
-pub fn collect_files(paths: &[PathBuf], exclude: &[String]) -> Result<Collected, String> {
+/// `exclude` glob (gitignore syntax, relative to the folder) or an
+/// `exclude` glob of the configuration governing a folder (`configs`; a
+/// configuration that cannot be read excludes nothing here, and its error
+/// is reported when a file under it is checked). Output order is stable:
+/// as given, each folder's files sorted by path.
+pub fn collect_files(
+    paths: &[PathBuf],
+    exclude: &[String],
+    configs: Option<&Arc<Configs>>,
+) -> Result<Collected, String> {
+    let config_excludes = |path: &Path, is_dir: bool| -> Option<SkipReason> {
+        let c = configs?.for_folder(path.parent()?).ok()??;
+        let glob = c.excluded(path, is_dir)?;
+        Some(SkipReason::Config {
+            glob: glob.to_string(),
+            config: c.path.clone(),
+        })
+    };
     let mut out = Collected::default();
     for p in paths {
         if !p.is_dir() {
@@ -144,10 +167,25 @@ pub fn collect_files(paths: &[PathBuf], exclude: &[String]) -> Result<Collected,
             .iter()
             .map(|g| Ok((g, matcher(std::slice::from_ref(g))?)))
             .collect::<Result<_, String>>()?;
-        let walker = ignore::WalkBuilder::new(p)
+        let mut walker = ignore::WalkBuilder::new(p);
+        walker
             .overrides(overrides.clone())
-            .sort_by_file_name(|a, b| a.cmp(b))
-            .build();
+            .sort_by_file_name(|a, b| a.cmp(b));
+        if let Some(configs) = configs {
+            let configs = configs.clone();
+            walker.filter_entry(move |e| {
+                let is_dir = e.file_type().is_some_and(|t| t.is_dir());
+                e.depth() == 0
+                    || !e.path().parent().is_some_and(|parent| {
+                        configs
+                            .for_folder(parent)
+                            .ok()
+                            .flatten()
+                            .is_some_and(|c| c.excluded(e.path(), is_dir).is_some())
+                    })
+            });
+        }
+        let walker = walker.build();
         let mut visited_dirs = std::collections::BTreeSet::new();
         let mut found = Vec::new();
         for entry in walker.flatten() {
@@ -190,7 +228,7 @@ pub fn collect_files(paths: &[PathBuf], exclude: &[String]) -> Result<Collected,
                 let why = match excluded_by {
                     Some(glob) => SkipReason::Excluded(glob),
                     None if hidden => SkipReason::Hidden,
-                    None => SkipReason::Ignored,
+                    None => config_excludes(&child, is_dir).unwrap_or(SkipReason::Ignored),
                 };
                 out.skipped.push(Skipped { path: child, why });
             }
@@ -207,6 +245,125 @@ pub fn validate(paths: &[PathBuf], options: &ValidateOptions) -> Vec<FileReport>
         .par_iter()
         .map(|p| validate_file(p, options))
         .collect()
+}
+
+/// How a run chooses each file's settings: the configuration files, the
+/// command line, and what no configuration file sets.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    pub config: Choice,
+    pub flags: Flags,
+    /// Read no file outside this folder.
+    pub sandbox: Option<PathBuf>,
+    pub max_file_size: u64,
+    pub base: Option<String>,
+    pub tip: Option<String>,
+    pub all_chains: bool,
+}
+
+/// One file to check, with the options that apply to it.
+#[derive(Debug, Clone)]
+pub struct Job {
+    pub path: PathBuf,
+    pub options: Arc<ValidateOptions>,
+    /// Lowest severity that fails this file.
+    pub fail_on: Severity,
+}
+
+/// The files of a run and their settings.
+#[derive(Debug, Clone, Default)]
+pub struct Plan {
+    pub jobs: Vec<Job>,
+    /// What the folder walks left out, and why.
+    pub skipped: Vec<Skipped>,
+}
+
+/// Why a run cannot start (exit 2).
+#[derive(Debug, thiserror::Error)]
+pub enum PlanError {
+    /// A configuration file that cannot be read or is wrong, located.
+    #[error(transparent)]
+    Config(#[from] LocatedError),
+    /// A flag that names no rule.
+    #[error(transparent)]
+    Flag(#[from] FlagError),
+    /// A bad `--exclude` glob.
+    #[error("{0}")]
+    Walk(String),
+    #[error("no *.urdf or *.urdf.xacro files under {0}")]
+    NoFiles(String),
+}
+
+/// Finds the files under `paths` and resolves each one's settings: the
+/// configuration that governs it (found from its folder up to the
+/// repository root, as `run.config` says) under the command line's flags.
+/// One package resolver is built per configuration.
+pub fn plan(paths: &[PathBuf], run: &RunOptions) -> Result<Plan, PlanError> {
+    let configs = Arc::new(Configs::new(run.config.clone()));
+    let collected =
+        collect_files(paths, &run.flags.exclude, Some(&configs)).map_err(PlanError::Walk)?;
+    if collected.files.is_empty() {
+        return Err(PlanError::NoFiles(
+            paths
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+        ));
+    }
+    let mut resolvers: HashMap<Option<PathBuf>, PackageResolver> = HashMap::new();
+    let mut jobs = Vec::with_capacity(collected.files.len());
+    for path in collected.files {
+        let config = configs.for_file(&path)?;
+        let settings = Settings::resolve(config.as_deref(), &path, &run.flags)?;
+        let packages = resolvers
+            .entry(settings.config.clone())
+            .or_insert_with(|| {
+                PackageResolver::new(&settings.package_paths(), true)
+                    .with_sandbox(run.sandbox.as_deref())
+            })
+            .clone();
+        let options = ValidateOptions {
+            build: BuildOptions {
+                packages,
+                xacro_args: settings.xacro_args(),
+            },
+            max_file_size: run.max_file_size,
+            round_trip: settings.round_trip_options(),
+            min_success: settings.round_trip.min_success.value,
+            base: run.base.clone(),
+            tip: run.tip.clone(),
+            all_chains: run.all_chains,
+            lint: settings.lint_options(),
+        };
+        jobs.push(Job {
+            path,
+            options: Arc::new(options),
+            fail_on: settings.fail_on.value,
+        });
+    }
+    Ok(Plan {
+        jobs,
+        skipped: collected.skipped,
+    })
+}
+
+/// Validates every job with its own options (a configuration file's
+/// settings differ from folder to folder), in parallel, in input order.
+pub fn validate_each(jobs: &[Job]) -> Vec<FileReport> {
+    jobs.par_iter()
+        .map(|job| validate_file(&job.path, &job.options))
+        .collect()
+}
+
+/// The `fix` run that applies a job's safe fixes: the rules its settings
+/// enable, with its packages and xacro arguments.
+pub fn fix_run(options: &ValidateOptions) -> FixRun {
+    FixRun {
+        build: options.build.clone(),
+        ignore: options.lint.ignore.clone(),
+        ..FixRun::default()
+    }
 }
 
 pub fn validate_file(path: &Path, options: &ValidateOptions) -> FileReport {
@@ -268,6 +425,10 @@ pub fn validate_file(path: &Path, options: &ValidateOptions) -> FileReport {
     }
     // On a xacro input, every finding points into the .xacro sources.
     let diagnostics = diagnostics.into_iter().map(|d| doc.relocate(d)).collect();
+    let round_trip_ran = model.is_some() && options.round_trip.is_some() && error.is_none();
+    let diagnostics = lint::finish(&doc, diagnostics, &options.lint, |rule| {
+        lint::rule_ran(rule, model.is_some(), round_trip_ran)
+    });
     FileReport {
         path: path.to_path_buf(),
         robot: Some(doc.robot.name.clone()),

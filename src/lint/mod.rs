@@ -8,8 +8,9 @@ pub mod fix;
 mod registry;
 pub mod round_trip;
 mod rules;
+pub mod suppress;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 pub use registry::{REGISTRY, spec};
 
@@ -58,6 +59,9 @@ pub enum Check {
     Model(fn(&Context<'_>, &Model, &mut Vec<Diagnostic>)),
     /// The FK/IK round trip (`round_trip.rs`).
     RoundTrip,
+    /// Inline suppression comments, judged after every other rule
+    /// (`suppress.rs`).
+    Suppressions,
 }
 
 /// Everything known about a rule.
@@ -79,6 +83,87 @@ pub struct RuleSpec {
 pub struct LintOptions {
     /// Rules not to report.
     pub ignore: Vec<Rule>,
+    /// Severities other than the rules' defaults.
+    pub severity: Vec<(Rule, Severity)>,
+}
+
+/// Whether `rule` ran on a document: model rules when the model was
+/// built, the round trip when it ran, every other rule always. A
+/// suppression of a rule that did not run is not judged (it might have
+/// silenced something).
+pub fn rule_ran(rule: Rule, model_built: bool, round_trip_ran: bool) -> bool {
+    match spec(rule).check {
+        Check::Model(_) => model_built,
+        Check::RoundTrip => round_trip_ran,
+        Check::Document(_) | Check::Loader | Check::Suppressions => true,
+    }
+}
+
+/// Drops what inline suppressions silence and adds `unused-suppression`
+/// findings (placed in their files, `Diagnostic::file`) for those that
+/// silence nothing, judging only rules for which `ran` is true and that
+/// `ignore` does not name. A finding is matched where users edit it: when
+/// `located` is false the findings are in the expanded text and are
+/// relocated for the match (their offsets, and fixes, are kept).
+pub fn apply_suppressions(
+    doc: &Document,
+    diagnostics: Vec<Diagnostic>,
+    ignore: &[Rule],
+    ran: impl Fn(Rule) -> bool,
+    located: bool,
+) -> Vec<Diagnostic> {
+    let mut suppressions = suppress::Suppressions::of(doc);
+    if suppressions.is_empty() {
+        return diagnostics;
+    }
+    let mut kept: Vec<Diagnostic> = diagnostics
+        .into_iter()
+        .filter(|d| {
+            let silenced = if located || doc.xacro.is_none() {
+                suppressions.silences(d, &doc.source)
+            } else {
+                suppressions.silences(&doc.relocate(d.clone()), &doc.source)
+            };
+            !silenced
+        })
+        .collect();
+    if !ignore.contains(&Rule::UnusedSuppression) {
+        let unused: Vec<Diagnostic> = suppressions
+            .unused(|r| !ignore.contains(&r) && ran(r))
+            .into_iter()
+            .filter(|d| !suppressions.silences(d, &doc.source))
+            .collect();
+        if !unused.is_empty() {
+            kept.extend(unused);
+            // In file order, as the rules' findings are.
+            let top = doc.source.path();
+            fn key<'a>(d: &'a Diagnostic, top: &'a Path) -> (&'a Path, usize) {
+                (d.file.as_ref().map_or(top, |f| f.path()), d.span.start)
+            }
+            kept.sort_by(|a, b| key(a, top).cmp(&key(b, top)));
+        }
+    }
+    kept
+}
+
+/// The last step of a lint run, on findings already located where users
+/// edit them ([`Document::relocate`]): applies the inline suppressions
+/// ([`apply_suppressions`]) and sets the severities of `options`.
+pub fn finish(
+    doc: &Document,
+    diagnostics: Vec<Diagnostic>,
+    options: &LintOptions,
+    ran: impl Fn(Rule) -> bool,
+) -> Vec<Diagnostic> {
+    let mut out = apply_suppressions(doc, diagnostics, &options.ignore, ran, true);
+    if !options.severity.is_empty() {
+        for d in &mut out {
+            if let Some((_, s)) = options.severity.iter().find(|(r, _)| *r == d.rule) {
+                d.severity = *s;
+            }
+        }
+    }
+    out
 }
 
 /// Runs every document and model rule; `build_errors` are the model
@@ -97,7 +182,7 @@ pub fn check(
                     f(ctx, model, &mut out);
                 }
             }
-            Check::Loader | Check::RoundTrip => {}
+            Check::Loader | Check::RoundTrip | Check::Suppressions => {}
         }
     }
     out.retain(|d| !options.ignore.contains(&d.rule));
