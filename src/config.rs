@@ -716,7 +716,9 @@ pub struct FlagError {
     pub hint: String,
 }
 
-fn flag_rules(list: &[String], flag: &'static str) -> Result<Vec<Rule>, FlagError> {
+/// The rules a `--select`/`--ignore`-style flag names (codes, names,
+/// prefixes such as `U2`, or `ALL`), or the first value that names none.
+pub fn flag_rules(list: &[String], flag: &'static str) -> Result<Vec<Rule>, FlagError> {
     let mut out = Vec::new();
     for s in list {
         out.extend(rules_named(s).ok_or_else(|| FlagError {

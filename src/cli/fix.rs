@@ -77,13 +77,8 @@ pub struct FixArgs {
     quiet: bool,
 }
 
-fn rules(list: &[String], flag: &str) -> Result<Vec<Rule>, Failure> {
-    list.iter()
-        .map(|r| {
-            Rule::from_code_or_name(r.trim())
-                .ok_or_else(|| anyhow!("{flag} {r}: no such rule (see `urdf-tool rules`)"))
-        })
-        .collect()
+fn rules(list: &[String], flag: &'static str) -> Result<Vec<Rule>, Failure> {
+    Ok(urdf_tool::config::flag_rules(list, flag)?)
 }
 
 #[derive(Serialize)]

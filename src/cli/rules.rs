@@ -39,7 +39,7 @@ pub fn run(args: RulesArgs) -> Result<Exit, Failure> {
                     "{}  {:<width$}  {:<7}  {:<10}  {}",
                     r.rule.code(),
                     r.rule.name(),
-                    r.rule.default_severity(),
+                    r.rule.default_severity().to_string(),
                     fix,
                     r.summary
                 );
