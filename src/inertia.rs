@@ -7,6 +7,8 @@
 //! parts is done here in nalgebra, since parry's own composition goes
 //! through an eigen-decomposition that loses about eight digits.
 
+#![warn(missing_docs)]
+
 use nalgebra::{Matrix3, Vector3};
 use parry3d_f64::mass_properties::MassProperties;
 use parry3d_f64::mass_properties::details::{
@@ -33,14 +35,21 @@ pub struct MassEstimate {
     pub notes: Vec<String>,
 }
 
+/// Why a link's mass properties cannot be computed from its geometry.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum InertiaError {
+    /// The link has no `<collision>`.
     #[error("the link has no collision geometry to compute it from")]
     NoCollision,
+    /// A collision mesh (filename as written) could not be read or hulled
+    /// (the reason).
     #[error("collision mesh `{0}` could not be read: {1}")]
     Mesh(String, String),
+    /// A collision mesh (filename as written) did not resolve to a found
+    /// local file.
     #[error("collision mesh `{0}` is not a local file that was found")]
     MeshMissing(String),
+    /// The collision geometry's total volume is zero.
     #[error("the collision geometry has no volume")]
     ZeroVolume,
 }

@@ -6,6 +6,8 @@
 //! non-finite vertices, indices out of range); never panics on a bad file.
 //! It knows nothing of URDF frames: callers apply origins and scales.
 
+#![warn(missing_docs)]
+
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -16,6 +18,7 @@ use rayon::prelude::*;
 /// Mesh formats we read, by file extension (any case).
 pub const SUPPORTED_EXTENSIONS: &[&str] = &["stl", "obj", "dae"];
 
+/// Whether `path` ends in one of [`SUPPORTED_EXTENSIONS`] (any case).
 pub fn is_supported(path: &str) -> bool {
     Path::new(path)
         .extension()
@@ -27,22 +30,34 @@ pub fn is_supported(path: &str) -> bool {
         })
 }
 
+/// Why a mesh file gives no usable mesh.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MeshError {
+    /// The file could not be read, or its parser failed (the reason).
     #[error("cannot read or parse the mesh: {0}")]
     Unreadable(String),
+    /// The file holds no triangles.
     #[error("the mesh has no triangles")]
     Empty,
+    /// A vertex coordinate is NaN or infinite.
     #[error("the mesh has non-finite vertex coordinates")]
     NonFinite,
+    /// A triangle's vertex index (first) is not below the vertex count
+    /// (second).
     #[error("a triangle refers to vertex {0}, beyond the {1} vertices")]
     BadIndex(u32, usize),
+    /// The file's size (first) is above [`MAX_MESH_FILE_SIZE`] (second),
+    /// bytes.
     #[error("the file is {0} bytes, above the mesh size limit of {1} bytes")]
     TooLarge(u64, u64),
+    /// A COLLADA `count="N"` (first) that cannot fit in the file's size
+    /// (second, bytes); refused before parsing.
     #[error(
         "the file declares {0} array elements in {1} bytes of text: refusing to allocate for it"
     )]
     ImplausibleCount(u64, usize),
+    /// A binary STL's declared triangle count (first) needs more bytes than
+    /// the file has (second).
     #[error(
         "binary STL declares {0} triangles, which need {needed} bytes, but the file has {1} bytes (truncated or damaged)", needed = 84 + 50 * u128::from(*.0)
     )]
@@ -139,7 +154,9 @@ fn check_declared_counts(bytes: &[u8]) -> Result<(), MeshError> {
 /// A triangle soup in the mesh file's own units and frame.
 #[derive(Debug, Clone)]
 pub struct TriMesh {
+    /// Vertex positions, in the file's own units and frame (no URDF scale).
     pub vertices: Vec<Vector3<f64>>,
+    /// Triangles as indices into `vertices`.
     pub triangles: Vec<[u32; 3]>,
 }
 
@@ -156,6 +173,8 @@ impl TriMesh {
         Self::from_bytes(&bytes, path)
     }
 
+    /// Parses a file's `bytes` as [`TriMesh::load`] does; `path` chooses the
+    /// format by its extension.
     pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, MeshError> {
         let bytes = if is_stl(path) {
             stl_bytes(bytes)?
@@ -285,6 +304,8 @@ impl MeshCache {
         Self { meshes }
     }
 
+    /// What loading `path` gave; None when it was not among the loaded
+    /// paths (or has no supported extension).
     pub fn get(&self, path: &Path) -> Option<&Result<Arc<TriMesh>, MeshError>> {
         self.meshes.get(path)
     }

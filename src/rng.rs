@@ -5,6 +5,9 @@
 //! work is split across threads. SplitMix64 (Steele, Lea, Flood 2014) passes
 //! BigCrush and is a few lines; a crate would add nothing here.
 
+#![warn(missing_docs)]
+
+/// A SplitMix64 generator: one deterministic stream of numbers.
 #[derive(Debug, Clone)]
 pub struct Rng {
     state: u64,
@@ -19,6 +22,7 @@ fn mix(mut z: u64) -> u64 {
 }
 
 impl Rng {
+    /// The stream that starts from `seed` (IK restarts use it).
     pub fn new(seed: u64) -> Self {
         Self { state: seed }
     }
@@ -30,6 +34,7 @@ impl Rng {
         }
     }
 
+    /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         self.state = self.state.wrapping_add(GOLDEN);
         mix(self.state)

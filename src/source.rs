@@ -5,6 +5,8 @@
 //! the byte-offset arithmetic every diagnostic uses. It knows nothing about
 //! XML or URDF.
 
+#![warn(missing_docs)]
+
 use std::fmt;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -14,7 +16,9 @@ use std::sync::OnceLock;
 /// tab or a multi-byte character is one column, as rustc and ruff count.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub struct LineColumn {
+    /// 1-based line.
     pub line: usize,
+    /// 1-based column, in Unicode scalar values.
     pub column: usize,
 }
 
@@ -27,24 +31,37 @@ impl fmt::Display for LineColumn {
 /// Why a file could not be read as text.
 #[derive(Debug, thiserror::Error)]
 pub enum SourceError {
+    /// The file could not be read.
     #[error("{path}: cannot read file: {error}")]
     Io {
+        /// The file.
         path: PathBuf,
+        /// The I/O error.
         #[source]
         error: std::io::Error,
     },
+    /// The file is larger than the size limit.
     #[error(
         "{path}: file is {size} bytes, above the limit of {limit} bytes (raise it with --max-file-size)"
     )]
     TooLarge {
+        /// The file.
         path: PathBuf,
+        /// Its size, bytes.
         size: u64,
+        /// The `--max-file-size` limit, bytes.
         limit: u64,
     },
+    /// The file is not valid UTF-8.
     #[error(
         "{path}:{at}: file is not valid UTF-8 (invalid byte sequence here); URDF files must be UTF-8"
     )]
-    NotUtf8 { path: PathBuf, at: LineColumn },
+    NotUtf8 {
+        /// The file.
+        path: PathBuf,
+        /// Where the first invalid byte sequence starts.
+        at: LineColumn,
+    },
 }
 
 /// What standard input (the file name `-`) is called in messages.
@@ -128,6 +145,7 @@ impl Source {
         }
     }
 
+    /// A source with `text` already read, named `path` in messages.
     pub fn new(path: &Path, text: String) -> Self {
         Self {
             path: path.to_path_buf(),
@@ -146,10 +164,13 @@ impl Source {
         })
     }
 
+    /// The file's path as given ([`STDIN_NAME`] when [`Source::read`] read
+    /// standard input).
     pub fn path(&self) -> &Path {
         &self.path
     }
 
+    /// The whole text.
     pub fn text(&self) -> &str {
         &self.text
     }

@@ -19,6 +19,8 @@
 //! check that both parsers accept the same texts and build the same tree,
 //! on every fixture and on randomly edited ones.
 
+#![warn(missing_docs)]
+
 use std::collections::{HashMap, HashSet};
 use std::ops::Range;
 
@@ -27,7 +29,9 @@ use crate::source::{LineColumn, Source};
 /// Why the text is not a well-formed XML document we accept.
 #[derive(Debug, Clone)]
 pub struct XmlError {
+    /// What is wrong, without a position.
     pub message: String,
+    /// Where in the text.
     pub at: LineColumn,
     /// The undeclared namespace prefix, when that is the error (`xacro`).
     pub unknown_prefix: Option<String>,
@@ -36,7 +40,9 @@ pub struct XmlError {
 /// Limits on what the XML parser accepts.
 #[derive(Debug, Clone, Copy)]
 pub struct XmlLimits {
+    /// Most XML nodes a document may have (elements, text, comments, ...).
     pub max_nodes: u32,
+    /// Deepest element nesting accepted.
     pub max_depth: usize,
 }
 
@@ -147,7 +153,9 @@ pub struct Attribute<'a> {
     pub name: &'a str,
     /// The value with entities decoded and whitespace normalised.
     pub value: &'a str,
+    /// Byte span of `name="value"`, both quotes included.
     pub range: Range<usize>,
+    /// Byte span of the raw value between the quotes.
     pub value_range: Range<usize>,
 }
 
@@ -189,6 +197,7 @@ impl<'a> Element<'a> {
         start..start + self.name().len()
     }
 
+    /// The attributes in document order.
     pub fn attributes(self) -> impl ExactSizeIterator<Item = Attribute<'a>> + 'a {
         let n = self.node();
         let (from, to) = (
@@ -213,10 +222,12 @@ impl<'a> Element<'a> {
         })
     }
 
+    /// The attribute with this qualified name; None when absent.
     pub fn attr(self, name: &str) -> Option<Attribute<'a>> {
         self.attributes().find(|a| a.name == name)
     }
 
+    /// The decoded value of the attribute `name`; None when absent.
     pub fn attr_value(self, name: &str) -> Option<&'a str> {
         self.attr(name).map(|a| a.value)
     }
@@ -234,6 +245,8 @@ impl<'a> Element<'a> {
         self.children().filter(move |c| c.name() == name)
     }
 
+    /// The first element child with this qualified name; None when there
+    /// is none.
     pub fn child(self, name: &str) -> Option<Element<'a>> {
         self.children().find(|c| c.name() == name)
     }

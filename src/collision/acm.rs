@@ -9,6 +9,8 @@
 //! parallel. Saved and loaded as JSON; an SRDF's `<disable_collisions>`
 //! elements are read too. File errors are located (`file:line:column`).
 
+#![warn(missing_docs)]
+
 use std::path::Path;
 
 use rayon::prelude::*;
@@ -37,11 +39,15 @@ pub enum Reason {
     User,
 }
 
+/// One link pair left out of self-collision checks.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DisabledPair {
+    /// The first link's name.
     pub link1: String,
+    /// The second link's name.
     pub link2: String,
+    /// Why the pair is disabled.
     pub reason: Reason,
 }
 
@@ -49,10 +55,13 @@ pub struct DisabledPair {
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Acm {
+    /// The robot's name (`<robot name>`).
     pub robot: String,
     /// Number of random configurations sampled (0 when not sampled).
     pub samples: usize,
+    /// The seed the samples were drawn with.
     pub seed: u64,
+    /// The disabled pairs.
     pub disabled: Vec<DisabledPair>,
 }
 
@@ -168,6 +177,7 @@ impl Acm {
             .collect()
     }
 
+    /// The matrix as pretty-printed JSON (what [`Acm::load`] reads back).
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).unwrap_or_default()
     }

@@ -14,6 +14,8 @@
 //! [`CollisionData`] holds one thread's buffers (poses, candidate lists), so
 //! the distance queries allocate nothing.
 
+#![warn(missing_docs)]
+
 pub mod acm;
 pub mod scene;
 pub mod shapes;
@@ -100,30 +102,54 @@ struct ObjectPair {
     link_pair: u32,
 }
 
+/// How the collision model is built.
 #[derive(Debug, Clone, Default)]
 pub struct CollisionOptions {
+    /// How meshes are modelled (convex hulls by default).
     pub meshes: MeshMode,
 }
 
+/// Why a collision model cannot be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CollisionError {
+    /// A link's `<collision>` geometry cannot become a shape.
     #[error("link '{link}', <collision> {index}: {error}")]
     Geometry {
+        /// The link's name.
         link: String,
+        /// 0-based index of the `<collision>` within the link.
         index: usize,
+        /// Why the shape could not be built.
         error: ShapeError,
     },
+    /// A link's collision mesh did not resolve to a file that exists.
     #[error("link '{link}', <collision> {index}: mesh '{uri}' {why}")]
     MeshNotFound {
+        /// The link's name.
         link: String,
+        /// 0-based index of the `<collision>` within the link.
         index: usize,
+        /// The mesh `filename` as written.
         uri: String,
+        /// What the resolver found instead, as a phrase.
         why: String,
     },
+    /// A scene obstacle's geometry cannot become a shape.
     #[error("obstacle '{name}': {error}")]
-    Obstacle { name: String, error: ShapeError },
+    Obstacle {
+        /// The obstacle's name.
+        name: String,
+        /// Why the shape could not be built.
+        error: ShapeError,
+    },
+    /// A scene obstacle ignores a link the robot does not have.
     #[error("obstacle '{obstacle}' ignores link '{link}', which the robot does not have")]
-    UnknownIgnoredLink { obstacle: String, link: String },
+    UnknownIgnoredLink {
+        /// The obstacle's name.
+        obstacle: String,
+        /// The link name it gives.
+        link: String,
+    },
 }
 
 /// The collision shapes of a robot (and scene), with the pairs to check.
@@ -141,6 +167,7 @@ pub struct CollisionModel {
     pub links_with_geometry: Vec<usize>,
     /// Names of the scene obstacles.
     pub obstacle_names: Vec<String>,
+    /// How meshes were modelled.
     pub mesh_mode: MeshMode,
     /// Things worth telling the user (flat meshes kept as triangles).
     pub notes: Vec<String>,
@@ -158,10 +185,13 @@ pub struct CollisionData {
 /// The distance between two objects at one configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Proximity {
+    /// The first object's owner.
     pub a: Owner,
+    /// The second object's owner.
     pub b: Owner,
     /// Geometry index within each owner (the n-th `<collision>` of a link).
     pub geometry_a: usize,
+    /// Geometry index of the second object within its owner (0 for an obstacle).
     pub geometry_b: usize,
     /// Signed distance, m: the gap when apart, minus the penetration depth
     /// when overlapping.
@@ -169,6 +199,7 @@ pub struct Proximity {
     /// Witness points on each object, world frame, m (the deepest points
     /// when overlapping).
     pub point_a: Vector3<f64>,
+    /// Witness point on object `b`, world frame, m.
     pub point_b: Vector3<f64>,
 }
 
@@ -181,6 +212,7 @@ struct Measured {
 }
 
 impl Proximity {
+    /// Whether the objects touch or overlap (distance <= 0 m).
     pub fn in_collision(&self) -> bool {
         self.distance <= 0.0
     }
@@ -805,6 +837,7 @@ impl CollisionModel {
 }
 
 impl CollisionData {
+    /// Buffers for queries of `cm` over `model`.
     pub fn new(model: &Model, cm: &CollisionModel) -> Self {
         Self {
             tree: TreeData::new(model),

@@ -6,6 +6,8 @@
 //! malformed poses, sizes that are not positive, duplicate names, mesh
 //! files that do not exist.
 
+#![warn(missing_docs)]
+
 use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
@@ -19,16 +21,20 @@ use crate::source::Source;
 /// One obstacle, ready for the collision model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Obstacle {
+    /// The obstacle's name, as messages give it.
     pub name: String,
     /// The obstacle's frame in the base (root link) frame.
     pub world_from_obstacle: Transform,
+    /// The obstacle's shape, in its frame.
     pub primitive: Primitive,
     /// Links never checked against this obstacle (e.g. the base on the floor).
     pub ignore_links: Vec<String>,
 }
 
+/// The robot's surroundings: obstacles and an optional work cell.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
+    /// The obstacles, in file order.
     pub obstacles: Vec<Obstacle>,
     /// The work cell the tool must stay in (`plan`'s constraint
     /// satisfaction rate): an axis-aligned box in the root link frame, m.
@@ -38,7 +44,9 @@ pub struct Scene {
 /// An axis-aligned box in the root link frame, m.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cell {
+    /// The lowest corner, m.
     pub min: Vector3<f64>,
+    /// The highest corner, m.
     pub max: Vector3<f64>,
 }
 

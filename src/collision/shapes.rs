@@ -6,6 +6,8 @@
 //! y: the shape frame gets a quarter turn about x. Meshes become their
 //! convex hull unless triangle meshes are asked for.
 
+#![warn(missing_docs)]
+
 use nalgebra::{UnitQuaternion, Vector3};
 use parry3d_f64::math::{Pose, Rotation, Vector};
 use parry3d_f64::shape::{ConvexPolyhedron, SharedShape, SupportMap, TriMeshFlags};
@@ -31,19 +33,27 @@ pub enum MeshMode {
 pub enum Primitive {
     /// Full edge lengths.
     Box(Vector3<f64>),
+    /// A sphere of this radius about the frame origin.
     Sphere(f64),
     /// Along z.
     Cylinder {
+        /// m
         radius: f64,
+        /// Full length, m.
         length: f64,
     },
     /// Along z; `length` of the cylindrical part.
     Capsule {
+        /// m
         radius: f64,
+        /// Length between the cap centres, m.
         length: f64,
     },
+    /// A mesh file, scaled per axis.
     Mesh {
+        /// The resolved mesh file.
         path: std::path::PathBuf,
+        /// Per-axis scale factors (dimensionless).
         scale: Vector3<f64>,
     },
     /// The solid side of the plane through the frame origin: points `p`
@@ -54,20 +64,30 @@ pub enum Primitive {
 /// Why a geometry could not become a shape.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ShapeError {
+    /// A size that is not usable (e.g. a radius that is not positive).
     #[error("{0}")]
     Invalid(String),
+    /// A mesh that could not be loaded or hulled.
     #[error("mesh {path}: {error}")]
-    Mesh { path: String, error: String },
+    Mesh {
+        /// The mesh file.
+        path: String,
+        /// Why.
+        error: String,
+    },
 }
 
+/// A nalgebra vector as parry's vector.
 pub fn vector(v: &Vector3<f64>) -> Vector {
     Vector::new(v.x, v.y, v.z)
 }
 
+/// A parry vector as a nalgebra vector.
 pub fn from_vector(v: Vector) -> Vector3<f64> {
     Vector3::new(v.x, v.y, v.z)
 }
 
+/// A nalgebra rigid transform as parry's pose (same frames).
 pub fn pose(t: &Transform) -> Pose {
     let q = UnitQuaternion::from_rotation_matrix(&t.rotation);
     Pose::from_parts(
@@ -167,9 +187,11 @@ impl SupportMap for Hull {
 
 /// A parry shape and its pose in the geometry frame.
 pub struct Built {
+    /// The parry shape, in the shape frame.
     pub shape: SharedShape,
     /// The fast support function of a convex hull.
     pub hull: Option<Hull>,
+    /// The shape frame in the geometry frame (a quarter turn for cylinders).
     pub geometry_from_shape: Pose,
     /// True when a mesh asked to be a hull was kept as triangles because
     /// its vertices span no volume.

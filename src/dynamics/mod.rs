@@ -22,6 +22,8 @@
 //!
 //! Not here: forward dynamics, contact, floating bases.
 
+#![warn(missing_docs)]
+
 use nalgebra::{DMatrix, Matrix3, Rotation3, Unit, Vector3};
 
 use crate::model::{Coordinate, JointType, Model, Transform};
@@ -48,6 +50,7 @@ pub struct Payload {
 pub struct DynamicsOptions {
     /// Gravity acceleration in the root link frame, m/s².
     pub gravity: Vector3<f64>,
+    /// A load attached to a link; None: no payload.
     pub payload: Option<Payload>,
 }
 
@@ -60,12 +63,17 @@ impl Default for DynamicsOptions {
     }
 }
 
+/// Why the dynamics cannot be set up with the given options.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DynamicsError {
+    /// The payload's link (named) is outside the root link's tree.
     #[error("link '{0}' is not connected to the root link, so it cannot carry a payload")]
     DetachedPayloadLink(String),
+    /// A payload quantity (first) is not finite; the second is what else
+    /// it must be (e.g. " and not negative"), or empty.
     #[error("the payload {0} must be finite{1}")]
     BadPayload(&'static str, &'static str),
+    /// The gravity vector has a non-finite component.
     #[error("gravity must be three finite numbers")]
     BadGravity,
 }
@@ -219,6 +227,7 @@ pub struct DynamicsData {
 }
 
 impl DynamicsData {
+    /// Buffers sized for `dynamics`.
     pub fn new(dynamics: &Dynamics) -> Self {
         let bodies = dynamics.segments.len() + 1;
         Self {
@@ -578,6 +587,8 @@ impl Dynamics {
 /// coordinate with the largest margin.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Margins {
+    /// `|tau| / effort` per independent coordinate (dimensionless); None
+    /// where the joint has no positive effort limit.
     pub margin: Vec<Option<f64>>,
     /// (coordinate index, margin) of the binding joint, if any has a limit.
     pub binding: Option<(usize, f64)>,

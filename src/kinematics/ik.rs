@@ -11,6 +11,8 @@
 //! `lambda = mu * E + bias`, with `E` the weighted squared error and `mu`
 //! raised on a rejected step and lowered on an accepted one.
 
+#![warn(missing_docs)]
+
 use std::time::Instant;
 
 use nalgebra::{Matrix6, Matrix6xX, Vector3, Vector6};
@@ -40,6 +42,7 @@ pub struct IkOptions {
     pub max_iterations: usize,
     /// Weights of the position rows (x, y, z) and orientation rows.
     pub position_weight: f64,
+    /// Weight of the orientation rows (see `position_weight`).
     pub orientation_weight: f64,
     /// Ignore orientation entirely.
     pub position_only: bool,
@@ -66,10 +69,14 @@ impl Default for IkOptions {
     }
 }
 
+/// What one [`IkSolver::solve`] found: the best configuration over all
+/// attempts and its errors.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct IkResult {
     /// Chain coordinates, rad or m.
     pub q: Vec<f64>,
+    /// Whether both errors are within the tolerances (position alone with
+    /// `position_only`).
     pub converged: bool,
     /// |p_target - p(q)|, m, base frame.
     pub position_error_m: f64,
@@ -77,7 +84,10 @@ pub struct IkResult {
     pub rotation_error_rad: f64,
     /// Iterations over all attempts.
     pub iterations: usize,
+    /// Restarts from random configurations (0: the seed attempt converged
+    /// or `max_restarts` was 0).
     pub restarts: usize,
+    /// Wall time of the solve, µs (measured, never judged).
     pub time_us: f64,
 }
 
@@ -116,6 +126,7 @@ fn split_errors(e: &Vector6<f64>) -> (f64, f64) {
 }
 
 impl<'c> IkSolver<'c> {
+    /// A solver with buffers sized for `chain`.
     pub fn new(chain: &'c Chain) -> Self {
         let n = chain.dof();
         Self {

@@ -6,6 +6,8 @@
 //! `Send + Sync`; `ChainData` holds the per-thread buffers. Hot paths do not
 //! allocate. Inverse kinematics lives in [`ik`].
 
+#![warn(missing_docs)]
+
 pub mod ik;
 
 use nalgebra::{Matrix3, Matrix6xX, Rotation3, Translation3, Vector3};
@@ -69,17 +71,31 @@ struct Segment {
 pub enum ChainError {
     /// A link name that is not in the model, with the closest names.
     #[error("no link named '{name}'{hint}")]
-    UnknownLink { name: String, hint: String },
+    UnknownLink {
+        /// The name asked for.
+        name: String,
+        /// The closest names, as a suffix for the message (may be empty).
+        hint: String,
+    },
+    /// A link (first) outside the tree of the root link (second).
     #[error("link '{0}' is not connected to the root link '{1}'")]
     Detached(String, String),
+    /// `base` is not on the path from the root to `tip`.
     #[error("link '{base}' is not an ancestor of link '{tip}': no base->tip chain")]
-    NotAncestor { base: String, tip: String },
+    NotAncestor {
+        /// The base link's name.
+        base: String,
+        /// The tip link's name.
+        tip: String,
+    },
 }
 
 /// The kinematic chain from a base link to a tip link.
 #[derive(Debug, Clone)]
 pub struct Chain {
+    /// Index in [`Model::links`] of the base link (its frame is the base frame).
     pub base_link: usize,
+    /// Index in [`Model::links`] of the tip link (its frame is the tip frame).
     pub tip_link: usize,
     /// For each chain coordinate (entry of a chain `q`), the model's
     /// independent coordinate index, in model order. These are the
@@ -91,6 +107,7 @@ pub struct Chain {
     /// for continuous joints. Random values are drawn from
     /// [`Chain::sampling_range`].
     pub lower: Vec<f64>,
+    /// Upper end of each chain coordinate's range (rad or m); see `lower`.
     pub upper: Vec<f64>,
     /// Where random values of each coordinate are drawn from
     /// ([`crate::model::Joint::sampling_range`]).
@@ -111,6 +128,7 @@ pub struct ChainData {
 }
 
 impl ChainData {
+    /// Buffers sized for `chain`.
     pub fn new(chain: &Chain) -> Self {
         Self {
             base_from_joint: vec![Transform::identity(); chain.segments.len()],
@@ -484,11 +502,14 @@ fn rodrigues(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
 /// Poses of every body and link of the tree, world = root link frame.
 #[derive(Debug, Clone)]
 pub struct TreeData {
+    /// Pose of each body frame in the world (root link) frame, one per
+    /// [`Model::bodies`] entry.
     pub world_from_body: Vec<Transform>,
     joint_values: Vec<f64>,
 }
 
 impl TreeData {
+    /// Buffers sized for `model`.
     pub fn new(model: &Model) -> Self {
         Self {
             world_from_body: vec![Transform::identity(); model.bodies.len()],

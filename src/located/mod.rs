@@ -9,6 +9,8 @@
 //! What the files mean is the readers' business (`collision::scene`,
 //! `plan::input`, ...).
 
+#![warn(missing_docs)]
+
 mod records;
 
 use std::path::Path;
@@ -25,7 +27,9 @@ pub use records::{Record, read_records};
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("{at}: error: {message}")]
 pub struct LocatedError {
+    /// Where: `file:line:column` (1-based), or the file's path alone.
     pub at: String,
+    /// What is wrong, without the place or an `error:` prefix.
     pub message: String,
 }
 
@@ -76,8 +80,11 @@ pub fn read(path: &Path) -> Result<Source, LocatedError> {
 /// The text formats input files come in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
+    /// JSON (serde_json).
     Json,
+    /// YAML (also read for JSON-like text without a known extension).
     Yaml,
+    /// TOML.
     Toml,
 }
 

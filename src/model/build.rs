@@ -1,6 +1,8 @@
 //! Building the [`Model`] from a [`Document`]: names to indices, the tree,
 //! the merged bodies, mimic resolution, inertia lumping, mesh resolution.
 
+#![warn(missing_docs)]
+
 use std::collections::HashMap;
 use std::ops::Range;
 
@@ -17,6 +19,7 @@ use crate::xml::Element;
 /// What the builder needs besides the document.
 #[derive(Debug, Clone, Default)]
 pub struct BuildOptions {
+    /// Resolves `package://` and relative mesh paths.
     pub packages: PackageResolver,
     /// `NAME:=VALUE` arguments for a xacro input.
     pub xacro_args: Vec<(String, String)>,

@@ -7,6 +7,8 @@
 //! located diagnostics and the caller exits 2. Everything a usable file can
 //! still get wrong is left to the model builder and the lint rules.
 
+#![warn(missing_docs)]
+
 use std::path::Path;
 use std::sync::Arc;
 
@@ -19,6 +21,7 @@ use crate::xml::{self, Element, Tree, XmlLimits};
 /// A URDF file that parsed.
 #[derive(Debug, Clone)]
 pub struct Document {
+    /// The URDF text (for a xacro input: its expansion).
     pub source: Source,
     /// The XML tree of `source`; [`Document::root`] reads it.
     pub tree: Tree,
@@ -37,14 +40,19 @@ pub struct Document {
 /// A file that could not be read as a URDF, with why, located.
 #[derive(Debug)]
 pub struct Unreadable {
+    /// The text the diagnostics point into.
     pub source: Source,
+    /// Why the file cannot be read, each located in `source`.
     pub diagnostics: Vec<Diagnostic>,
 }
 
+/// Why a file could not be loaded as a [`Document`].
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
+    /// The file could not be read as text (I/O, size limit, UTF-8).
     #[error(transparent)]
     Source(#[from] SourceError),
+    /// The text is not a readable URDF (fatal diagnostics).
     #[error("{}", render_unreadable(.0))]
     Invalid(Box<Unreadable>),
 }
@@ -57,6 +65,7 @@ fn render_unreadable(u: &Unreadable) -> String {
         .join("\n")
 }
 
+/// The joint `type` values URDF defines; any other is fatal.
 pub const JOINT_TYPES: &[&str] = &[
     "revolute",
     "continuous",
@@ -222,15 +231,18 @@ impl Document {
         self.tree.element(&self.source, self.joint_children[i])
     }
 
+    /// Number of `<link>` children of `<robot>`.
     pub fn link_count(&self) -> usize {
         self.link_children.len()
     }
 
+    /// Number of `<joint>` children of `<robot>`.
     pub fn joint_count(&self) -> usize {
         self.joint_children.len()
     }
 }
 
+/// The help line of diagnostics about unexpanded xacro.
 pub const XACRO_HELP: &str = "urdf-tool expands xacro itself: name the file *.xacro or declare xmlns:xacro=\"http://www.ros.org/wiki/xacro\" on <robot> (`urdf-tool xacro FILE` shows the expansion)";
 
 fn child_indices(root: Element<'_>, name: &str) -> Vec<u32> {

@@ -9,6 +9,8 @@
 //! usable model can still carry (an extra root, a floating joint treated as
 //! fixed) are kept as `notes`.
 
+#![warn(missing_docs)]
+
 mod build;
 pub mod document;
 pub mod resolve;
@@ -30,12 +32,17 @@ use crate::diagnostic::Diagnostic;
 /// `parent_from_joint` maps joint-frame coordinates to parent-frame ones.
 pub type Transform = nalgebra::IsometryMatrix3<f64>;
 
+/// A joint's `type` attribute.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum JointType {
+    /// Rotation about the axis within `<limit>` lower/upper (rad).
     Revolute,
+    /// Rotation about the axis without bounds (rad).
     Continuous,
+    /// Translation along the axis within `<limit>` lower/upper (m).
     Prismatic,
+    /// No motion: the child is merged into the parent's body.
     Fixed,
     /// Kept as written; the model treats it as fixed (with a note).
     Floating,
@@ -44,6 +51,7 @@ pub enum JointType {
 }
 
 impl JointType {
+    /// The URDF spelling (`"revolute"`, `"fixed"`, ...).
     pub fn as_str(self) -> &'static str {
         match self {
             JointType::Revolute => "revolute",
@@ -63,6 +71,8 @@ impl JointType {
         )
     }
 
+    /// Revolute or continuous: the joint's value is an angle (rad), not a
+    /// length (m).
     pub fn is_angular(self) -> bool {
         matches!(self, JointType::Revolute | JointType::Continuous)
     }
@@ -92,17 +102,25 @@ pub enum Coordinate {
     /// `value = multiplier * q[leader] + offset`, with mimic chains already
     /// resolved to their independent leader.
     Mimic {
+        /// Index in `q` of the independent leader coordinate.
         leader: usize,
+        /// Factor on the leader's value.
         multiplier: f64,
+        /// Added to the product (rad or m, the follower's unit).
         offset: f64,
     },
 }
 
+/// One `<joint>` as the model reads it.
 #[derive(Debug, Clone)]
 pub struct Joint {
+    /// The `name` attribute.
     pub name: String,
+    /// The `type` attribute.
     pub joint_type: JointType,
+    /// Index in [`Model::links`] of the `<parent>` link.
     pub parent_link: usize,
+    /// Index in [`Model::links`] of the `<child>` link.
     pub child_link: usize,
     /// `<origin>`: the joint frame in the parent link frame.
     pub parent_from_joint: Transform,
@@ -110,7 +128,9 @@ pub struct Joint {
     pub axis: Vector3<f64>,
     /// The axis as written, before normalisation.
     pub axis_written: Vector3<f64>,
+    /// `<limit>` as written; None when the joint has no `<limit>`.
     pub limits: Option<Limits>,
+    /// How the joint's value follows from `q`.
     pub coordinate: Coordinate,
     /// `<mimic>` as written: leader joint name, multiplier, offset. None
     /// also where the model ignores a `<mimic>` that names no usable leader
@@ -186,43 +206,64 @@ pub struct Inertial {
     pub inertia: Matrix3<f64>,
 }
 
+/// The shape of a `<geometry>`, in the geometry frame.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
     /// Full edge lengths, m.
     Box(Vector3<f64>),
     /// Along z of the geometry frame, m.
     Cylinder {
+        /// m
         radius: f64,
+        /// Full length along z, m.
         length: f64,
     },
+    /// Along z of the geometry frame: a cylinder with hemispherical caps.
     Capsule {
+        /// m
         radius: f64,
+        /// Length of the cylindrical part (between the cap centres), m.
         length: f64,
     },
+    /// Centred on the geometry frame.
     Sphere {
+        /// m
         radius: f64,
     },
+    /// A mesh file, in the geometry frame after scaling.
     Mesh {
+        /// The `filename` attribute as written (`package://...`, a path, ...).
         filename: String,
+        /// Per-axis scale factors (dimensionless).
         scale: Vector3<f64>,
+        /// Where `filename` was found on disk, or why it was not.
         resolution: MeshResolution,
     },
 }
 
+/// One `<visual>` or `<collision>` of a link.
 #[derive(Debug, Clone)]
 pub struct Geometry {
+    /// `<origin>`: the geometry frame in the link frame.
     pub link_from_geometry: Transform,
+    /// What `<geometry>` holds.
     pub shape: Shape,
     /// Byte span of the `<visual>` or `<collision>` element.
     pub span: Range<usize>,
 }
 
+/// One `<link>` as the model reads it.
 #[derive(Debug, Clone)]
 pub struct Link {
+    /// The `name` attribute.
     pub name: String,
+    /// `<inertial>`; None when the link has none.
     pub inertial: Option<Inertial>,
+    /// `<visual>` elements, in document order.
     pub visuals: Vec<Geometry>,
+    /// `<collision>` elements, in document order.
     pub collisions: Vec<Geometry>,
+    /// Byte span of the `<link>` element.
     pub span: Range<usize>,
 }
 
@@ -244,12 +285,18 @@ pub struct Body {
     pub inertia: Matrix3<f64>,
 }
 
+/// The robot: links, joints and the merged tree of bodies.
 #[derive(Debug, Clone)]
 pub struct Model {
+    /// The `<robot name>` attribute (empty when absent).
     pub name: String,
+    /// The path of the file the model was read from.
     pub path: PathBuf,
+    /// Every `<link>`, in document order.
     pub links: Vec<Link>,
+    /// Every `<joint>`, in document order.
     pub joints: Vec<Joint>,
+    /// Index in `links` of the root link (its frame is the base frame).
     pub root_link: usize,
     /// For each link, the joint whose child it is (None for the root and for
     /// links outside the root's tree).
@@ -277,10 +324,12 @@ impl Model {
         self.coordinates.len()
     }
 
+    /// Index in `links` of the link named `name`; None when there is none.
     pub fn link_index(&self, name: &str) -> Option<usize> {
         self.links.iter().position(|l| l.name == name)
     }
 
+    /// Index in `joints` of the joint named `name`; None when there is none.
     pub fn joint_index(&self, name: &str) -> Option<usize> {
         self.joints.iter().position(|j| j.name == name)
     }
@@ -364,10 +413,14 @@ pub fn origin_transform(xyz: [f64; 3], rpy: [f64; 3]) -> Transform {
 /// Why a model could not be made from a file.
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
+    /// The file could not be read or parsed.
     #[error(transparent)]
     Load(#[from] LoadError),
+    /// The file parsed but makes no tree (undefined links, duplicate names,
+    /// cycles, ...).
     #[error("{}", .diagnostics.iter().map(|d| d.render_short(text)).collect::<Vec<_>>().join("\n"))]
     Build {
+        /// The document the diagnostics point into.
         text: crate::source::Source,
         /// Located where a user edits them (the .xacro sources for a xacro input).
         diagnostics: Vec<Diagnostic>,

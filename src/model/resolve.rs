@@ -27,6 +27,8 @@
 //! `package.xml` names), never loads a mesh, and reads nothing outside
 //! `--sandbox`.
 
+#![warn(missing_docs)]
+
 use std::cell::RefCell;
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
@@ -40,7 +42,12 @@ pub enum MeshResolution {
     NotFound(PathBuf),
     /// `package://NAME/...` and no package NAME was found; `searched` says
     /// where the resolver looked, in one line.
-    UnresolvedPackage { name: String, searched: String },
+    UnresolvedPackage {
+        /// The package name in the URI.
+        name: String,
+        /// Where the resolver looked, in one line.
+        searched: String,
+    },
     /// A scheme we do not read (`http://`, `model://`, ...).
     UnsupportedUri(String),
     /// The path lies outside `--sandbox`: not looked at.
@@ -48,6 +55,7 @@ pub enum MeshResolution {
 }
 
 impl MeshResolution {
+    /// The file's path when it was found; None otherwise.
     pub fn path(&self) -> Option<&Path> {
         match self {
             MeshResolution::Found(p) => Some(p),
@@ -176,6 +184,7 @@ impl PackageResolver {
         self
     }
 
+    /// The sandbox folder (canonical); None without `--sandbox`.
     pub fn sandbox(&self) -> Option<&Path> {
         self.sandbox.as_deref()
     }
@@ -298,6 +307,7 @@ impl FileResolver<'_> {
         &self.dir
     }
 
+    /// The package resolver this file resolver uses.
     pub fn packages(&self) -> &PackageResolver {
         self.packages
     }

@@ -6,6 +6,8 @@
 //! Owns the mapping from names to the independent coordinates of the model
 //! or of a chain; every command that takes joint values by name uses it.
 
+#![warn(missing_docs)]
+
 use super::{Coordinate, JointType, Model};
 use crate::kinematics::Chain;
 
@@ -15,12 +17,19 @@ pub enum ValuesError {
     #[error(
         "mimic joint '{joint}' is {given} but its leader '{leader}' gives {expected} ({multiplier} * {leader} + {offset})"
     )]
+    /// A mimic joint was given a value its leader does not give.
     Mimic {
+        /// The mimic (follower) joint's name.
         joint: String,
+        /// The independent leader joint's name.
         leader: String,
+        /// The value given for the mimic joint (rad or m, or its rate).
         given: f64,
+        /// `multiplier * leader + offset` (rad or m, or its rate).
         expected: f64,
+        /// The `<mimic>` multiplier.
         multiplier: f64,
+        /// The `<mimic>` offset (rad or m; 0 for rates).
         offset: f64,
     },
 }

@@ -10,6 +10,8 @@
 //! are mixed as they are, metres against radians, as is usual for these
 //! measures.
 
+#![warn(missing_docs)]
+
 use nalgebra::{Matrix6, Matrix6xX};
 
 /// Manipulability and inverse condition number of `jacobian` (6 x n).
@@ -46,8 +48,11 @@ pub fn measures(jacobian: &Matrix6xX<f64>) -> (f64, f64) {
 /// Minimum, median and maximum of a sample.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Stats {
+    /// Smallest value.
     pub min: f64,
+    /// Median (the mean of the middle two for an even count).
     pub median: f64,
+    /// Largest value.
     pub max: f64,
 }
 

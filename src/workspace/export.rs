@@ -5,6 +5,8 @@
 //! failed or interrupted write leaves any earlier file untouched and no
 //! temporary file behind.
 
+#![warn(missing_docs)]
+
 use std::fmt::Write as _;
 use std::io::{self, Write};
 use std::path::Path;
@@ -16,7 +18,9 @@ use crate::atomic::AtomicFile;
 #[derive(Debug, Clone, thiserror::Error)]
 #[error("the workspace is a {what} (dimension {dimension}): it has no surface to write as STL")]
 pub struct NoSurface {
+    /// The hull's dimension (0 or 1).
     pub dimension: u8,
+    /// What the hull is: "single point" or "segment".
     pub what: &'static str,
 }
 
@@ -88,6 +92,8 @@ pub struct PointsCsv {
 }
 
 impl PointsCsv {
+    /// Starts `path` (written atomically on [`PointsCsv::commit`]) with the
+    /// header `sample,x_m,y_m,z_m`.
     pub fn create(path: &Path) -> io::Result<Self> {
         let mut file = AtomicFile::create(path)?;
         file.write_all(b"sample,x_m,y_m,z_m\n")?;
@@ -107,6 +113,7 @@ impl PointsCsv {
         Ok(())
     }
 
+    /// Finishes the file: renames it into place.
     pub fn commit(self) -> io::Result<()> {
         self.file.commit()
     }

@@ -13,6 +13,8 @@
 //! ([`Hull::contains`], over its outward half-spaces [`Hull::half_spaces`]),
 //! and [`convex_hull_2d`] the one 2-D hull (the report's outlines use it).
 
+#![warn(missing_docs)]
+
 use std::collections::HashMap;
 
 use nalgebra::{Matrix3, Vector2, Vector3};
@@ -27,17 +29,28 @@ const FLAT_TOLERANCE: f64 = 1e-9;
 /// Why a hull could not be computed.
 #[derive(Debug, Clone, thiserror::Error)]
 pub enum HullError {
+    /// The point set is empty.
     #[error("no points to take the hull of")]
     Empty,
+    /// A point has a NaN or infinite coordinate.
     #[error(
         "a sampled position is not finite (NaN or infinite): check the chain's origins and limits"
     )]
     NotFinite,
+    /// parry's convex hull returned an error.
     #[error("parry's convex hull failed on {points} points: {message}")]
-    Parry { points: usize, message: String },
+    Parry {
+        /// Points given to parry.
+        points: usize,
+        /// parry's error, formatted.
+        message: String,
+    },
+    /// parry's hull failed our closedness and orientation check.
     #[error("parry's convex hull of {points} points is not a closed outward surface ({problem})")]
     NotClosed {
+        /// Points given to parry.
         points: usize,
+        /// What is wrong with the surface.
         problem: &'static str,
     },
 }
@@ -387,12 +400,21 @@ pub enum Filter {
     /// No hull yet: keep every point.
     KeepAll,
     /// A single point: keep what is not that point.
-    Point { at: Point, tol: f64 },
+    Point {
+        /// The hull's one point, m.
+        at: Point,
+        /// Margin, m.
+        tol: f64,
+    },
     /// A segment from `from` along the unit `dir` for `length`.
     Segment {
+        /// Segment start, m.
         from: Point,
+        /// Unit direction.
         dir: Vector3<f64>,
+        /// Segment length, m.
         length: f64,
+        /// Margin, m.
         tol: f64,
     },
     /// A convex polygon in a plane.
@@ -402,6 +424,7 @@ pub enum Filter {
 }
 
 impl Filter {
+    /// The filter of `hull`, with a margin of 1e-9 of its diameter.
     pub fn new(hull: &Hull) -> Self {
         // Points within `tol` of the boundary are kept: a hull of a superset
         // of the true hull vertices is still the same hull.

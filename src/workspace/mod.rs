@@ -14,6 +14,8 @@
 //! extremes and (for the dexterity subsample) a few numbers, then dropped.
 //! Every position is handed to the observer when it asks (`--points`).
 
+#![warn(missing_docs)]
+
 pub mod dexterity;
 pub mod export;
 pub mod hull;
@@ -69,14 +71,19 @@ impl Default for Options {
 /// Why a workspace could not be computed.
 #[derive(Debug, thiserror::Error)]
 pub enum WorkspaceError {
+    /// The chain has no coordinate to sample.
     #[error("the chain has no moving joint: its workspace is a single pose")]
     NoMovingJoints,
+    /// An option out of its range (the message says which).
     #[error("{0}")]
     InvalidOption(String),
+    /// The voxel grid would need too many cells for the voxel edge.
     #[error(transparent)]
     GridTooLarge(#[from] GridTooLarge),
+    /// The convex hull could not be built.
     #[error(transparent)]
     Hull(#[from] HullError),
+    /// The observer failed to take the sampled points.
     #[error("writing the sampled points: {0}")]
     Points(#[source] std::io::Error),
 }
@@ -105,7 +112,9 @@ impl Observer for Silent {}
 /// The voxel occupancy of all samples.
 #[derive(Debug, Clone)]
 pub struct Voxels {
+    /// Voxel edge, m.
     pub edge_m: f64,
+    /// Number of voxels reached by at least one sample.
     pub occupied: u64,
     /// Occupied voxels times the voxel volume, m³: covers every reached
     /// voxel (so it overestimates along the boundary) and shows the voids
@@ -120,10 +129,14 @@ pub struct Voxels {
 pub struct Dexterity {
     /// Every `stride`-th sample by index (0, stride, 2 stride, ...).
     pub stride: u64,
+    /// Number of configurations in the subsample.
     pub samples: u64,
     /// None when the subsample is empty (never for `samples >= 1`).
     pub manipulability: Option<Stats>,
+    /// Inverse condition number of the tip Jacobian (0 singular, 1
+    /// isotropic); None when the subsample is empty.
     pub inverse_condition: Option<Stats>,
+    /// The inverse condition number below which a sample is near-singular.
     pub singular_threshold: f64,
     /// Fraction of the subsample with inverse condition number below
     /// `singular_threshold`.
@@ -135,10 +148,15 @@ pub struct Dexterity {
 /// Hull and occupied volumes after the first `samples` samples.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Checkpoint {
+    /// Share of all samples, % (one of [`CONVERGENCE_PERCENTS`]).
     pub percent: u8,
+    /// Samples taken so far.
     pub samples: u64,
+    /// Convex hull volume, m³.
     pub hull_volume_m3: f64,
+    /// Convex hull surface area, m².
     pub hull_area_m2: f64,
+    /// Occupied voxels times the voxel volume, m³.
     pub occupied_volume_m3: f64,
 }
 
@@ -146,7 +164,9 @@ pub struct Checkpoint {
 /// over threads (thread-seconds); the rest is wall time.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Timings {
+    /// Threads the parallel passes ran on.
     pub threads: usize,
+    /// Thread-seconds of each phase of the sampling pass, s.
     pub phases: PhaseSeconds,
     /// Wall time of the parallel passes.
     pub parallel_wall_s: f64,
@@ -159,16 +179,24 @@ pub struct Timings {
 /// The result of [`analyse`].
 #[derive(Debug, Clone)]
 pub struct Workspace {
+    /// Configurations sampled.
     pub samples: u64,
+    /// Seed of the random streams.
     pub seed: u64,
+    /// Convex hull of the tip positions, base frame.
     pub hull: Hull,
+    /// Extremes of the tip positions, base frame.
     pub reach: Reach,
     /// The first moving joint's axis in the base frame: a point on it (m)
     /// and its unit direction.
     pub first_axis: (Point, Vector3<f64>),
+    /// Voxel occupancy of the tip positions.
     pub voxels: Voxels,
+    /// Dexterity over the subsample.
     pub dexterity: Dexterity,
+    /// Volumes at each of [`CONVERGENCE_PERCENTS`] of the samples.
     pub convergence: Vec<Checkpoint>,
+    /// Where the time went (measured, never judged).
     pub timings: Timings,
 }
 

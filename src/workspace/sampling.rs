@@ -6,6 +6,8 @@
 //! scratch buffers (rayon `map_init`); the hot loop allocates nothing but
 //! the chunk's output vectors.
 
+#![warn(missing_docs)]
+
 use std::ops::Range;
 use std::time::Instant;
 
@@ -30,6 +32,7 @@ pub struct Worker {
 }
 
 impl Worker {
+    /// Buffers sized for `chain`.
     pub fn new(chain: &Chain) -> Self {
         Self {
             q: vec![0.0; chain.dof()],
@@ -45,17 +48,21 @@ impl Worker {
 pub struct Reach {
     /// Axis-aligned bounding box in the base frame, m.
     pub bbox_min_m: Point,
+    /// Highest corner of the bounding box, base frame, m.
     pub bbox_max_m: Point,
     /// Distance from the base frame origin, m.
     pub min_from_base_m: f64,
+    /// Largest distance from the base frame origin, m.
     pub max_from_base_m: f64,
     /// Distance from the first joint's axis (a line fixed in the base
     /// frame), m.
     pub min_from_first_axis_m: f64,
+    /// Largest distance from the first joint's axis, m.
     pub max_from_first_axis_m: f64,
 }
 
 impl Reach {
+    /// Extremes of no position (infinite minima), for [`Reach::merge`].
     pub fn empty() -> Self {
         Self {
             bbox_min_m: Point::repeat(f64::INFINITY),
@@ -80,6 +87,7 @@ impl Reach {
         self.max_from_first_axis_m = self.max_from_first_axis_m.max(radial);
     }
 
+    /// Widens these extremes to include `o`'s.
     pub fn merge(&mut self, o: &Reach) {
         self.bbox_min_m = self.bbox_min_m.inf(&o.bbox_min_m);
         self.bbox_max_m = self.bbox_max_m.sup(&o.bbox_max_m);
@@ -93,18 +101,26 @@ impl Reach {
 /// Dexterity of one sample of the subsample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DexteritySample {
+    /// The sample's index (its random stream).
     pub index: u64,
+    /// Yoshikawa manipulability of the tip Jacobian (m and rad rows mixed).
     pub manipulability: f64,
+    /// Inverse condition number of the tip Jacobian (0 singular, 1 isotropic).
     pub inverse_condition: f64,
+    /// Tip position, base frame, m.
     pub position: Point,
 }
 
 /// Thread-seconds spent in each phase.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PhaseSeconds {
+    /// Drawing configurations and their tip positions, s.
     pub sampling: f64,
+    /// Jacobians and dexterity measures of the subsample, s.
     pub dexterity: f64,
+    /// Voxel grid insertion, s.
     pub voxels: f64,
+    /// Filtering positions against the current hull, s.
     pub hull_filter: f64,
 }
 
@@ -123,19 +139,28 @@ pub struct ChunkOut {
     pub candidates: Vec<Point>,
     /// Every position, in index order, when asked for.
     pub points: Vec<Point>,
+    /// Extremes of the chunk's positions.
     pub reach: Reach,
+    /// The chunk's samples of the dexterity subsample, in index order.
     pub dexterity: Vec<DexteritySample>,
+    /// Time spent in each phase on this chunk, s.
     pub seconds: PhaseSeconds,
 }
 
 /// The read-only state every task shares.
 pub struct Sampler<'a> {
+    /// The chain sampled.
     pub chain: &'a Chain,
+    /// Seed of the random streams (stream `index` per sample).
     pub seed: u64,
     /// Dexterity is computed for the samples whose index is a multiple.
     pub dexterity_stride: u64,
+    /// Whether [`ChunkOut::points`] is filled.
     pub keep_points: bool,
+    /// The first moving joint's axis: a point on it (m) and its unit
+    /// direction, base frame.
     pub first_axis: (Point, Vector3<f64>),
+    /// The shared voxel grid every position is inserted into.
     pub grid: &'a VoxelGrid,
 }
 
@@ -149,6 +174,8 @@ impl Sampler<'_> {
         }
     }
 
+    /// Samples indices `range` with `w`'s buffers: positions, reach,
+    /// dexterity subsample, voxels, and the positions `filter` keeps.
     pub fn run(&self, w: &mut Worker, range: Range<u64>, filter: &Filter) -> ChunkOut {
         let t0 = Instant::now();
         let mut reach = Reach::empty();

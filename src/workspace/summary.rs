@@ -3,6 +3,8 @@
 //! Every number carries its unit in its field name. Nothing here depends on
 //! timing or thread count, so the same inputs give the same bytes.
 
+#![warn(missing_docs)]
+
 use serde::Serialize;
 
 use super::dexterity::Stats;
@@ -15,8 +17,11 @@ use crate::model::Model;
 pub struct Inputs<'a> {
     /// The URDF path as given.
     pub urdf: String,
+    /// Lowercase hexadecimal SHA-256 of the URDF text the model was built from.
     pub urdf_sha256: String,
+    /// The robot.
     pub model: &'a Model,
+    /// The sampled base->tip chain.
     pub chain: &'a Chain,
 }
 

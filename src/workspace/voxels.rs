@@ -6,6 +6,8 @@
 //! not depend on how samples were split. It owns occupancy only; what the
 //! numbers mean is said in `super`.
 
+#![warn(missing_docs)]
+
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::hull::Point;
@@ -19,12 +21,18 @@ pub const MAX_CELLS: u64 = 1 << 30;
     "a voxel edge of {edge_m} m needs {cells} cells for a reach of up to {reach_m:.3} m, above the limit of {MAX_CELLS}; use --voxel {min_edge_m:.4} or more"
 )]
 pub struct GridTooLarge {
+    /// The voxel edge asked for, m.
     pub edge_m: f64,
+    /// The chain's reach bound the grid must cover, m.
     pub reach_m: f64,
+    /// Cells the grid would need.
     pub cells: f64,
+    /// The smallest edge that fits in [`MAX_CELLS`], m.
     pub min_edge_m: f64,
 }
 
+/// A cubic occupancy grid around the base frame origin, one bit per
+/// voxel, filled concurrently.
 #[derive(Debug)]
 pub struct VoxelGrid {
     edge: f64,
@@ -43,6 +51,7 @@ pub struct Projection {
     pub plane: &'static str,
     /// Lower corner of cell (0, 0) in the plane's axes, m.
     pub origin_m: [f64; 2],
+    /// Cell edge, m.
     pub edge_m: f64,
     /// Cells along the plane's first and second axis.
     pub size: [usize; 2],
@@ -51,6 +60,7 @@ pub struct Projection {
 }
 
 impl Projection {
+    /// Number of occupied cells.
     pub fn occupied_cells(&self) -> usize {
         self.occupied.iter().filter(|&&o| o).count()
     }
@@ -90,6 +100,7 @@ impl VoxelGrid {
         })
     }
 
+    /// Voxel edge, m.
     pub fn edge_m(&self) -> f64 {
         self.edge
     }
@@ -119,6 +130,7 @@ impl VoxelGrid {
         }
     }
 
+    /// Number of occupied voxels.
     pub fn occupied(&self) -> u64 {
         self.bits
             .iter()
