@@ -14,6 +14,8 @@
 //! Each step mirrors a function of Python xacro's `__init__.py` (named in
 //! the comments), so behaviour can be checked against it line by line.
 
+#![warn(missing_docs)]
+
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::ops::Range;

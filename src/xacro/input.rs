@@ -6,6 +6,8 @@
 //! else; the tree is immutable once built, so a macro body is a node index,
 //! never a copy.
 
+#![warn(missing_docs)]
+
 use std::ops::Range;
 
 use std::sync::Arc;
@@ -15,7 +17,9 @@ use crate::source::Source;
 /// A parsed file: its text and its nodes (index 0 is the root element).
 #[derive(Debug)]
 pub struct InputFile {
+    /// The file's text.
     pub source: Arc<Source>,
+    /// Its XML nodes; index 0 is the root element.
     pub nodes: Vec<Node>,
 }
 

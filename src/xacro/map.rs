@@ -8,6 +8,8 @@
 //! defined (with a note at the `${...}` that used it); a computed value
 //! points at its expression; an element at its tag in the macro body.
 
+#![warn(missing_docs)]
+
 use std::ops::Range;
 
 use serde::Serialize;
@@ -19,15 +21,20 @@ use crate::diagnostic::{Edit, Note};
 /// A span of the expanded text, found in a source file.
 #[derive(Debug, Clone)]
 pub struct Mapped {
+    /// Index in [`Expansion::files`] of the source file.
     pub file: u32,
+    /// Byte span in that file.
     pub span: Range<usize>,
+    /// The chain of macro calls and includes that produced it, innermost first.
     pub notes: Vec<Note>,
 }
 
 /// An edit of one source file.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct SourceEdit {
+    /// Index in [`Expansion::files`] of the file to edit.
     pub file: u32,
+    /// The byte-range edit in that file.
     pub edit: Edit,
 }
 

@@ -11,6 +11,8 @@
 //! document includes or loads are read, each inside `--sandbox`.
 //! `docs/xacro.md` lists what is supported and what differs from Python.
 
+#![warn(missing_docs)]
+
 mod eval;
 mod expand;
 mod expr;
@@ -37,9 +39,13 @@ pub use output::Layout;
 /// located where it happened).
 #[derive(Debug, Clone)]
 pub struct Limits {
+    /// Deepest nesting of `xacro:include`.
     pub max_include_depth: usize,
+    /// Deepest nesting of macro calls.
     pub max_macro_depth: usize,
+    /// Most macro calls in one expansion.
     pub max_macro_calls: u64,
+    /// Largest expanded text, bytes.
     pub max_output_bytes: usize,
     /// XML nodes per source file.
     pub max_nodes: u32,
@@ -64,6 +70,7 @@ pub struct XacroOptions {
     pub args: Vec<(String, String)>,
     /// `$(find pkg)` resolves here; its sandbox bounds every file opened.
     pub packages: PackageResolver,
+    /// Bounds on the expansion.
     pub limits: Limits,
     /// Largest file read, bytes.
     pub max_file_size: u64,
@@ -90,17 +97,25 @@ pub const NO_FRAME: u32 = u32::MAX;
 /// One step of the chain an output node was expanded through.
 #[derive(Debug, Clone)]
 pub struct Frame {
+    /// Index in [`Expansion::frames`] of the enclosing frame ([`NO_FRAME`]
+    /// for the top file).
     pub parent: u32,
+    /// What was expanded.
     pub kind: FrameKind,
     /// The call, include or insert_block element (its name).
     pub file: u32,
+    /// Byte span of that element's name in file `file`.
     pub span: Range<u32>,
 }
 
+/// What a [`Frame`] expanded.
 #[derive(Debug, Clone, PartialEq)]
 pub enum FrameKind {
+    /// A call of the macro with this name.
     Macro(String),
+    /// An `xacro:include`.
     Include,
+    /// An `xacro:insert_block` of the block parameter with this name.
     Block(String),
 }
 
@@ -108,9 +123,13 @@ pub enum FrameKind {
 /// or an `xacro.message`.
 #[derive(Debug, Clone)]
 pub struct Warning {
+    /// What xacro says, without a place.
     pub message: String,
+    /// Index in [`Expansion::files`] of the file it is about.
     pub file: u32,
+    /// Byte span in that file.
     pub span: Range<u32>,
+    /// Index in [`Expansion::frames`] of the frame it happened in.
     pub frame: u32,
 }
 
@@ -120,17 +139,22 @@ pub struct Warning {
 pub struct Expansion {
     /// Every xacro and YAML file read; file 0 is the top file.
     pub files: Vec<Arc<InputFile>>,
+    /// Every macro call, include and block insertion made, in order.
     pub frames: Vec<Frame>,
+    /// Where each part of the expanded text came from.
     pub layout: Layout,
+    /// Warnings and `xacro.message` output, in the order they arose.
     pub warnings: Vec<Warning>,
 }
 
 /// Why a xacro file could not be expanded, located in the file at fault.
 #[derive(Debug, Clone)]
 pub struct XacroError {
+    /// What went wrong, without a place.
     pub message: String,
     /// The file and span at fault (None: before any file was read).
     pub source: Option<Arc<Source>>,
+    /// Byte span in `source` (empty when `source` is None).
     pub span: Range<usize>,
     /// The chain of macro calls and includes, innermost first.
     pub notes: Vec<Note>,

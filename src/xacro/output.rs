@@ -7,6 +7,8 @@
 //! declarations for every prefix used) and the map's layout and lookup.
 //! What an origin means to a user (notes, fixes) is `map`'s concern.
 
+#![warn(missing_docs)]
+
 use std::collections::BTreeMap;
 use std::ops::Range;
 
@@ -128,9 +130,13 @@ pub struct MapText {
 /// The element tree of the output text, laid out for lookup by offset.
 #[derive(Debug, Clone, Default)]
 pub struct Layout {
+    /// Every output element, children of one element contiguous.
     pub elements: Vec<MapElement>,
+    /// Every output attribute, those of one element contiguous.
     pub attributes: Vec<MapAttribute>,
+    /// Every output text node.
     pub texts: Vec<MapText>,
+    /// Index in `elements` of the root element.
     pub root: u32,
 }
 
