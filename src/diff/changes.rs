@@ -11,6 +11,8 @@
 //! renamed link is not also a changed joint. Materials are compared only
 //! when asked, by their resolved colour and texture.
 
+#![warn(missing_docs)]
+
 use std::ops::Range;
 
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
@@ -33,6 +35,7 @@ const SAME_TENSOR: f64 = 1e-12;
 pub enum Value {
     /// Not in the file (an element or attribute that is not there).
     Absent,
+    /// Text compared as written (a name, a filename, a type).
     Text(String),
     /// One or more numbers in `unit` ("" for pure numbers).
     Numbers(Vec<f64>, &'static str),
@@ -73,24 +76,32 @@ impl std::fmt::Display for Value {
 pub struct Change {
     /// What changed, e.g. `origin xyz`, `limit upper`, `collision[0] mesh content`.
     pub field: String,
+    /// The value in the old file.
     pub old: Value,
+    /// The value in the new file.
     pub new: Value,
     /// What the change amounts to, e.g. "moved 1 mm".
     pub detail: Option<String>,
     /// Byte spans of the value in each file (None where the element is absent).
     pub old_span: Option<Range<usize>>,
+    /// Byte span of the value in the new file (None where it is absent).
     pub new_span: Option<Range<usize>>,
 }
 
+/// Which kind of element an [`ElementDiff`] is about.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ElementKind {
+    /// The `<robot>` element.
     Robot,
+    /// A `<joint>`.
     Joint,
+    /// A `<link>`.
     Link,
 }
 
 impl ElementKind {
+    /// The element's tag name (`"robot"`, `"joint"`, `"link"`).
     pub fn as_str(self) -> &'static str {
         match self {
             ElementKind::Robot => "robot",
@@ -100,26 +111,36 @@ impl ElementKind {
     }
 }
 
+/// How an element differs between the files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Status {
+    /// Only in the new file.
     Added,
+    /// Only in the old file.
     Removed,
     /// Matched under another name (its `changes` may still be non-empty).
     Renamed,
+    /// Matched by name, with changes.
     Changed,
 }
 
 /// One `<robot>`, `<joint>` or `<link>` that differs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ElementDiff {
+    /// Robot, joint or link.
     pub kind: ElementKind,
+    /// Added, removed, renamed or changed.
     pub status: Status,
+    /// The name in the old file; None when added.
     pub old_name: Option<String>,
+    /// The name in the new file; None when removed.
     pub new_name: Option<String>,
     /// The element's name in each file (for the start-tag location).
     pub old_span: Option<Range<usize>>,
+    /// Byte span of the element's name in the new file (None when removed).
     pub new_span: Option<Range<usize>>,
+    /// The fields that differ (empty for an added or removed element).
     pub changes: Vec<Change>,
 }
 

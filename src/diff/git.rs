@@ -6,6 +6,8 @@
 //! and reading many blobs in one `git cat-file --batch` process. It knows
 //! nothing about URDF.
 
+#![warn(missing_docs)]
+
 use std::io::{BufRead, BufReader, Read, Write};
 use std::path::{Component, Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -13,20 +15,43 @@ use std::process::{Command, Stdio};
 /// Why git could not give us what we asked for.
 #[derive(Debug, thiserror::Error)]
 pub enum GitError {
+    /// The git binary could not be started.
     #[error("cannot run git ({0}); `git:REV:PATH` and --git need the git binary on PATH")]
     NotRunnable(#[source] std::io::Error),
+    /// The folder is not in a git working tree.
     #[error("{dir} is not inside a git repository ({message})")]
-    NotARepository { dir: PathBuf, message: String },
-    #[error("`{rev}` is not a revision of the repository at {repo} ({message})")]
-    UnknownRevision {
-        rev: String,
-        repo: PathBuf,
+    NotARepository {
+        /// The folder asked about.
+        dir: PathBuf,
+        /// git's first line of stderr.
         message: String,
     },
+    /// The revision does not resolve to a commit.
+    #[error("`{rev}` is not a revision of the repository at {repo} ({message})")]
+    UnknownRevision {
+        /// The revision as given.
+        rev: String,
+        /// The repository's top folder.
+        repo: PathBuf,
+        /// git's first line of stderr.
+        message: String,
+    },
+    /// The path lies outside the repository's working tree.
     #[error("{path} is outside the repository at {repo}")]
-    OutsideRepository { path: PathBuf, repo: PathBuf },
+    OutsideRepository {
+        /// The path as given.
+        path: PathBuf,
+        /// The repository's top folder.
+        repo: PathBuf,
+    },
+    /// Any other git command failed.
     #[error("`{command}` failed: {message}")]
-    Failed { command: String, message: String },
+    Failed {
+        /// The command line run.
+        command: String,
+        /// git's first line of stderr.
+        message: String,
+    },
 }
 
 /// A git repository's working tree.

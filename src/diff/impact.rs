@@ -18,6 +18,8 @@
 //! lowest sample index on ties, so every number is the same at any thread
 //! count.
 
+#![warn(missing_docs)]
+
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -37,7 +39,9 @@ pub enum Chains {
     Default,
     /// `--base` and `--tip` (names from either file; the other default).
     Given {
+        /// `--base`; None: the default base.
         base: Option<String>,
+        /// `--tip`; None: the default tip.
         tip: Option<String>,
     },
     /// Root to every leaf found in both files.
@@ -47,8 +51,11 @@ pub enum Chains {
 /// What to measure.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Options {
+    /// Random configurations compared.
     pub samples: u64,
+    /// Seed of the random streams.
     pub seed: u64,
+    /// Which chains to measure.
     pub chains: Chains,
     /// Workspace hull and reach of each chain, before and after.
     pub workspace: Option<workspace::Options>,
@@ -68,31 +75,53 @@ impl Default for Options {
     }
 }
 
+/// Why the impact could not be measured.
 #[derive(Debug, thiserror::Error)]
 pub enum ImpactError {
+    /// `samples` is 0.
     #[error("the sample count must be at least 1")]
     NoSamples,
+    /// A `--base`/`--tip` link (named) is in neither file.
     #[error("no link named '{0}' in either file")]
     UnknownLink(String),
+    /// A chain end is in one file only.
     #[error(
         "link '{name}' is only in the {which} file: a chain must exist in both (give --base/--tip)"
     )]
-    OneSided { name: String, which: &'static str },
+    OneSided {
+        /// The link's name.
+        name: String,
+        /// The file that has it: "old" or "new".
+        which: &'static str,
+    },
+    /// A chain cannot be formed in one file.
     #[error("{which} file: {error}")]
     Chain {
+        /// The file: "old" or "new".
         which: &'static str,
+        /// Why.
         #[source]
         error: ChainError,
     },
+    /// Neither file's default chain exists in the other.
     #[error(
         "no chain is in both files: the default tips ({old_tip} in the old file, {new_tip} in the new) are each missing from the other (give --base/--tip)"
     )]
-    NoCommonChain { old_tip: String, new_tip: String },
+    NoCommonChain {
+        /// The old file's default tip link.
+        old_tip: String,
+        /// The new file's default tip link.
+        new_tip: String,
+    },
+    /// The gravity torques could not be set up.
     #[error(transparent)]
     Dynamics(#[from] DynamicsError),
+    /// A chain's workspace could not be computed.
     #[error("workspace of {chain}: {error}")]
     Workspace {
+        /// The chain, `base -> tip`.
         chain: String,
+        /// Why.
         #[source]
         error: WorkspaceError,
     },
@@ -103,14 +132,19 @@ pub enum ImpactError {
 pub struct PlanCoordinate {
     /// Independent coordinate index in the old and new model.
     pub old: Option<usize>,
+    /// Independent coordinate index in the new model (None: not in it).
     pub new: Option<usize>,
+    /// The joint's name in the old file (None: not in it).
     pub old_joint: Option<String>,
+    /// The joint's name in the new file (None: not in it).
     pub new_joint: Option<String>,
     /// "rad" or "m".
     pub unit: &'static str,
     /// Drawn uniformly in `[lower, upper]`; held at `lower` when `held`.
     pub lower: f64,
+    /// Upper end of the drawn range, `unit`.
     pub upper: f64,
+    /// Whether the coordinate is held rather than drawn.
     pub held: bool,
 }
 
@@ -137,6 +171,7 @@ impl PlanCoordinate {
 /// The largest value of something over the samples, and where.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Largest {
+    /// The value, in the unit of what is measured.
     pub value: f64,
     /// Index of the sample (`Rng::stream(seed, sample)`).
     pub sample: u64,
@@ -163,11 +198,15 @@ impl Largest {
 /// A joint's range as one file has it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointRange {
+    /// The joint's name.
     pub joint: String,
+    /// The joint's type.
     pub joint_type: JointType,
     /// rad or m (`unit`); continuous joints: [-pi, pi].
     pub lower: f64,
+    /// rad or m (`unit`).
     pub upper: f64,
+    /// "rad" or "m".
     pub unit: &'static str,
 }
 
@@ -175,39 +214,52 @@ pub struct JointRange {
 /// moving joint of that file's chain).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RangeChange {
+    /// The range in the old file.
     pub old: Option<JointRange>,
+    /// The range in the new file.
     pub new: Option<JointRange>,
 }
 
 /// Workspace hull and reach of one chain in both files.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WorkspaceChange {
+    /// Configurations sampled per file.
     pub samples: u64,
+    /// Convex hull volume of the old chain's tip positions, m³.
     pub old_hull_volume_m3: f64,
+    /// Convex hull volume of the new chain's tip positions, m³.
     pub new_hull_volume_m3: f64,
     /// Largest distance of the tip from the base origin, m.
     pub old_max_reach_m: f64,
+    /// The same in the new file, m.
     pub new_max_reach_m: f64,
 }
 
 /// The impact on one base -> tip chain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChainImpact {
+    /// Base link name in the old file.
     pub old_base: String,
+    /// Tip link name in the old file.
     pub old_tip: String,
+    /// Base link name in the new file.
     pub new_base: String,
+    /// Tip link name in the new file.
     pub new_tip: String,
     /// Plan coordinates (indices into [`Impact::coordinates`]) that move
     /// either chain.
     pub coordinates: Vec<usize>,
     /// Chain coordinates of one file with no partner on the other chain.
     pub only_old: Vec<String>,
+    /// The same for the new file.
     pub only_new: Vec<String>,
     /// Largest distance between the old and new tip origins (base frame), m.
     pub displacement: Largest,
     /// Largest angle between the old and new tip frames, rad.
     pub rotation: Largest,
+    /// Moving joints of the chain whose range or type differs.
     pub ranges: Vec<RangeChange>,
+    /// Workspace before and after; None unless asked for.
     pub workspace: Option<WorkspaceChange>,
 }
 
@@ -229,9 +281,11 @@ pub struct GravityChange {
     pub change: Option<Largest>,
     /// Largest |g| in each file (None: not a coordinate of that file).
     pub old_peak: Option<f64>,
+    /// Largest |g| in the new file, `unit` (None: not a coordinate of it).
     pub new_peak: Option<f64>,
     /// Effort limits (None: no positive limit).
     pub old_effort: Option<f64>,
+    /// The new file's effort limit, `unit` (None: no positive limit).
     pub new_effort: Option<f64>,
 }
 
@@ -247,23 +301,32 @@ impl GravityChange {
 /// Mass, centre of mass and gravity torques of the whole robot.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobotImpact {
+    /// Total mass of the old robot, kg.
     pub old_mass_kg: f64,
+    /// Total mass of the new robot, kg.
     pub new_mass_kg: f64,
     /// Centre of mass at the neutral configuration, in each root link frame, m.
     pub old_com_m: Vector3<f64>,
+    /// The same for the new robot, new root link frame, m.
     pub new_com_m: Vector3<f64>,
     /// Whether the old root link is the new root (so the two frames agree).
     pub same_root: bool,
+    /// Gravity torques per plan coordinate.
     pub gravity: Vec<GravityChange>,
 }
 
 /// Everything [`analyse`] measures.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Impact {
+    /// Random configurations compared.
     pub samples: u64,
+    /// Seed of the random streams.
     pub seed: u64,
+    /// The coordinates of both files, paired where they match.
     pub coordinates: Vec<PlanCoordinate>,
+    /// One entry per measured chain.
     pub chains: Vec<ChainImpact>,
+    /// Whole-robot mass and gravity changes.
     pub robot: RobotImpact,
     /// Chains that could not be measured, and why (a gate fails on them).
     pub unmeasured: Vec<String>,

@@ -13,6 +13,8 @@
 //!
 //! Ambiguous candidates are left unmatched: they show as removed and added.
 
+#![warn(missing_docs)]
+
 use std::collections::HashMap;
 
 use super::changes::{self, Ctx};
@@ -22,7 +24,9 @@ use super::side::Side;
 /// A one-to-one map between old and new indices.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Map {
+    /// For each old index, its new index; None: removed.
     pub old_to_new: Vec<Option<usize>>,
+    /// For each new index, its old index; None: added.
     pub new_to_old: Vec<Option<usize>>,
 }
 
@@ -63,7 +67,9 @@ impl Map {
 /// The link and joint correspondence of two files.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Matching {
+    /// Links, by index into [`crate::model::Model::links`].
     pub links: Map,
+    /// Joints, by index into [`crate::model::Model::joints`].
     pub joints: Map,
 }
 

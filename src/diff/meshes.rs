@@ -10,6 +10,8 @@
 //! note says so. The same file on disk on both sides is the same content
 //! and is not read.
 
+#![warn(missing_docs)]
+
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -40,7 +42,12 @@ pub enum Comparison {
     /// Same bytes (or the same file).
     Same,
     /// Different bytes: the SHA-256 of each, lowercase hex.
-    Changed { old: String, new: String },
+    Changed {
+        /// SHA-256 of the old file, lowercase hex.
+        old: String,
+        /// SHA-256 of the new file, lowercase hex.
+        new: String,
+    },
     /// One side could not be read: why, and which side.
     Unknown(String),
 }

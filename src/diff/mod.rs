@@ -14,6 +14,8 @@
 //! Not compared: `<transmission>`, `<gazebo>`, `ros2_control` and other
 //! foreign content, which the kinematic and dynamic model does not read.
 
+#![warn(missing_docs)]
+
 pub mod changes;
 pub mod git;
 pub mod impact;
@@ -40,6 +42,7 @@ pub struct Options {
     pub materials: bool,
     /// Largest mesh file read from a git revision, bytes.
     pub max_file_size: u64,
+    /// How the kinematic and dynamic impact is measured.
     pub impact: impact::Options,
 }
 
@@ -56,8 +59,10 @@ impl Default for Options {
 /// Why a diff could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum DiffError {
+    /// Reading from git failed.
     #[error(transparent)]
     Git(#[from] git::GitError),
+    /// The impact could not be measured.
     #[error(transparent)]
     Impact(#[from] impact::ImpactError),
 }
@@ -68,6 +73,7 @@ pub struct Diff {
     /// Elements that differ: the robot, then joints, then links, each in
     /// the new file's order with removed ones after.
     pub elements: Vec<ElementDiff>,
+    /// Which old element each new one was compared with (renames included).
     pub matching: Matching,
     /// Things the reader should know that are not changes (meshes not
     /// compared, meshes read from disk for a git revision).

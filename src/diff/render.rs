@@ -2,6 +2,8 @@
 //! a [`Diff`]. Every number carries its unit; every change its place in
 //! both files.
 
+#![warn(missing_docs)]
+
 use std::fmt::Write as _;
 
 use super::changes::{ElementKind, Status, angle, length, number, significant};
@@ -12,8 +14,11 @@ use super::{Diff, ElementDiff};
 
 /// A diff with what is needed to show it.
 pub struct Report<'a> {
+    /// The comparison.
     pub diff: &'a Diff,
+    /// The old file.
     pub old: &'a Side,
+    /// The new file.
     pub new: &'a Side,
     /// `--fail-above` and what exceeded it.
     pub gate: Option<(&'a Thresholds, Vec<Exceeded>)>,

@@ -2,6 +2,8 @@
 //! as it is at a git revision), its document and model, and how its
 //! locations print.
 
+#![warn(missing_docs)]
+
 use std::collections::HashMap;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -18,11 +20,14 @@ use crate::xacro::{self, XacroOptions};
 /// Which robot file to read, as the command line names it.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Spec {
+    /// A file on disk (`-`: standard input).
     File(PathBuf),
     /// `path` (relative to the current folder, or absolute) as it is in
     /// the commit `rev` of the repository holding it.
     Git {
+        /// The revision, as git reads it (`HEAD~1`, `origin/main`, a hash).
         rev: String,
+        /// The file's path.
         path: PathBuf,
     },
 }
@@ -57,9 +62,13 @@ impl Spec {
 /// Where a side's text came from.
 #[derive(Debug, Clone)]
 pub enum Origin {
+    /// Read from this file on disk.
     File(PathBuf),
+    /// Read from a git revision.
     Git {
+        /// The repository it was read from.
         repo: Repo,
+        /// The revision as given.
         rev: String,
         /// The full commit id `rev` named when the file was read.
         commit: String,
@@ -71,12 +80,14 @@ pub enum Origin {
 /// One parsed input.
 #[derive(Debug, Clone)]
 pub struct Side {
+    /// Where the text came from.
     pub origin: Origin,
     /// What locations in this file print before `:line:column`.
     pub label: String,
     /// The URDF, or for a xacro input its expansion (with the source map
     /// that locates everything in the .xacro files).
     pub doc: Document,
+    /// The model built from `doc`.
     pub model: Model,
     /// How this side's `package://` URIs resolve.
     pub packages: PackageResolver,
@@ -85,14 +96,20 @@ pub struct Side {
 /// Why an input could not be read.
 #[derive(Debug, thiserror::Error)]
 pub enum SideError {
+    /// The file could not be read or gives no model.
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// Reading from git failed.
     #[error(transparent)]
     Git(#[from] GitError),
+    /// The revision has no file at that path.
     #[error("{label}: no such file at {rev} (commit {commit})")]
     NotAtRevision {
+        /// The side's label (`REV:PATH`).
         label: String,
+        /// The revision as given.
         rev: String,
+        /// The full commit id it names.
         commit: String,
     },
 }

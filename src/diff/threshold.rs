@@ -15,6 +15,8 @@
 //! removed or made fixed on it), and a chain that could not be measured,
 //! exceed every limit: no number bounds them.
 
+#![warn(missing_docs)]
+
 use std::fmt::Write as _;
 
 use super::Diff;
@@ -23,11 +25,17 @@ use super::changes::{angle, length, significant};
 /// The limits given; None where no limit of that kind was given.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Thresholds {
+    /// Largest tip displacement of a chain, m.
     pub length_m: Option<f64>,
+    /// Largest tip rotation of a chain, rad.
     pub angle_rad: Option<f64>,
+    /// Largest relative change (hull volume, total mass, share of effort), %.
     pub percent: Option<f64>,
+    /// Largest change of a rotating joint's gravity torque, N·m.
     pub torque_nm: Option<f64>,
+    /// Largest change of a prismatic joint's gravity force, N.
     pub force_n: Option<f64>,
+    /// Largest change of the total mass, kg.
     pub mass_kg: Option<f64>,
     /// As written on the command line.
     pub text: String,
@@ -90,6 +98,7 @@ impl std::str::FromStr for Thresholds {
 }
 
 impl Thresholds {
+    /// Whether no limit was given.
     pub fn is_empty(&self) -> bool {
         [
             self.length_m,
