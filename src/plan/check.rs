@@ -8,6 +8,8 @@
 //! 1 mm away adds 1. High-risk spans: runs of samples with d < 5 mm
 //! lasting more than 0.1 s.
 
+#![warn(missing_docs)]
+
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -33,13 +35,22 @@ pub const SCENE_CELL: &str = "scene's work cell";
 #[derive(Debug, Clone)]
 pub enum Region {
     /// A solid convex hull (its own point-in-hull test).
-    Hull { hull: Box<Hull>, name: String },
+    Hull {
+        /// The hull, base frame.
+        hull: Box<Hull>,
+        /// The region's name as the summary gives it.
+        name: String,
+    },
     /// An axis-aligned box in the root link frame, m; `root_from_base`
     /// carries the tip position (base frame) into it.
     Cell {
+        /// Lowest corner, root link frame, m.
         min: Vector3<f64>,
+        /// Highest corner, root link frame, m.
         max: Vector3<f64>,
+        /// The chain's base frame in the root link frame.
         root_from_base: crate::model::Transform,
+        /// The region's name as the summary gives it.
         name: String,
     },
 }
@@ -53,12 +64,15 @@ impl Region {
         })
     }
 
+    /// The region's name as the summary gives it.
     pub fn name(&self) -> &str {
         match self {
             Region::Hull { name, .. } | Region::Cell { name, .. } => name,
         }
     }
 
+    /// Whether the tip position `p` (base frame, m) is inside the region
+    /// (its boundary included).
     pub fn contains(&self, p: &Vector3<f64>) -> bool {
         match self {
             Region::Hull { hull, .. } => hull.contains(p),
@@ -106,17 +120,29 @@ pub fn clearance(
 /// What the summary says about the inputs.
 #[derive(Debug, Clone, Default)]
 pub struct Provenance {
+    /// The robot's name.
     pub robot: String,
+    /// SHA-256 of the robot description, lowercase hex.
     pub urdf_sha256: String,
+    /// SHA-256 of the waypoint file, lowercase hex.
     pub waypoints_sha256: String,
+    /// SHA-256 of the scene file; None without a scene.
     pub scene_sha256: Option<String>,
+    /// SHA-256 of the `--limits` file; None without one.
     pub limits_sha256: Option<String>,
+    /// Number of waypoints.
     pub waypoints: usize,
+    /// Fraction of the velocity limits used.
     pub velocity_scale: f64,
+    /// Torque limits = URDF effort times this; None: no torque limits.
     pub effort_scale: Option<f64>,
+    /// Fraction of the jerk limits used; None: as given (1).
     pub jerk_scale: Option<f64>,
+    /// Smallest allowed distance to obstacles and between links, m.
     pub safety_margin_m: f64,
+    /// Distance below which samples count towards the collision risk index, m.
     pub cri_distance_m: f64,
+    /// Target cycle time, s; None without one.
     pub takt_s: Option<f64>,
 }
 
@@ -137,15 +163,23 @@ fn closest_in(proximity: &[Option<Proximity>], a: usize, b: usize) -> usize {
 
 /// What the summary is built from.
 pub struct SummaryInputs<'a> {
+    /// The robot.
     pub model: &'a Model,
+    /// The planned base->tip chain.
     pub chain: &'a Chain,
+    /// The collision model; None without collision geometry.
     pub cm: Option<&'a CollisionModel>,
+    /// The resampled trajectory.
     pub trajectory: &'a Trajectory,
     /// The closest pair at each sample ([`clearance`]).
     pub proximity: &'a [Option<Proximity>],
+    /// The time parameterisation.
     pub timing: &'a Timing,
+    /// The limits the plan was made under.
     pub limits: &'a Limits,
+    /// Where the tip must stay; None: not checked.
     pub region: Option<&'a Region>,
+    /// What the summary says about the inputs.
     pub provenance: &'a Provenance,
     /// The chain's base frame in the collision model's world (root link)
     /// frame, for the witness points.

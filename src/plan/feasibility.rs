@@ -3,6 +3,8 @@
 //! that checks every limit at every sample, bisecting (then tightening) the
 //! grid intervals where a sample between grid points overshoots.
 
+#![warn(missing_docs)]
+
 use std::time::Instant;
 
 use nalgebra::UnitQuaternion;
@@ -22,6 +24,7 @@ pub enum PieceProfile {
 }
 
 impl PieceProfile {
+    /// Time the piece takes, s.
     pub fn duration(&self) -> f64 {
         match self {
             PieceProfile::Second(p) => p.duration(),
@@ -138,11 +141,15 @@ fn empty_sample(n: usize, jerk: bool) -> Sample {
 /// The time parameterisation of every piece, with how feasibility at the
 /// sample times was reached.
 pub struct Timing {
+    /// The profile of each piece, in path order.
     pub profiles: Vec<PieceProfile>,
     /// Start time of each piece, s.
     pub offsets: Vec<f64>,
+    /// Total duration, s.
     pub duration: f64,
+    /// Path grid points over all pieces.
     pub grid_points: usize,
+    /// How feasibility between grid points was reached, in words.
     pub feasibility: String,
     /// Largest limit ratio over the samples (<= 1 + FEASIBILITY_TOLERANCE
     /// unless the loop gave up).

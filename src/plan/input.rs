@@ -1,6 +1,8 @@
 //! Inputs of `plan`: the waypoint file (JSON or YAML, `docs/plan.md`) and
 //! MoveIt's `joint_limits.yaml`. Every error names `file:line:column`.
 
+#![warn(missing_docs)]
+
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -9,6 +11,7 @@ use serde::Deserialize;
 use crate::located::{self, LocatedError};
 use crate::source::Source;
 
+/// How the segment ending at a waypoint moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum Motion {
@@ -19,6 +22,7 @@ pub enum Motion {
     Lin,
 }
 
+/// A waypoint's tip pose as written.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PoseIn {
@@ -33,12 +37,14 @@ fn identity_quat() -> [f64; 4] {
     [0.0, 0.0, 0.0, 1.0]
 }
 
+/// One waypoint as written: joint values or a tip pose.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WaypointIn {
     /// Joint values by name (rad or m). Joints left out keep the previous
     /// waypoint's value.
     pub joints: Option<BTreeMap<String, f64>>,
+    /// The tip pose to reach (solved by IK); None: joint values only.
     pub pose: Option<PoseIn>,
     /// How the segment that ends at this waypoint moves.
     #[serde(default)]
@@ -48,9 +54,11 @@ pub struct WaypointIn {
     pub stop: bool,
 }
 
+/// A payload at the tip as written.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PayloadIn {
+    /// kg
     pub mass_kg: f64,
     /// Centre of mass in the tip link frame, m.
     #[serde(default)]
@@ -69,6 +77,7 @@ fn default_margin() -> f64 {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WaypointFile {
+    /// The waypoints, in order.
     pub waypoints: Vec<WaypointIn>,
     /// rad/s² or m/s² by joint name.
     #[serde(default)]
@@ -95,13 +104,16 @@ pub struct WaypointFile {
     pub safety_margin_m: f64,
     /// Target cycle time, s.
     pub takt_s: Option<f64>,
+    /// A load carried at the tip; None: no payload.
     pub payload: Option<PayloadIn>,
 }
 
 /// A parsed waypoint file with the text positions of its waypoints.
 #[derive(Debug, Clone)]
 pub struct Waypoints {
+    /// What the file says.
     pub file: WaypointFile,
+    /// Its text.
     pub source: Source,
     /// Byte offset of each waypoint's first key (`joints` or `pose`).
     offsets: Vec<usize>,
@@ -130,10 +142,12 @@ fn key_offsets(text: &str) -> Vec<usize> {
 }
 
 impl Waypoints {
+    /// Reads and checks the waypoint file at `path` (`-`: standard input).
     pub fn load(path: &Path) -> Result<Self, LocatedError> {
         Self::parse(located::read(path)?)
     }
 
+    /// Parses (JSON, YAML or TOML) and checks a waypoint file's text.
     pub fn parse(source: Source) -> Result<Self, LocatedError> {
         let file: WaypointFile = located::parse(&source)?;
         let offsets = key_offsets(source.text());
@@ -162,6 +176,8 @@ impl Waypoints {
         self.source.locate(offset)
     }
 
+    /// An error about waypoint `k` (0-based), located at it and numbered
+    /// 1-based in the message.
     pub fn error(&self, k: usize, message: String) -> LocatedError {
         LocatedError {
             at: self.at(k),
@@ -302,13 +318,18 @@ struct MoveitFile {
 /// Limits from a MoveIt `joint_limits.yaml`.
 #[derive(Debug, Clone, Default)]
 pub struct MoveitLimits {
+    /// Velocity limits by joint name, rad/s or m/s.
     pub velocity: BTreeMap<String, f64>,
+    /// Acceleration limits by joint name, rad/s² or m/s².
     pub acceleration: BTreeMap<String, f64>,
+    /// Jerk limits by joint name, rad/s³ or m/s³.
     pub jerk: BTreeMap<String, f64>,
+    /// The file's text; None for the default (no file).
     pub source: Option<Source>,
 }
 
 impl MoveitLimits {
+    /// Reads a `joint_limits.yaml` (`-`: standard input).
     pub fn load(path: &Path) -> Result<Self, LocatedError> {
         let source = located::read(path)?;
         let raw: MoveitFile = located::parse(&source)?;

@@ -9,6 +9,7 @@
 //! O(n b²). The iteration count is capped, never timed, so the result does
 //! not depend on the machine.
 
+#![warn(missing_docs)]
 // Band factorisations and per-joint, per-interval rows index several
 // arrays by the same position; iterators would hide which.
 #![allow(clippy::needless_range_loop)]
@@ -16,12 +17,17 @@
 /// A sparse row: `sum coef[k] * z[index[k]]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Row {
+    /// Unknowns of the first `len` entries.
     pub index: [usize; 4],
+    /// Coefficients of the first `len` entries.
     pub coef: [f64; 4],
+    /// Entries in use (at most 4).
     pub len: usize,
 }
 
 impl Row {
+    /// The row of `(index, coefficient)` pairs (at most 4), zero
+    /// coefficients left out.
     pub fn new(entries: &[(usize, f64)]) -> Self {
         assert!(entries.len() <= 4);
         let mut r = Row {
@@ -55,15 +61,22 @@ impl Row {
 /// minimize cᵀz subject to `eq[k]·z = eq_rhs[k]` and `le[k]·z <= le_rhs[k]`.
 #[derive(Debug, Clone, Default)]
 pub struct Program {
+    /// Number of unknowns.
     pub n: usize,
+    /// Objective coefficients, one per unknown.
     pub c: Vec<f64>,
+    /// Equality rows.
     pub eq: Vec<Row>,
+    /// Right-hand side of each equality row.
     pub eq_rhs: Vec<f64>,
+    /// Inequality rows (`<=`), scaled to unit norm.
     pub le: Vec<Row>,
+    /// Right-hand side of each inequality row.
     pub le_rhs: Vec<f64>,
 }
 
 impl Program {
+    /// A program of `n` unknowns with a zero objective and no constraints.
     pub fn new(n: usize) -> Self {
         Self {
             n,
@@ -72,6 +85,7 @@ impl Program {
         }
     }
 
+    /// Adds `row = rhs`.
     pub fn equal(&mut self, row: Row, rhs: f64) {
         self.eq.push(row);
         self.eq_rhs.push(rhs);
@@ -95,8 +109,11 @@ impl Program {
 /// How a solve ended.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solution {
+    /// The last iterate.
     pub z: Vec<f64>,
+    /// Iterations used (at most [`MAX_ITERATIONS`]).
     pub iterations: usize,
+    /// Whether the solve met its tolerances.
     pub converged: bool,
 }
 

@@ -30,6 +30,7 @@
 //! x from above (no feasible profile is faster at any s) and lets the rows
 //! that cannot bind be dropped.
 
+#![warn(missing_docs)]
 // Band factorisations and per-joint, per-interval rows index several
 // arrays by the same position; iterators would hide which.
 #![allow(clippy::needless_range_loop)]
@@ -61,8 +62,11 @@ pub const END_RATIO: f64 = 1.259_921_049_894_873_2;
 /// The parameterisation: x and u at each grid point, times.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Profile {
+    /// Path parameter at each grid point.
     pub grid: Vec<f64>,
+    /// x = ṡ² at each grid point.
     pub x: Vec<f64>,
+    /// u = s̈ at each grid point.
     pub u: Vec<f64>,
     /// Time at each grid point, s.
     pub t: Vec<f64>,
@@ -70,6 +74,7 @@ pub struct Profile {
     pub basis: Vec<Basis>,
     /// Programs solved and interior-point iterations in all.
     pub programs: usize,
+    /// Interior-point iterations over all programs.
     pub ipm_iterations: usize,
 }
 
@@ -152,6 +157,7 @@ fn elapsed(x0: f64, u0: f64, u1: f64, delta: f64, basis: &Basis, z: f64) -> f64 
 }
 
 impl Profile {
+    /// Time at the last grid point, s.
     pub fn duration(&self) -> f64 {
         self.t[self.t.len() - 1]
     }

@@ -5,16 +5,22 @@
 //! same idea; a general solver (clarabel) would spend more time setting up
 //! than solving.
 
+#![warn(missing_docs)]
+
 /// The half-plane `a * u + b * x <= c`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HalfPlane {
+    /// Coefficient of u.
     pub a: f64,
+    /// Coefficient of x.
     pub b: f64,
+    /// Right-hand side.
     pub c: f64,
 }
 
 /// Bounds that keep every program bounded: |u| <= U_MAX, 0 <= x <= X_MAX.
 pub const U_MAX: f64 = 1e9;
+/// See [`U_MAX`].
 pub const X_MAX: f64 = 1e9;
 
 const BOX: [HalfPlane; 4] = [

@@ -10,6 +10,8 @@
 //! where a sample between grid points overshoots -> collision, workspace,
 //! collision risk index and takt ([`check`]).
 
+#![warn(missing_docs)]
+
 pub mod check;
 pub mod feasibility;
 pub mod input;
@@ -48,12 +50,16 @@ pub const LP_MARGIN: f64 = 1e-4;
 /// (exit 1, [`PlanError::Infeasible`]).
 #[derive(Debug, thiserror::Error)]
 pub enum PlanError {
+    /// An input file (waypoints, limits, scene) is wrong, located.
     #[error(transparent)]
     Input(#[from] LocatedError),
+    /// The joint limits do not allow a plan (e.g. a missing or zero limit).
     #[error("{0}")]
     Limits(String),
+    /// The dynamics (payload, gravity) could not be set up.
     #[error(transparent)]
     Dynamics(#[from] DynamicsError),
+    /// No trajectory meets the constraints (exit 1).
     #[error("{0}")]
     Infeasible(String),
 }

@@ -2,6 +2,8 @@
 //! segments with branch-flip checks) and the rest-to-rest spline pieces
 //! through them.
 
+#![warn(missing_docs)]
+
 use nalgebra::{Quaternion, Translation3, UnitQuaternion};
 
 use super::path::{self, Path, Spline};

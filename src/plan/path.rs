@@ -5,6 +5,8 @@
 //! A [`Path`] is a list of pieces; the robot is at rest at every piece
 //! boundary (a stop), so a piece boundary may be a corner.
 
+#![warn(missing_docs)]
+
 /// A natural cubic spline (zero second derivative at both ends) through
 /// `points` at parameters `knots`, one polynomial per interval and
 /// coordinate.
@@ -20,12 +22,16 @@ pub struct Spline {
 /// Value, first and second derivative with respect to `s`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PathPoint {
+    /// q(s), rad or m.
     pub q: Vec<f64>,
+    /// dq/ds.
     pub dq: Vec<f64>,
+    /// d²q/ds².
     pub ddq: Vec<f64>,
 }
 
 impl PathPoint {
+    /// A point of `n` coordinates, all zero.
     pub fn zeros(n: usize) -> Self {
         Self {
             q: vec![0.0; n],
@@ -129,18 +135,22 @@ impl Spline {
         }
     }
 
+    /// Number of coordinates.
     pub fn dof(&self) -> usize {
         self.points[0].len()
     }
 
+    /// Path parameter at the last knot (the piece's chord length).
     pub fn length(&self) -> f64 {
         self.knots[self.knots.len() - 1]
     }
 
+    /// Path parameter at each knot, from 0.
     pub fn knots(&self) -> &[f64] {
         &self.knots
     }
 
+    /// The points the spline runs through, one per knot.
     pub fn points(&self) -> &[Vec<f64>] {
         &self.points
     }
@@ -195,10 +205,12 @@ impl Spline {
 /// Rest-to-rest pieces joined at stops.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Path {
+    /// The pieces, in order; each starts and ends at rest.
     pub pieces: Vec<Spline>,
 }
 
 impl Path {
+    /// Total path parameter length over all pieces.
     pub fn length(&self) -> f64 {
         self.pieces.iter().map(Spline::length).sum()
     }

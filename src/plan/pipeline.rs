@@ -2,6 +2,8 @@
 //! parameterisation, sampling) and [`run`] (plan, then clearance with its
 //! null-space repair, the workspace region, collision risk and takt).
 
+#![warn(missing_docs)]
+
 use std::time::Instant;
 
 use super::feasibility::{Timing, time_parameterise};
@@ -17,10 +19,15 @@ use crate::model::{Model, Transform, values};
 
 /// Everything `plan` computed, ready to be written.
 pub struct Plan {
+    /// The geometric path through the waypoints.
     pub path: Path,
+    /// Its time parameterisation.
     pub timing: Timing,
+    /// The trajectory resampled at the fixed time step.
     pub trajectory: Trajectory,
+    /// The limits the plan was made under (scales applied).
     pub limits: Limits,
+    /// Wall time of each step, ms.
     pub step_times: StepTimes,
     /// (piece, waypoint index) of each `lin` piece of `path`.
     pub lin_pieces: Vec<(usize, usize)>,
@@ -173,9 +180,12 @@ pub enum RegionSpec {
     /// The hull of this many workspace samples (seeded): `workspace`'s
     /// hull, computed in-process.
     Sampled {
+        /// Workspace samples.
         samples: u64,
+        /// Seed of the random streams.
         seed: u64,
     },
+    /// This region.
     Given(check::Region),
 }
 
@@ -184,16 +194,25 @@ pub enum RegionSpec {
 pub enum PairSpec {
     /// Adjacent pairs off, plus pairs always or never in contact over this
     /// many random configurations (as `collide` does).
-    Sampled { samples: usize, seed: u64 },
+    Sampled {
+        /// Random configurations sampled.
+        samples: usize,
+        /// Seed of the random streams.
+        seed: u64,
+    },
     /// Link pairs to disable (indices), adjacent ones added.
     Given(Vec<(usize, usize)>),
 }
 
 /// Everything besides the robot and the waypoints that a full plan needs.
 pub struct Checks<'a> {
+    /// Obstacles and work cell; None: no scene.
     pub scene: Option<&'a crate::collision::scene::Scene>,
+    /// How the self-collision pairs are chosen.
     pub pairs: PairSpec,
+    /// Where the tip must stay.
     pub region: RegionSpec,
+    /// Distance below which samples count towards the collision risk index, m.
     pub cri_distance_m: f64,
     /// Filled in by the caller: robot name, SHA-256 of the URDF, scene and
     /// limits files. The rest is filled here.
@@ -202,7 +221,9 @@ pub struct Checks<'a> {
 
 /// A plan with its checks.
 pub struct Outcome {
+    /// The plan.
     pub plan: Plan,
+    /// Its `--json` summary.
     pub summary: Summary,
     /// Notes worth printing (e.g. no collision geometry).
     pub notes: Vec<String>,

@@ -18,6 +18,8 @@
 //! K_i+1. Each grid point carries a limit scale (1 unless the feasibility
 //! loop in `mod.rs` had to tighten it).
 
+#![warn(missing_docs)]
+
 use rayon::prelude::*;
 
 use super::lp2::{self, HalfPlane};
@@ -41,6 +43,7 @@ pub struct Limits {
 /// Generalized forces of the chain coordinates for a chain configuration:
 /// the model's RNEA with the other coordinates held still.
 pub struct Torques<'a> {
+    /// The model's dynamics (gravity and payload included).
     pub dynamics: &'a Dynamics,
     /// Model coordinate index of each chain coordinate.
     pub coordinates: &'a [usize],
@@ -58,6 +61,7 @@ pub struct TorqueData {
 }
 
 impl Torques<'_> {
+    /// Buffers for [`Torques::rnea`], holding the other coordinates at `q_rest`.
     pub fn data(&self) -> TorqueData {
         let n = self.q_rest.len();
         TorqueData {
@@ -85,12 +89,18 @@ impl Torques<'_> {
 /// The path and dynamics at one grid point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Station {
+    /// Path parameter (joint-space chord length).
     pub s: f64,
+    /// q'(s), one per chain coordinate.
     pub dq: Vec<f64>,
+    /// q''(s), one per chain coordinate.
     pub ddq: Vec<f64>,
-    /// Torque decomposition (empty without torque limits).
+    /// Torque decomposition `tau = a s̈ + b ṡ² + c` (N·m or N; empty
+    /// without torque limits): `a = M q'`.
     pub a: Vec<f64>,
+    /// `b = M q'' + C(q, q') q'`.
     pub b: Vec<f64>,
+    /// `c`: gravity (and payload) torques at rest.
     pub c: Vec<f64>,
 }
 
@@ -138,14 +148,18 @@ pub fn stations(piece: &Spline, grid: &[f64], torques: Option<&Torques>) -> Vec<
 /// The parameterisation: x_i at each grid point, u_i on each interval.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Profile {
+    /// Path parameter at each grid point.
     pub grid: Vec<f64>,
+    /// x = ṡ² at each grid point.
     pub x: Vec<f64>,
+    /// u = s̈ on each interval (constant there).
     pub u: Vec<f64>,
     /// Time at each grid point, s.
     pub t: Vec<f64>,
 }
 
 impl Profile {
+    /// Time at the last grid point, s.
     pub fn duration(&self) -> f64 {
         self.t[self.t.len() - 1]
     }
@@ -173,7 +187,10 @@ pub enum ToppError {
     /// No admissible motion at (or from) this grid point: typically a torque
     /// limit below gravity's.
     #[error("no admissible motion at s = {s:.6} (path parameter)")]
-    Infeasible { s: f64 },
+    Infeasible {
+        /// The path parameter of the grid point.
+        s: f64,
+    },
 }
 
 /// Half-planes `lo <= alpha u + beta x <= hi` in (u, x).
