@@ -5,6 +5,8 @@
 //! covers, and their thresholds. `templates/report.toml` is the default and
 //! is compiled in; a user template overrides the keys it sets.
 
+#![warn(missing_docs)]
+
 use serde::{Deserialize, Serialize};
 
 use crate::located::{self, Format, LocatedError};
@@ -35,26 +37,40 @@ pub const CRITERIA: [(&str, &str); 14] = [
     ("takt", "Takt margin"),
 ];
 
+/// A report template: every table of the TOML file (each key optional).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Template {
+    /// The report's title.
     pub title: String,
     /// Fixed date text; empty: from SOURCE_DATE_EPOCH.
     pub date: String,
+    /// Document id and revision.
     pub document: Document,
+    /// Customer, project, author, organisation.
     pub organisation: Organisation,
+    /// The physical robot under test.
     pub robot: Robot,
+    /// Names on the approval block.
     pub approval: Approval,
+    /// Test conditions.
     pub conditions: Conditions,
+    /// The measuring instrument.
     pub instrument: Instrument,
+    /// The tool and its TCP.
     pub tool: Tool,
+    /// The mounting plane.
     pub mounting: Mounting,
     /// The work region the TCP must stay in (constraint satisfaction);
     /// None: only a scene's `cell` gives one.
     pub region: Option<Region>,
+    /// Which sections appear.
     pub sections: Sections,
+    /// The ISO cube's placement, payload and reference configuration.
     pub cube: Cube,
+    /// Which criteria the acceptance covers.
     pub acceptance: Acceptance,
+    /// The criteria's pass and warn limits.
     pub thresholds: Thresholds,
 }
 
@@ -62,16 +78,23 @@ pub struct Template {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Document {
+    /// Document id (may be empty).
     pub id: String,
+    /// Document revision (may be empty).
     pub revision: String,
 }
 
+/// Who the report is for and by (each may be empty).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Organisation {
+    /// Customer.
     pub customer: String,
+    /// Project.
     pub project: String,
+    /// Author.
     pub author: String,
+    /// The author's organisation.
     pub organisation: String,
 }
 
@@ -79,10 +102,15 @@ pub struct Organisation {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Robot {
+    /// Manufacturer.
     pub manufacturer: String,
+    /// Model designation.
     pub model: String,
+    /// Serial number.
     pub serial_number: String,
+    /// Controller.
     pub controller: String,
+    /// Controller software version.
     pub controller_version: String,
 }
 
@@ -90,8 +118,11 @@ pub struct Robot {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Approval {
+    /// Prepared by.
     pub prepared_by: String,
+    /// Checked by.
     pub checked_by: String,
+    /// Approved by.
     pub approved_by: String,
 }
 
@@ -124,10 +155,13 @@ impl Default for Conditions {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Instrument {
+    /// The instrument's name.
     pub name: String,
+    /// Its serial number.
     pub serial_number: String,
     /// Measurement uncertainty, mm (None: not stated).
     pub uncertainty_mm: Option<f64>,
+    /// Its calibration, in words (e.g. certificate and date).
     pub calibration: String,
     /// How the instrument's frame was registered to the robot's base frame.
     pub registration: String,
@@ -138,6 +172,7 @@ pub struct Instrument {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Tool {
+    /// The tool's name.
     pub name: String,
     /// TCP position in the tip link frame, m.
     pub tcp_xyz_m: [f64; 3],
@@ -194,24 +229,34 @@ impl Mounting {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Region {
+    /// Lowest corner, base frame, m.
     pub min_m: [f64; 3],
+    /// Highest corner, base frame, m.
     pub max_m: [f64; 3],
 }
 
 impl Region {
+    /// Whether `p` (base frame, m) is inside the box (its faces included).
     pub fn contains(&self, p: &nalgebra::Vector3<f64>) -> bool {
         (0..3).all(|i| p[i] >= self.min_m[i] && p[i] <= self.max_m[i])
     }
 }
 
+/// Which sections the PDF has (all but step times by default).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Sections {
+    /// Model audit (static checks, round trip).
     pub audit: bool,
+    /// Workspace.
     pub workspace: bool,
+    /// ISO 9283 cube and poses.
     pub iso_cube: bool,
+    /// Trajectory (with a plan).
     pub trajectory: bool,
+    /// Measured accuracy (with measurements).
     pub measured: bool,
+    /// Reproducibility block.
     pub reproducibility: bool,
     /// Step wall times in the PDF (makes the bytes differ between runs).
     pub step_times: bool,
@@ -231,6 +276,7 @@ impl Default for Sections {
     }
 }
 
+/// The ISO cube: tool orientation, search, payload, reference configuration.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Cube {
@@ -245,9 +291,11 @@ pub struct Cube {
     /// The cube's centre and edge, base frame, m (both or neither): the
     /// part of the workspace with the greatest anticipated use.
     pub centre_m: Option<[f64; 3]>,
+    /// The cube's edge, m (with `centre_m`).
     pub edge_m: Option<f64>,
     /// A box to search the largest cube in, base frame, m (both or neither).
     pub search_min_m: Option<[f64; 3]>,
+    /// Highest corner of that box, base frame, m (with `search_min_m`).
     pub search_max_m: Option<[f64; 3]>,
     /// The configuration P1's IK solution should be nearest to, by joint
     /// name, rad or m (joints left out: the middle of their range).
@@ -275,6 +323,7 @@ impl Default for Cube {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Acceptance {
+    /// Keys of the required criteria (see [`CRITERIA`]).
     pub criteria: Vec<String>,
 }
 
@@ -291,26 +340,43 @@ impl Default for Acceptance {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Limit {
+    /// Pass threshold, in the criterion's unit.
     pub pass: f64,
+    /// Warn threshold, in the criterion's unit.
     pub warn: f64,
 }
 
+/// Pass and warn limits of each criterion.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Thresholds {
+    /// Model audit errors (count).
     pub audit_errors: Limit,
+    /// Fraction of round-trip samples solved.
     pub round_trip_success: Limit,
+    /// Pose accuracy AP, mm.
     pub ap_mm: Limit,
+    /// Pose repeatability RP, mm.
     pub rp_mm: Limit,
+    /// Orientation accuracy AP, mrad.
     pub ap_mrad: Limit,
+    /// Orientation repeatability RP, mrad.
     pub rp_mrad: Limit,
+    /// Largest gravity torque / effort at P1..P5.
     pub gravity_torque_ratio: Limit,
+    /// Largest trajectory torque / effort.
     pub torque_ratio: Limit,
+    /// Largest trajectory velocity / limit.
     pub velocity_ratio: Limit,
+    /// Fraction of trajectory samples inside the work region.
     pub constraint_satisfaction: Limit,
+    /// Lowest TCP height above the mounting plane, m.
     pub mounting_clearance_m: Limit,
+    /// Minimum distance over the trajectory, m.
     pub min_distance_m: Limit,
+    /// Collision risk index, s/mm.
     pub cri_s_per_mm: Limit,
+    /// (target - duration) / target.
     pub takt_margin: Limit,
 }
 
