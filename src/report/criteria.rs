@@ -6,6 +6,8 @@
 //! report INCOMPLETE, one failed makes it FAIL. The others are shown as
 //! informative and do not enter the verdict.
 
+#![warn(missing_docs)]
+
 use super::measure::{ISO_CYCLES, ISO_SEQUENCE};
 use super::model::{
     Audit, Criterion, Direction, IsoCube, Measured, PoseAccuracy, Status, TrajectoryNumbers,

@@ -4,6 +4,8 @@
 //! `pdf.rs` answers to (a system DejaVu registers as "DejaVu Sans"), so a
 //! figure renders the same on every machine.
 
+#![warn(missing_docs)]
+
 use plotters::coord::ranged1d::{BoldPoints, Ranged};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -32,6 +34,7 @@ pub const PALETTE: [(u8, u8, u8); 10] = [
     (23, 190, 207),
 ];
 
+/// The line colour of chain coordinate `k` (a 10-colour cycle).
 pub fn joint_colour(k: usize) -> RGBColor {
     let (r, g, b) = PALETTE[k % PALETTE.len()];
     RGBColor(r, g, b)
@@ -52,7 +55,9 @@ const GRID_BOLD: RGBColor = RGBColor(224, 224, 224);
 #[derive(Debug, Clone, thiserror::Error)]
 #[error("drawing the {figure} figure: {message}")]
 pub struct FigureError {
+    /// Which figure.
     pub figure: String,
+    /// plotters' error, formatted.
     pub message: String,
 }
 
@@ -105,6 +110,7 @@ fn equal_ranges(lo: (f64, f64), hi: (f64, f64), w: f64, h: f64) -> ((f64, f64), 
 
 /// What a workspace projection shows besides the voxels.
 pub struct ProjectionOverlay<'a> {
+    /// Convex hull vertices, base frame, m.
     pub hull_vertices: &'a [Point],
     /// Near-singular tip positions (drawn as dots).
     pub singular: &'a [Point],
@@ -292,14 +298,20 @@ fn min_max_per_column(points: &[(f64, f64)], range: (f64, f64), columns: usize) 
 /// Which quantity a time plot shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Quantity {
+    /// Joint positions, rad or m.
     Position,
+    /// Joint velocities, rad/s or m/s.
     Velocity,
+    /// Joint accelerations, rad/s² or m/s².
     Acceleration,
+    /// Joint jerks, rad/s³ or m/s³.
     Jerk,
+    /// Joint torques, N·m or N.
     Torque,
 }
 
 impl Quantity {
+    /// The plot title (`"joint velocity"`, ...).
     pub fn title(self) -> &'static str {
         match self {
             Quantity::Position => "joint position",
@@ -437,7 +449,9 @@ pub fn time_plot(
 /// A convex outline in the figure's plane, m, and how to draw it.
 #[derive(Debug, Clone)]
 pub struct Outline {
+    /// Outline vertices in the plot plane, m.
     pub points: Vec<(f64, f64)>,
+    /// What it is (an obstacle's name).
     pub name: String,
 }
 
@@ -445,8 +459,11 @@ pub struct Outline {
 /// `n . p <= d` is solid (n in the plane's axes).
 #[derive(Debug, Clone)]
 pub struct Boundary {
+    /// The outward normal in the plot plane.
     pub normal: (f64, f64),
+    /// `d` of `n . p <= d`, m.
     pub offset: f64,
+    /// What it is (an obstacle, the mounting plane).
     pub name: String,
     /// Solid side shaded (an obstacle) or a dashed line (the mounting plane).
     pub solid: bool,
@@ -456,20 +473,28 @@ pub struct Boundary {
 pub struct CellView<'a> {
     /// "xy" or "xz".
     pub plane: &'a str,
+    /// The workspace hull projected onto the plane, m.
     pub hull_outline: Vec<(f64, f64)>,
+    /// Obstacles seen as outlines.
     pub obstacles: Vec<Outline>,
+    /// Half-spaces seen edge-on.
     pub boundaries: Vec<Boundary>,
     /// The TCP path and which of its points are in high-risk spans.
     pub path: Vec<(f64, f64)>,
+    /// Per path point: inside a high-risk span.
     pub risky: Vec<bool>,
+    /// The closest approach; None without one.
     pub closest: Option<ClosestMark>,
 }
 
 /// The closest approach in a cell view: its witness points (plot plane,
 /// m) and its label.
 pub struct ClosestMark {
+    /// Witness point on the first object, plot plane, m.
     pub a: (f64, f64),
+    /// Witness point on the second object, plot plane, m.
     pub b: (f64, f64),
+    /// The label drawn beside it.
     pub label: String,
 }
 

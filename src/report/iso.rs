@@ -24,6 +24,8 @@
 //! IK ends on its restart cap ([`IK_MAX_RESTARTS`]), never on time, so the
 //! cube does not depend on the machine's speed or load. Not here: page layout, figures.
 
+#![warn(missing_docs)]
+
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
@@ -42,6 +44,7 @@ pub const IK_MAX_RESTARTS: usize = 6;
 /// The search's own workspace sampling: fixed, so the cube is the same
 /// whatever `--seed` and `--samples` the report runs with.
 pub const SEARCH_SAMPLES: u64 = 50_000;
+/// Seed of that sampling.
 pub const SEARCH_SEED: u64 = 0;
 
 /// Seed of every IK restart stream of the cube.
@@ -62,7 +65,9 @@ const P1_STARTS: usize = 24;
 /// What the cube is computed with. `chain` ends at the TCP.
 #[derive(Debug, Clone)]
 pub struct CubeOptions {
+    /// TCP roll, pitch, yaw held over the cube, base frame, rad (fixed axes).
     pub orientation_rpy_rad: [f64; 3],
+    /// Lattice cells along the longest side of the search box.
     pub lattice_cells: u32,
     /// Test load on the tip link: kg and centre of mass in the tip frame.
     pub payload: Option<(f64, [f64; 3])>,
@@ -70,9 +75,11 @@ pub struct CubeOptions {
     pub given: Option<([f64; 3], f64)>,
     /// The template's search box, base frame, m.
     pub search_box: Option<([f64; 3], [f64; 3])>,
+    /// The mounting plane.
     pub mounting: Mounting,
     /// In chain order, rad or m.
     pub reference_q: Vec<f64>,
+    /// Where `reference_q` comes from, in words.
     pub reference_source: String,
 }
 

@@ -9,6 +9,8 @@
 //! ISO 9283:1998 clause 6.9 asks for 30 cycles of P1, P5, P4, P3, P2, which
 //! [`sequence`] checks.
 
+#![warn(missing_docs)]
+
 use std::collections::BTreeMap;
 
 use nalgebra::{UnitQuaternion, Vector3};
@@ -69,8 +71,11 @@ pub fn sequence(measurements: &[Measurement]) -> Sequence {
 pub struct Measurement {
     /// 0 for P1 .. 4 for P5.
     pub pose: usize,
+    /// The cycle it was measured in.
     pub cycle: u64,
+    /// Measured position, base frame, m.
     pub position_m: Vector3<f64>,
+    /// Measured orientation, base frame; None when the file has none.
     pub orientation: Option<UnitQuaternion<f64>>,
 }
 

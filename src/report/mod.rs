@@ -14,6 +14,8 @@
 //! deterministic serialisation, `sections` what goes on each page.
 //! Command-line parsing is in `cli/report.rs`.
 
+#![warn(missing_docs)]
+
 mod criteria;
 pub mod figures;
 pub mod iso;
@@ -43,22 +45,29 @@ use crate::workspace::{self, Workspace};
 /// Round-trip samples of the model audit.
 pub const ROUND_TRIP_SAMPLES: usize = 100;
 
+/// Why a report could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
     #[error(transparent)]
+    /// The workspace could not be computed.
     Workspace(#[from] workspace::WorkspaceError),
     #[error(transparent)]
+    /// A figure could not be drawn.
     Figure(#[from] figures::FigureError),
     #[error(transparent)]
+    /// The PDF could not be written.
     Pdf(#[from] pdf::PdfError),
     #[error("{0}")]
+    /// An input (template, plan, measurements) does not fit the robot.
     Input(String),
 }
 
 /// A plan's outputs, read from `--plan-json` and `--trajectory`.
 #[derive(Debug, Clone, Default)]
 pub struct PlanInput {
+    /// The plan summary and the name of its file; None without `--plan-json`.
     pub summary: Option<(String, Summary)>,
+    /// The trajectory and the name of its file; None without `--trajectory`.
     pub trajectory: Option<(String, Trajectory)>,
 }
 
@@ -69,12 +78,19 @@ pub struct Inputs<'a> {
     /// That file read: its text, or for a xacro input its expansion and
     /// the files the expansion read.
     pub document: &'a Document,
+    /// The robot.
     pub model: &'a Model,
+    /// The base->tip chain, ending at the TCP.
     pub chain: &'a Chain,
+    /// How the model was built (packages, xacro arguments).
     pub build: BuildOptions,
+    /// Largest file read, bytes.
     pub max_file_size: u64,
+    /// The report template.
     pub template: Template,
+    /// How the workspace is sampled.
     pub workspace: workspace::Options,
+    /// A plan's outputs, when given.
     pub plan: PlanInput,
     /// The scene of an in-process plan (its obstacles are drawn, its cell
     /// is a work region).
@@ -83,14 +99,19 @@ pub struct Inputs<'a> {
     pub measurements: Option<(String, Vec<measure::Measurement>)>,
     /// Input files besides the URDF and its meshes (template, plan, ...).
     pub files: Vec<HashedFile>,
+    /// The command line as given (for the reproducibility block).
     pub command_line: Vec<String>,
+    /// SOURCE_DATE_EPOCH, s since 1970 UTC; None when unset.
     pub source_date_epoch: Option<i64>,
 }
 
 /// A finished report.
 pub struct Rendered {
+    /// The report's numbers (the `--json` file).
     pub report: Report,
+    /// The PDF bytes.
     pub pdf: Vec<u8>,
+    /// Pages of the PDF.
     pub pages: usize,
 }
 

@@ -11,6 +11,8 @@
 //! same inputs give the same bytes. What goes on which page is in
 //! `sections.rs`.
 
+#![warn(missing_docs)]
+
 use std::collections::BTreeMap;
 
 use printpdf::{
@@ -21,9 +23,13 @@ use printpdf::{
 
 /// A4 in points.
 pub const PAGE_W: f32 = 595.28;
+/// A4 page height, pt.
 pub const PAGE_H: f32 = 841.89;
+/// Left margin (x of the text's left edge), pt.
 pub const LEFT: f32 = 45.0;
+/// x of the text's right edge, pt.
 pub const RIGHT: f32 = PAGE_W - 45.0;
+/// Text width, pt.
 pub const WIDTH: f32 = RIGHT - LEFT;
 const TOP: f32 = 60.0;
 /// Font size of [`Writer::pairs`], pt.
@@ -34,8 +40,11 @@ const BOTTOM: f32 = PAGE_H - 56.0;
 /// The three embedded faces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Face {
+    /// DejaVu Sans.
     Regular,
+    /// DejaVu Sans Bold.
     Bold,
+    /// DejaVu Sans Mono.
     Mono,
 }
 
@@ -44,17 +53,25 @@ pub enum Face {
 #[derive(Debug, Clone, thiserror::Error)]
 pub enum PdfError {
     #[error("printpdf: {0}")]
+    /// printpdf's warning or error, formatted.
     Printpdf(String),
     #[error("the embedded font could not be parsed")]
+    /// An embedded font did not parse.
     Font,
 }
 
+/// An sRGB colour, 0-255 per channel.
 pub type Rgb8 = (u8, u8, u8);
 
+/// Body text.
 pub const BLACK: Rgb8 = (0, 0, 0);
+/// Secondary text.
 pub const GREY: Rgb8 = (100, 100, 100);
+/// PASS.
 pub const PASS: Rgb8 = (0, 128, 0);
+/// WARN.
 pub const WARN: Rgb8 = (200, 120, 0);
+/// FAIL.
 pub const FAIL: Rgb8 = (200, 0, 0);
 /// INCOMPLETE: neither a pass nor a failure.
 pub const INCOMPLETE: Rgb8 = (90, 60, 170);
@@ -79,18 +96,24 @@ fn font_bytes(face: Face) -> &'static [u8] {
 /// Horizontal alignment in a table column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Align {
+    /// Flush left.
     Left,
+    /// Flush right (numbers).
     Right,
 }
 
 /// A table column: title, width (pt), alignment.
 #[derive(Debug, Clone)]
 pub struct Column {
+    /// Header text.
     pub title: String,
+    /// Width, pt.
     pub width: f32,
+    /// Alignment of the cells.
     pub align: Align,
 }
 
+/// A column titled `title`, `width` pt wide.
 pub fn col(title: &str, width: f32, align: Align) -> Column {
     Column {
         title: title.to_string(),
@@ -102,8 +125,11 @@ pub fn col(title: &str, width: f32, align: Align) -> Column {
 /// A table cell.
 #[derive(Debug, Clone)]
 pub struct Cell {
+    /// The text.
     pub text: String,
+    /// Its colour.
     pub colour: Rgb8,
+    /// Its face.
     pub face: Face,
 }
 
@@ -123,6 +149,7 @@ impl From<&str> for Cell {
     }
 }
 
+/// A bold cell in `colour` (a verdict).
 pub fn coloured(text: &str, colour: Rgb8) -> Cell {
     Cell {
         text: text.to_string(),
@@ -163,6 +190,7 @@ fn subset_tag(seed: &str, face: Face) -> String {
 }
 
 impl Writer {
+    /// An empty document with the three faces parsed.
     pub fn new() -> Result<Self, PdfError> {
         let parse = |f| ttf_parser::Face::parse(font_bytes(f), 0).map_err(|_| PdfError::Font);
         let faces = [
@@ -210,6 +238,7 @@ impl Writer {
         &mut self.pages[last]
     }
 
+    /// Pages laid out so far.
     pub fn page_count(&self) -> usize {
         self.pages.len()
     }
@@ -325,6 +354,7 @@ impl Writer {
         self.y += 20.0;
     }
 
+    /// A bold subheading, never the last line of a page.
     pub fn subheading(&mut self, text: &str) {
         // Never the last line of a page: room for what follows too.
         self.room(70.0);
@@ -661,9 +691,13 @@ impl Writer {
 /// The document information dictionary.
 #[derive(Debug, Clone)]
 pub struct DocumentInfo {
+    /// Title.
     pub title: String,
+    /// Author.
     pub author: String,
+    /// Subject.
     pub subject: String,
+    /// Creating application.
     pub creator: String,
     /// SOURCE_DATE_EPOCH, s; None: the PDF dates stay at the Unix epoch.
     pub date_epoch_s: Option<i64>,

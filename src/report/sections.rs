@@ -4,6 +4,8 @@
 //! order. Lengths that accuracy is judged by (ISO poses, AP, RP) are in mm
 //! with three decimals (1 µm) everywhere; workspace extents in m.
 
+#![warn(missing_docs)]
+
 use nalgebra::Vector3;
 
 use super::figures::{self, Boundary, CellView, Outline, ProjectionOverlay, Quantity};
