@@ -10,6 +10,8 @@
 //! (SIGINT, SIGTERM) leaves no temporary file behind. The path `-` is
 //! standard output.
 
+#![warn(missing_docs)]
+
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
