@@ -173,8 +173,8 @@ impl TriMesh {
         Self::from_bytes(&bytes, path)
     }
 
-    /// Parses a file's `bytes` as [`TriMesh::load`] does; `path` chooses the
-    /// format by its extension.
+    /// Parses the bytes of a mesh file; `path` chooses the format by its
+    /// extension (the size limit is [`TriMesh::load`]'s, not applied here).
     pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, MeshError> {
         let bytes = if is_stl(path) {
             stl_bytes(bytes)?

@@ -82,7 +82,8 @@ pub fn read(path: &Path) -> Result<Source, LocatedError> {
 pub enum Format {
     /// JSON (serde_json).
     Json,
-    /// YAML (also read for JSON-like text without a known extension).
+    /// YAML (also the fallback for text without a known extension that does
+    /// not start with `{` or `[`).
     Yaml,
     /// TOML.
     Toml,

@@ -53,7 +53,8 @@ pub enum PlanError {
     /// An input file (waypoints, limits, scene) is wrong, located.
     #[error(transparent)]
     Input(#[from] LocatedError),
-    /// The joint limits do not allow a plan (e.g. a missing or zero limit).
+    /// The limits or options do not allow a plan (a joint without a positive
+    /// velocity limit, no acceleration limit, a bad `--dt`, ...).
     #[error("{0}")]
     Limits(String),
     /// The dynamics (payload, gravity) could not be set up.

@@ -80,7 +80,7 @@ pub struct Inputs<'a> {
     pub document: &'a Document,
     /// The robot.
     pub model: &'a Model,
-    /// The base->tip chain, ending at the TCP.
+    /// The base->tip chain (the template's TCP is appended to it here).
     pub chain: &'a Chain,
     /// How the model was built (packages, xacro arguments).
     pub build: BuildOptions,

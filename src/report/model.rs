@@ -137,7 +137,7 @@ pub struct RoundTrip {
     pub tip: String,
     /// Random configurations tried.
     pub samples: usize,
-    /// Configurations IK solved within both tolerances.
+    /// Samples IK solved within both tolerances and the joint limits.
     pub passed: usize,
     /// Seed of the random streams.
     pub seed: u64,
