@@ -315,7 +315,7 @@ pub struct IsoCube {
     pub payload_kg: f64,
     /// Centre of mass of the test load in the tip frame, m.
     pub payload_com_m: [f64; 3],
-    /// P1 to P5.
+    /// P1 to P5 (empty when no cube was found).
     pub poses: Vec<IsoPose>,
 }
 
