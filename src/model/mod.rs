@@ -296,7 +296,8 @@ pub struct Model {
     pub links: Vec<Link>,
     /// Every `<joint>`, in document order.
     pub joints: Vec<Joint>,
-    /// Index in `links` of the root link (its frame is the base frame).
+    /// Index in `links` of the root link (its frame is the world frame of
+    /// [`crate::kinematics::TreeData`]).
     pub root_link: usize,
     /// For each link, the joint whose child it is (None for the root and for
     /// links outside the root's tree).
