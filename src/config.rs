@@ -85,6 +85,7 @@ pub struct Configs {
 }
 
 impl Configs {
+    /// Finds configurations as `choice` says; nothing is read until asked for.
     pub fn new(choice: Choice) -> Self {
         Self {
             choice,
@@ -240,6 +241,7 @@ struct RawXacro {
 /// A value and the place in the configuration file that set it.
 #[derive(Debug, Clone)]
 pub struct At<T> {
+    /// The value.
     pub value: T,
     /// `file:line:column` of the value.
     pub at: String,
@@ -590,9 +592,15 @@ pub enum Origin {
     /// The built-in default.
     Default,
     /// A command-line flag, e.g. `--fail-on`.
-    Flag { flag: String },
+    Flag {
+        /// The flag, e.g. `--fail-on`.
+        flag: String,
+    },
     /// A configuration file, at `file:line:column`.
-    Config { at: String },
+    Config {
+        /// `file:line:column` of the value.
+        at: String,
+    },
 }
 
 impl std::fmt::Display for Origin {
@@ -608,7 +616,9 @@ impl std::fmt::Display for Origin {
 /// A resolved value and where it came from.
 #[derive(Debug, Clone)]
 pub struct Setting<T> {
+    /// The value.
     pub value: T,
+    /// Where it came from.
     pub origin: Origin,
 }
 
@@ -643,9 +653,11 @@ impl<T> Setting<T> {
 pub struct Flags {
     /// `--select`: replaces the file's `select` and `extend-select`.
     pub select: Option<Vec<String>>,
+    /// `--extend-select`: enabled on top of the file's selection.
     pub extend_select: Vec<String>,
     /// `--ignore`: added to the file's.
     pub ignore: Vec<String>,
+    /// `--fail-on`: replaces the file's `fail-on`.
     pub fail_on: Option<Severity>,
     /// `--package-path`: searched before the file's `[packages] paths`.
     pub package_paths: Vec<PathBuf>,
@@ -653,6 +665,7 @@ pub struct Flags {
     pub xacro_args: Vec<(String, String)>,
     /// `--exclude`: with the file's.
     pub exclude: Vec<String>,
+    /// `--samples`, `--seed`, `--pos-tol` and the other round-trip flags.
     pub round_trip: RoundTripFlags,
 }
 
@@ -661,33 +674,47 @@ pub struct Flags {
 pub struct RoundTripFlags {
     /// `--no-round-trip` gives `Some(false)`.
     pub enabled: Option<bool>,
+    /// `--samples`: how many random configurations to try.
     pub samples: Option<usize>,
+    /// `--seed`: the seed the samples are drawn from.
     pub seed: Option<u64>,
+    /// `--pos-tol`: position tolerance, m.
     pub pos_tol: Option<f64>,
+    /// `--rot-tol`: rotation tolerance, rad.
     pub rot_tol: Option<f64>,
+    /// `--max-restarts`: most IK restarts per sample.
     pub max_restarts: Option<usize>,
+    /// `--min-success`: fraction of samples that must pass (0..=1).
     pub min_success: Option<f64>,
 }
 
 /// One rule's resolved state.
 #[derive(Debug, Clone)]
 pub struct RuleSetting {
+    /// The rule.
     pub rule: Rule,
+    /// Whether it is reported.
     pub enabled: Setting<bool>,
+    /// The severity of its findings.
     pub severity: Setting<Severity>,
 }
 
 /// The round trip's resolved options.
 #[derive(Debug, Clone)]
 pub struct RoundTripSettings {
+    /// Whether the round trip runs.
     pub enabled: Setting<bool>,
+    /// How many random configurations to try.
     pub samples: Setting<usize>,
+    /// The seed the samples are drawn from.
     pub seed: Setting<u64>,
     /// m
     pub pos_tol: Setting<f64>,
     /// rad
     pub rot_tol: Setting<f64>,
+    /// Most IK restarts per sample.
     pub max_restarts: Setting<usize>,
+    /// Fraction of samples that must pass (0..=1).
     pub min_success: Setting<f64>,
 }
 
@@ -696,11 +723,15 @@ pub struct RoundTripSettings {
 pub struct Settings {
     /// The configuration file used, if any.
     pub config: Option<PathBuf>,
+    /// Every rule, in code order.
     pub rules: Vec<RuleSetting>,
+    /// Lowest severity that fails the file.
     pub fail_on: Setting<Severity>,
     /// Flags' folders first, then the file's.
     pub package_paths: Vec<Setting<PathBuf>>,
+    /// Globs leaving paths out of folder walks: the flags', then the file's.
     pub exclude: Vec<Setting<String>>,
+    /// The round trip's options.
     pub round_trip: RoundTripSettings,
     /// In the order given to the expander; one per name.
     pub xacro_args: Vec<Setting<(String, String)>>,
@@ -710,7 +741,9 @@ pub struct Settings {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("{flag} {value}: no such rule{hint} (see `urdf-tool rules`)")]
 pub struct FlagError {
+    /// The flag, e.g. `--select`.
     pub flag: &'static str,
+    /// The value that names no rule.
     pub value: String,
     /// A "did you mean", or empty.
     pub hint: String,
@@ -929,10 +962,12 @@ impl Settings {
         })
     }
 
+    /// The package search folders, in search order.
     pub fn package_paths(&self) -> Vec<PathBuf> {
         self.package_paths.iter().map(|p| p.value.clone()).collect()
     }
 
+    /// The xacro arguments as (name, value), in the order given to the expander.
     pub fn xacro_args(&self) -> Vec<(String, String)> {
         self.xacro_args.iter().map(|a| a.value.clone()).collect()
     }
@@ -1052,16 +1087,21 @@ impl Settings {
 /// One line of `urdf-tool config`.
 #[derive(Debug, Clone, Serialize)]
 pub struct Entry {
+    /// The key, e.g. `lint.fail-on` or `round-trip.samples`.
     pub key: String,
+    /// The value, as JSON.
     pub value: serde_json::Value,
+    /// Where it came from.
     pub origin: Origin,
 }
 
 /// Why the settings of a path cannot be resolved.
 #[derive(Debug, thiserror::Error)]
 pub enum ResolveError {
+    /// A configuration file that cannot be read or is wrong, located.
     #[error(transparent)]
     Config(#[from] LocatedError),
+    /// A flag that names no rule.
     #[error(transparent)]
     Flag(#[from] FlagError),
 }

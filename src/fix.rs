@@ -18,12 +18,17 @@ use crate::source::{Source, SourceError};
 /// Blocks `--strip` may remove.
 pub const STRIPPABLE: &[&str] = &["gazebo", "transmission", "ros2_control"];
 
+/// How `fix` runs: how the model is built, what fixes may assume, which
+/// rules' fixes are taken, and which blocks `--strip` removes.
 #[derive(Debug, Clone, Default)]
 pub struct FixRun {
+    /// The packages and xacro arguments the model is built with.
     pub build: BuildOptions,
+    /// What fixes may assume (density, default effort).
     pub fix: lint::FixOptions,
     /// Only these rules (None: all).
     pub select: Option<Vec<Rule>>,
+    /// Rules whose fixes are not taken and whose findings are not listed.
     pub ignore: Vec<Rule>,
     /// Apply fixes marked unsafe too.
     pub unsafe_fixes: bool,
@@ -34,11 +39,15 @@ pub struct FixRun {
 /// One fix that was applied.
 #[derive(Debug, Clone, Serialize)]
 pub struct Applied {
+    /// The rule's code, or `strip` for a block removed by `--strip`.
     pub code: &'static str,
+    /// The rule's name, or `strip`.
     pub rule: &'static str,
+    /// Whether the fix was safe or unsafe.
     pub safety: Safety,
     /// Where it was, in the text it was applied to (1-based).
     pub line: usize,
+    /// 1-based column, in Unicode scalar values.
     pub column: usize,
     /// `joint[elbow]/limit`.
     pub element: String,
@@ -46,6 +55,7 @@ pub struct Applied {
     pub title: String,
     /// The text of the edited region before and after.
     pub before: String,
+    /// The text of the edited region after the fix.
     pub after: String,
     /// The file edited, when it is not the input itself (a .xacro source).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -55,23 +65,36 @@ pub struct Applied {
 /// A finding left as it was, and why.
 #[derive(Debug, Clone, Serialize)]
 pub struct Unfixed {
+    /// The rule's code.
     pub code: &'static str,
+    /// The rule's name.
     pub rule: &'static str,
+    /// 1-based line of the finding in the fixed text (or in `file`).
     pub line: usize,
+    /// 1-based column, in Unicode scalar values.
     pub column: usize,
+    /// The finding's message.
     pub message: String,
+    /// Why it was not fixed, one line.
     pub reason: String,
     /// The file the finding points into, when it is not the input itself.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub file: Option<String>,
 }
 
+/// What [`fix`] did to one text: the text before and after, the fixes
+/// applied and the findings left.
 #[derive(Debug)]
 pub struct Outcome {
+    /// The input's path.
     pub path: PathBuf,
+    /// The text before.
     pub original: String,
+    /// The text after every pass.
     pub fixed: String,
+    /// The fixes applied, pass by pass.
     pub applied: Vec<Applied>,
+    /// The selected findings the fixed text still has, each with why.
     pub unfixed: Vec<Unfixed>,
     /// Every edit applied in the first pass, in original-text offsets.
     pub first_pass_edits: Vec<Edit>,
@@ -80,6 +103,7 @@ pub struct Outcome {
 }
 
 impl Outcome {
+    /// Whether the fixed text differs from the original.
     pub fn changed(&self) -> bool {
         self.original != self.fixed
     }
@@ -284,6 +308,7 @@ fn record(
 /// What [`fix_file`] did to one input.
 #[derive(Debug)]
 pub struct Written {
+    /// The fixes applied.
     pub applied: Vec<Applied>,
     /// The files rewritten: the input, or the xacro sources it reads.
     pub files: Vec<PathBuf>,
@@ -292,14 +317,18 @@ pub struct Written {
 /// Why [`fix_file`] left an input as it was.
 #[derive(Debug, thiserror::Error)]
 pub enum FixFileError {
+    /// The input could not be read (I/O, or above the size limit).
     #[error(transparent)]
     Source(#[from] SourceError),
     /// Not a URDF (or xacro) that can be read: nothing to fix.
     #[error("{} cannot be read as a URDF", .0.source.path().display())]
     Unreadable(Box<Unreadable>),
+    /// A fixed file could not be written; it was left as it was.
     #[error("cannot write {}: {error} (the file was not changed)", path.display())]
     Write {
+        /// The file.
         path: PathBuf,
+        /// Why the write failed.
         error: std::io::Error,
     },
 }
@@ -344,20 +373,29 @@ pub fn fix_file(path: &Path, run: &FixRun, max_file_size: u64) -> Result<Written
 /// One file a xacro fix changed.
 #[derive(Debug)]
 pub struct FileChange {
+    /// The source file.
     pub path: PathBuf,
+    /// Its text before.
     pub original: String,
+    /// Its text after the fixes (may equal `original`).
     pub fixed: String,
 }
 
 /// What `fix` did to a xacro input: the source files it changed.
 #[derive(Debug)]
 pub struct XacroOutcome {
+    /// Every source file an edit was applied to, each once (in no fixed
+    /// order).
     pub files: Vec<FileChange>,
+    /// The fixes applied, one entry per source edit.
     pub applied: Vec<Applied>,
+    /// The selected findings the fixed expansion still has, each with why,
+    /// placed in the xacro sources where they map.
     pub unfixed: Vec<Unfixed>,
 }
 
 impl XacroOutcome {
+    /// Whether any source file's text differs from its original.
     pub fn changed(&self) -> bool {
         self.files.iter().any(|f| f.original != f.fixed)
     }

@@ -5,6 +5,8 @@
 //! parses flags, calls in, and maps errors to exit codes (0 clean, 1
 //! findings, 2 could not run). No clap type is part of the library.
 
+#![warn(missing_docs)]
+
 pub mod atomic;
 pub mod collision;
 pub mod config;

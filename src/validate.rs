@@ -21,29 +21,41 @@ use crate::mesh::MeshCache;
 use crate::model::{BuildOptions, Document, LoadError, Model, PackageResolver};
 use crate::source::Source;
 
+/// How to check one file: building the model, the file size limit, the round
+/// trip and the lint rules.
 #[derive(Debug, Clone, Default)]
 pub struct ValidateOptions {
+    /// The packages and xacro arguments the model is built with.
     pub build: BuildOptions,
+    /// Largest file read, bytes (larger files are refused; `Default` gives 0).
     pub max_file_size: u64,
     /// None: no round trip.
     pub round_trip: Option<RoundTripOptions>,
     /// Fraction of round-trip samples that must pass (0..1).
     pub min_success: f64,
+    /// The round trip's base link; None: the root link.
     pub base: Option<String>,
+    /// The round trip's tip link; None: the leaf below the base with the most
+    /// moving joints on its path (see `Chain::select`).
     pub tip: Option<String>,
     /// Round trip on the chain to every leaf below the base.
     pub all_chains: bool,
+    /// Which rules not to report and which severities to change.
     pub lint: LintOptions,
 }
 
 /// What `validate` found in one file.
 #[derive(Debug)]
 pub struct FileReport {
+    /// The file, as given.
     pub path: PathBuf,
     /// The text, when the file could be read (diagnostics point into it).
     pub source: Option<Source>,
+    /// The robot's name, when the file could be parsed.
     pub robot: Option<String>,
+    /// The findings, rules' and loader's alike (empty: none).
     pub diagnostics: Vec<Diagnostic>,
+    /// One report per chain the round trip ran on (empty when it did not run).
     pub round_trips: Vec<RoundTripReport>,
     /// The file could not be checked (unreadable, not a URDF, bad options):
     /// exit code 2.
@@ -89,10 +101,13 @@ pub struct Collected {
 /// A path a folder walk did not enter or take.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Skipped {
+    /// The file or folder left out.
     pub path: PathBuf,
+    /// Why it was left out.
     pub why: SkipReason,
 }
 
+/// Why a folder walk left a path out.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum SkipReason {
     /// A name starting with `.` (`.git/`, editor files).
@@ -102,10 +117,17 @@ pub enum SkipReason {
     /// Matched by `--exclude GLOB`.
     Excluded(String),
     /// Matched by a glob of the `exclude` list of a configuration file.
-    Config { glob: String, config: PathBuf },
+    Config {
+        /// The glob that matched.
+        glob: String,
+        /// The configuration file that lists it.
+        config: PathBuf,
+    },
 }
 
 impl SkipReason {
+    /// A short name of the reason: `hidden`, `.gitignore`, `--exclude` or
+    /// `exclude`.
     pub fn as_str(&self) -> &str {
         match self {
             SkipReason::Hidden => "hidden",
@@ -251,20 +273,28 @@ pub fn validate(paths: &[PathBuf], options: &ValidateOptions) -> Vec<FileReport>
 /// command line, and what no configuration file sets.
 #[derive(Debug, Clone, Default)]
 pub struct RunOptions {
+    /// Which configuration files to read.
     pub config: Choice,
+    /// The command line's settings, over the configuration files'.
     pub flags: Flags,
     /// Read no file outside this folder.
     pub sandbox: Option<PathBuf>,
+    /// Largest file read, bytes.
     pub max_file_size: u64,
+    /// The round trip's base link; None: the root link.
     pub base: Option<String>,
+    /// The round trip's tip link; None: chosen as `Chain::select` does.
     pub tip: Option<String>,
+    /// Round trip on the chain to every leaf below the base.
     pub all_chains: bool,
 }
 
 /// One file to check, with the options that apply to it.
 #[derive(Debug, Clone)]
 pub struct Job {
+    /// The file.
     pub path: PathBuf,
+    /// The options it is checked with.
     pub options: Arc<ValidateOptions>,
     /// Lowest severity that fails this file.
     pub fail_on: Severity,
@@ -273,6 +303,7 @@ pub struct Job {
 /// The files of a run and their settings.
 #[derive(Debug, Clone, Default)]
 pub struct Plan {
+    /// The files to check, in collection order.
     pub jobs: Vec<Job>,
     /// What the folder walks left out, and why.
     pub skipped: Vec<Skipped>,
@@ -290,6 +321,7 @@ pub enum PlanError {
     /// A bad `--exclude` glob.
     #[error("{0}")]
     Walk(String),
+    /// No robot file under the paths (listed, joined with `, `).
     #[error("no *.urdf or *.urdf.xacro files under {0}")]
     NoFiles(String),
 }
@@ -366,6 +398,8 @@ pub fn fix_run(options: &ValidateOptions) -> FixRun {
     }
 }
 
+/// Checks one file: reads it, builds what it can of the model, runs the rules
+/// and (when `options` asks) the round trip, and applies the suppressions.
 pub fn validate_file(path: &Path, options: &ValidateOptions) -> FileReport {
     let doc = match Document::load_with(path, options.max_file_size, &options.build) {
         Ok(doc) => doc,

@@ -8,15 +8,20 @@
 
 use std::fmt;
 
+/// How serious a finding is, least to most (the order `fail-on` compares).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Severity {
+    /// Worth knowing; not a defect.
     Info,
+    /// Probably a defect.
     Warning,
+    /// A defect.
     Error,
 }
 
 impl Severity {
+    /// The lowercase name: `info`, `warning` or `error`.
     pub fn as_str(self) -> &'static str {
         match self {
             Severity::Info => "info",
@@ -37,7 +42,7 @@ macro_rules! rules {
         /// A rule, by its stable code.
         #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
         pub enum Rule {
-            $($variant,)*
+            $(#[doc = concat!("`", $code, "` `", $name, "`.")] $variant,)*
         }
 
         impl Rule {
@@ -58,6 +63,7 @@ macro_rules! rules {
                 }
             }
 
+            /// The severity its findings get unless the configuration overrides it.
             pub fn default_severity(self) -> Severity {
                 match self {
                     $(Rule::$variant => Severity::$severity,)*

@@ -10,9 +10,13 @@ mod codes;
 use crate::source::{LineColumn, Source};
 pub use codes::{Rule, Severity};
 
+/// A finding: which rule, how severe, where (a byte range in one file), and
+/// optionally help, a fix and notes.
 #[derive(Debug, Clone)]
 pub struct Diagnostic {
+    /// The rule that found it.
     pub rule: Rule,
+    /// How severe: the rule's default unless the configuration overrides it.
     pub severity: Severity,
     /// One line naming the element, e.g. "joint 'elbow' has lower > upper".
     pub message: String,
@@ -35,16 +39,22 @@ pub struct Diagnostic {
 pub struct Note {
     /// "in macro 'ur_robot', called": the location follows as "at ...".
     pub message: String,
+    /// Where the note points, when it has a place.
     pub at: Option<NoteLocation>,
 }
 
 /// A resolved position in some file (1-based line and column).
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
 pub struct NoteLocation {
+    /// The file, as displayed.
     pub path: String,
+    /// 1-based line of the start.
     pub line: usize,
+    /// 1-based column of the start, in Unicode scalar values.
     pub column: usize,
+    /// 1-based line of the end (the end of the byte range, exclusive).
     pub end_line: usize,
+    /// 1-based column of the end, in Unicode scalar values.
     pub end_column: usize,
 }
 
@@ -63,18 +73,23 @@ impl Note {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Safety {
+    /// Repairs only what is unambiguous; `fix` applies it without `--unsafe`.
     Safe,
+    /// Changes kinematics or invents data; applied only with `--unsafe`.
     Unsafe,
 }
 
 /// Replace the bytes `range` of the original text with `content`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Edit {
+    /// The bytes of the original text to replace (empty to insert).
     pub range: Range<usize>,
+    /// The replacement text (empty to delete).
     pub content: String,
 }
 
 impl Edit {
+    /// Replace the bytes `range` with `content`.
     pub fn replace(range: Range<usize>, content: impl Into<String>) -> Self {
         Self {
             range,
@@ -82,10 +97,12 @@ impl Edit {
         }
     }
 
+    /// Insert `content` at byte offset `at`.
     pub fn insert(at: usize, content: impl Into<String>) -> Self {
         Self::replace(at..at, content)
     }
 
+    /// Delete the bytes `range`.
     pub fn delete(range: Range<usize>) -> Self {
         Self::replace(range, "")
     }
@@ -94,12 +111,17 @@ impl Edit {
 /// A repair: what it does, in one line, and its edits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fix {
+    /// What the fix does, one line.
     pub title: String,
+    /// Whether it is safe to apply without `--unsafe`.
     pub safety: Safety,
+    /// The edits to the original text.
     pub edits: Vec<Edit>,
 }
 
 impl Diagnostic {
+    /// A finding of `rule` on the bytes `span`, at the rule's default severity,
+    /// with no help, fix, notes or separate file.
     pub fn new(rule: Rule, span: Range<usize>, message: impl Into<String>) -> Self {
         Self {
             rule,
@@ -113,6 +135,7 @@ impl Diagnostic {
         }
     }
 
+    /// The same finding with a fix of `safety` made of `edits`.
     pub fn with_fix(mut self, safety: Safety, title: impl Into<String>, edits: Vec<Edit>) -> Self {
         self.fix = Some(Box::new(Fix {
             title: title.into(),
@@ -122,11 +145,14 @@ impl Diagnostic {
         self
     }
 
+    /// The same finding with one line of help.
     pub fn with_help(mut self, help: impl Into<String>) -> Self {
         self.help = Some(help.into());
         self
     }
 
+    /// The line and column where the finding starts, in `file` when it is set,
+    /// otherwise in `source`.
     pub fn start(&self, source: &Source) -> LineColumn {
         self.file
             .as_deref()

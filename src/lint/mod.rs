@@ -20,10 +20,13 @@ use crate::model::{Document, MeshResolution, Model, Shape};
 
 /// What a rule's check reads.
 pub struct Context<'a> {
+    /// The parsed document being checked.
     pub doc: &'a Document,
     /// None when the model could not be built (its errors are findings).
     pub model: Option<&'a Model>,
+    /// The meshes the model's geometry refers to, loaded.
     pub meshes: &'a MeshCache,
+    /// What fixes may assume.
     pub fix: &'a FixOptions,
 }
 
@@ -66,6 +69,7 @@ pub enum Check {
 
 /// Everything known about a rule.
 pub struct RuleSpec {
+    /// The rule this spec describes.
     pub rule: Rule,
     /// One line: what the defect is.
     pub summary: &'static str,
@@ -73,6 +77,7 @@ pub struct RuleSpec {
     pub explanation: &'static str,
     /// A minimal URDF fragment that has the defect.
     pub example: &'static str,
+    /// How and when the rule is checked.
     pub check: Check,
     /// The fix the rule offers, if any: safe or unsafe, and what it does.
     pub fix: Option<(crate::diagnostic::Safety, &'static str)>,

@@ -4,6 +4,7 @@ use super::RuleSpec;
 use super::rules::*;
 use crate::diagnostic::Rule;
 
+/// Every rule's spec, in code order.
 pub static REGISTRY: &[&RuleSpec] = &[
     &xml_syntax::SPEC,
     &malformed_value::SPEC,

@@ -14,13 +14,18 @@ use crate::kinematics::ik::{DEFAULT_MAX_RESTARTS, IkOptions, IkSolver};
 use crate::kinematics::{Chain, rotation_angle};
 use crate::rng::Rng;
 
+/// How to run the round trip.
 #[derive(Debug, Clone)]
 pub struct RoundTripOptions {
+    /// How many random configurations to try.
     pub samples: usize,
+    /// The seed every sample's random stream is drawn from.
     pub seed: u64,
-    /// m
+    /// Largest position error a sample may have and pass (also the IK
+    /// tolerance), m.
     pub position_tolerance: f64,
-    /// rad
+    /// Largest rotation error a sample may have and pass (also the IK
+    /// tolerance), rad.
     pub rotation_tolerance: f64,
     /// Most IK restarts per sample (see [`IkOptions::max_restarts`]).
     pub max_restarts: usize,
@@ -41,19 +46,34 @@ impl Default for RoundTripOptions {
 /// Results of one chain's round trip.
 #[derive(Debug, Clone, Serialize)]
 pub struct RoundTripReport {
+    /// The chain's base link.
     pub base: String,
+    /// The chain's tip link.
     pub tip: String,
+    /// The joints of the chain's coordinates, by name, in chain order.
     pub joints: Vec<String>,
+    /// How many samples were run.
     pub samples: usize,
+    /// How many passed: IK converged, within the joint limits, and the tip
+    /// reached the target within both tolerances.
     pub passed: usize,
+    /// Largest distance between the reached and target tip positions, m (0 with
+    /// no samples).
     pub max_position_error_m: f64,
+    /// Median of those distances, m (0 with no samples).
     pub median_position_error_m: f64,
+    /// Largest angle between the reached and target tip orientations, rad (0
+    /// with no samples).
     pub max_rotation_error_rad: f64,
+    /// Median of those angles, rad (0 with no samples).
     pub median_rotation_error_rad: f64,
+    /// Median time an IK solve took, µs (0 with no samples).
     pub median_ik_time_us: f64,
+    /// Longest time an IK solve took, µs (0 with no samples).
     pub max_ik_time_us: f64,
     /// The configuration whose target was worst reached (rad or m, chain order).
     pub worst_q: Vec<f64>,
+    /// The seed the samples were drawn from.
     pub seed: u64,
 }
 

@@ -105,6 +105,7 @@ impl Suppressions {
         Self { files }
     }
 
+    /// Whether no checked file has a suppression directive.
     pub fn is_empty(&self) -> bool {
         self.files.is_empty()
     }

@@ -18,6 +18,8 @@ fn escape_property(s: &str) -> String {
     escape_data(s).replace(':', "%3A").replace(',', "%2C")
 }
 
+/// The reports as workflow commands (`::error`, `::warning`, `::notice`), one
+/// line each, with a file that could not be checked as an `::error`.
 pub fn render(reports: &[FileReport]) -> String {
     let mut out = String::new();
     for r in reports {

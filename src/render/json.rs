@@ -88,6 +88,8 @@ struct Output<'a> {
     summary: Summary,
 }
 
+/// The reports as one JSON document (files with their findings, and a
+/// summary of counts); `fixable` says whether a rule offers a fix.
 pub fn render(reports: &[FileReport], fixable: &dyn Fn(crate::diagnostic::Rule) -> bool) -> String {
     let mut summary = Summary {
         files: reports.len(),

@@ -15,6 +15,8 @@ fn level(s: Severity) -> &'static str {
     }
 }
 
+/// The reports as one SARIF 2.1.0 log, with every rule of the registry as a
+/// rule of the tool.
 pub fn render(reports: &[FileReport]) -> String {
     let rules: Vec<Value> = REGISTRY
         .iter()

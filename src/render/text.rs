@@ -11,6 +11,7 @@ use crate::validate::FileReport;
 /// ANSI styling, or none.
 #[derive(Debug, Clone, Copy)]
 pub struct Style {
+    /// Whether to colour the output with ANSI escapes.
     pub color: bool,
 }
 
