@@ -607,7 +607,10 @@ pub fn fix_xacro(
             break;
         }
         // Apply per file.
-        let mut by_file: HashMap<u32, Vec<&Edit>> = HashMap::new();
+        // In file order (the source map's), so the files are written and
+        // listed in the same order on every run.
+        let mut by_file: std::collections::BTreeMap<u32, Vec<&Edit>> =
+            std::collections::BTreeMap::new();
         for t in &taken {
             by_file.entry(t.file).or_default().push(&t.edit);
         }

@@ -23,11 +23,11 @@ use crate::source::Source;
 
 /// How to check one file: building the model, the file size limit, the round
 /// trip and the lint rules.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct ValidateOptions {
     /// The packages and xacro arguments the model is built with.
     pub build: BuildOptions,
-    /// Largest file read, bytes (larger files are refused; `Default` gives 0).
+    /// Largest file read, bytes (larger files are refused).
     pub max_file_size: u64,
     /// None: no round trip.
     pub round_trip: Option<RoundTripOptions>,
@@ -42,6 +42,24 @@ pub struct ValidateOptions {
     pub all_chains: bool,
     /// Which rules not to report and which severities to change.
     pub lint: LintOptions,
+}
+
+impl Default for ValidateOptions {
+    /// What `urdf-tool validate` does without flags or configuration: the
+    /// default file size limit, the default round trip, every sample must
+    /// pass, on the default chain.
+    fn default() -> Self {
+        Self {
+            build: BuildOptions::default(),
+            max_file_size: crate::source::DEFAULT_MAX_FILE_SIZE,
+            round_trip: Some(RoundTripOptions::default()),
+            min_success: 1.0,
+            base: None,
+            tip: None,
+            all_chains: false,
+            lint: LintOptions::default(),
+        }
+    }
 }
 
 /// What `validate` found in one file.
@@ -271,7 +289,7 @@ pub fn validate(paths: &[PathBuf], options: &ValidateOptions) -> Vec<FileReport>
 
 /// How a run chooses each file's settings: the configuration files, the
 /// command line, and what no configuration file sets.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct RunOptions {
     /// Which configuration files to read.
     pub config: Choice,

@@ -343,3 +343,16 @@ fn a_robot_without_masses_weighs_zero_not_minus_zero() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("total mass: 0.000000 kg"), "{text}");
 }
+
+#[test]
+fn the_library_validate_defaults_are_the_command_defaults() {
+    let options = urdf_tool::validate::ValidateOptions::default();
+    assert_eq!(
+        options.max_file_size,
+        urdf_tool::source::DEFAULT_MAX_FILE_SIZE
+    );
+    assert_eq!(options.min_success, 1.0);
+    let report = urdf_tool::validate::validate_file(&common::fixture("arm_6r.urdf"), &options);
+    assert!(report.error.is_none(), "{:?}", report.error);
+    assert_eq!(report.round_trips.len(), 1);
+}
