@@ -78,7 +78,8 @@ pub struct Profile {
     pub ipm_iterations: usize,
 }
 
-/// Gauss-Legendre nodes and weights on [0, 1] (16 points).
+/// The 16-point Gauss-Legendre rule on [-1, 1]: its 8 positive nodes and
+/// their weights (each node is used with its mirror, -node).
 const GL: [(f64, f64); 8] = [
     (0.095_012_509_837_637_44, 0.189_450_610_455_068_5),
     (0.281_603_550_779_258_9, 0.182_603_415_044_923_6),

@@ -99,9 +99,9 @@ pub struct MapElement {
     pub node: u32,
     pub frame: u32,
     pub literal_tag: bool,
-    /// Indices into `SourceMap::attributes`.
+    /// Indices into `Layout::attributes`.
     pub attributes: Range<u32>,
-    /// Indices into `SourceMap::elements` of the children (contiguous,
+    /// Indices into `Layout::elements` of the children (contiguous,
     /// in output order).
     pub children: Range<u32>,
 }
