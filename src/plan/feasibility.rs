@@ -19,7 +19,9 @@ use crate::kinematics::Chain;
 pub enum PieceProfile {
     /// Second order (TOPP-RA): s̈ constant on each grid interval.
     Second(Profile),
-    /// Jerk-limited: s̈ linear in s on each grid interval.
+    /// Jerk-limited: s̈ runs from its value at one grid point to the next
+    /// with the time elapsed across the interval (see `jerk::Basis`), so it
+    /// is continuous in time.
     Third(jerk::Profile),
 }
 
