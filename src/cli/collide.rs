@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use super::common::{Exit, Failure, Format, RobotArgs, print};
 use super::input::{
-    Named, Notes, model_list, model_named, model_state, parse_joint_value, read_records,
+    Named, Notes, model_list, model_named, model_state, parse_joint_value, read_named,
 };
 use urdf_tool::collision::acm::{self, Acm, Reason};
 use urdf_tool::collision::scene::Scene;
@@ -233,14 +233,8 @@ pub fn run(args: CollideArgs) -> Result<Exit, Failure> {
             &model_list(&model, q, "--q-all")?,
             "--q-all",
         )],
-        (None, Some(path)) => read_records(path)?
-            .iter()
-            .map(|r| Named::from_record(&model, r))
-            .collect::<Result<_, _>>()?,
-        (None, None) if !args.joints.is_empty() => vec![Named {
-            at: "--joint".into(),
-            ..Named::default()
-        }],
+        (None, Some(path)) => read_named(&model, path)?,
+        (None, None) if !args.joints.is_empty() => vec![Named::flags("--joint")],
         (None, None) => bail!("give the configuration with --q-all, --joint or --input"),
     };
     let mut notes = Notes::default();

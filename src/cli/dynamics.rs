@@ -12,7 +12,7 @@ use serde::Serialize;
 use super::common::{Exit, Failure, Format, RobotArgs, joint_units, print};
 use super::input::{
     Named, Notes, State, model_list, model_named, model_state, parse_joint_value, parse_list,
-    read_records,
+    read_named,
 };
 use urdf_tool::dynamics::{Dynamics, DynamicsData, DynamicsOptions, Payload, margins};
 use urdf_tool::kinematics::default_tip;
@@ -326,14 +326,8 @@ pub fn run(args: DynamicsArgs) -> Result<Exit, Failure> {
             }
             vec![n]
         }
-        (None, Some(path)) => read_records(path)?
-            .iter()
-            .map(|r| Named::from_record(&model, r))
-            .collect::<Result<_, _>>()?,
-        (None, None) if !args.joints.is_empty() => vec![Named {
-            at: "--joint".into(),
-            ..Named::default()
-        }],
+        (None, Some(path)) => read_named(&model, path)?,
+        (None, None) if !args.joints.is_empty() => vec![Named::flags("--joint")],
         (None, None) => bail!("give the states with --input, --q-all or --joint"),
     };
     if q_all.is_none() && (qd_all.is_some() || qdd_all.is_some()) {

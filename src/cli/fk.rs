@@ -8,7 +8,7 @@ use nalgebra::{Matrix6xX, UnitQuaternion};
 use serde::Serialize;
 
 use super::common::{ChainArgs, Exit, Failure, Format, RobotArgs, print};
-use super::input::{Named, Notes, chain_list, chain_q, parse_joint_value, read_records};
+use super::input::{Named, Notes, chain_list, chain_q, parse_joint_value, read_named};
 use urdf_tool::kinematics::{Chain, ChainData};
 use urdf_tool::model::Transform;
 
@@ -163,14 +163,8 @@ pub fn run(args: FkArgs) -> Result<Exit, Failure> {
     let chain: Chain = args.chain.select(&model, args.quiet)?;
     let named: Vec<Named> = match (&args.q, &args.input) {
         (Some(q), _) => vec![chain_list(&model, &chain, q, "--q")?],
-        (None, Some(path)) => read_records(path)?
-            .iter()
-            .map(|r| Named::from_record(&model, r))
-            .collect::<Result<_, _>>()?,
-        (None, None) => vec![Named {
-            at: "--joint".into(),
-            ..Named::default()
-        }],
+        (None, Some(path)) => read_named(&model, path)?,
+        (None, None) => vec![Named::flags("--joint")],
     };
     let mut notes = Notes::default();
     let configurations: Vec<Vec<f64>> = named

@@ -370,10 +370,7 @@ pub fn run(args: IkArgs) -> Result<Exit, Failure> {
     let options = options(&args, &model, &chain)?;
     let mut seed = match &args.seed_q {
         Some(s) => chain_list(&model, &chain, s, "--seed-q")?,
-        None => Named {
-            at: "the seed".into(),
-            ..Named::default()
-        },
+        None => Named::flags("the seed"),
     }
     .with_joints(&model, &args.joints)?;
     // Unnamed coordinates start from the middle of their range.

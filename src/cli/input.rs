@@ -51,6 +51,14 @@ pub fn read_records(path: &Path) -> Result<Vec<Record>, Failure> {
     Ok(located::read_records(&source)?)
 }
 
+/// The joint values of every record of `path` (`-`: standard input).
+pub fn read_named(model: &Model, path: &Path) -> Result<Vec<Named>, Failure> {
+    read_records(path)?
+        .iter()
+        .map(|r| Named::from_record(model, r))
+        .collect()
+}
+
 /// Joint values by name for one configuration or state, and where they
 /// came from (for messages).
 #[derive(Debug, Clone, Default)]
@@ -91,6 +99,14 @@ fn moving_joint(model: &Model, name: &str) -> Result<(), String> {
 }
 
 impl Named {
+    /// No values yet, from the command line (`at` names the flag).
+    pub fn flags(at: &str) -> Self {
+        Named {
+            at: at.to_string(),
+            ..Named::default()
+        }
+    }
+
     /// An error about these values, placed where they came from.
     fn error(&self, message: impl std::fmt::Display) -> Failure {
         if self.in_file {
