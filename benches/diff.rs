@@ -23,7 +23,8 @@ use std::process::Command;
 use std::time::{Duration, Instant};
 
 use urdf_tool::diff::{self, Side, Spec};
-use urdf_tool::model::{BuildOptions, PackageResolver};
+use urdf_tool::model::BuildOptions;
+use urdf_tool::packages::PackageResolver;
 
 mod common;
 use common::{Window, children_jiffies, process_cpu_s, wait_for_idle_up_to};

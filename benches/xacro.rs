@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
-use urdf_tool::model::PackageResolver;
+use urdf_tool::packages::PackageResolver;
 use urdf_tool::xacro::{self, XacroOptions};
 
 const RUNS: usize = 21;

@@ -10,8 +10,6 @@
 //! (SIGINT, SIGTERM) leaves no temporary file behind. The path `-` is
 //! standard output.
 
-#![warn(missing_docs)]
-
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;

@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+use crate::diagnostic::edit::{apply, compatible, element_path, removal_range};
 use crate::diagnostic::{Diagnostic, Edit, Rule, Safety};
-use crate::lint::fix::{apply, compatible, element_path, removal_range};
 use crate::lint::{self, Context, LintOptions};
 use crate::mesh::MeshCache;
 use crate::model::{BuildOptions, Document, Model, Unreadable};
@@ -596,7 +596,7 @@ pub fn fix_xacro(
                         title: fix.title.clone(),
                         before,
                         after: e.edit.content.clone(),
-                        file: Some(crate::xacro::display_path(source.path())),
+                        file: Some(crate::source::display_path(source.path())),
                     });
                 }
             }
@@ -671,7 +671,7 @@ pub fn fix_xacro(
                 file: placed
                     .file
                     .as_ref()
-                    .map(|f| crate::xacro::display_path(f.path())),
+                    .map(|f| crate::source::display_path(f.path())),
             }
         })
         .collect();

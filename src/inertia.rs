@@ -7,8 +7,6 @@
 //! parts is done here in nalgebra, since parry's own composition goes
 //! through an eigen-decomposition that loses about eight digits.
 
-#![warn(missing_docs)]
-
 use nalgebra::{Matrix3, Vector3};
 use parry3d_f64::mass_properties::MassProperties;
 use parry3d_f64::mass_properties::details::{
@@ -18,7 +16,8 @@ use parry3d_f64::math::Vec3;
 use parry3d_f64::transformation::try_convex_hull;
 
 use crate::mesh::MeshCache;
-use crate::model::{Link, MeshResolution, Shape, Transform};
+use crate::model::{Link, Shape, Transform};
+use crate::packages::MeshResolution;
 
 /// Mass properties in the link frame.
 #[derive(Debug, Clone)]

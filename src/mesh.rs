@@ -6,8 +6,6 @@
 //! non-finite vertices, indices out of range); never panics on a bad file.
 //! It knows nothing of URDF frames: callers apply origins and scales.
 
-#![warn(missing_docs)]
-
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

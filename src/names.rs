@@ -1,8 +1,6 @@
 //! "Did you mean": the closest names to one the user typed (a link, a
 //! joint, a rule), by Jaro-Winkler similarity as clap suggests flags.
 
-#![warn(missing_docs)]
-
 /// Names among `candidates` close to `typed`, best first (at most three).
 pub fn closest<'a>(typed: &str, candidates: impl IntoIterator<Item = &'a str>) -> Vec<&'a str> {
     let mut scored: Vec<(f64, &str)> = candidates

@@ -5,8 +5,6 @@
 //! work is split across threads. SplitMix64 (Steele, Lea, Flood 2014) passes
 //! BigCrush and is a few lines; a crate would add nothing here.
 
-#![warn(missing_docs)]
-
 /// A SplitMix64 generator: one deterministic stream of numbers.
 #[derive(Debug, Clone)]
 pub struct Rng {

@@ -5,8 +5,6 @@
 //! the byte-offset arithmetic every diagnostic uses. It knows nothing about
 //! XML or URDF.
 
-#![warn(missing_docs)]
-
 use std::fmt;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -227,6 +225,17 @@ impl Source {
         let end = range.end.min(self.text.len());
         self.text.get(range.start.min(end)..end).unwrap_or("")
     }
+}
+
+/// A path as messages show it: relative to the current folder when inside it.
+pub fn display_path(path: &Path) -> String {
+    if path.is_absolute()
+        && let Ok(cwd) = std::env::current_dir()
+        && let Ok(rel) = path.strip_prefix(&cwd)
+    {
+        return rel.display().to_string();
+    }
+    path.display().to_string()
 }
 
 #[cfg(test)]

@@ -18,7 +18,8 @@ use crate::lint::round_trip::{self, RoundTripOptions, RoundTripReport};
 use crate::lint::{self, Context, LintOptions};
 use crate::located::LocatedError;
 use crate::mesh::MeshCache;
-use crate::model::{BuildOptions, Document, LoadError, Model, PackageResolver};
+use crate::model::{BuildOptions, Document, LoadError, Model};
+use crate::packages::PackageResolver;
 use crate::source::Source;
 
 /// How to check one file: building the model, the file size limit, the round
@@ -320,7 +321,7 @@ pub struct Job {
 
 /// The files of a run and their settings.
 #[derive(Debug, Clone, Default)]
-pub struct Plan {
+pub struct Jobs {
     /// The files to check, in collection order.
     pub jobs: Vec<Job>,
     /// What the folder walks left out, and why.
@@ -329,7 +330,7 @@ pub struct Plan {
 
 /// Why a run cannot start (exit 2).
 #[derive(Debug, thiserror::Error)]
-pub enum PlanError {
+pub enum CollectError {
     /// A configuration file that cannot be read or is wrong, located.
     #[error(transparent)]
     Config(#[from] LocatedError),
@@ -348,12 +349,12 @@ pub enum PlanError {
 /// configuration that governs it (found from its folder up to the
 /// repository root, as `run.config` says) under the command line's flags.
 /// One package resolver is built per configuration.
-pub fn plan(paths: &[PathBuf], run: &RunOptions) -> Result<Plan, PlanError> {
+pub fn collect_jobs(paths: &[PathBuf], run: &RunOptions) -> Result<Jobs, CollectError> {
     let configs = Arc::new(Configs::new(run.config.clone()));
     let collected =
-        collect_files(paths, &run.flags.exclude, Some(&configs)).map_err(PlanError::Walk)?;
+        collect_files(paths, &run.flags.exclude, Some(&configs)).map_err(CollectError::Walk)?;
     if collected.files.is_empty() {
-        return Err(PlanError::NoFiles(
+        return Err(CollectError::NoFiles(
             paths
                 .iter()
                 .map(|p| p.display().to_string())
@@ -392,7 +393,7 @@ pub fn plan(paths: &[PathBuf], run: &RunOptions) -> Result<Plan, PlanError> {
             fail_on: settings.fail_on.value,
         });
     }
-    Ok(Plan {
+    Ok(Jobs {
         jobs,
         skipped: collected.skipped,
     })

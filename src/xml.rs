@@ -19,8 +19,6 @@
 //! check that both parsers accept the same texts and build the same tree,
 //! on every fixture and on randomly edited ones.
 
-#![warn(missing_docs)]
-
 use std::collections::{HashMap, HashSet};
 use std::ops::Range;
 

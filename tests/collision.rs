@@ -626,7 +626,8 @@ fn lowest_along(
     normal: &nalgebra::Vector3<f64>,
 ) -> f64 {
     use nalgebra::{Point3, Vector3};
-    use urdf_tool::model::{MeshResolution, Shape};
+    use urdf_tool::model::Shape;
+    use urdf_tool::packages::MeshResolution;
     let mut lowest = f64::INFINITY;
     for (l, link) in model.links.iter().enumerate() {
         let Some((b, body_from_link)) = model.link_in_body[l] else {

@@ -28,7 +28,7 @@ pub fn fixture(name: &str) -> PathBuf {
 
 pub fn load(path: &Path) -> (Document, Model) {
     let options = BuildOptions {
-        packages: model::PackageResolver::new(&[], false),
+        packages: urdf_tool::packages::PackageResolver::new(&[], false),
         ..BuildOptions::default()
     };
     model::load(path, u64::MAX, &options).unwrap_or_else(|e| panic!("{}: {e}", path.display()))

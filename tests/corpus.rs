@@ -14,7 +14,8 @@ use std::path::{Path, PathBuf};
 
 use urdf_tool::diagnostic::{Rule, Severity};
 use urdf_tool::lint::round_trip::RoundTripOptions;
-use urdf_tool::model::{BuildOptions, PackageResolver};
+use urdf_tool::model::BuildOptions;
+use urdf_tool::packages::PackageResolver;
 use urdf_tool::validate::{ValidateOptions, validate};
 
 use crate::common;

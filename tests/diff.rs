@@ -7,7 +7,8 @@ use assert_cmd::Command;
 use urdf_tool::diff::{self, ElementKind, Side, Spec, Status};
 use urdf_tool::dynamics::{Dynamics, DynamicsData, DynamicsOptions};
 use urdf_tool::kinematics::{self, TreeData};
-use urdf_tool::model::{BuildOptions, PackageResolver};
+use urdf_tool::model::BuildOptions;
+use urdf_tool::packages::PackageResolver;
 
 use crate::common;
 

@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 
 use assert_cmd::Command;
 use urdf_tool::fix::{FixRun, fix_xacro};
-use urdf_tool::model::{BuildOptions, PackageResolver};
+use urdf_tool::model::BuildOptions;
+use urdf_tool::packages::PackageResolver;
 use urdf_tool::source::Source;
 use urdf_tool::xacro::{self, XacroOptions};
 

@@ -6,7 +6,8 @@ use std::process::ExitCode;
 use clap::{Args, ValueEnum};
 
 use urdf_tool::kinematics::Chain;
-use urdf_tool::model::{self, BuildOptions, Document, Model, PackageResolver};
+use urdf_tool::model::{self, BuildOptions, Document, Model};
+use urdf_tool::packages::PackageResolver;
 use urdf_tool::source::DEFAULT_MAX_FILE_SIZE;
 
 /// The documented exit codes.
@@ -176,14 +177,5 @@ pub fn print(text: &str) {
     let _ = out.write_all(text.as_bytes());
     if !text.ends_with('\n') {
         let _ = out.write_all(b"\n");
-    }
-}
-
-/// Units of a joint's position, velocity and effort.
-pub fn joint_units(angular: bool) -> (&'static str, &'static str, &'static str) {
-    if angular {
-        ("rad", "rad/s", "N·m")
-    } else {
-        ("m", "m/s", "N")
     }
 }

@@ -10,7 +10,8 @@ use super::common::{ChainArgs, Exit, Failure, print};
 use urdf_tool::diff::render::Report;
 use urdf_tool::diff::threshold::{self, Thresholds};
 use urdf_tool::diff::{self, Chains, Side, SideError, Spec, impact};
-use urdf_tool::model::{BuildOptions, PackageResolver};
+use urdf_tool::model::BuildOptions;
+use urdf_tool::packages::PackageResolver;
 use urdf_tool::source::DEFAULT_MAX_FILE_SIZE;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

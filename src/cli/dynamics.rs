@@ -9,13 +9,14 @@ use clap::Args;
 use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
 
-use super::common::{Exit, Failure, Format, RobotArgs, joint_units, print};
+use super::common::{Exit, Failure, Format, RobotArgs, print};
 use super::input::{
     Named, Notes, State, model_list, model_named, model_state, parse_joint_value, parse_list,
     read_named,
 };
 use urdf_tool::dynamics::{Dynamics, DynamicsData, DynamicsOptions, Payload, margins};
 use urdf_tool::kinematics::default_tip;
+use urdf_tool::units::JointUnits;
 
 #[derive(Debug, Args)]
 pub struct DynamicsArgs {
@@ -368,7 +369,7 @@ pub fn run(args: DynamicsArgs) -> Result<Exit, Failure> {
         units: model
             .coordinates
             .iter()
-            .map(|&j| joint_units(model.joints[j].joint_type.is_angular()).2)
+            .map(|&j| JointUnits::of(!model.joints[j].joint_type.is_angular()).effort)
             .collect(),
         effort: model
             .coordinates

@@ -12,7 +12,8 @@ use super::common::{Exit, Failure, print};
 use urdf_tool::diagnostic::Rule;
 use urdf_tool::fix::{Applied, FileChange, FixRun, STRIPPABLE, Unfixed, fix, fix_xacro};
 use urdf_tool::lint::{DEFAULT_DENSITY, FixOptions};
-use urdf_tool::model::{BuildOptions, PackageResolver};
+use urdf_tool::model::BuildOptions;
+use urdf_tool::packages::PackageResolver;
 use urdf_tool::source::{DEFAULT_MAX_FILE_SIZE, Source};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

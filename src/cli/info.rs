@@ -5,9 +5,11 @@ use std::fmt::Write;
 use clap::Args;
 use serde::Serialize;
 
-use super::common::{ChainArgs, Exit, Failure, RobotArgs, describe_chain, joint_units, print};
+use super::common::{ChainArgs, Exit, Failure, RobotArgs, describe_chain, print};
 use urdf_tool::kinematics::Chain;
-use urdf_tool::model::{Coordinate, MeshResolution, Model, Shape};
+use urdf_tool::model::{Coordinate, Model, Shape};
+use urdf_tool::packages::MeshResolution;
+use urdf_tool::units::JointUnits;
 
 #[derive(Debug, Args)]
 pub struct InfoArgs {
@@ -92,7 +94,7 @@ fn collect<'a>(model: &'a Model, chain: &Chain) -> Info<'a> {
         .iter()
         .enumerate()
         .map(|(j, joint)| {
-            let (unit, _, _) = joint_units(joint.joint_type.is_angular());
+            let unit = JointUnits::of(!joint.joint_type.is_angular()).position;
             let limits = joint.limits;
             let bounded = joint.is_bounded();
             JointRow {

@@ -12,7 +12,7 @@ use urdf_tool::diagnostic::{Rule, Severity};
 use urdf_tool::fix::{FixFileError, fix_file};
 use urdf_tool::render;
 use urdf_tool::source::DEFAULT_MAX_FILE_SIZE;
-use urdf_tool::validate::{PlanError, RunOptions, fix_run, plan, validate_each};
+use urdf_tool::validate::{CollectError, RunOptions, collect_jobs, fix_run, validate_each};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum OutputFormat {
@@ -222,18 +222,18 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
         tip: args.tip.clone(),
         all_chains: args.all_chains,
     };
-    let plan = plan(&args.paths, &run).map_err(|e| match e {
+    let jobs = collect_jobs(&args.paths, &run).map_err(|e| match e {
         // Printed as located diagnostics, without an `error:` prefix.
-        PlanError::Config(e) => Failure::from(e),
+        CollectError::Config(e) => Failure::from(e),
         other => anyhow!(other),
     })?;
-    if !args.quiet && !plan.skipped.is_empty() {
-        eprintln!("{}", skipped_note(&plan.skipped));
+    if !args.quiet && !jobs.skipped.is_empty() {
+        eprintln!("{}", skipped_note(&jobs.skipped));
     }
     if args.fix {
         let mut applied = 0;
         let mut written = Vec::new();
-        for job in &plan.jobs {
+        for job in &jobs.jobs {
             match fix_file(&job.path, &fix_run(&job.options), args.max_file_size) {
                 Ok(w) => {
                     applied += w.applied.len();
@@ -248,7 +248,7 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
             eprintln!("{}", fixed_note(applied, &written));
         }
     }
-    let reports = validate_each(&plan.jobs);
+    let reports = validate_each(&jobs.jobs);
     let fixable = |rule: Rule| urdf_tool::lint::spec(rule).fix.is_some();
     let text = match args.format {
         OutputFormat::Text => {
@@ -282,7 +282,7 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
         Exit::Failure
     } else if reports
         .iter()
-        .zip(&plan.jobs)
+        .zip(&jobs.jobs)
         .any(|(r, job)| r.fails(job.fail_on))
     {
         Exit::Findings

@@ -7,7 +7,7 @@ use anyhow::anyhow;
 use clap::Args;
 
 use super::common::{Exit, Failure, parse_mapping};
-use urdf_tool::model::PackageResolver;
+use urdf_tool::packages::PackageResolver;
 use urdf_tool::source::DEFAULT_MAX_FILE_SIZE;
 use urdf_tool::xacro::{self, XacroOptions};
 

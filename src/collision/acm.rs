@@ -9,8 +9,6 @@
 //! parallel. Saved and loaded as JSON; an SRDF's `<disable_collisions>`
 //! elements are read too. File errors are located (`file:line:column`).
 
-#![warn(missing_docs)]
-
 use std::path::Path;
 
 use rayon::prelude::*;

@@ -14,8 +14,6 @@
 //! [`CollisionData`] holds one thread's buffers (poses, candidate lists), so
 //! the distance queries allocate nothing.
 
-#![warn(missing_docs)]
-
 pub mod acm;
 pub mod scene;
 pub mod shapes;
@@ -28,7 +26,8 @@ use parry3d_f64::shape::{Cuboid, SharedShape, SupportMap};
 
 use crate::kinematics::{TreeData, forward_kinematics};
 use crate::mesh::MeshCache;
-use crate::model::{MeshResolution, Model, Shape};
+use crate::model::{Model, Shape};
+use crate::packages::MeshResolution;
 pub use shapes::{MeshMode, Primitive, ShapeError};
 
 /// Who owns a collision object.
@@ -69,7 +68,7 @@ struct Object {
     /// cheap first test before the shape itself.
     proxy: Option<(Pose, Cuboid)>,
     /// The convex hull's climbing support function, when it is a hull.
-    hull: Option<shapes::Hull>,
+    hull: Option<shapes::SupportGraph>,
 }
 
 impl Object {

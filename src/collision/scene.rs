@@ -6,8 +6,6 @@
 //! malformed poses, sizes that are not positive, duplicate names, mesh
 //! files that do not exist.
 
-#![warn(missing_docs)]
-
 use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;

@@ -6,8 +6,6 @@
 //! y: the shape frame gets a quarter turn about x. Meshes become their
 //! convex hull unless triangle meshes are asked for.
 
-#![warn(missing_docs)]
-
 use nalgebra::{UnitQuaternion, Vector3};
 use parry3d_f64::math::{Pose, Rotation, Vector};
 use parry3d_f64::shape::{ConvexPolyhedron, SharedShape, SupportMap, TriMeshFlags};
@@ -106,7 +104,7 @@ fn y_to_z() -> Pose {
 /// (parry's `ConvexPolyhedron` scans): on a convex polytope a vertex no
 /// neighbour improves on is the global maximum of a linear function.
 #[derive(Debug, Clone)]
-pub struct Hull {
+pub struct SupportGraph {
     points: Vec<Vector>,
     /// Neighbours of vertex `i`: `neighbors[offsets[i]..offsets[i + 1]]`.
     offsets: Vec<u32>,
@@ -115,7 +113,7 @@ pub struct Hull {
     starts: [u32; 6],
 }
 
-impl Hull {
+impl SupportGraph {
     fn new(points: Vec<Vector>, triangles: &[[u32; 3]]) -> Option<Self> {
         let n = points.len();
         let mut edges: Vec<(u32, u32)> = triangles
@@ -155,7 +153,7 @@ impl Hull {
     }
 }
 
-impl SupportMap for Hull {
+impl SupportMap for SupportGraph {
     fn local_support_point(&self, dir: Vector) -> Vector {
         let abs = dir.abs();
         let axis = if abs.x >= abs.y && abs.x >= abs.z {
@@ -190,7 +188,7 @@ pub struct Built {
     /// The parry shape, in the shape frame.
     pub shape: SharedShape,
     /// The fast support function of a convex hull.
-    pub hull: Option<Hull>,
+    pub hull: Option<SupportGraph>,
     /// The shape frame in the geometry frame (a quarter turn for cylinders).
     pub geometry_from_shape: Pose,
     /// True when a mesh asked to be a hull was kept as triangles because
@@ -334,7 +332,7 @@ fn mesh_shape(mesh: &TriMesh, scale: &Vector3<f64>, mode: MeshMode) -> Result<Bu
                 .and_then(|(vertices, indices)| {
                     let polyhedron =
                         ConvexPolyhedron::from_convex_mesh(vertices.clone(), &indices)?;
-                    Some((polyhedron, Hull::new(vertices, &indices)?))
+                    Some((polyhedron, SupportGraph::new(vertices, &indices)?))
                 });
             match hull {
                 Some((polyhedron, hull)) => Ok(Built {
@@ -370,7 +368,7 @@ mod tests {
             })
             .collect();
         let (vertices, indices) = try_convex_hull(&cloud).unwrap();
-        let hull = Hull::new(vertices.clone(), &indices).unwrap();
+        let hull = SupportGraph::new(vertices.clone(), &indices).unwrap();
         for _ in 0..2000 {
             let dir = Vector::new(
                 rng.uniform(-1.0, 1.0),

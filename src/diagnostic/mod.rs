@@ -6,6 +6,7 @@
 use std::ops::Range;
 
 mod codes;
+pub mod edit;
 
 use crate::source::{LineColumn, Source};
 pub use codes::{Rule, Severity};

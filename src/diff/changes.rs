@@ -11,8 +11,6 @@
 //! renamed link is not also a changed joint. Materials are compared only
 //! when asked, by their resolved colour and texture.
 
-#![warn(missing_docs)]
-
 use std::ops::Range;
 
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
@@ -21,6 +19,7 @@ use super::matching::Matching;
 use super::meshes::{Comparison, Meshes};
 use super::side::Side;
 use crate::model::{JointType, Transform, origin_transform};
+use crate::units::{angle, length, shortest};
 use crate::xml::Element;
 
 /// Rotations closer than this (rad) are the same; it only absorbs the
@@ -41,26 +40,13 @@ pub enum Value {
     Numbers(Vec<f64>, &'static str),
 }
 
-/// A number as people read it: the shortest text that parses back to it,
-/// with an exponent only for very small or large magnitudes.
-pub fn number(x: f64) -> String {
-    let a = x.abs();
-    if x == 0.0 {
-        "0".to_string()
-    } else if (1e-4..1e15).contains(&a) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
-}
-
 impl std::fmt::Display for Value {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Value::Absent => f.write_str("(none)"),
             Value::Text(s) => f.write_str(s),
             Value::Numbers(v, unit) => {
-                let text: Vec<String> = v.iter().map(|&x| number(x)).collect();
+                let text: Vec<String> = v.iter().map(|&x| shortest(x)).collect();
                 f.write_str(&text.join(" "))?;
                 if !unit.is_empty() {
                     write!(f, " {unit}")?;
@@ -321,85 +307,9 @@ fn delta(d: f64, unit: &str) -> String {
     let sign = if d > 0.0 { "+" } else { "" };
     let rounded: f64 = format!("{d:.11e}").parse().unwrap_or(d);
     if unit.is_empty() {
-        format!("{sign}{}", number(rounded))
+        format!("{sign}{}", shortest(rounded))
     } else {
-        format!("{sign}{} {unit}", number(rounded))
-    }
-}
-
-/// A length for people: m, mm or µm with four significant digits.
-pub fn length(m: f64) -> String {
-    let a = m.abs();
-    if a == 0.0 {
-        "0 m".into()
-    } else if a >= 1.0 {
-        format!("{} m", significant(m, 4))
-    } else if a >= 1e-3 {
-        format!("{} mm", significant(m * 1e3, 4))
-    } else if a >= 1e-6 {
-        format!("{} µm", significant(m * 1e6, 4))
-    } else {
-        format!("{m:.3e} m")
-    }
-}
-
-/// An angle for people: degrees, with rad in parentheses.
-pub fn angle(rad: f64) -> String {
-    let deg = rad.to_degrees();
-    if rad == 0.0 {
-        "0°".into()
-    } else if deg.abs() >= 1e-4 {
-        format!("{deg:.4}° ({} rad)", significant(rad, 4))
-    } else {
-        format!("{deg:.3e}° ({rad:.3e} rad)")
-    }
-}
-
-/// `x` with `digits` significant digits, no exponent for ordinary sizes.
-pub fn significant(x: f64, digits: usize) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return format!("{x}");
-    }
-    let magnitude = x.abs().log10().floor() as i32;
-    if !(-5..15).contains(&magnitude) {
-        return format!("{x:.prec$e}", prec = digits.saturating_sub(1));
-    }
-    let decimals = (digits as i32 - 1 - magnitude).max(0) as usize;
-    format!("{x:.decimals$}")
-}
-
-/// Units of a joint's position, effort and their rates.
-struct JointUnits {
-    position: &'static str,
-    velocity: &'static str,
-    acceleration: &'static str,
-    jerk: &'static str,
-    effort: &'static str,
-    damping: &'static str,
-    k_position: &'static str,
-}
-
-fn joint_units(t: JointType) -> JointUnits {
-    if t == JointType::Prismatic {
-        JointUnits {
-            position: "m",
-            velocity: "m/s",
-            acceleration: "m/s²",
-            jerk: "m/s³",
-            effort: "N",
-            damping: "N·s/m",
-            k_position: "1/s",
-        }
-    } else {
-        JointUnits {
-            position: "rad",
-            velocity: "rad/s",
-            acceleration: "rad/s²",
-            jerk: "rad/s³",
-            effort: "N·m",
-            damping: "N·m·s/rad",
-            k_position: "1/s",
-        }
+        format!("{sign}{} {unit}", shortest(rounded))
     }
 }
 
@@ -436,7 +346,7 @@ pub(super) fn joint(ctx: &Ctx<'_>, o: usize, n: usize) -> Vec<Change> {
         // Axis, limits, dynamics and the rest mean nothing on a fixed joint.
         return f.out;
     }
-    let units = joint_units(bm.joint_type);
+    let units = bm.joint_type.units();
     if (am.axis - bm.axis).norm() > 1e-12 {
         let turned = am.axis.angle(&bm.axis);
         f.push(
@@ -515,12 +425,12 @@ pub(super) fn joint(ctx: &Ctx<'_>, o: usize, n: usize) -> Vec<Change> {
             let describe = |l: &urdf_rs::JointLimit| {
                 Value::Text(format!(
                     "lower {} upper {} {}, effort {} {}, velocity {} {}",
-                    number(l.lower),
-                    number(l.upper),
+                    shortest(l.lower),
+                    shortest(l.upper),
                     units.position,
-                    number(l.effort),
+                    shortest(l.effort),
                     units.effort,
-                    number(l.velocity),
+                    shortest(l.velocity),
                     units.velocity
                 ))
             };
@@ -585,8 +495,8 @@ pub(super) fn joint(ctx: &Ctx<'_>, o: usize, n: usize) -> Vec<Change> {
                     Value::Text(format!(
                         "{} x {} + {}",
                         m.joint,
-                        number(m.multiplier.unwrap_or(1.0)),
-                        number(m.offset.unwrap_or(0.0))
+                        shortest(m.multiplier.unwrap_or(1.0)),
+                        shortest(m.offset.unwrap_or(0.0))
                     ))
                 })
             };
@@ -635,11 +545,11 @@ pub(super) fn joint(ctx: &Ctx<'_>, o: usize, n: usize) -> Vec<Change> {
                 s.as_ref().map_or(Value::Absent, |s| {
                     Value::Text(format!(
                         "soft limits {} .. {} {}, k_position {}, k_velocity {}",
-                        number(s.soft_lower_limit),
-                        number(s.soft_upper_limit),
+                        shortest(s.soft_lower_limit),
+                        shortest(s.soft_upper_limit),
                         units.position,
-                        number(s.k_position),
-                        number(s.k_velocity)
+                        shortest(s.k_position),
+                        shortest(s.k_velocity)
                     ))
                 })
             };
@@ -826,18 +736,18 @@ fn describe_item(item: &Item<'_>) -> Value {
         urdf_rs::Geometry::Cylinder { radius, length } => {
             format!(
                 "cylinder radius {} m, length {} m",
-                number(*radius),
-                number(*length)
+                shortest(*radius),
+                shortest(*length)
             )
         }
         urdf_rs::Geometry::Capsule { radius, length } => {
             format!(
                 "capsule radius {} m, length {} m",
-                number(*radius),
-                number(*length)
+                shortest(*radius),
+                shortest(*length)
             )
         }
-        urdf_rs::Geometry::Sphere { radius } => format!("sphere radius {} m", number(*radius)),
+        urdf_rs::Geometry::Sphere { radius } => format!("sphere radius {} m", shortest(*radius)),
         urdf_rs::Geometry::Mesh { filename, .. } => format!("mesh {filename}"),
     };
     Value::Text(shape)

@@ -6,8 +6,6 @@
 //! and reading many blobs in one `git cat-file --batch` process. It knows
 //! nothing about URDF.
 
-#![warn(missing_docs)]
-
 use std::io::{BufRead, BufReader, Read, Write};
 use std::path::{Component, Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -102,7 +100,7 @@ fn absolute(path: &Path) -> PathBuf {
             .map(|d| d.join(path))
             .unwrap_or_else(|_| path.to_path_buf())
     };
-    crate::model::resolve::normalize(&abs)
+    crate::packages::normalize(&abs)
 }
 
 /// The real path of `path`: its deepest existing ancestor canonicalised,

@@ -18,8 +18,6 @@
 //! lowest sample index on ties, so every number is the same at any thread
 //! count.
 
-#![warn(missing_docs)]
-
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -384,14 +382,6 @@ impl Impact {
     }
 }
 
-fn unit_of(t: JointType) -> &'static str {
-    if t == JointType::Prismatic {
-        "m"
-    } else {
-        "rad"
-    }
-}
-
 /// Pairs the independent coordinates of both models.
 fn plan(
     old: &Model,
@@ -423,7 +413,7 @@ fn plan(
                     notes.push(format!(
                         "joint '{}': the old range [{lo}, {hi}] and the new [{nlo}, {nhi}] {} do not overlap; sampled in the new range",
                         b.name,
-                        unit_of(b.joint_type)
+                        b.joint_type.units().position
                     ));
                     (lower, upper) = (nlo, nhi);
                 }
@@ -432,7 +422,7 @@ fn plan(
                     new: Some(kn),
                     old_joint: Some(a.name.clone()),
                     new_joint: Some(b.name.clone()),
-                    unit: unit_of(b.joint_type),
+                    unit: b.joint_type.units().position,
                     lower,
                     upper,
                     held: false,
@@ -443,7 +433,7 @@ fn plan(
                 new: None,
                 old_joint: Some(a.name.clone()),
                 new_joint: None,
-                unit: unit_of(a.joint_type),
+                unit: a.joint_type.units().position,
                 lower: lo,
                 upper: hi,
                 held: true,
@@ -461,7 +451,7 @@ fn plan(
             new: Some(kn),
             old_joint: None,
             new_joint: Some(b.name.clone()),
-            unit: unit_of(b.joint_type),
+            unit: b.joint_type.units().position,
             lower,
             upper,
             held: true,
@@ -961,7 +951,7 @@ fn chain_impact(
             joint_type: joint.joint_type,
             lower,
             upper,
-            unit: unit_of(joint.joint_type),
+            unit: joint.joint_type.units().position,
         }
     };
     let moving = |model: &Model, chain: &Chain| -> Vec<usize> {

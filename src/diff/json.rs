@@ -2,8 +2,6 @@
 //! SI; a field's unit is in its name (`_m`, `_rad`, `_kg`) or, where it
 //! depends on the joint (rad or m, N·m or N), in a `unit` field beside it.
 
-#![warn(missing_docs)]
-
 use serde::Serialize;
 
 use super::Diff;

@@ -13,8 +13,6 @@
 //!
 //! Ambiguous candidates are left unmatched: they show as removed and added.
 
-#![warn(missing_docs)]
-
 use std::collections::HashMap;
 
 use super::changes::{self, Ctx};

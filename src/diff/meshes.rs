@@ -10,8 +10,6 @@
 //! note says so. The same file on disk on both sides is the same content
 //! and is not read.
 
-#![warn(missing_docs)]
-
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -19,7 +17,8 @@ use std::path::PathBuf;
 use super::git::{Blob, GitError};
 use super::side::{Origin, Side};
 use crate::located::sha256_hex;
-use crate::model::{MeshResolution, Shape};
+use crate::model::Shape;
+use crate::packages::MeshResolution;
 
 /// Where a side's mesh URI leads.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]

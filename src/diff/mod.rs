@@ -14,8 +14,6 @@
 //! Not compared: `<transmission>`, `<gazebo>`, `ros2_control` and other
 //! foreign content, which the kinematic and dynamic model does not read.
 
-#![warn(missing_docs)]
-
 pub mod changes;
 pub mod git;
 pub mod impact;

@@ -2,15 +2,14 @@
 //! a [`Diff`]. Every number carries its unit; every change its place in
 //! both files.
 
-#![warn(missing_docs)]
-
 use std::fmt::Write as _;
 
-use super::changes::{ElementKind, Status, angle, length, number, significant};
+use super::changes::{ElementKind, Status};
 use super::impact::{ChainImpact, Impact, JointRange, RangeChange};
 use super::side::Side;
 use super::threshold::{Exceeded, Thresholds, relative_percent};
 use super::{Diff, ElementDiff};
+use crate::units::{angle, length, shortest, significant};
 
 /// A diff with what is needed to show it.
 pub struct Report<'a> {
@@ -111,8 +110,8 @@ fn range_text(r: &Option<JointRange>) -> String {
         Some(r) => format!(
             "{} [{}, {}] {} ({})",
             r.joint,
-            number(r.lower),
-            number(r.upper),
+            shortest(r.lower),
+            shortest(r.upper),
             r.unit,
             r.joint_type.as_str()
         ),
@@ -347,7 +346,7 @@ pub fn text(r: &Report<'_>) -> String {
                                     s,
                                     " ({} % of the {} {} effort limit)",
                                     significant(100.0 * share, 3),
-                                    number(effort),
+                                    shortest(effort),
                                     g.unit
                                 );
                             }

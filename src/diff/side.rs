@@ -2,8 +2,6 @@
 //! as it is at a git revision), its document and model, and how its
 //! locations print.
 
-#![warn(missing_docs)]
-
 use std::collections::HashMap;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -12,8 +10,9 @@ use std::sync::Arc;
 use super::git::{Blob, GitError, Repo};
 use crate::diagnostic::Diagnostic;
 use crate::model::document::Unreadable;
-use crate::model::resolve::normalize;
-use crate::model::{self, BuildOptions, Document, LoadError, Model, ModelError, PackageResolver};
+use crate::model::{self, BuildOptions, Document, LoadError, Model, ModelError};
+use crate::packages::PackageResolver;
+use crate::packages::normalize;
 use crate::source::Source;
 use crate::xacro::{self, XacroOptions};
 
@@ -122,7 +121,7 @@ const XACRO_SOURCE_EXTENSIONS: &[&str] = &["xacro", "urdf", "yaml", "yml", "xml"
 fn at_revision(d: Diagnostic, rev: &str) -> Diagnostic {
     let mut d = d;
     if let Some(file) = &d.file {
-        let label = format!("{rev}:{}", xacro::display_path(file.path()));
+        let label = format!("{rev}:{}", crate::source::display_path(file.path()));
         d.file = Some(Arc::new(Source::new(
             Path::new(&label),
             file.text().to_string(),
@@ -204,7 +203,8 @@ impl Side {
                         if let Blob::Content(bytes) = blob
                             && let Ok(text) = String::from_utf8(bytes)
                         {
-                            let key = xacro::display_path(&normalize(&repo.toplevel.join(p)));
+                            let key =
+                                crate::source::display_path(&normalize(&repo.toplevel.join(p)));
                             overlay.insert(PathBuf::from(key), text);
                         }
                     }
@@ -260,7 +260,7 @@ impl Side {
             && let Some(file) = x.source(mapped.file)
         {
             let at = file.line_column(mapped.span.start);
-            let path = xacro::display_path(file.path());
+            let path = crate::source::display_path(file.path());
             return match &self.origin {
                 Origin::Git { rev, .. } => format!("{rev}:{path}:{at}"),
                 Origin::File(_) => format!("{path}:{at}"),

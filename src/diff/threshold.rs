@@ -15,12 +15,10 @@
 //! removed or made fixed on it), and a chain that could not be measured,
 //! exceed every limit: no number bounds them.
 
-#![warn(missing_docs)]
-
 use std::fmt::Write as _;
 
 use super::Diff;
-use super::changes::{angle, length, significant};
+use crate::units::{angle, length, significant};
 
 /// The limits given; None where no limit of that kind was given.
 #[derive(Debug, Clone, Default, PartialEq)]

@@ -22,8 +22,6 @@
 //!
 //! Not here: forward dynamics, contact, floating bases.
 
-#![warn(missing_docs)]
-
 use nalgebra::{DMatrix, Matrix3, Rotation3, Unit, Vector3};
 
 use crate::model::{Coordinate, JointType, Model, Transform};

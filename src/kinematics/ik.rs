@@ -11,8 +11,6 @@
 //! `lambda = mu * E + bias`, with `E` the weighted squared error and `mu`
 //! raised on a rejected step and lowered on an accepted one.
 
-#![warn(missing_docs)]
-
 use std::time::Instant;
 
 use nalgebra::{Matrix6, Matrix6xX, Vector3, Vector6};

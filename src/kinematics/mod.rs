@@ -6,9 +6,8 @@
 //! `Send + Sync`; `ChainData` holds the per-thread buffers. Hot paths do not
 //! allocate. Inverse kinematics lives in [`ik`].
 
-#![warn(missing_docs)]
-
 pub mod ik;
+mod values;
 
 use nalgebra::{Matrix3, Matrix6xX, Rotation3, Translation3, Vector3};
 

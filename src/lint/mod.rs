@@ -16,7 +16,8 @@ pub use registry::{REGISTRY, spec};
 
 use crate::diagnostic::{Diagnostic, Rule, Severity};
 use crate::mesh::MeshCache;
-use crate::model::{Document, MeshResolution, Model, Shape};
+use crate::model::{Document, Model, Shape};
+use crate::packages::MeshResolution;
 
 /// What a rule's check reads.
 pub struct Context<'a> {

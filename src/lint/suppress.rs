@@ -28,8 +28,8 @@
 use std::ops::Range;
 use std::sync::Arc;
 
+use crate::diagnostic::edit::removal_range;
 use crate::diagnostic::{Diagnostic, Edit, Rule, Safety};
-use crate::lint::fix::removal_range;
 use crate::model::Document;
 use crate::source::{LineColumn, Source};
 use crate::xml::{Element, Tree};
@@ -281,7 +281,7 @@ fn read(source: Arc<Source>, top: bool, tree: Option<&Tree>) -> FileDirectives {
         })
         .collect();
     FileDirectives {
-        shown: crate::xacro::display_path(source.path()),
+        shown: crate::source::display_path(source.path()),
         source: source.clone(),
         top,
         directives,

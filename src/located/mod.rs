@@ -9,8 +9,6 @@
 //! What the files mean is the readers' business (`collision::scene`,
 //! `plan::input`, ...).
 
-#![warn(missing_docs)]
-
 mod records;
 
 use std::path::Path;

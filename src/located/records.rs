@@ -16,8 +16,6 @@
 //! `converged`) are kept as text and are an error only when a reader asks
 //! for them as a number, so extra columns never get in the way.
 
-#![warn(missing_docs)]
-
 use std::collections::HashMap;
 
 use serde_json::Value;

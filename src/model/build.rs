@@ -1,19 +1,17 @@
 //! Building the [`Model`] from a [`Document`]: names to indices, the tree,
 //! the merged bodies, mimic resolution, inertia lumping, mesh resolution.
 
-#![warn(missing_docs)]
-
 use std::collections::HashMap;
 use std::ops::Range;
 
 use nalgebra::{Matrix3, Vector3};
 
 use super::{
-    Body, Coordinate, Document, Geometry, Inertial, Joint, JointType, Limits, Link, Model,
-    PackageResolver, Shape, Transform, origin_transform,
+    Body, Coordinate, Document, Geometry, Inertial, Joint, JointType, Limits, Link, Model, Shape,
+    Transform, origin_transform,
 };
 use crate::diagnostic::{Diagnostic, Rule};
-use crate::model::resolve::FileResolver;
+use crate::packages::{FileResolver, PackageResolver};
 use crate::xml::Element;
 
 /// What the builder needs besides the document.

@@ -7,8 +7,6 @@
 //! located diagnostics and the caller exits 2. Everything a usable file can
 //! still get wrong is left to the model builder and the lint rules.
 
-#![warn(missing_docs)]
-
 use std::path::Path;
 use std::sync::Arc;
 
@@ -80,7 +78,7 @@ impl Document {
     /// arguments and packages found through the environment).
     pub fn load(path: &Path, max_file_size: u64) -> Result<Self, LoadError> {
         let options = BuildOptions {
-            packages: super::PackageResolver::new(&[], true),
+            packages: crate::packages::PackageResolver::new(&[], true),
             ..BuildOptions::default()
         };
         Self::load_with(path, max_file_size, &options)

@@ -9,11 +9,9 @@
 //! usable model can still carry (an extra root, a floating joint treated as
 //! fixed) are kept as `notes`.
 
-#![warn(missing_docs)]
-
 mod build;
 pub mod document;
-pub mod resolve;
+
 mod typed;
 pub mod values;
 
@@ -24,9 +22,10 @@ use nalgebra::{Matrix3, Vector3};
 
 pub use build::BuildOptions;
 pub use document::{Document, LoadError, Unreadable};
-pub use resolve::{MeshResolution, PackageResolver};
 
 use crate::diagnostic::Diagnostic;
+use crate::packages::MeshResolution;
+use crate::units::JointUnits;
 
 /// A rigid transform. Names say which frame it maps from and to:
 /// `parent_from_joint` maps joint-frame coordinates to parent-frame ones.
@@ -75,6 +74,12 @@ impl JointType {
     /// length (m).
     pub fn is_angular(self) -> bool {
         matches!(self, JointType::Revolute | JointType::Continuous)
+    }
+
+    /// The units of the joint's value, rates and effort: a prismatic joint's
+    /// in m and N, every other type's in rad and N·m.
+    pub fn units(self) -> &'static JointUnits {
+        JointUnits::of(self == JointType::Prismatic)
     }
 }
 

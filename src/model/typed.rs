@@ -16,8 +16,6 @@
 //! Owns the mapping from elements to urdf-rs's types; not the checks that
 //! give the friendlier messages first (those are the document checks).
 
-#![warn(missing_docs)]
-
 use urdf_rs::{
     Axis, Calibration, Collision, Color, Dynamics, Geometry, Inertia, Inertial, Joint, JointLimit,
     JointType, Link, LinkName, Mass, Material, Mimic, Pose, Robot, SafetyController, Texture, Vec3,

@@ -6,10 +6,7 @@
 //! Owns the mapping from names to the independent coordinates of the model
 //! or of a chain; every command that takes joint values by name uses it.
 
-#![warn(missing_docs)]
-
 use super::{Coordinate, JointType, Model};
-use crate::kinematics::Chain;
 
 /// Why named values do not give a configuration.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -96,7 +93,7 @@ impl Model {
     /// Mimic joints among `joints` that have a value must agree with their
     /// leader; `local(k)` maps a model coordinate to an index of `q`. Rates
     /// (`positions` false) follow the leader without the offset.
-    fn check_mimics(
+    pub(crate) fn check_mimics(
         &self,
         q: &[f64],
         joints: Vec<usize>,
@@ -131,34 +128,6 @@ impl Model {
             }
         }
         Ok(())
-    }
-}
-
-impl Chain {
-    /// The chain's coordinates from values by joint name. Coordinates
-    /// without a value are held at [`neutral`] and listed (as indices of
-    /// the chain's `q`) in the second result; mimic joints of the chain
-    /// given a value must agree with their leader within 1e-9.
-    pub fn q_from_names(
-        &self,
-        model: &Model,
-        value: impl Fn(&str) -> Option<f64>,
-    ) -> Result<(Vec<f64>, Vec<usize>), ValuesError> {
-        let mut held = Vec::new();
-        let q: Vec<f64> = self
-            .coordinates
-            .iter()
-            .enumerate()
-            .map(|(i, &k)| {
-                value(&model.joints[model.coordinates[k]].name).unwrap_or_else(|| {
-                    held.push(i);
-                    neutral(model, k)
-                })
-            })
-            .collect();
-        let local = |k: usize| self.coordinates.binary_search(&k).unwrap_or(0);
-        model.check_mimics(&q, self.path_joints.clone(), &value, local, true)?;
-        Ok((q, held))
     }
 }
 
@@ -205,18 +174,18 @@ pub fn limit_warning(model: &Model, joint: usize, value: f64) -> Option<String> 
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::model::{BuildOptions, Document};
     use crate::source::Source;
     use std::path::Path;
 
-    fn model(text: &str) -> Model {
+    pub(crate) fn model(text: &str) -> Model {
         let doc = Document::parse(Source::new(Path::new("t.urdf"), text.to_string())).unwrap();
         Model::build(&doc, &BuildOptions::default()).unwrap()
     }
 
-    const ARM: &str = r#"<robot name="r">
+    pub(crate) const ARM: &str = r#"<robot name="r">
   <link name="a"/><link name="b"/><link name="c"/><link name="d"/>
   <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
   <joint name="j2" type="revolute"><parent link="b"/><child link="c"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="j1" multiplier="2" offset="0.1"/></joint>
@@ -224,7 +193,7 @@ mod tests {
 </robot>"#;
 
     #[test]
-    fn named_values_give_the_model_and_chain_coordinates() {
+    fn named_values_give_the_model_coordinates() {
         let m = model(ARM);
         let get = |pairs: &'static [(&'static str, f64)]| {
             move |n: &str| pairs.iter().find(|(k, _)| *k == n).map(|(_, v)| *v)
@@ -241,22 +210,6 @@ mod tests {
             .unwrap_err();
         assert!(
             matches!(&e, ValuesError::Mimic { joint, .. } if joint == "j2"),
-            "{e}"
-        );
-        let c = Chain::select(&m, Some("a"), Some("c")).unwrap();
-        assert_eq!(
-            c.q_from_names(&m, get(&[("j1", 0.3)])).unwrap(),
-            (vec![0.3], vec![])
-        );
-        // Not given: held at 0, and listed.
-        assert_eq!(
-            c.q_from_names(&m, get(&[("slide", 0.3)])).unwrap(),
-            (vec![0.0], vec![0])
-        );
-        // The follower given, the leader held: they must still agree.
-        let e = c.q_from_names(&m, get(&[("j2", 0.3)])).unwrap_err();
-        assert!(
-            matches!(&e, ValuesError::Mimic { leader, .. } if leader == "j1"),
             "{e}"
         );
         // Rates: zero when not given; a mimic rate follows without the offset.

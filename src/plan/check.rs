@@ -8,14 +8,13 @@
 //! 1 mm away adds 1. High-risk spans: runs of samples with d < 5 mm
 //! lasting more than 0.1 s.
 
-#![warn(missing_docs)]
-
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
+use super::FEASIBILITY_TOLERANCE;
+use super::feasibility::Timing;
 use super::output::{Binding, Closest, JointMargin, RiskSpan, Summary, Trajectory, Violation};
 use super::topp::Limits;
-use super::{FEASIBILITY_TOLERANCE, Timing};
 use crate::collision::{CollisionData, CollisionModel, Pairs, Proximity};
 use crate::kinematics::Chain;
 use crate::model::Model;

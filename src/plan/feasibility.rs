@@ -3,8 +3,6 @@
 //! that checks every limit at every sample, bisecting (then tightening) the
 //! grid intervals where a sample between grid points overshoots.
 
-#![warn(missing_docs)]
-
 use std::time::Instant;
 
 use nalgebra::UnitQuaternion;

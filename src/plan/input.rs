@@ -1,8 +1,6 @@
 //! Inputs of `plan`: the waypoint file (JSON or YAML, `docs/plan.md`) and
 //! MoveIt's `joint_limits.yaml`. Every error names `file:line:column`.
 
-#![warn(missing_docs)]
-
 use std::collections::BTreeMap;
 use std::path::Path;
 

@@ -9,7 +9,6 @@
 //! O(n b²). The iteration count is capped, never timed, so the result does
 //! not depend on the machine.
 
-#![warn(missing_docs)]
 // Band factorisations and per-joint, per-interval rows index several
 // arrays by the same position; iterators would hide which.
 #![allow(clippy::needless_range_loop)]

@@ -30,7 +30,6 @@
 //! x from above (no feasible profile is faster at any s) and lets the rows
 //! that cannot bind be dropped.
 
-#![warn(missing_docs)]
 // Band factorisations and per-joint, per-interval rows index several
 // arrays by the same position; iterators would hide which.
 #![allow(clippy::needless_range_loop)]

@@ -2,8 +2,6 @@
 //! each chain coordinate, from the waypoint file, a MoveIt
 //! joint_limits.yaml and the URDF, in that order of precedence.
 
-#![warn(missing_docs)]
-
 use super::topp::Limits;
 use super::{MoveitLimits, PlanError, Waypoints};
 use crate::kinematics::Chain;

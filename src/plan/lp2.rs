@@ -5,8 +5,6 @@
 //! same idea; a general solver (clarabel) would spend more time setting up
 //! than solving.
 
-#![warn(missing_docs)]
-
 /// The half-plane `a * u + b * x <= c`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HalfPlane {

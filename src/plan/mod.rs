@@ -10,27 +10,23 @@
 //! where a sample between grid points overshoots -> collision, workspace,
 //! collision risk index and takt ([`check`]).
 
-#![warn(missing_docs)]
-
 pub mod check;
-pub mod feasibility;
-pub mod input;
-pub mod ipm;
-pub mod jerk;
-pub mod limits;
-pub mod lp2;
+mod feasibility;
+mod input;
+mod ipm;
+mod jerk;
+mod limits;
+mod lp2;
 mod nodes;
-pub mod output;
+mod output;
 pub mod path;
-pub mod pipeline;
-pub mod repair;
-pub mod topp;
+mod pipeline;
+mod repair;
+mod topp;
 
 use crate::dynamics::{DynamicsError, Payload};
 use crate::located::LocatedError;
-pub use feasibility::{PieceProfile, Timing, sample_times, time_parameterise};
 pub use input::{Motion, MoveitLimits, Waypoints};
-pub use limits::resolve_limits;
 pub use output::{
     Binding, Closest, ExcludedPair, JointMargin, LinSegment, RiskSpan, Sample, StepTimes, Summary,
     Trajectory, Violation,

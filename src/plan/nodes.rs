@@ -2,8 +2,6 @@
 //! segments with branch-flip checks) and the rest-to-rest spline pieces
 //! through them.
 
-#![warn(missing_docs)]
-
 use nalgebra::{Quaternion, Translation3, UnitQuaternion};
 
 use super::path::{self, Path, Spline};

@@ -5,8 +5,6 @@
 //! torques in N·m (N for prismatic joints). Positions and orientations are
 //! in the chain's base frame.
 
-#![warn(missing_docs)]
-
 use serde::{Deserialize, Serialize};
 
 /// One resampled instant.

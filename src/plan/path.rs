@@ -5,8 +5,6 @@
 //! A [`Path`] is a list of pieces; the robot is at rest at every piece
 //! boundary (a stop), so a piece boundary may be a corner.
 
-#![warn(missing_docs)]
-
 /// A natural cubic spline (zero second derivative at both ends) through
 /// `points` at parameters `knots`, one polynomial per interval and
 /// coordinate.

@@ -2,8 +2,6 @@
 //! parameterisation, sampling) and [`run`] (plan, then clearance with its
 //! null-space repair, the workspace region, collision risk and takt).
 
-#![warn(missing_docs)]
-
 use std::time::Instant;
 
 use super::feasibility::{Timing, time_parameterise};

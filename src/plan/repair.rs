@@ -13,8 +13,6 @@
 //! knots are projected onto their tip poses again, and the piece becomes the
 //! spline through them.
 
-#![warn(missing_docs)]
-
 use nalgebra::{DVector, Matrix6, Matrix6xX};
 
 use super::path::{Path, PathPoint, Spline};

@@ -18,8 +18,6 @@
 //! K_i+1. Each grid point carries a limit scale (1 unless the feasibility
 //! loop in `mod.rs` had to tighten it).
 
-#![warn(missing_docs)]
-
 use rayon::prelude::*;
 
 use super::lp2::{self, HalfPlane};

@@ -6,8 +6,6 @@
 //! report INCOMPLETE, one failed makes it FAIL. The others are shown as
 //! informative and do not enter the verdict.
 
-#![warn(missing_docs)]
-
 use super::measure::{ISO_CYCLES, ISO_SEQUENCE};
 use super::model::{
     Audit, Criterion, Direction, IsoCube, Measured, PoseAccuracy, Status, TrajectoryNumbers,
@@ -289,7 +287,7 @@ fn gravity_torque(c: &Context<'_>) -> Criterion {
         });
     let load = c.cube.map_or(0.0, |k| k.payload_kg);
     let load = if load > 0.0 {
-        format!("{} kg test load", super::sections::num(load, 3))
+        format!("{} kg test load", crate::units::fixed(load, 3))
     } else {
         "no load (no rated payload)".into()
     };
@@ -449,7 +447,7 @@ fn cri(c: &Context<'_>) -> Criterion {
             (Some(_), None) => "not run: no collision geometry".into(),
             (Some(p), Some(_)) => format!(
                 "Σ dt/d below {} mm; {} high-risk spans",
-                super::sections::num(1e3 * p.cri_distance_m, 0),
+                crate::units::fixed(1e3 * p.cri_distance_m, 0),
                 p.high_risk_spans.len()
             ),
         },

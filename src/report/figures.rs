@@ -4,8 +4,6 @@
 //! `pdf.rs` answers to (a system DejaVu registers as "DejaVu Sans"), so a
 //! figure renders the same on every machine.
 
-#![warn(missing_docs)]
-
 use plotters::coord::ranged1d::{BoldPoints, Ranged};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -70,7 +68,7 @@ fn fail(figure: &str) -> impl Fn(String) -> FigureError + '_ {
 
 /// A tick label with `decimals` decimals, without "-0.00".
 fn tick(v: f64, decimals: usize) -> String {
-    super::sections::num(v, decimals)
+    crate::units::fixed(v, decimals)
 }
 
 /// Decimals that print exactly the ticks plotters labels on the axis

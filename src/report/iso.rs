@@ -24,8 +24,6 @@
 //! IK ends on its restart cap ([`IK_MAX_RESTARTS`]), never on time, so the
 //! cube does not depend on the machine's speed or load. Not here: page layout, figures.
 
-#![warn(missing_docs)]
-
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 

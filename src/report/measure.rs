@@ -9,8 +9,6 @@
 //! ISO 9283:1998 clause 6.9 asks for 30 cycles of P1, P5, P4, P3, P2, which
 //! [`sequence`] checks.
 
-#![warn(missing_docs)]
-
 use std::collections::BTreeMap;
 
 use nalgebra::{UnitQuaternion, Vector3};

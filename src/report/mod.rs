@@ -14,8 +14,6 @@
 //! deterministic serialisation, `sections` what goes on each page.
 //! Command-line parsing is in `cli/report.rs`.
 
-#![warn(missing_docs)]
-
 mod criteria;
 pub mod figures;
 pub mod iso;
@@ -295,7 +293,7 @@ fn robot_files(path: &str, document: &Document) -> Vec<HashedFile> {
                 (_, false) => "xacro include",
             }
             .into(),
-            path: crate::xacro::display_path(p),
+            path: crate::source::display_path(p),
             sha256: crate::located::sha256_hex(f.source.text().as_bytes()),
         }
     }));

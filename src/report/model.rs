@@ -5,8 +5,6 @@
 //! [`Report::step_times_ms`], which the PDF prints only when the template
 //! asks for it.
 
-#![warn(missing_docs)]
-
 use serde::Serialize;
 
 use crate::plan::{Closest, ExcludedPair, JointMargin, RiskSpan, Violation};

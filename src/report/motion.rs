@@ -4,8 +4,6 @@
 //! plane, the deviation of `lin` segments from their lines, and the peak
 //! torques against the URDF's effort ratings.
 
-#![warn(missing_docs)]
-
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::PlanInput;

@@ -11,8 +11,6 @@
 //! same inputs give the same bytes. What goes on which page is in
 //! `sections.rs`.
 
-#![warn(missing_docs)]
-
 use std::collections::BTreeMap;
 
 use printpdf::{

@@ -4,8 +4,6 @@
 //! order. Lengths that accuracy is judged by (ISO poses, AP, RP) are in mm
 //! with three decimals (1 µm) everywhere; workspace extents in m.
 
-#![warn(missing_docs)]
-
 use nalgebra::Vector3;
 
 use super::figures::{self, Boundary, CellView, Outline, ProjectionOverlay, Quantity};
@@ -19,6 +17,7 @@ use crate::collision::Primitive;
 use crate::collision::scene::Scene as Obstacles;
 use crate::kinematics::Chain;
 use crate::model::{Model, Transform};
+use crate::units::fixed;
 use crate::workspace::{Point, Workspace};
 
 /// Everything the pages are drawn from.
@@ -47,28 +46,18 @@ fn status_cell(s: Status) -> Cell {
     coloured(s.label(), status_colour(s))
 }
 
-/// `v` with `decimals` decimals; a value that rounds to zero prints
-/// without a minus sign.
-pub fn num(v: f64, decimals: usize) -> String {
-    let s = format!("{v:.decimals$}");
-    match s.strip_prefix('-') {
-        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
-        _ => s,
-    }
-}
-
 fn xyz(v: &[f64; 3], decimals: usize) -> String {
     format!(
         "{}, {}, {}",
-        num(v[0], decimals),
-        num(v[1], decimals),
-        num(v[2], decimals)
+        fixed(v[0], decimals),
+        fixed(v[1], decimals),
+        fixed(v[2], decimals)
     )
 }
 
 /// A length in m as mm with three decimals (1 µm).
 fn mm(v: f64) -> String {
-    num(1e3 * v, 3)
+    fixed(1e3 * v, 3)
 }
 
 fn xyz_mm(v: &[f64; 3]) -> String {
@@ -88,7 +77,7 @@ fn decimals(unit: &str) -> usize {
 /// A threshold as the template wrote it: exact to 1e-6, no trailing
 /// zeros ("0.99", "1", not a rounded "1.000" for 0.9995).
 fn threshold_text(v: f64) -> String {
-    let s = num(v, 6);
+    let s = fixed(v, 6);
     if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
@@ -97,7 +86,8 @@ fn threshold_text(v: f64) -> String {
 }
 
 fn value_text(c: &Criterion) -> String {
-    c.value.map_or("n/a".into(), |v| num(v, decimals(&c.unit)))
+    c.value
+        .map_or("n/a".into(), |v| fixed(v, decimals(&c.unit)))
 }
 
 fn or_unrecorded(s: &str) -> String {
@@ -363,24 +353,24 @@ fn setup(w: &mut Writer, r: &Report, scene: Option<&Obstacles>) {
     let load = if c.rated_payload_kg > 0.0 {
         format!(
             "{} kg = {} % of the rated payload of {} kg, centre of mass at {} mm in the {} frame",
-            num(c.test_load_kg, 3),
-            num(c.load_percent, 1),
-            num(c.rated_payload_kg, 3),
+            fixed(c.test_load_kg, 3),
+            fixed(c.load_percent, 1),
+            fixed(c.rated_payload_kg, 3),
             xyz_mm(&tm.cube.payload_com_m),
             r.title.tip_link
         )
     } else {
         format!(
             "no rated payload given (cube.payload_kg = 0): tested unloaded ({} % of nothing)",
-            num(c.load_percent, 1)
+            fixed(c.load_percent, 1)
         )
     };
     let speed = match &r.trajectory {
         Some(_) => format!(
             "{} % of the rated speed (recorded; the plan's own scale is in its waypoint file)",
-            num(c.speed_percent, 1)
+            fixed(c.speed_percent, 1)
         ),
-        None => format!("{} % of the rated speed", num(c.speed_percent, 1)),
+        None => format!("{} % of the rated speed", fixed(c.speed_percent, 1)),
     };
     let m = &tm.mounting;
     w.pairs(
@@ -400,7 +390,7 @@ fn setup(w: &mut Writer, r: &Report, scene: Option<&Obstacles>) {
             (
                 "Ambient temperature".into(),
                 c.ambient_temperature_c
-                    .map_or("not recorded".into(), |t| format!("{} °C", num(t, 1))),
+                    .map_or("not recorded".into(), |t| format!("{} °C", fixed(t, 1))),
             ),
             ("Warm-up".into(), or_unrecorded(&c.warm_up)),
             (
@@ -433,7 +423,7 @@ fn setup(w: &mut Writer, r: &Report, scene: Option<&Obstacles>) {
             (
                 "Uncertainty".into(),
                 i.uncertainty_mm
-                    .map_or("not stated".into(), |u| format!("{} mm", num(u, 3))),
+                    .map_or("not stated".into(), |u| format!("{} mm", fixed(u, 3))),
             ),
             ("Calibration".into(), or_unrecorded(&i.calibration)),
             ("Registration".into(), or_unrecorded(&i.registration)),
@@ -744,7 +734,7 @@ fn iso_cube(w: &mut Writer, r: &Report) {
                 "{} workspace samples at seed {} (fixed: the cube does not move with --seed); lattice step {} mm, {} points inside the hull and above the mounting plane tested, {} reached",
                 c.search_samples,
                 c.search_seed,
-                num(1e3 * c.lattice_step_m, 1),
+                fixed(1e3 * c.lattice_step_m, 1),
                 c.lattice_tested,
                 c.lattice_reached
             ),
@@ -770,7 +760,7 @@ fn iso_cube(w: &mut Writer, r: &Report) {
         "Test load".into(),
         format!(
             "{} kg at {} mm in the {} frame",
-            num(c.payload_kg, 3),
+            fixed(c.payload_kg, 3),
             xyz_mm(&c.payload_com_m),
             r.title.tip_link
         ),
@@ -781,7 +771,7 @@ fn iso_cube(w: &mut Writer, r: &Report) {
             "{} ({})",
             c.reference_q
                 .iter()
-                .map(|v| num(*v, 3))
+                .map(|v| fixed(*v, 3))
                 .collect::<Vec<_>>()
                 .join(", "),
             c.reference_source
@@ -816,11 +806,11 @@ fn iso_cube(w: &mut Writer, r: &Report) {
                 },
                 format!(
                     "{} / {}",
-                    num(1e6 * p.ik_position_error_m, 3),
-                    num(1e6 * p.ik_rotation_error_rad, 3)
+                    fixed(1e6 * p.ik_position_error_m, 3),
+                    fixed(1e6 * p.ik_rotation_error_rad, 3)
                 )
                 .into(),
-                num(p.min_singular_value, 4).into(),
+                fixed(p.min_singular_value, 4).into(),
                 match (&p.joint_limit_margin, &p.joint_limit_joint) {
                     (Some(m), Some(j)) => format!("{m:.3} ({j})"),
                     _ => "n/a".into(),
@@ -850,7 +840,7 @@ fn iso_cube(w: &mut Writer, r: &Report) {
         .enumerate()
         .map(|(k, j)| {
             let mut row: Vec<Cell> = vec![j.as_str().into(), unit_of(r, k).into()];
-            row.extend(c.poses.iter().map(|p| Cell::from(num(p.q[k], 4))));
+            row.extend(c.poses.iter().map(|p| Cell::from(fixed(p.q[k], 4))));
             row
         })
         .collect();
@@ -859,7 +849,7 @@ fn iso_cube(w: &mut Writer, r: &Report) {
         .poses
         .iter()
         .skip(1)
-        .map(|p| format!("{} {}", p.name, num(p.joint_change_from_p1, 3)))
+        .map(|p| format!("{} {}", p.name, fixed(p.joint_change_from_p1, 3)))
         .collect();
     w.paragraph(
         Face::Regular,
@@ -1046,7 +1036,7 @@ fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportError> {
                 .map(|v| {
                     vec![
                         coloured(&v.kind, pdf::FAIL),
-                        num(v.t_s, 3).into(),
+                        fixed(v.t_s, 3).into(),
                         v.what.as_str().into(),
                     ]
                 })
@@ -1073,12 +1063,12 @@ fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportError> {
                 .iter()
                 .map(|s| {
                     vec![
-                        num(s.start_s, 3).into(),
-                        num(s.end_s, 3).into(),
-                        num(1e3 * s.min_distance_m, 2).into(),
+                        fixed(s.start_s, 3).into(),
+                        fixed(s.end_s, 3).into(),
+                        fixed(1e3 * s.min_distance_m, 2).into(),
                         format!("{} / {}", s.a, s.b).into(),
                         s.q.iter()
-                            .map(|v| num(*v, 3))
+                            .map(|v| fixed(*v, 3))
                             .collect::<Vec<_>>()
                             .join(", ")
                             .into(),
@@ -1130,7 +1120,7 @@ fn plan_numbers(r: &Report) -> Vec<(String, String)> {
         .map_or("n/a (no collision geometry)".to_string(), |c| {
             format!(
                 "{} mm between {} and {} at t = {:.3} s",
-                num(1e3 * c.distance_m, 1),
+                fixed(1e3 * c.distance_m, 1),
                 c.a,
                 c.b,
                 c.t_s
@@ -1181,8 +1171,8 @@ fn plan_numbers(r: &Report) -> Vec<(String, String)> {
             format!(
                 "{:.4} s/mm (sum of dt/d over samples closer than {} mm); safety margin {} mm",
                 t.cri_s_per_mm,
-                num(1e3 * t.cri_distance_m, 1),
-                num(1e3 * t.safety_margin_m, 1)
+                fixed(1e3 * t.cri_distance_m, 1),
+                fixed(1e3 * t.safety_margin_m, 1)
             ),
         ),
         (
@@ -1316,7 +1306,7 @@ fn cell_views(
             Some(figures::ClosestMark {
                 a: project(&Vector3::from(a)),
                 b: project(&Vector3::from(b)),
-                label: format!("closest {} mm", num(1e3 * c.distance_m, 1)),
+                label: format!("closest {} mm", fixed(1e3 * c.distance_m, 1)),
             })
         });
         views.push(CellView {
@@ -1354,7 +1344,7 @@ fn cell_views(
             " ({} - {}, {} mm at t = {:.3} s)",
             c.a,
             c.b,
-            num(1e3 * c.distance_m, 1),
+            fixed(1e3 * c.distance_m, 1),
             c.t_s
         ));
     }
@@ -1436,9 +1426,9 @@ fn lin_segments(
                 },
                 format!("lin to waypoint {}", d.waypoint).into(),
                 format!("{:.3} .. {:.3}", d.start_s, d.end_s).into(),
-                num(1e3 * d.length_m, 1).into(),
+                fixed(1e3 * d.length_m, 1).into(),
                 mm(d.max_position_deviation_m).into(),
-                num(1e3 * d.max_orientation_deviation_rad, 3).into(),
+                fixed(1e3 * d.max_orientation_deviation_rad, 3).into(),
             ]
         })
         .collect();
@@ -1481,7 +1471,7 @@ fn measured(w: &mut Writer, r: &Report) {
                 &i.name
             },
             i.uncertainty_mm
-                .map_or("not stated".into(), |u| format!("{} mm", num(u, 3)))
+                .map_or("not stated".into(), |u| format!("{} mm", fixed(u, 3)))
         ),
     );
     w.y += 2.0;
@@ -1573,9 +1563,9 @@ fn measured(w: &mut Writer, r: &Report) {
         let mr = |v: [f64; 3]| {
             format!(
                 "{}, {}, {}",
-                num(1e3 * v[0], 3),
-                num(1e3 * v[1], 3),
-                num(1e3 * v[2], 3)
+                fixed(1e3 * v[0], 3),
+                fixed(1e3 * v[1], 3),
+                fixed(1e3 * v[2], 3)
             )
         };
         let rows: Vec<Vec<Cell>> = m

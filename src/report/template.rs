@@ -5,8 +5,6 @@
 //! covers, and their thresholds. `templates/report.toml` is the default and
 //! is compiled in; a user template overrides the keys it sets.
 
-#![warn(missing_docs)]
-
 use serde::{Deserialize, Serialize};
 
 use crate::located::{self, Format, LocatedError};

@@ -10,8 +10,6 @@
 //! are mixed as they are, metres against radians, as is usual for these
 //! measures.
 
-#![warn(missing_docs)]
-
 use nalgebra::{Matrix6, Matrix6xX};
 
 /// Manipulability and inverse condition number of `jacobian` (6 x n).

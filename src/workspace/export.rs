@@ -5,8 +5,6 @@
 //! failed or interrupted write leaves any earlier file untouched and no
 //! temporary file behind.
 
-#![warn(missing_docs)]
-
 use std::fmt::Write as _;
 use std::io::{self, Write};
 use std::path::Path;

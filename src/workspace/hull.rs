@@ -13,8 +13,6 @@
 //! ([`Hull::contains`], over its outward half-spaces [`Hull::half_spaces`]),
 //! and [`convex_hull_2d`] the one 2-D hull (the report's outlines use it).
 
-#![warn(missing_docs)]
-
 use std::collections::HashMap;
 
 use nalgebra::{Matrix3, Vector2, Vector3};

@@ -14,8 +14,6 @@
 //! extremes and (for the dexterity subsample) a few numbers, then dropped.
 //! Every position is handed to the observer when it asks (`--points`).
 
-#![warn(missing_docs)]
-
 pub mod dexterity;
 pub mod export;
 pub mod hull;

@@ -6,8 +6,6 @@
 //! scratch buffers (rayon `map_init`); the hot loop allocates nothing but
 //! the chunk's output vectors.
 
-#![warn(missing_docs)]
-
 use std::ops::Range;
 use std::time::Instant;
 

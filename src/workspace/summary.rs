@@ -3,8 +3,6 @@
 //! Every number carries its unit in its field name. Nothing here depends on
 //! timing or thread count, so the same inputs give the same bytes.
 
-#![warn(missing_docs)]
-
 use serde::Serialize;
 
 use super::dexterity::Stats;

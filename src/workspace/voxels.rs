@@ -6,8 +6,6 @@
 //! not depend on how samples were split. It owns occupancy only; what the
 //! numbers mean is said in `super`.
 
-#![warn(missing_docs)]
-
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::hull::Point;

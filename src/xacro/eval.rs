@@ -7,8 +7,6 @@
 //! an [`Env`] (the expander's scopes). Nothing here runs code: the builtins
 //! are a closed list, and an unknown name is an error as in xacro.
 
-#![warn(missing_docs)]
-
 use std::cmp::Ordering;
 use std::rc::Rc;
 

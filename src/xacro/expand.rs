@@ -14,8 +14,6 @@
 //! Each step mirrors a function of Python xacro's `__init__.py` (named in
 //! the comments), so behaviour can be checked against it line by line.
 
-#![warn(missing_docs)]
-
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::ops::Range;
@@ -29,7 +27,7 @@ use super::input::{self, Element, InputFile, Node};
 use super::output::{Literal, OutAttribute, OutElement, OutNode, Seg, SegKind};
 use super::value::{Value, eval_literal, parse_py_float, parse_py_int};
 use super::{Frame, FrameKind, Limits, NO_FRAME, Warning, XacroOptions};
-use crate::model::resolve::normalize;
+use crate::packages::normalize;
 use crate::source::Source;
 
 /// A symbol table; include namespaces are tables too, reached by name.
@@ -140,7 +138,7 @@ struct Evaluated {
 pub struct Expander<'o> {
     options: &'o XacroOptions,
     /// `$(find)` as seen from each file (its enclosing packages).
-    resolvers: HashMap<u32, crate::model::resolve::FileResolver<'o>>,
+    resolvers: HashMap<u32, crate::packages::FileResolver<'o>>,
     pub files: Vec<Arc<InputFile>>,
     file_ids: HashMap<PathBuf, u32>,
     pub frames: Vec<Frame>,
@@ -506,7 +504,7 @@ impl<'o> Expander<'o> {
     pub fn open(&mut self, path: &Path) -> Result<u32, OpenError> {
         // Messages name files as the user sees them: relative to the
         // current folder when inside it.
-        let path = PathBuf::from(super::display_path(&normalize(path)));
+        let path = PathBuf::from(crate::source::display_path(&normalize(path)));
         if let Some(&id) = self.file_ids.get(&path) {
             return Ok(id);
         }
@@ -1059,7 +1057,7 @@ impl<'o> Expander<'o> {
     }
 
     fn load_yaml(&mut self, spec: &str) -> Result<Value, EvalError> {
-        let path = PathBuf::from(super::display_path(&self.abs_filename(spec)));
+        let path = PathBuf::from(crate::source::display_path(&self.abs_filename(spec)));
         if let Some(v) = self.yaml.get(&path) {
             return Ok(v.clone());
         }

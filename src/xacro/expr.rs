@@ -12,8 +12,6 @@
 //! that needs a newer Rust than ours; xacro needs one expression of about
 //! fifteen precedence levels, which this file parses in a few hundred lines.
 
-#![warn(missing_docs)]
-
 use std::fmt;
 
 use super::value::Value;

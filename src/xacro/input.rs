@@ -6,8 +6,6 @@
 //! else; the tree is immutable once built, so a macro body is a node index,
 //! never a copy.
 
-#![warn(missing_docs)]
-
 use std::ops::Range;
 
 use std::sync::Arc;

@@ -8,8 +8,6 @@
 //! defined (with a note at the `${...}` that used it); a computed value
 //! points at its expression; an element at its tag in the macro body.
 
-#![warn(missing_docs)]
-
 use std::ops::Range;
 
 use serde::Serialize;
@@ -388,7 +386,7 @@ impl Expansion {
             .source_element(e.file, e.node)
             .ok_or("no source element")?;
         let text = self.files[e.file as usize].source.text();
-        let range = crate::lint::fix::removal_range(text, r(&source.span));
+        let range = crate::diagnostic::edit::removal_range(text, r(&source.span));
         Ok(SourceEdit {
             file: e.file,
             edit: Edit::delete(range),
@@ -625,8 +623,8 @@ impl Expansion {
         }
         serde_json::json!({
             "version": 1,
-            "output": super::display_path(output.path()),
-            "files": self.files.iter().map(|f| super::display_path(f.source.path())).collect::<Vec<_>>(),
+            "output": crate::source::display_path(output.path()),
+            "files": self.files.iter().map(|f| crate::source::display_path(f.source.path())).collect::<Vec<_>>(),
             "frames": frames,
             "entries": entries_json,
         })

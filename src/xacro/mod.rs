@@ -11,8 +11,6 @@
 //! document includes or loads are read, each inside `--sandbox`.
 //! `docs/xacro.md` lists what is supported and what differs from Python.
 
-#![warn(missing_docs)]
-
 mod eval;
 mod expand;
 mod expr;
@@ -27,8 +25,8 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::diagnostic::{Note, NoteLocation};
-use crate::model::PackageResolver;
-use crate::source::{DEFAULT_MAX_FILE_SIZE, Source};
+use crate::packages::PackageResolver;
+use crate::source::{DEFAULT_MAX_FILE_SIZE, Source, display_path};
 
 pub use expand::ScopeRef;
 pub use input::InputFile;
@@ -183,17 +181,6 @@ impl std::fmt::Display for XacroError {
 }
 
 impl std::error::Error for XacroError {}
-
-/// A path as messages show it: relative to the current folder when inside it.
-pub fn display_path(path: &Path) -> String {
-    if path.is_absolute()
-        && let Ok(cwd) = std::env::current_dir()
-        && let Ok(rel) = path.strip_prefix(&cwd)
-    {
-        return rel.display().to_string();
-    }
-    path.display().to_string()
-}
 
 /// Whether `text` read from `path` is xacro: a `.xacro` file, or one that
 /// declares the xacro namespace and uses it (`<xacro:` or `${`/`$(`). A

@@ -7,8 +7,6 @@
 //! declarations for every prefix used) and the map's layout and lookup.
 //! What an origin means to a user (notes, fixes) is `map`'s concern.
 
-#![warn(missing_docs)]
-
 use std::collections::BTreeMap;
 use std::ops::Range;
 

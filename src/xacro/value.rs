@@ -7,8 +7,6 @@
 //! and xacro's literal reading apply to text. Operators and functions are in
 //! `eval`.
 
-#![warn(missing_docs)]
-
 use std::cmp::Ordering;
 use std::fmt::Write;
 use std::rc::Rc;

@@ -5,8 +5,6 @@
 //! Owns the conversion only; finding and reading the file is the
 //! expander's job.
 
-#![warn(missing_docs)]
-
 use std::rc::Rc;
 
 use super::value::{Dict, Value};

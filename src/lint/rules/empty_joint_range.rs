@@ -2,6 +2,7 @@
 
 use super::limit_span;
 use super::prelude::*;
+use crate::units::brief;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::EmptyJointRange,
@@ -48,7 +49,7 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
                     format!(
                         "joint '{}' is {kind} with lower = upper = {} {unit}: it cannot move",
                         joint.name,
-                        super::num(lower)
+                        brief(lower)
                     ),
                 )
                 .with_help("make it continuous if it turns without end, fixed if it never moves, else give its range"),

@@ -2,6 +2,7 @@
 
 use super::limit_span;
 use super::prelude::*;
+use crate::units::brief;
 
 /// Limits beyond this many rad (about 1 600 turns) or m are stand-ins for
 /// "unlimited", not a range.
@@ -62,9 +63,9 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
                 format!(
                     "joint '{}' has limits {} .. {} {unit}, beyond ±{} {unit}: not a physical range",
                     joint.name,
-                    super::num(lower),
-                    super::num(upper),
-                    super::num(IMPLAUSIBLE),
+                    brief(lower),
+                    brief(upper),
+                    brief(IMPLAUSIBLE),
                 ),
             )
             .with_help(help),

@@ -2,10 +2,12 @@
 
 use std::f64::consts::PI;
 
+use super::inertial_span;
 use super::prelude::*;
-use super::{inertial_span, num};
 use crate::mesh::MeshCache;
-use crate::model::{Link, MeshResolution, Shape};
+use crate::model::{Link, Shape};
+use crate::packages::MeshResolution;
+use crate::units::brief;
 
 /// Plausible apparent densities, kg/m^3: foam-filled covers to tungsten.
 const LOW: f64 = 100.0;
@@ -78,9 +80,9 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
                     format!(
                         "link '{}': {} kg in {} m³ of collision geometry is {} kg/m³",
                         link.name,
-                        num(inertial.mass),
-                        num(volume),
-                        num(density)
+                        brief(inertial.mass),
+                        brief(volume),
+                        brief(density)
                     ),
                 )
                 .with_help("check the mass unit (kg) and the mesh scale (m); real parts are 100..25000 kg/m³"),

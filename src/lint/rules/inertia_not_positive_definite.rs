@@ -2,10 +2,11 @@
 
 use super::prelude::*;
 use super::with_nearest_valid_inertia;
-use super::{inertial_span, num, principal_moments};
+use super::{inertial_span, principal_moments};
 use crate::diagnostic::Safety;
 use crate::inertia;
 use crate::lint::fix::inertial_edits;
+use crate::units::brief;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::InertiaNotPositiveDefinite,
@@ -41,9 +42,9 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
                 format!(
                     "link '{}': inertia has a negative principal moment (principal moments {}, {}, {} kg·m²)",
                     link.name,
-                    num(m[0]),
-                    num(m[1]),
-                    num(m[2])
+                    brief(m[0]),
+                    brief(m[1]),
+                    brief(m[2])
                 ),
             )
             .with_help("recompute the tensor about the centre of mass; principal moments must be positive");
@@ -59,7 +60,7 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
                 format!(
                     "link '{}' has mass {} kg but an all-zero inertia tensor, and joint '{}' moves it directly",
                     link.name,
-                    num(inertial.mass),
+                    brief(inertial.mass),
                     model.parent_joint[l].map_or("?", |j| model.joints[j].name.as_str())
                 ),
             )
@@ -71,7 +72,7 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
                     let tensor = unit.inertia * (inertial.mass / unit.mass);
                     let mut title = format!(
                         "inertia and centre of mass of the collision geometry for the written {} kg",
-                        num(inertial.mass)
+                        brief(inertial.mass)
                     );
                     for n in &unit.notes {
                         title.push_str("; ");

@@ -2,8 +2,9 @@
 
 use super::prelude::*;
 use super::with_nearest_valid_inertia;
-use super::{inertial_span, num, principal_moments};
+use super::{inertial_span, principal_moments};
 use crate::diagnostic::Safety;
+use crate::units::brief;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::InertiaTriangleInequality,
@@ -46,9 +47,9 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
             format!(
                 "link '{}': principal moments {} + {} < {} kg·m², which no rigid body has",
                 link.name,
-                num(m[0]),
-                num(m[1]),
-                num(m[2])
+                brief(m[0]),
+                brief(m[1]),
+                brief(m[2])
             ),
         )
         .with_help("check the exponents of the entries; the two smaller moments must add up to at least the largest");

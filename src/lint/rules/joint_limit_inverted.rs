@@ -1,8 +1,9 @@
 //! `joint-limit-inverted`: lower above upper.
 
 use super::prelude::*;
-use super::{limit_attr, limit_span, num};
+use super::{limit_attr, limit_span};
 use crate::diagnostic::{Edit, Safety};
+use crate::units::brief;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::JointLimitInverted,
@@ -38,8 +39,8 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
                     format!(
                         "joint '{}': lower {} is above upper {}",
                         joint.name,
-                        num(lower),
-                        num(upper)
+                        brief(lower),
+                        brief(upper)
                     ),
                 )
                 .with_help("swap lower and upper")

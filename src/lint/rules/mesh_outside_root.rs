@@ -4,8 +4,8 @@ use std::path::{Path, PathBuf};
 
 use super::geometry_diagnostics;
 use super::prelude::*;
-use crate::model::MeshResolution;
-use crate::model::resolve::normalize;
+use crate::packages::MeshResolution;
+use crate::packages::normalize;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::MeshOutsideRoot,

@@ -1,11 +1,14 @@
 //! `mesh-scale-suspicious`: a mesh far larger than the robot, typically millimetres.
 
+use super::name_span;
 use super::prelude::*;
-use super::{name_span, num};
 use crate::diagnostic::Safety;
 use crate::kinematics::{TreeData, forward_kinematics, world_from_link};
-use crate::lint::fix::{format_vector, set_attr};
-use crate::model::{MeshResolution, Shape};
+use crate::lint::fix::set_attr;
+use crate::model::Shape;
+use crate::packages::MeshResolution;
+use crate::units::brief;
+use crate::units::written_xyz;
 
 /// A mesh whose extent exceeds this many times the robot's size is suspicious.
 const FACTOR: f64 = 20.0;
@@ -78,8 +81,8 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
                 format!(
                     "collision mesh `{filename}` of link '{}' spans {} m, the robot spans {} m",
                     link.name,
-                    num(extent),
-                    num(size)
+                    brief(extent),
+                    brief(size)
                 ),
             )
             .with_help(if millimetres {
@@ -88,7 +91,7 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
                 "check the mesh's units and the scale attribute"
             });
             if let (true, Some(m)) = (millimetres, mesh_el) {
-                let scaled = format_vector([scale.x * 1e-3, scale.y * 1e-3, scale.z * 1e-3]);
+                let scaled = written_xyz([scale.x * 1e-3, scale.y * 1e-3, scale.z * 1e-3]);
                 d = d.with_fix(
                     Safety::Unsafe,
                     format!("scale the mesh from millimetres to metres: scale=\"{scaled}\""),

@@ -1,7 +1,8 @@
 //! `mimic-range-inconsistent`: a leader's range drives its follower past the follower's limits.
 
+use super::limit_span;
 use super::prelude::*;
-use super::{limit_span, num};
+use crate::units::brief;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::MimicRangeInconsistent,
@@ -45,10 +46,10 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
                         "joint '{}' follows '{}' over [{}, {}], outside its own limits [{}, {}]",
                         joint.name,
                         leader.name,
-                        num(lo),
-                        num(hi),
-                        num(fl.lower),
-                        num(fl.upper)
+                        brief(lo),
+                        brief(hi),
+                        brief(fl.lower),
+                        brief(fl.upper)
                     ),
                 )
                 .with_help("make the follower's limits contain multiplier * leader range + offset"),

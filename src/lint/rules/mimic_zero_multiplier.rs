@@ -3,12 +3,11 @@
 use nalgebra::Vector3;
 
 use super::prelude::*;
+use crate::diagnostic::edit::{indent_unit, indentation_at, line_ending, removal_range};
 use crate::diagnostic::{Edit, Safety};
-use crate::lint::fix::{
-    format_number, format_vector, indent_unit, indentation_at, line_ending, removal_range,
-    set_attr, start_tag_end,
-};
+use crate::lint::fix::{set_attr, start_tag_end};
 use crate::model::{JointType, joint_motion, origin_transform};
+use crate::units::{written, written_xyz};
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::MimicZeroMultiplier,
@@ -53,7 +52,7 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
                 format!(
                     "make '{}' a fixed joint at its offset {} (folded into its origin) and drop the <mimic>",
                     joint.name,
-                    format_number(m.offset.unwrap_or(0.0))
+                    written(m.offset.unwrap_or(0.0))
                 ),
                 edits,
             );
@@ -89,8 +88,8 @@ fn fixed_at_offset(
             * joint_motion(kind, &(axis / norm), offset);
         let t = origin.translation.vector;
         let (roll, pitch, yaw) = origin.rotation.euler_angles();
-        let xyz = format_vector([t.x, t.y, t.z]);
-        let rpy = format_vector([roll, pitch, yaw]);
+        let xyz = written_xyz([t.x, t.y, t.z]);
+        let rpy = written_xyz([roll, pitch, yaw]);
         match e.child("origin") {
             Some(o) => {
                 edits.push(set_attr(o, "xyz", &xyz));

@@ -1,12 +1,12 @@
 //! `missing-inertial`: a moving body without any mass.
 
 use super::name_span;
-use super::num;
 use super::prelude::*;
 use crate::diagnostic::Safety;
 use crate::inertia;
 use crate::lint::DEFAULT_DENSITY;
 use crate::lint::fix::insert_inertial;
+use crate::units::brief;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::MissingInertial,
@@ -60,13 +60,13 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
                 let mut title = format!(
                     "add <inertial> to '{}' from its collision geometry at {} kg/m³{}: {} kg",
                     model.links[target].name,
-                    num(density),
+                    brief(density),
                     if density == DEFAULT_DENSITY {
                         " (aluminium, --density to change)"
                     } else {
                         ""
                     },
-                    num(e.mass)
+                    brief(e.mass)
                 );
                 for n in &e.notes {
                     title.push_str("; ");

@@ -6,7 +6,8 @@ use nalgebra::{Matrix3, SymmetricEigen};
 
 use crate::diagnostic::{Diagnostic, Rule};
 use crate::mesh::MeshCache;
-use crate::model::{Document, MeshResolution, Model, Shape};
+use crate::model::{Document, Model, Shape};
+use crate::packages::MeshResolution;
 use crate::xml::{Attribute, Element};
 
 pub(crate) mod continuous_joint_with_limits;
@@ -96,17 +97,6 @@ pub(crate) fn principal_moments(inertia: &Matrix3<f64>) -> [f64; 3] {
     m
 }
 
-/// `1.5e-3` style numbers for messages: short and exact enough.
-pub(crate) fn num(v: f64) -> String {
-    if v == 0.0 || (1e-3..1e4).contains(&v.abs()) {
-        let s = format!("{v:.6}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        s.to_string()
-    } else {
-        format!("{v:.3e}")
-    }
-}
-
 /// What a geometry rule says about one mesh: rule, message, help.
 pub(crate) type MeshFinding = Option<(Rule, String, String)>;
 
@@ -164,7 +154,7 @@ pub(crate) fn with_nearest_valid_inertia(
     let before = principal_moments(inertia);
     let fixed = crate::lint::fix::nearest_valid_inertia(inertia);
     let after = principal_moments(&fixed);
-    let list = |m: [f64; 3]| m.map(num).join(", ");
+    let list = |m: [f64; 3]| m.map(crate::units::brief).join(", ");
     d.with_fix(
         crate::diagnostic::Safety::Safe,
         format!(

@@ -1,9 +1,10 @@
 //! `non-positive-effort`: an effort limit of zero or below.
 
 use super::prelude::*;
-use super::{limit_span, moving_joints_with_limit, num};
+use super::{limit_span, moving_joints_with_limit};
 use crate::diagnostic::{Edit, Safety};
-use crate::lint::fix::format_number;
+use crate::units::brief;
+use crate::units::written;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::NonPositiveEffort,
@@ -38,22 +39,22 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
             format!(
                 "joint '{}': effort limit {} {unit} is not positive",
                 joint.name,
-                num(effort)
+                brief(effort)
             ),
         )
         .with_help("give the actuator's rated torque or force from its datasheet");
-        let written = ctx.doc.source.slice(span.clone()).trim();
+        let text = ctx.doc.source.slice(span.clone()).trim();
         if effort < 0.0 {
-            let positive = written
+            let positive = text
                 .strip_prefix('-')
-                .map_or_else(|| format_number(-effort), str::to_string);
+                .map_or_else(|| written(-effort), str::to_string);
             d = d.with_fix(
                 Safety::Safe,
                 format!("write the magnitude {positive}"),
                 vec![Edit::replace(span, positive)],
             );
         } else if let Some(default) = ctx.fix.default_effort {
-            let value = format_number(default);
+            let value = written(default);
             d = d.with_fix(
                 Safety::Unsafe,
                 format!("write --default-effort {value} {unit}"),

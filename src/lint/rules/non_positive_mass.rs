@@ -1,7 +1,8 @@
 //! `non-positive-mass`: a negative mass, or a zero mass that leaves a moving body massless.
 
+use super::inertial_span;
 use super::prelude::*;
-use super::{inertial_span, num};
+use crate::units::brief;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::NonPositiveMass,
@@ -37,7 +38,7 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
                     format!(
                         "link '{}' has negative mass {} kg",
                         link.name,
-                        num(inertial.mass)
+                        brief(inertial.mass)
                     ),
                 )
                 .with_help("masses are positive; check the sign and the units (kg)"),

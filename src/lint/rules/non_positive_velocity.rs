@@ -1,7 +1,8 @@
 //! `non-positive-velocity`: a velocity limit of zero or below.
 
 use super::prelude::*;
-use super::{limit_span, moving_joints_with_limit, num};
+use super::{limit_span, moving_joints_with_limit};
+use crate::units::brief;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::NonPositiveVelocity,
@@ -30,7 +31,7 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
                     format!(
                         "joint '{}': velocity limit {} {unit} is not positive",
                         joint.name,
-                        num(v)
+                        brief(v)
                     ),
                 )
                 .with_help("give the joint's rated speed from its datasheet"),

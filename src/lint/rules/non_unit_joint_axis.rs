@@ -2,7 +2,7 @@
 
 use super::prelude::*;
 use crate::diagnostic::{Edit, Safety};
-use crate::lint::fix::format_vector;
+use crate::units::written_xyz;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::NonUnitJointAxis,
@@ -29,7 +29,7 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
         let a = joint.axis.xyz.0;
         let norm = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
         if norm > 0.0 && norm.is_finite() && (norm - 1.0).abs() > 1e-6 {
-            let unit = format_vector([a[0] / norm, a[1] / norm, a[2] / norm]);
+            let unit = written_xyz([a[0] / norm, a[1] / norm, a[2] / norm]);
             out.push(
                 Diagnostic::new(
                     Rule::NonUnitJointAxis,

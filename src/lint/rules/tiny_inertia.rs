@@ -1,7 +1,8 @@
 //! `tiny-inertia`: point masses and moments too small for solvers.
 
 use super::prelude::*;
-use super::{inertial_span, num, principal_moments};
+use super::{inertial_span, principal_moments};
+use crate::units::brief;
 
 /// Principal moments below this (kg·m²) on a moving body trouble solvers.
 const TINY: f64 = 1e-9;
@@ -42,7 +43,7 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
                     format!(
                         "link '{}' is a point mass ({} kg, all-zero inertia) rigidly attached to '{}'",
                         link.name,
-                        num(inertial.mass),
+                        brief(inertial.mass),
                         model.links[model.bodies[b].link].name
                     ),
                 )
@@ -65,10 +66,10 @@ fn check(ctx: &Context<'_>, model: &Model, out: &mut Vec<Diagnostic>) {
                         "the body moved by joint '{}' (link '{}' and the links fixed to it, {} kg) has principal moments {}, {}, {} kg·m²",
                         body.joint.map_or("?", |j| model.joints[j].name.as_str()),
                         model.links[l].name,
-                        num(body.mass),
-                        num(m[0]),
-                        num(m[1]),
-                        num(m[2])
+                        brief(body.mass),
+                        brief(m[0]),
+                        brief(m[1]),
+                        brief(m[2])
                     ),
                 )
                 .with_help("moments below 1e-9 kg·m² make the dynamics stiff; use the inertia of the real shape"),

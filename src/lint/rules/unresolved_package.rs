@@ -2,7 +2,7 @@
 
 use super::geometry_diagnostics;
 use super::prelude::*;
-use crate::model::MeshResolution;
+use crate::packages::MeshResolution;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::UnresolvedPackage,

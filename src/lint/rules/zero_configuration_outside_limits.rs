@@ -1,7 +1,8 @@
 //! `zero-configuration-outside-limits`: the all-zero pose violates a limit.
 
 use super::prelude::*;
-use super::{limit_attr, limit_span, num};
+use super::{limit_attr, limit_span};
+use crate::units::brief;
 
 pub(crate) const SPEC: RuleSpec = RuleSpec {
     rule: Rule::ZeroConfigurationOutsideLimits,
@@ -31,7 +32,7 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
                 Diagnostic::new(
                     Rule::ZeroConfigurationOutsideLimits,
                     limit_span(ctx.doc, j, if lower > 0.0 { "lower" } else { "upper" }),
-                    format!("joint '{}': 0 is outside its range [{}, {}]", joint.name, num(lower), num(upper)),
+                    format!("joint '{}': 0 is outside its range [{}, {}]", joint.name, brief(lower), brief(upper)),
                 )
                 .with_help("start tools from a configuration inside the limits, or check the joint's zero reference"),
             );

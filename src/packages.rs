@@ -27,8 +27,6 @@
 //! `package.xml` names), never loads a mesh, and reads nothing outside
 //! `--sandbox`.
 
-#![warn(missing_docs)]
-
 use std::cell::RefCell;
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
