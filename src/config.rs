@@ -1183,29 +1183,29 @@ mod tests {
     #[test]
     fn unknown_keys_are_located_at_the_key() {
         let e = parse("[lint]\nselect = [\"U1\"]\nignroe = [\"U207\"]\n").unwrap_err();
-        assert_eq!(e.at, "urdf-tool.toml:3:1", "{e}");
+        assert_eq!(e.place(), "urdf-tool.toml:3:1", "{e}");
         assert!(e.message.contains("unknown field `ignroe`"), "{e}");
         let e = parse("[round-trip]\nsample = 3\n").unwrap_err();
-        assert_eq!(e.at, "urdf-tool.toml:2:1", "{e}");
+        assert_eq!(e.place(), "urdf-tool.toml:2:1", "{e}");
         let e = parse("[lnt]\n").unwrap_err();
-        assert_eq!(e.at, "urdf-tool.toml:1:2", "{e}");
+        assert_eq!(e.place(), "urdf-tool.toml:1:2", "{e}");
     }
 
     #[test]
     fn unknown_rules_and_bad_values_are_located_at_the_value() {
         let e = parse("[lint]\nignore = [\"U207\", \"U999\"]\n").unwrap_err();
-        assert_eq!(e.at, "urdf-tool.toml:2:19", "{e}");
+        assert_eq!(e.place(), "urdf-tool.toml:2:19", "{e}");
         assert!(e.message.starts_with("no rule `U999`"), "{e}");
         let e = parse("[lint.severity]\nU207 = \"fatal\"\n").unwrap_err();
-        assert_eq!(e.at, "urdf-tool.toml:2:8", "{e}");
+        assert_eq!(e.place(), "urdf-tool.toml:2:8", "{e}");
         let e = parse("[lint.severity]\nnope = \"error\"\n").unwrap_err();
-        assert_eq!(e.at, "urdf-tool.toml:2:1", "{e}");
+        assert_eq!(e.place(), "urdf-tool.toml:2:1", "{e}");
         let e = parse("[round-trip]\nmin-success = 2.0\n").unwrap_err();
-        assert_eq!(e.at, "urdf-tool.toml:2:15", "{e}");
+        assert_eq!(e.place(), "urdf-tool.toml:2:15", "{e}");
         let e = parse("[round-trip]\nsamples = \"many\"\n").unwrap_err();
-        assert_eq!(e.at, "urdf-tool.toml:2:11", "{e}");
+        assert_eq!(e.place(), "urdf-tool.toml:2:11", "{e}");
         let e = parse("[xacro.args]\nlist = [1]\n").unwrap_err();
-        assert_eq!(e.at, "urdf-tool.toml:2:8", "{e}");
+        assert_eq!(e.place(), "urdf-tool.toml:2:8", "{e}");
     }
 
     #[test]

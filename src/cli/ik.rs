@@ -12,9 +12,10 @@ use super::common::{ChainArgs, Exit, Failure, Format, RobotArgs, TIMEOUT_IGNORED
 use super::input::{
     Named, Notes, chain_list, chain_q, parse_joint_value, parse_list, read_records,
 };
+use urdf_tool::diagnostic::LocatedError;
 use urdf_tool::kinematics::Chain;
 use urdf_tool::kinematics::ik::{DEFAULT_MAX_RESTARTS, IkOptions, IkResult, IkSolver};
-use urdf_tool::located::{LocatedError, Record};
+use urdf_tool::located::Record;
 use urdf_tool::model::{Model, Transform};
 use urdf_tool::rng::Rng;
 
@@ -190,14 +191,14 @@ fn record_target(
         match r.first_number(names)? {
             Some(v) => pose.push(v),
             None => {
-                return Err(LocatedError {
-                    at: r.at.clone(),
-                    message: format!(
+                return Err(LocatedError::new(
+                    r.at.clone(),
+                    format!(
                         "no `{}` value (a target needs x y z qx qy qz qw; also read as {})",
                         names[0],
                         names[1..].join(", ")
                     ),
-                }
+                )
                 .into());
             }
         }
@@ -211,10 +212,7 @@ fn record_target(
         }
     }
     Ok(Target {
-        pose: pose_from(&pose).map_err(|message| LocatedError {
-            at: r.at.clone(),
-            message,
-        })?,
+        pose: pose_from(&pose).map_err(|message| LocatedError::new(r.at.clone(), message))?,
         at: r.at.clone(),
         seed: seeded.then_some(seed),
     })

@@ -14,8 +14,9 @@ use std::path::Path;
 use anyhow::{anyhow, bail};
 
 use super::common::Failure;
+use urdf_tool::diagnostic::LocatedError;
 use urdf_tool::kinematics::Chain;
-use urdf_tool::located::{self, LocatedError, Record};
+use urdf_tool::located::{self, Record};
 use urdf_tool::model::{Coordinate, Model, values};
 use urdf_tool::names;
 
@@ -110,11 +111,7 @@ impl Named {
     /// An error about these values, placed where they came from.
     fn error(&self, message: impl std::fmt::Display) -> Failure {
         if self.in_file {
-            LocatedError {
-                at: self.at.clone(),
-                message: message.to_string(),
-            }
-            .into()
+            LocatedError::new(self.at.clone(), message.to_string()).into()
         } else {
             anyhow!("{}: {message}", self.at)
         }
@@ -145,10 +142,10 @@ impl Named {
                 },
             };
             if let Err(why) = moving_joint(model, joint) {
-                return Err(LocatedError {
-                    at: record.location(key).to_string(),
-                    message: format!("column `{key}`: {why}"),
-                }
+                return Err(LocatedError::new(
+                    record.location(key).to_string(),
+                    format!("column `{key}`: {why}"),
+                )
                 .into());
             }
             let Some(v) = record.number(key)? else {

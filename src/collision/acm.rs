@@ -15,7 +15,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::{CollisionData, CollisionModel};
-use crate::located::{self, LocatedError};
+use crate::diagnostic::{LocatedError, Location};
+use crate::located;
 use crate::model::Model;
 use crate::rng::Rng;
 use crate::source::Source;
@@ -204,10 +205,10 @@ fn read_json(source: &Source, model: &Model) -> Result<Acm, LocatedError> {
             if model.link_index(name).is_none() {
                 let quoted = format!("\"{name}\"");
                 let offset = nth_entry_offset(source.text(), i, &quoted);
-                return Err(LocatedError {
-                    at: source.locate(offset),
-                    message: format!("link '{name}' is not a link of robot '{}'", model.name),
-                });
+                return Err(LocatedError::new(
+                    Location::offset(source, offset),
+                    format!("link '{name}' is not a link of robot '{}'", model.name),
+                ));
             }
         }
     }
@@ -246,20 +247,20 @@ fn read_srdf(source: &Source, model: &Model) -> Result<Acm, LocatedError> {
         let mut links = [String::new(), String::new()];
         for (slot, attr) in links.iter_mut().zip(["link1", "link2"]) {
             let Some(a) = node.attribute_node(attr) else {
-                return Err(LocatedError {
-                    at: source.locate(node.range().start),
-                    message: format!("<disable_collisions> has no {attr} attribute"),
-                });
+                return Err(LocatedError::new(
+                    Location::offset(source, node.range().start),
+                    format!("<disable_collisions> has no {attr} attribute"),
+                ));
             };
             if model.link_index(a.value()).is_none() {
-                return Err(LocatedError {
-                    at: source.locate(a.range_value().start),
-                    message: format!(
+                return Err(LocatedError::new(
+                    Location::offset(source, a.range_value().start),
+                    format!(
                         "link '{}' is not a link of robot '{}'",
                         a.value(),
                         model.name
                     ),
-                });
+                ));
             }
             *slot = a.value().to_string();
         }

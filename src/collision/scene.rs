@@ -12,7 +12,8 @@ use nalgebra::Vector3;
 use serde::Deserialize;
 
 use super::Primitive;
-use crate::located::{self, LocatedError};
+use crate::diagnostic::{LocatedError, Location};
+use crate::located;
 use crate::model::{Transform, origin_transform};
 use crate::source::Source;
 
@@ -230,14 +231,14 @@ impl Scene {
                     .match_indices(o.name.as_str())
                     .nth(n)
                     .map_or(0, |(i, _)| i);
-                source.locate(offset)
+                Location::offset(source, offset)
             };
             let seen = obstacles.iter().filter(|p| p.name == o.name).count();
             if seen > 0 {
-                return Err(LocatedError {
-                    at: at_name(seen),
-                    message: format!("obstacle name '{}' is used twice", o.name),
-                });
+                return Err(LocatedError::new(
+                    at_name(seen),
+                    format!("obstacle name '{}' is used twice", o.name),
+                ));
             }
             let primitive = match o.primitive {
                 Primitive::Mesh { path, scale } => {
@@ -245,14 +246,14 @@ impl Scene {
                     if !full.is_file() {
                         let needle = path.to_string_lossy();
                         let offset = source.text().find(needle.as_ref()).unwrap_or(0);
-                        return Err(LocatedError {
-                            at: source.locate(offset),
-                            message: format!(
+                        return Err(LocatedError::new(
+                            Location::offset(source, offset),
+                            format!(
                                 "obstacle '{}': mesh file {} does not exist",
                                 o.name,
                                 full.display()
                             ),
-                        });
+                        ));
                     }
                     Primitive::Mesh { path: full, scale }
                 }
@@ -272,13 +273,13 @@ impl Scene {
                     .all(|i| c.min[i].is_finite() && c.max[i].is_finite() && c.min[i] < c.max[i]);
                 if !ok {
                     let offset = source.text().find("cell").unwrap_or(0);
-                    return Err(LocatedError {
-                        at: source.locate(offset),
-                        message: format!(
+                    return Err(LocatedError::new(
+                        Location::offset(source, offset),
+                        format!(
                             "cell: min {:?} must be below max {:?} on every axis (finite numbers, m)",
                             c.min, c.max
                         ),
-                    });
+                    ));
                 }
                 Some(Cell {
                     min: Vector3::from(c.min),

@@ -7,9 +7,11 @@ use std::ops::Range;
 
 mod codes;
 pub mod edit;
+mod located;
 
 use crate::source::{LineColumn, Source};
 pub use codes::{Rule, Severity};
+pub use located::{LocatedError, Location, Place};
 
 /// A finding: which rule, how severe, where (a byte range in one file), and
 /// optionally help, a fix and notes.

@@ -1,7 +1,7 @@
 //! Input files other than the URDF (scenes, waypoints, joint limits, ACMs,
 //! templates, measurements), read with their positions.
 //!
-//! Owns the one located error type every such reader returns, parsing JSON,
+//! Owns parsing JSON,
 //! YAML and TOML from a [`Source`] with the parser's error placed at
 //! `file:line:column`, tables of named numbers (CSV, JSON lines, and the
 //! JSON documents our commands write: [`read_records`]), and the SHA-256
@@ -18,49 +18,8 @@ use sha2::{Digest, Sha256};
 
 use crate::source::Source;
 
+pub use crate::diagnostic::LocatedError;
 pub use records::{Record, read_records};
-
-/// A problem in an input file: `at` is `file:line:column` (or the file
-/// alone when the problem has no place in it).
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{at}: error: {message}")]
-pub struct LocatedError {
-    /// Where: `file:line:column` (1-based), or the file's path alone.
-    pub at: String,
-    /// What is wrong, without the place or an `error:` prefix.
-    pub message: String,
-}
-
-impl LocatedError {
-    /// An error at byte `offset` of `source`.
-    pub fn at(source: &Source, offset: usize, message: impl Into<String>) -> Self {
-        Self {
-            at: source.locate(offset),
-            message: message.into(),
-        }
-    }
-
-    /// An error at a 1-based `line` and `column` of `source`.
-    pub fn at_line(
-        source: &Source,
-        line: usize,
-        column: usize,
-        message: impl Into<String>,
-    ) -> Self {
-        Self {
-            at: format!("{}:{line}:{column}", source.path().display()),
-            message: message.into(),
-        }
-    }
-
-    /// An error about the file as a whole.
-    pub fn file(path: &Path, message: impl Into<String>) -> Self {
-        Self {
-            at: path.display().to_string(),
-            message: message.into(),
-        }
-    }
-}
 
 /// Reads `path` as UTF-8 text; `-` reads standard input.
 pub fn read(path: &Path) -> Result<Source, LocatedError> {
@@ -211,15 +170,18 @@ mod tests {
     #[test]
     fn errors_of_each_format_are_placed_where_the_parser_found_them() {
         let e = parse::<Thing>(&source("a.json", "{\n  \"size\": [1, 2]\n}")).unwrap_err();
-        assert_eq!(e.at, "a.json:2:16");
+        assert_eq!(e.place(), "a.json:2:16");
         assert!(e.message.contains("expected an array of length 3"), "{e}");
         assert!(!e.message.contains(" at line "), "{e}");
         let e = parse::<Thing>(&source("a.yaml", "size: [1, 2, 3]\ncolour: red\n")).unwrap_err();
-        assert_eq!(e.at, "a.yaml:2:1");
+        assert_eq!(e.place(), "a.yaml:2:1");
         assert!(e.message.contains("unknown field `colour`"), "{e}");
         let e = parse::<Thing>(&source("a.toml", "size = [1, 2, 3]\nsize = 2\n")).unwrap_err();
-        assert!(e.at.starts_with("a.toml:2:"), "{e}");
-        assert_eq!(e.to_string(), format!("{}: error: {}", e.at, e.message));
+        assert!(e.place().starts_with("a.toml:2:"), "{e}");
+        assert_eq!(
+            e.to_string(),
+            format!("{}: error: {}", e.place(), e.message)
+        );
         // No extension: JSON by its first character, else YAML.
         assert_eq!(Format::of(&source("x", " {")), Format::Json);
         assert_eq!(Format::of(&source("x", "a: 1")), Format::Yaml);

@@ -20,7 +20,7 @@ use std::collections::HashMap;
 
 use serde_json::Value;
 
-use super::LocatedError;
+use crate::diagnostic::{LocatedError, Location};
 use crate::source::Source;
 
 /// The keys under which a JSON document keeps its records.
@@ -46,8 +46,8 @@ enum Cell {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Record {
     /// `file:line` of the record.
-    pub at: String,
-    cells: HashMap<String, (Cell, String)>,
+    pub at: Location,
+    cells: HashMap<String, (Cell, Location)>,
 }
 
 impl Record {
@@ -57,10 +57,10 @@ impl Record {
         match self.cells.get(name) {
             None => Ok(None),
             Some((Cell::Number(v), _)) => Ok(Some(*v)),
-            Some((Cell::Text(t), at)) => Err(LocatedError {
-                at: at.clone(),
-                message: format!("`{t}` in `{name}` is not a number"),
-            }),
+            Some((Cell::Text(t), at)) => Err(LocatedError::new(
+                at.clone(),
+                format!("`{t}` in `{name}` is not a number"),
+            )),
         }
     }
 
@@ -80,7 +80,7 @@ impl Record {
     }
 
     /// Where the value `name` is (`file:line:column` for CSV cells).
-    pub fn location(&self, name: &str) -> &str {
+    pub fn location(&self, name: &str) -> &Location {
         self.cells.get(name).map_or(&self.at, |(_, at)| at)
     }
 }
@@ -126,20 +126,15 @@ pub fn read_records(source: &Source) -> Result<Vec<Record>, LocatedError> {
                 "expected an object of named values on each line",
             ));
         }
-        let at = source.locate(start);
+        let at = Location::offset(source, start);
         let mut cells = HashMap::new();
         flatten("", &value, None, &at, &mut cells);
         out.push(Record {
-            at: strip_column(&at),
+            at: at.whole_line(),
             cells,
         });
     }
     Ok(out)
-}
-
-/// `file:line:column` -> `file:line`.
-fn strip_column(at: &str) -> String {
-    at.rsplit_once(':').map_or(at, |(head, _)| head).to_string()
 }
 
 /// The records of a JSON document our commands write, or None when the
@@ -154,13 +149,12 @@ fn document_records(source: &Source, doc: &Value) -> Option<Vec<Record>> {
             .map(|j| j.as_str().unwrap_or_default().to_string())
             .collect()
     });
-    let at = source.path().display().to_string();
     Some(
         items
             .iter()
             .enumerate()
             .map(|(i, item)| {
-                let here = format!("{at}: {key}[{i}]");
+                let here = Location::key(source.path(), format!("{key}[{i}]"));
                 let mut cells = HashMap::new();
                 flatten("", item, joints.as_deref(), &here, &mut cells);
                 Record { at: here, cells }
@@ -173,8 +167,8 @@ fn flatten(
     prefix: &str,
     v: &Value,
     joints: Option<&[String]>,
-    at: &str,
-    out: &mut HashMap<String, (Cell, String)>,
+    at: &Location,
+    out: &mut HashMap<String, (Cell, Location)>,
 ) {
     let named = |k: &str| {
         if prefix.is_empty() {
@@ -186,7 +180,7 @@ fn flatten(
     match v {
         Value::Number(n) => {
             if let Some(x) = n.as_f64() {
-                out.insert(prefix.to_string(), (Cell::Number(x), at.to_string()));
+                out.insert(prefix.to_string(), (Cell::Number(x), at.clone()));
             }
         }
         Value::Object(map) => {
@@ -212,13 +206,10 @@ fn flatten(
             }
         }
         Value::Bool(b) => {
-            out.insert(
-                prefix.to_string(),
-                (Cell::Text(b.to_string()), at.to_string()),
-            );
+            out.insert(prefix.to_string(), (Cell::Text(b.to_string()), at.clone()));
         }
         Value::String(s) => {
-            out.insert(prefix.to_string(), (Cell::Text(s.clone()), at.to_string()));
+            out.insert(prefix.to_string(), (Cell::Text(s.clone()), at.clone()));
         }
         Value::Null => {}
     }
@@ -277,7 +268,7 @@ fn read_csv(source: &Source) -> Result<Vec<Record>, LocatedError> {
                 // No value (plan's min_distance_m without geometry).
                 continue;
             }
-            let at = source.locate(line_start + column);
+            let at = Location::offset(source, line_start + column);
             let value = match cell.parse::<f64>() {
                 Ok(v) => Cell::Number(v),
                 Err(_) => Cell::Text(cell.to_string()),
@@ -285,7 +276,7 @@ fn read_csv(source: &Source) -> Result<Vec<Record>, LocatedError> {
             cells.insert(name.to_string(), (value, at));
         }
         out.push(Record {
-            at: format!("{}:{line}", source.path().display()),
+            at: Location::line(source, line),
             cells,
         });
     }
@@ -309,19 +300,19 @@ mod tests {
         )
         .unwrap();
         assert_eq!(r.len(), 2);
-        assert_eq!(r[0].at, "ik.csv:2");
+        assert_eq!(r[0].at.to_string(), "ik.csv:2");
         assert_eq!(r[1].number("j2").unwrap(), Some(0.4));
         assert_eq!(r[0].number("nope").unwrap(), None);
         let blank = read("p.csv", "t,d\n0,\n").unwrap();
         assert_eq!(blank[0].number("d").unwrap(), None);
         let e = r[1].number("label").unwrap_err();
-        assert_eq!(e.at, "ik.csv:3:7");
+        assert_eq!(e.place(), "ik.csv:3:7");
         assert!(
             e.message.contains("`end` in `label` is not a number"),
             "{e}"
         );
         let e = read("bad.csv", "a,b\n1\n").unwrap_err();
-        assert_eq!(e.at, "bad.csv:2:1");
+        assert_eq!(e.place(), "bad.csv:2:1");
         assert!(read("empty.csv", "").is_err());
     }
 
@@ -334,7 +325,7 @@ mod tests {
         .unwrap();
         assert_eq!(lines.len(), 2);
         assert_eq!(lines[0].number("q:j1").unwrap(), Some(1.5));
-        assert_eq!(lines[1].at, "s.json:3");
+        assert_eq!(lines[1].at.to_string(), "s.json:3");
         // ik's document: joint arrays named by the top-level joints.
         let ik = read(
             "ik.json",
@@ -343,11 +334,11 @@ mod tests {
         .unwrap();
         assert_eq!(ik.len(), 1);
         assert_eq!(ik[0].number("q:j2").unwrap(), Some(0.2));
-        assert_eq!(ik[0].at, "ik.json: results[0]");
+        assert_eq!(ik[0].at.to_string(), "ik.json: results[0]");
         // fk's poses: arrays indexed.
         let fk = read("fk.json", "{\"poses\": [{\"translation\": [1, 2, 3]}]}").unwrap();
         assert_eq!(fk[0].number("translation[2]").unwrap(), Some(3.0));
         let e = read("x.json", "{\"q\": 1}\n[1]\n").unwrap_err();
-        assert_eq!(e.at, "x.json:2:1");
+        assert_eq!(e.place(), "x.json:2:1");
     }
 }

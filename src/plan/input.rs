@@ -6,7 +6,8 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use crate::located::{self, LocatedError};
+use crate::diagnostic::{LocatedError, Location};
+use crate::located;
 use crate::source::Source;
 
 /// How the segment ending at a waypoint moves.
@@ -159,36 +160,30 @@ impl Waypoints {
     }
 
     /// `file:line:column` of waypoint `k` (0-based), or of the file's start.
-    pub fn at(&self, k: usize) -> String {
-        self.source
-            .locate(self.offsets.get(k).copied().unwrap_or(0))
+    pub fn at(&self, k: usize) -> Location {
+        Location::offset(&self.source, self.offsets.get(k).copied().unwrap_or(0))
     }
 
     /// `file:line:column` of `needle` after waypoint `k`'s start (the whole
     /// file when k is None).
-    pub fn at_text(&self, k: Option<usize>, needle: &str) -> String {
+    pub fn at_text(&self, k: Option<usize>, needle: &str) -> Location {
         let from = k.and_then(|k| self.offsets.get(k).copied()).unwrap_or(0);
         let offset = self.source.text()[from..]
             .find(needle)
             .map_or(from, |i| from + i);
-        self.source.locate(offset)
+        Location::offset(&self.source, offset)
     }
 
     /// An error about waypoint `k` (0-based), located at it and numbered
     /// 1-based in the message.
     pub fn error(&self, k: usize, message: String) -> LocatedError {
-        LocatedError {
-            at: self.at(k),
-            message: format!("waypoint {}: {message}", k + 1),
-        }
+        LocatedError::new(self.at(k), format!("waypoint {}: {message}", k + 1))
     }
 
     fn check(&self) -> Result<(), LocatedError> {
         let f = &self.file;
-        let whole = |needle: &str, message: String| LocatedError {
-            at: self.at_text(None, needle),
-            message,
-        };
+        let whole =
+            |needle: &str, message: String| LocatedError::new(self.at_text(None, needle), message);
         if f.waypoints.len() < 2 {
             return Err(whole(
                 "waypoints",
@@ -357,13 +352,13 @@ impl MoveitLimits {
                         map.insert(name.clone(), v);
                     }
                     other => {
-                        return Err(LocatedError {
-                            at: at(),
-                            message: format!(
+                        return Err(LocatedError::new(
+                            at(),
+                            format!(
                                 "joint '{name}': {what} must be a positive number when its has_ flag is true, not {}",
                                 other.map_or("missing".to_string(), |v| v.to_string())
                             ),
-                        });
+                        ));
                     }
                 }
             }

@@ -4,8 +4,8 @@
 
 use super::topp::Limits;
 use super::{MoveitLimits, PlanError, Waypoints};
+use crate::diagnostic::LocatedError;
 use crate::kinematics::Chain;
-use crate::located::LocatedError;
 use crate::model::Model;
 
 /// The limits used for each chain coordinate, before scaling by the
@@ -25,13 +25,13 @@ pub fn resolve_limits(
         .chain(f.jerk_limits.keys())
     {
         if !names.contains(&name.as_str()) {
-            return Err(LocatedError {
-                at: waypoints.at_text(None, name),
-                message: format!(
+            return Err(LocatedError::new(
+                waypoints.at_text(None, name),
+                format!(
                     "'{name}' is not a joint of the chain (its joints: {})",
                     names.join(", ")
                 ),
-            }
+            )
             .into());
         }
     }
@@ -93,10 +93,7 @@ pub fn resolve_limits(
     }
     let jerk_limited = jerk.iter().any(|v| v.is_finite());
     if f.jerk_scale.is_some() && !jerk_limited {
-        return Err(LocatedError {
-            at: waypoints.at_text(None, "jerk_scale"),
-            message: "jerk_scale is set but no joint of the chain has a jerk limit (jerk_limits, or max_jerk in --limits)".into(),
-        }
+        return Err(LocatedError::new(waypoints.at_text(None, "jerk_scale"), "jerk_scale is set but no joint of the chain has a jerk limit (jerk_limits, or max_jerk in --limits)".into())
         .into());
     }
     Ok(Limits {

@@ -24,8 +24,8 @@ mod pipeline;
 mod repair;
 mod topp;
 
+use crate::diagnostic::LocatedError;
 use crate::dynamics::{DynamicsError, Payload};
-use crate::located::LocatedError;
 pub use input::{Motion, MoveitLimits, Waypoints};
 pub use output::{
     Binding, Closest, ExcludedPair, JointMargin, LinSegment, RiskSpan, Sample, StepTimes, Summary,

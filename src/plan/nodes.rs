@@ -6,9 +6,9 @@ use nalgebra::{Quaternion, Translation3, UnitQuaternion};
 
 use super::path::{self, Path, Spline};
 use super::{Motion, PlanError, Waypoints, input};
+use crate::diagnostic::LocatedError;
 use crate::kinematics::Chain;
 use crate::kinematics::ik::{IkOptions, IkSolver};
-use crate::located::LocatedError;
 use crate::model::{Model, Transform};
 
 /// A waypoint turned into joint values, with how the path reaches it.
@@ -69,16 +69,16 @@ pub(super) fn nodes(
                     .collect();
                 for name in joints.keys() {
                     if !known.contains(&name.as_str()) {
-                        return Err(LocatedError {
-                            at: waypoints.at_text(Some(k), name),
-                            message: format!(
+                        return Err(LocatedError::new(
+                            waypoints.at_text(Some(k), name),
+                            format!(
                                 "waypoint {}: '{name}' is not a joint of the chain {} -> {}{}",
                                 k + 1,
                                 model.links[chain.base_link].name,
                                 model.links[chain.tip_link].name,
                                 crate::names::hint(name, "chain's joints", names.iter().copied())
                             ),
-                        }
+                        )
                         .into());
                     }
                 }
@@ -106,16 +106,16 @@ pub(super) fn nodes(
                     if chain.bounded[j]
                         && (v < chain.lower[j] - 1e-12 || v > chain.upper[j] + 1e-12)
                     {
-                        return Err(LocatedError {
-                            at: waypoints.at_text(Some(k), names[j]),
-                            message: format!(
+                        return Err(LocatedError::new(
+                            waypoints.at_text(Some(k), names[j]),
+                            format!(
                                 "waypoint {}: '{}' = {v} is outside its limits [{}, {}]",
                                 k + 1,
                                 names[j],
                                 chain.lower[j],
                                 chain.upper[j]
                             ),
-                        }
+                        )
                         .into());
                     }
                 }

@@ -649,7 +649,7 @@ mod tests {
     fn unknown_keys_are_located() {
         let e =
             Template::parse(&source("t.toml", "title = \"x\"\n[cube]\nedge = 3\n")).unwrap_err();
-        assert_eq!(e.at, "t.toml:3:1", "{e}");
+        assert_eq!(e.place(), "t.toml:3:1", "{e}");
         assert!(e.message.contains("edge"), "{e}");
     }
 
@@ -660,10 +660,10 @@ mod tests {
             "[acceptance]\ncriteria = [\"takt\", \"speed\"]\n",
         ))
         .unwrap_err();
-        assert_eq!(e.at, "t.toml:2:1", "{e}");
+        assert_eq!(e.place(), "t.toml:2:1", "{e}");
         assert!(e.message.contains("'speed'"), "{e}");
         let e = Template::parse(&source("t.toml", "[cube]\n  edge_m = 0.3\n")).unwrap_err();
-        assert_eq!(e.at, "t.toml:2:3", "{e}");
+        assert_eq!(e.place(), "t.toml:2:3", "{e}");
         assert!(e.message.contains("give both"), "{e}");
     }
 }
