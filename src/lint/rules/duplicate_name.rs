@@ -1,7 +1,10 @@
 //! `duplicate-name`: Two links or two joints share a name.
 //!
-//! Reported while the file is read or the model is built; this file holds its
-//! documentation.
+//! Checked by the model builder, not here (`model` sits below `lint`):
+//! [`crate::model::build::names::register`], which
+//! [`crate::model::build::links::read_links`] and
+//! [`crate::model::build::joints::read_joints`] call for each name. The
+//! file's first definition is kept; this file holds the documentation.
 
 use super::prelude::*;
 

@@ -1,4 +1,9 @@
 //! `floating-or-planar-joint`: a joint type the model cannot move.
+//!
+//! `validate` reports it from the check below. The model builder also
+//! records it as a note on the model
+//! ([`crate::model::build::joints::read_joints`]), which the commands that
+//! compute with the model print.
 
 use super::prelude::*;
 

@@ -1,7 +1,9 @@
 //! `malformed-value`: A numeric attribute does not hold the right count of numbers.
 //!
-//! Reported while the file is read or the model is built; this file holds its
-//! documentation.
+//! Checked when the file is read, before any model is built: the document
+//! checks in `src/model/document.rs` (run by
+//! [`crate::model::Document::parse`]) and the typed reading behind them in
+//! `src/model/typed.rs`. This file holds the documentation.
 
 use super::prelude::*;
 

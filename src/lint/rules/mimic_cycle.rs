@@ -1,7 +1,8 @@
 //! `mimic-cycle`: Mimic joints follow each other in a loop.
 //!
-//! Reported while the file is read or the model is built; this file holds its
-//! documentation.
+//! Checked by the model builder, not here (`model` sits below `lint`):
+//! [`crate::model::build::mimic::resolve_coordinates`], which drops the
+//! mimics of each cycle. This file holds the documentation.
 
 use super::prelude::*;
 

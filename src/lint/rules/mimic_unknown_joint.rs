@@ -1,7 +1,8 @@
 //! `mimic-unknown-joint`: A `<mimic>` names a joint that does not exist or does not move.
 //!
-//! Reported while the file is read or the model is built; this file holds its
-//! documentation.
+//! Checked by the model builder, not here (`model` sits below `lint`):
+//! [`crate::model::build::mimic::resolve_coordinates`], once the tree says
+//! which joints move. This file holds the documentation.
 
 use super::prelude::*;
 

@@ -1,7 +1,10 @@
 //! `missing-element`: A required element or attribute is absent.
 //!
-//! Reported while the file is read or the model is built; this file holds its
-//! documentation.
+//! Checked when the file is read (the document checks in
+//! `src/model/document.rs`, run by [`crate::model::Document::parse`], and
+//! the typed reading in `src/model/typed.rs`), and for a robot without
+//! links by the model builder ([`crate::model::build::links::no_links`]).
+//! This file holds the documentation.
 
 use super::prelude::*;
 

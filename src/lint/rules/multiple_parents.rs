@@ -1,6 +1,10 @@
 //! `multiple-parents`: A link is the child of two joints, or the joints form a closed loop.
 //!
-//! Reported while the file is read or the model is built; this file holds its
+//! Checked by the model builder, not here (`model` sits below `lint`): a
+//! second parent in [`crate::model::build::tree::Tree::attach`], a tree
+//! without a root in [`crate::model::build::tree::choose_root`], a loop
+//! hanging from no root in
+//! [`crate::model::build::tree::report_closed_loops`]. This file holds the
 //! documentation.
 
 use super::prelude::*;

@@ -1,4 +1,9 @@
 //! `multiple-roots`: links not connected to the tree.
+//!
+//! `validate` reports it from the check below. The model builder, which
+//! picks the root, also records it as a note on the model
+//! ([`crate::model::build::tree::choose_root`]), which the commands that
+//! compute with the model print.
 
 use super::name_span;
 use super::prelude::*;

@@ -1,4 +1,9 @@
 //! `non-finite-value`: a number is `nan` or infinite.
+//!
+//! The check below covers every numeric attribute. The model builder also
+//! reports a joint `<origin>` that is not finite
+//! ([`crate::model::build::joints::read_joints`]), as an error of the build,
+//! so the commands that compute with the model refuse the file.
 
 use super::prelude::*;
 use crate::xml::Element;

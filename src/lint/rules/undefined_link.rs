@@ -1,7 +1,8 @@
 //! `undefined-link`: A joint names a parent or child link that is not defined.
 //!
-//! Reported while the file is read or the model is built; this file holds its
-//! documentation.
+//! Checked by the model builder, not here (`model` sits below `lint`):
+//! [`crate::model::build::joints::read_joints`], for each joint's
+//! `<parent>` and `<child>`. This file holds the documentation.
 
 use super::prelude::*;
 

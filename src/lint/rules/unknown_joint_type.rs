@@ -1,7 +1,8 @@
 //! `unknown-joint-type`: A joint has a type URDF does not define.
 //!
-//! Reported while the file is read or the model is built; this file holds its
-//! documentation.
+//! Checked when the file is read, before any model is built: the document
+//! checks in `src/model/document.rs` (run by
+//! [`crate::model::Document::parse`]). This file holds the documentation.
 
 use super::prelude::*;
 

@@ -1,7 +1,7 @@
 //! `xml-syntax`: The file is not well-formed XML, or its root element is not `<robot>`.
 //!
-//! Reported while the file is read or the model is built; this file holds its
-//! documentation.
+//! Checked when the file is read, before any model is built:
+//! [`crate::model::Document::parse`]. This file holds the documentation.
 
 use super::prelude::*;
 

@@ -1,7 +1,8 @@
 //! `zero-joint-axis`: A moving joint has the zero vector (or a non-finite one) as its axis.
 //!
-//! Reported while the file is read or the model is built; this file holds its
-//! documentation.
+//! Checked by the model builder, not here (`model` sits below `lint`):
+//! [`crate::model::build::joints::read_joints`], for each moving joint.
+//! This file holds the documentation.
 
 use super::prelude::*;
 
