@@ -1,16 +1,19 @@
-//! Building the [`Model`] from a [`Document`], one phase per function:
-//! links and their names ([`links`]), joints and the tree they attach
-//! ([`joints`], [`tree`]), the root ([`tree`]), bodies with fixed joints
-//! merged and inertia lumped into them ([`bodies`]), mimic resolution into
-//! coordinates ([`mimic`]). [`Model::build_lenient`] runs the phases in order
-//! and is the one place that says what that order is; the order of the
-//! diagnostics follows from it.
+//! Building the [`Model`] from a [`Document`], one phase per function, in
+//! the order [`Model::build_lenient`] runs them: the links and their names
+//! ([`links`], [`names`], [`geometry`]); the joints, attached to the tree as
+//! they are read ([`joints`]); the root and the closed loops ([`tree`]); the
+//! bodies, fixed joints merged and inertia lumped ([`bodies`]); the mimic
+//! tags resolved into coordinates ([`mimic`]). Each phase takes what the
+//! earlier ones built as arguments and returns what it adds (the mimic phase
+//! and the inertia lumping, which runs last, fill in the joints' coordinates
+//! and the bodies' inertia in place);
+//! diagnostics come out in phase order, and within a phase in file order.
 //!
-//! Owns the checks that need names, the tree or mimic leaders resolved (each
-//! phase's doc names the rule codes it emits; the rules' explanations live in
-//! `lint::rules`, which sits above the model and is never named here). Does
-//! not own the checks that decide whether the file can be read at all: those
-//! are the document's ([`Document::parse`]).
+//! Owns the checks that need names, the tree or the mimic leaders resolved;
+//! each phase's doc names the rule codes it emits, whose explanations are in
+//! `lint::rules` (above the model, so never imported here). Does not own the
+//! checks that decide whether the file can be read at all: those run before,
+//! in [`Document::parse`].
 
 mod bodies;
 mod geometry;

@@ -153,9 +153,10 @@ fn report_other_roots(
     }
 }
 
-/// U008 `multiple-parents` once per closed loop of joints that hangs from
-/// no root (links below another root are the multiple-roots note's), at
-/// the parent joint of the loop's first link in link order.
+/// U008 `multiple-parents` once per closed loop of joints connected to no
+/// root, with the links hanging from it (links below another root are the
+/// multiple-roots note's), at the parent joint of its first link in link
+/// order.
 pub(super) fn report_closed_loops(
     joints: &[Joint],
     tree: &Tree,
