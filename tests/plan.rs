@@ -660,7 +660,7 @@ fn a_scene_cell_is_the_workspace_region() {
         "obstacles: []\ncell: {min: [1, 0, 0], max: [0, 1, 1]}\n".into(),
     ))
     .unwrap_err();
-    assert_eq!(e.at, "bad.yaml:2:1");
+    assert_eq!(e.place(), "bad.yaml:2:1");
 }
 
 /// The summary JSON with its wall times zeroed (they are the only fields

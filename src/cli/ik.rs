@@ -213,7 +213,7 @@ fn record_target(
     }
     Ok(Target {
         pose: pose_from(&pose).map_err(|message| LocatedError::new(r.at.clone(), message))?,
-        at: r.at.clone(),
+        at: r.at.to_string(),
         seed: seeded.then_some(seed),
     })
 }

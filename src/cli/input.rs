@@ -14,7 +14,7 @@ use std::path::Path;
 use anyhow::{anyhow, bail};
 
 use super::common::Failure;
-use urdf_tool::diagnostic::LocatedError;
+use urdf_tool::diagnostic::{LocatedError, Location};
 use urdf_tool::kinematics::Chain;
 use urdf_tool::located::{self, Record};
 use urdf_tool::model::{Coordinate, Model, values};
@@ -66,9 +66,10 @@ pub fn read_named(model: &Model, path: &Path) -> Result<Vec<Named>, Failure> {
 pub struct Named {
     /// `file:line` of a record, or the flag the values came from.
     pub at: String,
-    /// Whether `at` is a place in a file (errors then print as
-    /// `file:line: error: ...`, like every located error).
-    pub in_file: bool,
+    /// The record's place in its file, when the values came from one
+    /// (errors then print as `file:line: error: ...`, like every located
+    /// error).
+    pub location: Option<Location>,
     pub q: HashMap<String, f64>,
     pub qd: HashMap<String, f64>,
     pub qdd: HashMap<String, f64>,
@@ -110,8 +111,8 @@ impl Named {
 
     /// An error about these values, placed where they came from.
     fn error(&self, message: impl std::fmt::Display) -> Failure {
-        if self.in_file {
-            LocatedError::new(self.at.clone(), message.to_string()).into()
+        if let Some(location) = &self.location {
+            LocatedError::new(location.clone(), message.to_string()).into()
         } else {
             anyhow!("{}: {message}", self.at)
         }
@@ -124,8 +125,8 @@ impl Named {
     /// typo in a header is not silently a held joint.
     pub fn from_record(model: &Model, record: &Record) -> Result<Self, Failure> {
         let mut named = Named {
-            at: record.at.clone(),
-            in_file: true,
+            at: record.at.to_string(),
+            location: Some(record.at.clone()),
             ..Named::default()
         };
         let mut keys: Vec<&str> = record.names().collect();
@@ -143,7 +144,7 @@ impl Named {
             };
             if let Err(why) = moving_joint(model, joint) {
                 return Err(LocatedError::new(
-                    record.location(key).to_string(),
+                    record.location(key).clone(),
                     format!("column `{key}`: {why}"),
                 )
                 .into());

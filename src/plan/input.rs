@@ -328,7 +328,7 @@ impl MoveitLimits {
         let raw: MoveitFile = located::parse(&source)?;
         let mut out = MoveitLimits::default();
         for (name, j) in raw.joint_limits {
-            let at = || source.locate(source.text().find(name.as_str()).unwrap_or(0));
+            let at = || Location::offset(&source, source.text().find(name.as_str()).unwrap_or(0));
             for (has, value, map, what) in [
                 (
                     j.has_velocity_limits,

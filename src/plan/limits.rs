@@ -93,7 +93,7 @@ pub fn resolve_limits(
     }
     let jerk_limited = jerk.iter().any(|v| v.is_finite());
     if f.jerk_scale.is_some() && !jerk_limited {
-        return Err(LocatedError::new(waypoints.at_text(None, "jerk_scale"), "jerk_scale is set but no joint of the chain has a jerk limit (jerk_limits, or max_jerk in --limits)".into())
+        return Err(LocatedError::new(waypoints.at_text(None, "jerk_scale"), "jerk_scale is set but no joint of the chain has a jerk limit (jerk_limits, or max_jerk in --limits)")
         .into());
     }
     Ok(Limits {
