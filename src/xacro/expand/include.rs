@@ -1,0 +1,184 @@
+//! `xacro:include`: the file (or the files a wildcard matches) read and
+//! expanded in the includer's scope or in a namespace of its own, as
+//! Python xacro's `process_include` does.
+//!
+//! Owns the include element, its namespace and the include depth limit;
+//! reading the file is `files`'.
+
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+
+use super::scope::{Entry, MacroEntry, Macros, MacrosRef, Scope, ScopeRef, namespace_value};
+use super::{Expander, OpenError, R, boolean};
+use crate::packages::normalize;
+use crate::xacro::FrameKind;
+use crate::xacro::input::{Element, Node};
+use crate::xacro::output::OutNode;
+
+/// A `*`/`?` wildcard match of one file name.
+fn wildcard(pattern: &[u8], name: &[u8]) -> bool {
+    match (pattern.first(), name.first()) {
+        (None, None) => true,
+        (Some(b'*'), _) => {
+            wildcard(&pattern[1..], name) || (!name.is_empty() && wildcard(pattern, &name[1..]))
+        }
+        (Some(b'?'), Some(_)) => wildcard(&pattern[1..], &name[1..]),
+        (Some(p), Some(n)) if p == n => wildcard(&pattern[1..], &name[1..]),
+        _ => false,
+    }
+}
+
+impl Expander<'_> {
+    pub(super) fn include(
+        &mut self,
+        file: u32,
+        e: &Element,
+        scope: &ScopeRef,
+        macros: &MacrosRef,
+        out: &mut Vec<OutNode>,
+    ) -> R<()> {
+        self.check_attrs(file, e, &["filename", "ns", "optional"]);
+        let filename = self.required(file, e, "filename")?;
+        let (ns_scope, ns_macros) = match e.attr("ns") {
+            Some(ns) => {
+                let ns_name = self.eval_attr(file, ns, scope)?.value.to_py_str();
+                let ns_macros: MacrosRef = Rc::new(RefCell::new(Macros::default()));
+                macros
+                    .borrow_mut()
+                    .map
+                    .insert(ns_name.clone(), MacroEntry::Namespace(ns_macros.clone()));
+                let ns_scope: ScopeRef = Rc::new(RefCell::new(Scope {
+                    vars: HashMap::new(),
+                    parent: Some(scope.clone()),
+                    namespace: true,
+                }));
+                scope
+                    .borrow_mut()
+                    .vars
+                    .insert(ns_name, Entry::Value(namespace_value(&ns_scope), None));
+                (ns_scope, ns_macros)
+            }
+            None => (scope.clone(), macros.clone()),
+        };
+        let optional = match e.attr("optional") {
+            Some(o) => {
+                let v = self.eval_attr(file, o, scope)?.value;
+                boolean(&v, &o.value).map_err(|m| self.err(file, o.value_span.clone(), m))?
+            }
+            None => false,
+        };
+        let f = self.files[file as usize].clone();
+        if e.children
+            .iter()
+            .any(|&c| matches!(f.nodes[c as usize], Node::Element(_)))
+        {
+            self.warn(
+                file,
+                e.name_span.clone(),
+                "child elements of a <xacro:include> are ignored",
+            );
+        }
+        let spec = self.eval_attr(file, filename, scope)?.value.to_py_str();
+        let path = self.abs_filename(&spec);
+        let paths = if spec.contains(['*', '?', '[']) {
+            let dir = path.parent().unwrap_or(Path::new("."));
+            let pattern = path
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let mut found: Vec<PathBuf> = std::fs::read_dir(dir)
+                .map(|entries| {
+                    entries
+                        .filter_map(|e| e.ok())
+                        .filter(|e| wildcard(pattern.as_bytes(), e.file_name().as_encoded_bytes()))
+                        .map(|e| normalize(&e.path()))
+                        .collect()
+                })
+                .unwrap_or_default();
+            found.sort();
+            if found.is_empty() {
+                self.warn(
+                    file,
+                    filename.value_span.clone(),
+                    format!("include tag's filename spec \"{spec}\" matched no files"),
+                );
+            }
+            found
+        } else {
+            vec![path]
+        };
+        let mut included = Vec::new();
+        for path in paths {
+            if self.include_depth >= self.limits().max_include_depth {
+                return Err(self.err(
+                    file,
+                    e.name_span.clone(),
+                    format!(
+                        "includes nested more than {} deep (an include cycle?)",
+                        self.limits().max_include_depth
+                    ),
+                ));
+            }
+            let id = match self.open(&path) {
+                Ok(id) => id,
+                Err(OpenError::Io(_)) if optional => continue,
+                Err(OpenError::Io(m)) => {
+                    return Err(self.err(
+                        file,
+                        filename.value_span.clone(),
+                        format!("cannot include: {m}"),
+                    ));
+                }
+                Err(OpenError::Xml {
+                    file: bad,
+                    offset,
+                    message,
+                }) => {
+                    let at = offset as u32;
+                    let mut err = self.err(bad, at..at, format!("XML: {message}"));
+                    err.context.push((
+                        "in the file included here".into(),
+                        file,
+                        e.name_span.clone(),
+                    ));
+                    return Err(err);
+                }
+            };
+            let saved = self.push_frame(FrameKind::Include, file, e.name_span.clone());
+            self.file_stack.push(id);
+            self.include_depth += 1;
+            let r = self.include_root(id, &ns_scope, &ns_macros);
+            self.include_depth -= 1;
+            self.file_stack.pop();
+            self.frame = saved;
+            included.extend(r?);
+        }
+        Self::remove_previous_comments(out);
+        out.extend(included);
+        Ok(())
+    }
+
+    pub(super) fn include_root(
+        &mut self,
+        id: u32,
+        scope: &ScopeRef,
+        macros: &MacrosRef,
+    ) -> R<Vec<OutNode>> {
+        let f = self.files[id as usize].clone();
+        let Some(Node::Element(root)) = f.nodes.first() else {
+            return Ok(Vec::new());
+        };
+        // The root's attributes are evaluated (and dropped), as eval_all does.
+        for a in &root.attributes {
+            if !a.name.starts_with("xacro:") {
+                self.eval_attr(id, a, scope)?;
+            }
+        }
+        let mut inner = Vec::new();
+        let mut ignored = Vec::new();
+        self.children(id, &root.children, scope, macros, &mut inner, &mut ignored)?;
+        Ok(inner)
+    }
+}
