@@ -46,9 +46,43 @@ impl Call {
     }
 }
 
+/// A method's arguments, with its name for the messages.
+pub(super) struct MethodCall<'a> {
+    pub name: &'static str,
+    pub args: &'a [Value],
+    pub keywords: &'a [(String, Value)],
+}
+
+impl MethodCall<'_> {
+    /// Python's TypeError unless `lo..=hi` positional arguments were given.
+    pub fn arity(&self, lo: usize, hi: usize) -> Result<()> {
+        let (name, n) = (self.name, self.args.len());
+        if n < lo || n > hi {
+            fail(format!("{name}() takes {lo} to {hi} arguments ({n} given)"))
+        } else {
+            Ok(())
+        }
+    }
+
+    /// Positional argument `i` as a str.
+    pub fn str_arg(&self, i: usize) -> Result<String> {
+        expect_str(&self.args[i], self.name)
+    }
+
+    /// The keyword argument `k`, if given.
+    pub fn keyword(&self, k: &str) -> Option<Value> {
+        self.keywords
+            .iter()
+            .find(|(n, _)| n == k)
+            .map(|(_, v)| v.clone())
+    }
+}
+
+/// Where Python's unbounded ints go beyond ours.
 pub(super) const OVERFLOW: &str =
     "integer result beyond 64 bits (Python has unbounded integers; urdf-tool does not)";
 
+/// `v` as a str argument of `what`.
 pub(super) fn expect_str(v: &Value, what: &str) -> Result<String> {
     match v {
         Value::Str(s) => Ok(s.to_string()),
@@ -59,6 +93,7 @@ pub(super) fn expect_str(v: &Value, what: &str) -> Result<String> {
     }
 }
 
+/// `v` as a float argument of `what`.
 pub(super) fn to_float_arg(v: &Value, what: &str) -> Result<f64> {
     match v.as_number() {
         Some(n) => Ok(n.to_f64()),
@@ -69,6 +104,7 @@ pub(super) fn to_float_arg(v: &Value, what: &str) -> Result<f64> {
     }
 }
 
+/// A math function's result: NaN is Python's domain error.
 pub(super) fn math_result(r: f64, name: &str) -> Result<Value> {
     if r.is_nan() {
         return fail(format!("math domain error (in {name}())"));
@@ -76,6 +112,7 @@ pub(super) fn math_result(r: f64, name: &str) -> Result<Value> {
     Ok(Value::Float(r))
 }
 
+/// `int(f)` of an integral float, within 64 bits.
 pub(super) fn float_to_int(f: f64) -> Result<Value> {
     if f.is_nan() {
         return fail("cannot convert float NaN to integer");
@@ -89,6 +126,7 @@ pub(super) fn float_to_int(f: f64) -> Result<Value> {
     Ok(Value::Int(f as i64))
 }
 
+/// Python's TypeError for a dict key or set item that is not hashable.
 pub(super) fn check_hashable(v: &Value) -> Result<()> {
     match v {
         Value::List(_) | Value::Dict(_) => fail(format!("unhashable type: '{}'", v.type_name())),
@@ -103,6 +141,7 @@ pub(super) fn iterate(v: &Value) -> Result<Vec<Value>> {
         .ok_or_else(|| EvalError::new(format!("'{}' object is not iterable", v.type_name())))
 }
 
+/// `v` as an index (`__index__`: an int or a bool).
 pub(super) fn as_index(v: &Value) -> Result<i64> {
     match v {
         Value::Int(i) => Ok(*i),

@@ -2,12 +2,12 @@
 //! `d.items()`, `x.is_integer()`): which names each type answers, and the
 //! calls of those bound to lists, tuples, dicts and floats.
 //!
-//! Owns the method table and the argument checks methods make; the string
-//! methods themselves are `strings`'.
+//! Owns the method table and the methods of lists, dicts and floats; the
+//! string methods are `strings`'.
 
 use std::rc::Rc;
 
-use super::args::expect_str;
+use super::args::MethodCall;
 use super::strings::str_method;
 use super::{EvalError, Result, fail};
 use crate::xacro::value::{Dict, Value};
@@ -59,38 +59,6 @@ pub(super) fn method_name(v: &Value, name: &str) -> Option<&'static str> {
         _ => return None,
     };
     table.iter().copied().find(|m| *m == name)
-}
-
-/// A method's arguments, with its name for the messages.
-pub(super) struct MethodCall<'a> {
-    pub name: &'static str,
-    pub args: &'a [Value],
-    pub keywords: &'a [(String, Value)],
-}
-
-impl MethodCall<'_> {
-    /// Python's TypeError unless `lo..=hi` positional arguments were given.
-    pub fn arity(&self, lo: usize, hi: usize) -> Result<()> {
-        let (name, n) = (self.name, self.args.len());
-        if n < lo || n > hi {
-            fail(format!("{name}() takes {lo} to {hi} arguments ({n} given)"))
-        } else {
-            Ok(())
-        }
-    }
-
-    /// Positional argument `i` as a str.
-    pub fn str_arg(&self, i: usize) -> Result<String> {
-        expect_str(&self.args[i], self.name)
-    }
-
-    /// The keyword argument `k`, if given.
-    pub fn keyword(&self, k: &str) -> Option<Value> {
-        self.keywords
-            .iter()
-            .find(|(n, _)| n == k)
-            .map(|(_, v)| v.clone())
-    }
 }
 
 /// Calls `recv.name(args)`.

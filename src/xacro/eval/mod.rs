@@ -42,6 +42,7 @@ pub struct EvalError {
 }
 
 impl EvalError {
+    /// An error with `message`.
     pub fn new(message: impl Into<String>) -> Self {
         Self {
             message: message.into(),
@@ -85,6 +86,7 @@ pub struct Evaluator<'e> {
 const MAX_STEPS: u64 = 10_000_000;
 
 impl<'e> Evaluator<'e> {
+    /// An evaluation in `env`.
     pub fn new(env: &'e mut dyn Env) -> Self {
         Self {
             env,
@@ -103,6 +105,7 @@ impl<'e> Evaluator<'e> {
         Ok(())
     }
 
+    /// The value of `e`.
     pub fn eval(&mut self, e: &Expr) -> Result<Value> {
         self.step()?;
         match e {

@@ -87,8 +87,22 @@ fn repeat<T: Clone>(items: &[T], n: i64) -> Result<Vec<T>> {
 
 /// Python's binary operator `op`.
 pub(super) fn binary(op: BinaryOp, a: &Value, b: &Value) -> Result<Value> {
+    if let Some(v) = sequence_binary(op, a, b)? {
+        return Ok(v);
+    }
+    let (Some(x), Some(y)) = (a.as_number(), b.as_number()) else {
+        return Err(unsupported(op, a, b));
+    };
+    match (x, y) {
+        (Number::Int(i), Number::Int(j)) => int_binary(op, i, j),
+        _ => float_binary(op, x.to_f64(), y.to_f64(), a, b),
+    }
+}
+
+/// `op` on strings, lists and tuples (`+`, `*` by an int, `%` formatting);
+/// None when it is not a sequence operation.
+fn sequence_binary(op: BinaryOp, a: &Value, b: &Value) -> Result<Option<Value>> {
     use BinaryOp as B;
-    // Sequences first.
     match (op, a, b) {
         (B::Add, Value::Str(x), Value::Str(y)) => {
             if x.len() + y.len() > MAX_LEN {
@@ -97,127 +111,131 @@ pub(super) fn binary(op: BinaryOp, a: &Value, b: &Value) -> Result<Value> {
             let mut s = String::with_capacity(x.len() + y.len());
             s.push_str(x);
             s.push_str(y);
-            return Ok(Value::str(&s));
+            return Ok(Some(Value::str(&s)));
         }
         (B::Add, Value::List(x), Value::List(y)) => {
-            return Ok(Value::list(x.iter().chain(y.iter()).cloned().collect()));
-        }
-        (B::Add, Value::Tuple(x), Value::Tuple(y)) => {
-            return Ok(Value::Tuple(Rc::new(
+            return Ok(Some(Value::list(
                 x.iter().chain(y.iter()).cloned().collect(),
             )));
+        }
+        (B::Add, Value::Tuple(x), Value::Tuple(y)) => {
+            return Ok(Some(Value::Tuple(Rc::new(
+                x.iter().chain(y.iter()).cloned().collect(),
+            ))));
         }
         (B::Mul, Value::Str(s), n) | (B::Mul, n, Value::Str(s)) if n.as_number().is_some() => {
             let Some(Number::Int(k)) = n.as_number() else {
                 return Err(unsupported(op, a, b));
             };
             let chars: Vec<char> = s.chars().collect();
-            return Ok(Value::str(
+            return Ok(Some(Value::str(
                 &repeat(&chars, k)?.into_iter().collect::<String>(),
-            ));
+            )));
         }
         (B::Mul, Value::List(l), n) | (B::Mul, n, Value::List(l)) if n.as_number().is_some() => {
             let Some(Number::Int(k)) = n.as_number() else {
                 return Err(unsupported(op, a, b));
             };
-            return Ok(Value::list(repeat(l, k)?));
+            return Ok(Some(Value::list(repeat(l, k)?)));
         }
         (B::Mul, Value::Tuple(l), n) | (B::Mul, n, Value::Tuple(l)) if n.as_number().is_some() => {
             let Some(Number::Int(k)) = n.as_number() else {
                 return Err(unsupported(op, a, b));
             };
-            return Ok(Value::Tuple(Rc::new(repeat(l, k)?)));
+            return Ok(Some(Value::Tuple(Rc::new(repeat(l, k)?))));
         }
         (B::Mod, Value::Str(fmt), args) => {
-            return percent_format(fmt, args).map(|s| Value::str(&s));
+            return percent_format(fmt, args).map(|s| Some(Value::str(&s)));
         }
         _ => {}
     }
-    let (Some(x), Some(y)) = (a.as_number(), b.as_number()) else {
-        return Err(unsupported(op, a, b));
-    };
+    Ok(None)
+}
+
+/// `op` on two ints (beyond 64 bits is an error).
+fn int_binary(op: BinaryOp, i: i64, j: i64) -> Result<Value> {
+    use BinaryOp as B;
     let overflow = || EvalError::new(OVERFLOW);
-    match (x, y) {
-        (Number::Int(i), Number::Int(j)) => match op {
-            B::Add => i.checked_add(j).map(Value::Int).ok_or_else(overflow),
-            B::Sub => i.checked_sub(j).map(Value::Int).ok_or_else(overflow),
-            B::Mul => i.checked_mul(j).map(Value::Int).ok_or_else(overflow),
-            B::Div => {
-                if j == 0 {
-                    return fail("division by zero");
-                }
-                Ok(Value::Float(i as f64 / j as f64))
+    match op {
+        B::Add => i.checked_add(j).map(Value::Int).ok_or_else(overflow),
+        B::Sub => i.checked_sub(j).map(Value::Int).ok_or_else(overflow),
+        B::Mul => i.checked_mul(j).map(Value::Int).ok_or_else(overflow),
+        B::Div => {
+            if j == 0 {
+                return fail("division by zero");
             }
-            B::FloorDiv | B::Mod => {
-                if j == 0 {
-                    return fail("integer division or modulo by zero");
-                }
-                let q = i.checked_div_euclid(j).ok_or_else(overflow)?;
-                let r = i.rem_euclid(j);
-                // Python rounds the quotient down; its remainder takes the divisor's sign.
-                let (q, r) = if r != 0 && j < 0 {
-                    (q - 1, r + j)
-                } else {
-                    (q, r)
-                };
-                Ok(Value::Int(if op == B::FloorDiv { q } else { r }))
+            Ok(Value::Float(i as f64 / j as f64))
+        }
+        B::FloorDiv | B::Mod => {
+            if j == 0 {
+                return fail("integer division or modulo by zero");
             }
-            B::Pow => {
-                if j < 0 {
-                    Ok(Value::Float((i as f64).powf(j as f64)))
-                } else {
-                    let e = u32::try_from(j).map_err(|_| overflow())?;
-                    i.checked_pow(e).map(Value::Int).ok_or_else(overflow)
-                }
-            }
-            B::BitAnd => Ok(Value::Int(i & j)),
-            B::BitOr => Ok(Value::Int(i | j)),
-            B::BitXor => Ok(Value::Int(i ^ j)),
-            B::Shl => {
-                if j < 0 {
-                    return fail("negative shift count");
-                }
-                let r = i.checked_shl(j.min(64) as u32).ok_or_else(overflow)?;
-                if r >> j.min(63) != i {
-                    return Err(overflow());
-                }
-                Ok(Value::Int(r))
-            }
-            B::Shr => {
-                if j < 0 {
-                    return fail("negative shift count");
-                }
-                Ok(Value::Int(i >> j.min(63)))
-            }
-        },
-        _ => {
-            let (p, q) = (x.to_f64(), y.to_f64());
-            match op {
-                B::Add => Ok(Value::Float(p + q)),
-                B::Sub => Ok(Value::Float(p - q)),
-                B::Mul => Ok(Value::Float(p * q)),
-                B::Div => {
-                    if q == 0.0 {
-                        return fail("float division by zero");
-                    }
-                    Ok(Value::Float(p / q))
-                }
-                B::FloorDiv => Ok(Value::Float(float_divmod(p, q)?.0)),
-                B::Mod => Ok(Value::Float(float_divmod(p, q)?.1)),
-                B::Pow => {
-                    if p == 0.0 && q < 0.0 {
-                        return fail("0.0 cannot be raised to a negative power");
-                    }
-                    if p < 0.0 && q.fract() != 0.0 {
-                        return fail(
-                            "a negative number to a fractional power is complex (not supported)",
-                        );
-                    }
-                    Ok(Value::Float(p.powf(q)))
-                }
-                _ => Err(unsupported(op, a, b)),
+            let q = i.checked_div_euclid(j).ok_or_else(overflow)?;
+            let r = i.rem_euclid(j);
+            // Python rounds the quotient down; its remainder takes the divisor's sign.
+            let (q, r) = if r != 0 && j < 0 {
+                (q - 1, r + j)
+            } else {
+                (q, r)
+            };
+            Ok(Value::Int(if op == B::FloorDiv { q } else { r }))
+        }
+        B::Pow => {
+            if j < 0 {
+                Ok(Value::Float((i as f64).powf(j as f64)))
+            } else {
+                let e = u32::try_from(j).map_err(|_| overflow())?;
+                i.checked_pow(e).map(Value::Int).ok_or_else(overflow)
             }
         }
+        B::BitAnd => Ok(Value::Int(i & j)),
+        B::BitOr => Ok(Value::Int(i | j)),
+        B::BitXor => Ok(Value::Int(i ^ j)),
+        B::Shl => {
+            if j < 0 {
+                return fail("negative shift count");
+            }
+            let r = i.checked_shl(j.min(64) as u32).ok_or_else(overflow)?;
+            if r >> j.min(63) != i {
+                return Err(overflow());
+            }
+            Ok(Value::Int(r))
+        }
+        B::Shr => {
+            if j < 0 {
+                return fail("negative shift count");
+            }
+            Ok(Value::Int(i >> j.min(63)))
+        }
+    }
+}
+
+/// `op` on two numbers, one of them a float (`a`, `b` as written, for the
+/// message where Python has no such float operator).
+fn float_binary(op: BinaryOp, p: f64, q: f64, a: &Value, b: &Value) -> Result<Value> {
+    use BinaryOp as B;
+    match op {
+        B::Add => Ok(Value::Float(p + q)),
+        B::Sub => Ok(Value::Float(p - q)),
+        B::Mul => Ok(Value::Float(p * q)),
+        B::Div => {
+            if q == 0.0 {
+                return fail("float division by zero");
+            }
+            Ok(Value::Float(p / q))
+        }
+        B::FloorDiv => Ok(Value::Float(float_divmod(p, q)?.0)),
+        B::Mod => Ok(Value::Float(float_divmod(p, q)?.1)),
+        B::Pow => {
+            if p == 0.0 && q < 0.0 {
+                return fail("0.0 cannot be raised to a negative power");
+            }
+            if p < 0.0 && q.fract() != 0.0 {
+                return fail("a negative number to a fractional power is complex (not supported)");
+            }
+            Ok(Value::Float(p.powf(q)))
+        }
+        _ => Err(unsupported(op, a, b)),
     }
 }
 

@@ -7,8 +7,7 @@
 
 use std::rc::Rc;
 
-use super::args::{as_index, expect_str, iterate};
-use super::methods::MethodCall;
+use super::args::{MethodCall, as_index, expect_str, iterate};
 use super::{Result, fail};
 use crate::xacro::value::Value;
 

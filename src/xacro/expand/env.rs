@@ -36,6 +36,8 @@ fn convert_auto(value: &str) -> Value {
 }
 
 impl Expander<'_> {
+    /// `xacro.load_yaml(spec)`: the file read (once per path) and
+    /// converted; a YAML error is located in the YAML file.
     pub(super) fn load_yaml(&mut self, spec: &str) -> Result<Value, EvalError> {
         let path = PathBuf::from(crate::source::display_path(&self.abs_filename(spec)));
         if let Some(v) = self.yaml.get(&path) {
@@ -78,6 +80,7 @@ pub(super) struct ScopeEnv<'x, 'o> {
     pub(super) scope: ScopeRef,
 }
 
+/// Python's NameError.
 pub(super) fn undefined(name: &str) -> EvalError {
     EvalError::new(format!("name '{name}' is not defined"))
 }

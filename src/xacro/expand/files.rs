@@ -81,6 +81,7 @@ impl Expander<'_> {
         }
     }
 
+    /// Records a file read as text (YAML), for locating errors in it.
     pub(super) fn add_text_file(&mut self, source: Source) -> u32 {
         let id = self.files.len() as u32;
         self.files.push(Arc::new(InputFile {

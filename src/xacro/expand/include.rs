@@ -11,10 +11,10 @@ use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
 use super::scope::{Entry, MacroEntry, Macros, MacrosRef, Scope, ScopeRef, namespace_value};
-use super::{Expander, OpenError, R, boolean};
+use super::{Expander, OpenError, R};
 use crate::packages::normalize;
 use crate::xacro::FrameKind;
-use crate::xacro::input::{Element, Node};
+use crate::xacro::input::{Attribute, Element, Node};
 use crate::xacro::output::OutNode;
 
 /// A `*`/`?` wildcard match of one file name.
@@ -31,6 +31,7 @@ fn wildcard(pattern: &[u8], name: &[u8]) -> bool {
 }
 
 impl Expander<'_> {
+    /// `xacro:include` (`process_include`).
     pub(super) fn include(
         &mut self,
         file: u32,
@@ -41,34 +42,8 @@ impl Expander<'_> {
     ) -> R<()> {
         self.check_attrs(file, e, &["filename", "ns", "optional"]);
         let filename = self.required(file, e, "filename")?;
-        let (ns_scope, ns_macros) = match e.attr("ns") {
-            Some(ns) => {
-                let ns_name = self.eval_attr(file, ns, scope)?.value.to_py_str();
-                let ns_macros: MacrosRef = Rc::new(RefCell::new(Macros::default()));
-                macros
-                    .borrow_mut()
-                    .map
-                    .insert(ns_name.clone(), MacroEntry::Namespace(ns_macros.clone()));
-                let ns_scope: ScopeRef = Rc::new(RefCell::new(Scope {
-                    vars: HashMap::new(),
-                    parent: Some(scope.clone()),
-                    namespace: true,
-                }));
-                scope
-                    .borrow_mut()
-                    .vars
-                    .insert(ns_name, Entry::Value(namespace_value(&ns_scope), None));
-                (ns_scope, ns_macros)
-            }
-            None => (scope.clone(), macros.clone()),
-        };
-        let optional = match e.attr("optional") {
-            Some(o) => {
-                let v = self.eval_attr(file, o, scope)?.value;
-                boolean(&v, &o.value).map_err(|m| self.err(file, o.value_span.clone(), m))?
-            }
-            None => false,
-        };
+        let (ns_scope, ns_macros) = self.include_namespace(file, e, scope, macros)?;
+        let optional = self.flag(file, e, "optional", false, scope)?;
         let f = self.files[file as usize].clone();
         if e.children
             .iter()
@@ -82,33 +57,7 @@ impl Expander<'_> {
         }
         let spec = self.eval_attr(file, filename, scope)?.value.to_py_str();
         let path = self.abs_filename(&spec);
-        let paths = if spec.contains(['*', '?', '[']) {
-            let dir = path.parent().unwrap_or(Path::new("."));
-            let pattern = path
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            let mut found: Vec<PathBuf> = std::fs::read_dir(dir)
-                .map(|entries| {
-                    entries
-                        .filter_map(|e| e.ok())
-                        .filter(|e| wildcard(pattern.as_bytes(), e.file_name().as_encoded_bytes()))
-                        .map(|e| normalize(&e.path()))
-                        .collect()
-                })
-                .unwrap_or_default();
-            found.sort();
-            if found.is_empty() {
-                self.warn(
-                    file,
-                    filename.value_span.clone(),
-                    format!("include tag's filename spec \"{spec}\" matched no files"),
-                );
-            }
-            found
-        } else {
-            vec![path]
-        };
+        let paths = self.include_paths(file, filename, &spec, path);
         let mut included = Vec::new();
         for path in paths {
             if self.include_depth >= self.limits().max_include_depth {
@@ -160,12 +109,78 @@ impl Expander<'_> {
         Ok(())
     }
 
-    pub(super) fn include_root(
+    /// The tables an include writes into: its own namespace (`ns`), made
+    /// in the includer's and reachable from it by name, or the includer's.
+    fn include_namespace(
         &mut self,
-        id: u32,
+        file: u32,
+        e: &Element,
         scope: &ScopeRef,
         macros: &MacrosRef,
-    ) -> R<Vec<OutNode>> {
+    ) -> R<(ScopeRef, MacrosRef)> {
+        Ok(match e.attr("ns") {
+            Some(ns) => {
+                let ns_name = self.eval_attr(file, ns, scope)?.value.to_py_str();
+                let ns_macros: MacrosRef = Rc::new(RefCell::new(Macros::default()));
+                macros
+                    .borrow_mut()
+                    .map
+                    .insert(ns_name.clone(), MacroEntry::Namespace(ns_macros.clone()));
+                let ns_scope: ScopeRef = Rc::new(RefCell::new(Scope {
+                    vars: HashMap::new(),
+                    parent: Some(scope.clone()),
+                    namespace: true,
+                }));
+                scope
+                    .borrow_mut()
+                    .vars
+                    .insert(ns_name, Entry::Value(namespace_value(&ns_scope), None));
+                (ns_scope, ns_macros)
+            }
+            None => (scope.clone(), macros.clone()),
+        })
+    }
+
+    /// The files an include's `filename` names: the one path, or those in
+    /// its folder that its wildcard matches, sorted.
+    fn include_paths(
+        &mut self,
+        file: u32,
+        filename: &Attribute,
+        spec: &str,
+        path: PathBuf,
+    ) -> Vec<PathBuf> {
+        if spec.contains(['*', '?', '[']) {
+            let dir = path.parent().unwrap_or(Path::new("."));
+            let pattern = path
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let mut found: Vec<PathBuf> = std::fs::read_dir(dir)
+                .map(|entries| {
+                    entries
+                        .filter_map(|e| e.ok())
+                        .filter(|e| wildcard(pattern.as_bytes(), e.file_name().as_encoded_bytes()))
+                        .map(|e| normalize(&e.path()))
+                        .collect()
+                })
+                .unwrap_or_default();
+            found.sort();
+            if found.is_empty() {
+                self.warn(
+                    file,
+                    filename.value_span.clone(),
+                    format!("include tag's filename spec \"{spec}\" matched no files"),
+                );
+            }
+            found
+        } else {
+            vec![path]
+        }
+    }
+
+    /// The children of an included file's root, expanded in `scope`.
+    fn include_root(&mut self, id: u32, scope: &ScopeRef, macros: &MacrosRef) -> R<Vec<OutNode>> {
         let f = self.files[id as usize].clone();
         let Some(Node::Element(root)) = f.nodes.first() else {
             return Ok(Vec::new());

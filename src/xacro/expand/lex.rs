@@ -16,6 +16,8 @@ pub(super) enum Token {
     Extension(Range<usize>),
 }
 
+/// The tokens of `text`, or the offset of an unterminated `${`/`$(`
+/// (or a `$$` run before something else).
 pub(super) fn lex(text: &str) -> Result<Vec<Token>, usize> {
     let b = text.as_bytes();
     let mut out = Vec::new();

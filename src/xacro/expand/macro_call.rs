@@ -13,13 +13,15 @@ use std::ops::Range;
 use std::rc::Rc;
 
 use super::scope::{Block, Macro, MacroEntry, Macros, MacrosRef, Scope, ScopeRef, namespace_scope};
-use super::{Expander, R};
+use super::{Expander, R, XErr};
 use crate::xacro::FrameKind;
 use crate::xacro::input::{Element, Node};
 use crate::xacro::output::{Literal, OutNode};
 use crate::xacro::value::Value;
 
 impl Expander<'_> {
+    /// `xacro:insert_block`: a block parameter (`*name`: the element,
+    /// `**name`: its children) or a block property, inserted here.
     pub(super) fn insert_block(
         &mut self,
         file: u32,
@@ -156,6 +158,40 @@ impl Expander<'_> {
                 format!("unknown macro name: xacro:{name}"),
             ));
         };
+        self.count_call(file, e)?;
+        let local: ScopeRef = Rc::new(RefCell::new(Scope {
+            vars: HashMap::new(),
+            parent: Some(m_scope),
+            namespace: false,
+        }));
+        let local_macros: MacrosRef = Rc::new(RefCell::new(Macros {
+            map: HashMap::new(),
+            parent: Some(m_macros),
+        }));
+        let site = CallSite { file, e, m: &m };
+        let mut params = m.params.clone();
+        self.bind_attributes(&site, &skip, scope, &local, &mut params)?;
+        self.bind_blocks(&site, scope, macros, &local, &mut params)?;
+        self.bind_defaults(&site, scope, &local, &mut params)?;
+        if !params.is_empty() {
+            return Err(self.in_macro(
+                &site,
+                e.name_span.clone(),
+                format!(
+                    "undefined parameters [{}] in the call of macro '{}'",
+                    params.join(","),
+                    m.name
+                ),
+            ));
+        }
+        let inner = self.expand_body(&site, &local, &local_macros)?;
+        Self::remove_previous_comments(out);
+        out.extend(inner);
+        Ok(())
+    }
+
+    /// Counts a call against the limits on calls and on their nesting.
+    fn count_call(&mut self, file: u32, e: &Element) -> R<()> {
         self.macro_calls += 1;
         if self.macro_calls > self.limits().max_macro_calls {
             return Err(self.err(
@@ -177,35 +213,42 @@ impl Expander<'_> {
                 ),
             ));
         }
-        let local: ScopeRef = Rc::new(RefCell::new(Scope {
-            vars: HashMap::new(),
-            parent: Some(m_scope),
-            namespace: false,
-        }));
-        let local_macros: MacrosRef = Rc::new(RefCell::new(Macros {
-            map: HashMap::new(),
-            parent: Some(m_macros),
-        }));
-        let mut params = m.params.clone();
-        let in_macro = |ex: &Self, span: Range<u32>, msg: String| {
-            let mut err = ex.err(file, span, msg);
-            err.context.push((
-                format!("macro '{}' is defined here", m.name),
-                m.file,
-                match &ex.files[m.file as usize].nodes[m.node as usize] {
-                    Node::Element(d) => d.name_span.clone(),
-                    _ => 0..0,
-                },
-            ));
-            err
-        };
-        for a in &e.attributes {
+        Ok(())
+    }
+
+    /// An error at `span` of the call, noting where the macro is defined.
+    fn in_macro(&self, site: &CallSite<'_>, span: Range<u32>, msg: String) -> XErr {
+        let m = site.m;
+        let mut err = self.err(site.file, span, msg);
+        err.context.push((
+            format!("macro '{}' is defined here", m.name),
+            m.file,
+            match &self.files[m.file as usize].nodes[m.node as usize] {
+                Node::Element(d) => d.name_span.clone(),
+                _ => 0..0,
+            },
+        ));
+        err
+    }
+
+    /// The parameters the call's attributes give (evaluated in the
+    /// caller's scope), taken off `params`.
+    fn bind_attributes(
+        &mut self,
+        site: &CallSite<'_>,
+        skip: &[&str],
+        scope: &ScopeRef,
+        local: &ScopeRef,
+        params: &mut Vec<String>,
+    ) -> R<()> {
+        let (file, m) = (site.file, site.m);
+        for a in &site.e.attributes {
             if skip.contains(&&*a.name) {
                 continue;
             }
             let Some(i) = params.iter().position(|p| **p == *a.name) else {
-                return Err(in_macro(
-                    self,
+                return Err(self.in_macro(
+                    site,
                     a.span.clone(),
                     format!(
                         "invalid parameter \"{}\" (macro '{}' takes {})",
@@ -221,9 +264,22 @@ impl Expander<'_> {
                 name: format!("parameter '{}' of macro '{}'", a.name, m.name),
                 ..l
             });
-            self.set(&local, &a.name, ev.value, lit, None, (file, a.span.clone()));
+            self.set(local, &a.name, ev.value, lit, None, (file, a.span.clone()));
         }
-        // Block parameters: the call's children, expanded in the caller's scope.
+        Ok(())
+    }
+
+    /// The block parameters (`*name`): the call's child elements, expanded
+    /// in the caller's scope, one each, in order; taken off `params`.
+    fn bind_blocks(
+        &mut self,
+        site: &CallSite<'_>,
+        scope: &ScopeRef,
+        macros: &MacrosRef,
+        local: &ScopeRef,
+        params: &mut Vec<String>,
+    ) -> R<()> {
+        let (file, e, m) = (site.file, site.e, site.m);
         let mut blocks = Vec::new();
         let mut ignored = Vec::new();
         self.children(file, &e.children, scope, macros, &mut blocks, &mut ignored)?;
@@ -234,19 +290,19 @@ impl Expander<'_> {
         for p in params.clone() {
             if p.starts_with('*') {
                 let Some(block) = block_elements.next() else {
-                    return Err(in_macro(
-                        self,
+                    return Err(self.in_macro(
+                        site,
                         e.name_span.clone(),
                         format!("not enough blocks for macro '{}' (missing {p})", m.name),
                     ));
                 };
                 params.retain(|q| *q != p);
-                self.set_block(&local, &p, Block::Expanded(Rc::new(*block)));
+                self.set_block(local, &p, Block::Expanded(Rc::new(*block)));
             }
         }
         if let Some(extra) = block_elements.next() {
-            return Err(in_macro(
-                self,
+            return Err(self.in_macro(
+                site,
                 e.name_span.clone(),
                 format!(
                     "unused block \"{}\" in the call of macro '{}'",
@@ -254,6 +310,19 @@ impl Expander<'_> {
                 ),
             ));
         }
+        Ok(())
+    }
+
+    /// The parameters left that have a default or forward a property
+    /// (`^`), taken off `params`.
+    fn bind_defaults(
+        &mut self,
+        site: &CallSite<'_>,
+        scope: &ScopeRef,
+        local: &ScopeRef,
+        params: &mut Vec<String>,
+    ) -> R<()> {
+        let (file, e, m) = (site.file, site.e, site.m);
         for p in params.clone() {
             if p.starts_with('*') {
                 continue;
@@ -272,8 +341,8 @@ impl Expander<'_> {
                     (ev.value, ev.lit)
                 }
                 (None, None) if forward.is_some() => {
-                    return Err(in_macro(
-                        self,
+                    return Err(self.in_macro(
+                        site,
                         e.name_span.clone(),
                         format!("undefined property to forward: {p}"),
                     ));
@@ -284,21 +353,25 @@ impl Expander<'_> {
                 name: format!("parameter '{p}' of macro '{}'", m.name),
                 ..l
             });
-            self.set(&local, &p, v, lit, None, (file, e.name_span.clone()));
+            self.set(local, &p, v, lit, None, (file, e.name_span.clone()));
             params.retain(|q| *q != p);
         }
-        if !params.is_empty() {
-            return Err(in_macro(
-                self,
-                e.name_span.clone(),
-                format!(
-                    "undefined parameters [{}] in the call of macro '{}'",
-                    params.join(","),
-                    m.name
-                ),
-            ));
-        }
-        let saved = self.push_frame(FrameKind::Macro(m.name.clone()), file, e.name_span.clone());
+        Ok(())
+    }
+
+    /// The macro's body expanded in its local tables, in a frame of its own.
+    fn expand_body(
+        &mut self,
+        site: &CallSite<'_>,
+        local: &ScopeRef,
+        local_macros: &MacrosRef,
+    ) -> R<Vec<OutNode>> {
+        let m = site.m;
+        let saved = self.push_frame(
+            FrameKind::Macro(m.name.clone()),
+            site.file,
+            site.e.name_span.clone(),
+        );
         self.macro_depth += 1;
         let body = self.files[m.file as usize].clone();
         let r = match &body.nodes[m.node as usize] {
@@ -308,8 +381,8 @@ impl Expander<'_> {
                 self.children(
                     m.file,
                     &def.children,
-                    &local,
-                    &local_macros,
+                    local,
+                    local_macros,
                     &mut inner,
                     &mut ignored,
                 )
@@ -319,9 +392,13 @@ impl Expander<'_> {
         };
         self.macro_depth -= 1;
         self.frame = saved;
-        let inner = r?;
-        Self::remove_previous_comments(out);
-        out.extend(inner);
-        Ok(())
+        r
     }
+}
+
+/// A macro call: the calling element (in `file`) and the macro called.
+struct CallSite<'a> {
+    file: u32,
+    e: &'a Element,
+    m: &'a Macro,
 }

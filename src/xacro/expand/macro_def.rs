@@ -126,6 +126,7 @@ fn parse_param(s: &str, start: usize) -> (ParamSpec, usize) {
 }
 
 impl Expander<'_> {
+    /// `xacro:macro` (`grab_macro`).
     pub(super) fn define_macro(
         &mut self,
         file: u32,

@@ -127,6 +127,7 @@ fn boolean(value: &Value, condition: &str) -> Result<bool, String> {
 }
 
 impl<'o> Expander<'o> {
+    /// An expansion with `options`, before any file is read.
     pub fn new(options: &'o XacroOptions) -> Self {
         Self {
             options,
@@ -230,6 +231,25 @@ impl<'o> Expander<'o> {
                 format!("<{}> has no '{name}' attribute", e.name),
             )
         })
+    }
+
+    /// The boolean attribute `name` of `e` (`remove`, `lazy_eval`,
+    /// `optional`), `default` when absent.
+    fn flag(
+        &mut self,
+        file: u32,
+        e: &Element,
+        name: &str,
+        default: bool,
+        scope: &ScopeRef,
+    ) -> R<bool> {
+        match e.attr(name) {
+            Some(a) => {
+                let v = self.eval_attr(file, a, scope)?.value;
+                boolean(&v, &a.value).map_err(|m| self.err(file, a.value_span.clone(), m))
+            }
+            None => Ok(default),
+        }
     }
 
     /// `check_attrs`: warn about attributes the element does not take.

@@ -5,10 +5,8 @@
 //! Owns the property element and the rules for its name; the tables it
 //! writes into are `scope`'s.
 
-use std::ops::Range;
-
-use super::scope::{Block, ScopeRef};
-use super::{Expander, R, boolean};
+use super::scope::{Block, ScopeRef, global_scope, parent_scope, remove_everywhere};
+use super::{Expander, R};
 use crate::xacro::input::Element;
 use crate::xacro::output::{Literal, OutNode};
 use crate::xacro::value::Value;
@@ -28,6 +26,7 @@ fn is_valid_name(name: &str) -> bool {
 }
 
 impl Expander<'_> {
+    /// `xacro:property` (`grab_property`).
     pub(super) fn property(
         &mut self,
         file: u32,
@@ -57,13 +56,7 @@ impl Expander<'_> {
                 format!("property names must not start with a double underscore: {name}"),
             ));
         }
-        let remove = match e.attr("remove") {
-            Some(r) => {
-                let v = self.eval_attr(file, r, scope)?.value;
-                boolean(&v, &r.value).map_err(|m| self.err(file, r.value_span.clone(), m))?
-            }
-            None => false,
-        };
+        let remove = self.flag(file, e, "remove", false, scope)?;
         let value_attr = e.attr("value");
         let default_attr = e.attr("default");
         if usize::from(value_attr.is_some())
@@ -80,11 +73,7 @@ impl Expander<'_> {
         }
         if remove {
             if self.contains(scope, &name) {
-                let mut cur = Some(scope.clone());
-                while let Some(t) = cur {
-                    t.borrow_mut().vars.remove(&name);
-                    cur = t.borrow().parent.clone();
-                }
+                remove_everywhere(scope, &name);
             }
             return Ok(());
         }
@@ -105,29 +94,15 @@ impl Expander<'_> {
             }
             text_attr = Some(d);
         }
-        let mut lazy = match e.attr("lazy_eval") {
-            Some(l) => {
-                let v = self.eval_attr(file, l, scope)?.value;
-                boolean(&v, &l.value).map_err(|m| self.err(file, l.value_span.clone(), m))?
-            }
-            None => true,
-        };
+        let mut lazy = self.flag(file, e, "lazy_eval", true, scope)?;
         let target = match scope_attr.as_deref() {
             Some("global") => {
                 lazy = false;
-                let mut t = scope.clone();
-                loop {
-                    let p = t.borrow().parent.clone();
-                    match p {
-                        Some(p) => t = p,
-                        None => break t,
-                    }
-                }
+                global_scope(scope)
             }
             Some("parent") => {
                 lazy = false;
-                let parent = scope.borrow().parent.clone();
-                let Some(mut t) = parent else {
+                let Some(t) = parent_scope(scope) else {
                     self.warn(
                         file,
                         e.name_span.clone(),
@@ -135,19 +110,6 @@ impl Expander<'_> {
                     );
                     return Ok(());
                 };
-                if !scope.borrow().namespace {
-                    loop {
-                        let next = if t.borrow().namespace {
-                            t.borrow().parent.clone()
-                        } else {
-                            None
-                        };
-                        match next {
-                            Some(p) => t = p,
-                            None => break,
-                        }
-                    }
-                }
                 t
             }
             _ => scope.clone(),
@@ -159,17 +121,14 @@ impl Expander<'_> {
             return Ok(());
         };
         let origin = self.attr_origin(file, text_attr);
-        let literal = |ex: &Self, span: Range<u32>| {
-            origin.exact.then(|| Literal {
+        if lazy {
+            let lit = origin.exact.then(|| Literal {
                 file,
-                span,
-                frame: ex.frame,
+                span: text_attr.value_span.clone(),
+                frame: self.frame,
                 name: format!("property '{name}'"),
                 computed: false,
-            })
-        };
-        if lazy {
-            let lit = literal(self, text_attr.value_span.clone());
+            });
             let frame = self.frame;
             self.set(
                 &target,

@@ -32,6 +32,7 @@ pub struct Scope {
 }
 
 #[derive(Debug, Clone)]
+/// What a name is bound to in a table.
 pub(super) enum Entry {
     Value(Value, Option<Literal>),
     /// A property whose text is evaluated at first use (`lazy_eval`).
@@ -40,6 +41,7 @@ pub(super) enum Entry {
 }
 
 #[derive(Debug)]
+/// A lazy property's text, where it was written, and in which frame.
 pub(super) struct LazyText {
     pub(super) text: String,
     pub(super) origin: TextOrigin,
@@ -48,6 +50,7 @@ pub(super) struct LazyText {
 }
 
 #[derive(Debug, Clone)]
+/// A block bound to a name (`**name` or `*name`).
 pub(super) enum Block {
     /// A block property: the children of this source element, evaluated
     /// where they are inserted.
@@ -56,15 +59,18 @@ pub(super) enum Block {
     Expanded(Rc<OutElement>),
 }
 
+/// A macro table; include namespaces have their own, reached by name.
 pub(super) type MacrosRef = Rc<RefCell<Macros>>;
 
 #[derive(Debug, Default)]
+/// The macros defined in one table, and the table it continues.
 pub(super) struct Macros {
     pub(super) map: HashMap<String, MacroEntry>,
     pub(super) parent: Option<MacrosRef>,
 }
 
 #[derive(Debug, Clone)]
+/// What a name is in a macro table.
 pub(super) enum MacroEntry {
     Macro(Rc<Macro>),
     Namespace(MacrosRef),
@@ -74,6 +80,7 @@ pub(super) enum MacroEntry {
 pub(super) type ParamDefault = (Option<String>, Option<(String, TextOrigin)>);
 
 #[derive(Debug)]
+/// A macro definition: its parameters and where its body is.
 pub(super) struct Macro {
     pub(super) name: String,
     pub(super) params: Vec<String>,
@@ -95,6 +102,47 @@ pub(super) fn namespace_value(scope: &ScopeRef) -> Value {
 /// The scope of an include namespace value.
 pub(super) fn namespace_scope(ns: &Namespace) -> Option<ScopeRef> {
     ns.table()
+}
+
+/// The outermost table of `scope`'s chain (`scope="global"`).
+pub(super) fn global_scope(scope: &ScopeRef) -> ScopeRef {
+    let mut t = scope.clone();
+    loop {
+        let p = t.borrow().parent.clone();
+        match p {
+            Some(p) => t = p,
+            None => break t,
+        }
+    }
+}
+
+/// The table `scope="parent"` writes into: the parent, past any include
+/// namespaces unless `scope` is one. None at global scope.
+pub(super) fn parent_scope(scope: &ScopeRef) -> Option<ScopeRef> {
+    let mut t = scope.borrow().parent.clone()?;
+    if !scope.borrow().namespace {
+        loop {
+            let next = if t.borrow().namespace {
+                t.borrow().parent.clone()
+            } else {
+                None
+            };
+            match next {
+                Some(p) => t = p,
+                None => break,
+            }
+        }
+    }
+    Some(t)
+}
+
+/// Removes `name` from every table of `scope`'s chain (`remove="true"`).
+pub(super) fn remove_everywhere(scope: &ScopeRef, name: &str) {
+    let mut cur = Some(scope.clone());
+    while let Some(t) = cur {
+        t.borrow_mut().vars.remove(name);
+        cur = t.borrow().parent.clone();
+    }
 }
 
 impl Expander<'_> {
@@ -195,6 +243,8 @@ impl Expander<'_> {
         Ok((value, lit))
     }
 
+    /// Whether `name` is defined in the chain or globally (`in` of a
+    /// Table).
     pub(super) fn contains(&self, scope: &ScopeRef, name: &str) -> bool {
         let mut cur = scope.clone();
         loop {
@@ -209,6 +259,7 @@ impl Expander<'_> {
         }
     }
 
+    /// The block bound to `key` in the chain.
     pub(super) fn block(&self, scope: &ScopeRef, key: &str) -> Option<Block> {
         let mut cur = scope.clone();
         loop {
@@ -260,6 +311,7 @@ impl Expander<'_> {
         table.borrow_mut().vars.insert(name.to_string(), entry);
     }
 
+    /// Binds `key` to a block in `table`.
     pub(super) fn set_block(&mut self, table: &ScopeRef, key: &str, block: Block) {
         table
             .borrow_mut()

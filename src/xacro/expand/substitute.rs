@@ -30,6 +30,7 @@ pub(super) struct Evaluated {
 }
 
 impl Expander<'_> {
+    /// The parsed expression of `text`, parsed once per text.
     pub(super) fn parsed(&mut self, text: &str) -> Result<Rc<Expr>, expr::SyntaxError> {
         if let Some(e) = self.exprs.get(text) {
             return Ok(e.clone());
@@ -279,6 +280,18 @@ impl Expander<'_> {
                 )),
             };
         }
+        self.command(&text, origin.file, whole)
+    }
+
+    /// A substitution command (`$(arg x)`, `$(find pkg)`, `$(env V)`,
+    /// `$(optenv V default)`, `$(dirname)`) of the text `text` at `whole`.
+    fn command(
+        &mut self,
+        text: &str,
+        file: u32,
+        whole: Range<u32>,
+    ) -> R<(String, Option<Literal>)> {
+        let fail = |ex: &Self, m: String| ex.err(file, whole.clone(), m);
         let words: Vec<&str> = text.split(' ').filter(|w| !w.is_empty()).collect();
         let (command, args) = words.split_first().map_or(("", &[][..]), |(c, a)| (*c, a));
         let exactly_one = |ex: &Self| -> R<()> {

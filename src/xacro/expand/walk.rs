@@ -229,6 +229,8 @@ impl Expander<'_> {
     }
 
     #[allow(clippy::too_many_arguments)]
+    /// One element: a xacro element to its handler, any other copied with
+    /// its attributes and children expanded.
     pub(super) fn element(
         &mut self,
         file: u32,
@@ -246,92 +248,20 @@ impl Expander<'_> {
             "xacro:include" => self.include(file, e, scope, macros, out),
             "xacro:property" => self.property(file, node, e, scope, out),
             "xacro:macro" => self.define_macro(file, node, e, macros, out),
-            "xacro:arg" => {
-                Self::remove_previous_comments(out);
-                self.check_attrs(file, e, &["name", "default"]);
-                let name = self.required(file, e, "name")?;
-                let default = self.required(file, e, "default")?;
-                if !self.args.contains_key(&*name.value) {
-                    let ev = self.eval_attr(file, default, scope)?;
-                    let lit = ev.lit.map(|l| Literal {
-                        name: format!("xacro:arg '{}'", name.value),
-                        ..l
-                    });
-                    self.args
-                        .insert(name.value.to_string(), (ev.value.to_py_str(), lit));
-                }
-                Ok(())
-            }
-            "xacro:element" => {
-                let Some(a) = e.attr("xacro:name").filter(|_| renamed.is_none()) else {
-                    return Err(self.err(
-                        file,
-                        e.name_span.clone(),
-                        "xacro:element: missing attribute 'xacro:name'",
-                    ));
-                };
-                let new_name = self.eval_attr(file, a, scope)?.value.to_py_str();
-                if new_name.is_empty() {
-                    return Err(self.err(file, a.value_span.clone(), "xacro:element: empty name"));
-                }
-                if new_name.starts_with("xacro:") {
-                    return self.element(
-                        file,
-                        node,
-                        e,
-                        Some(&new_name),
-                        scope,
-                        macros,
-                        out,
-                        parent_attributes,
-                    );
-                }
-                let el = self.regular(file, node, e, &new_name, false, scope, macros)?;
-                out.push(OutNode::Element(Box::new(el)));
-                Ok(())
-            }
-            "xacro:attribute" => {
-                let name_attr = self.required(file, e, "name")?;
-                let value_attr = self.required(file, e, "value")?;
-                let name = self.eval_attr(file, name_attr, scope)?.value.to_py_str();
-                if name.is_empty() {
-                    return Err(self.err(
-                        file,
-                        name_attr.value_span.clone(),
-                        "xacro:attribute: empty name",
-                    ));
-                }
-                let ev = self.eval_attr(file, value_attr, scope)?;
-                let attribute = OutAttribute {
-                    name: name.clone(),
-                    namespace: None,
-                    value: ev.value.to_py_str(),
-                    file,
-                    span: value_attr.span.clone(),
-                    value_span: value_attr.value_span.clone(),
-                    frame: self.frame,
-                    segs: ev.segs,
-                };
-                match parent_attributes.iter_mut().find(|a| a.name == name) {
-                    Some(existing) => *existing = attribute,
-                    None => parent_attributes.push(attribute),
-                }
-                Ok(())
-            }
+            "xacro:arg" => self.declare_arg(file, e, scope, out),
+            "xacro:element" => self.renamed_element(
+                file,
+                node,
+                e,
+                renamed,
+                scope,
+                macros,
+                out,
+                parent_attributes,
+            ),
+            "xacro:attribute" => self.attribute(file, e, scope, parent_attributes),
             "xacro:if" | "xacro:unless" => {
-                Self::remove_previous_comments(out);
-                self.check_attrs(file, e, &["value"]);
-                let cond = self.required(file, e, "value")?;
-                let v = self.eval_attr(file, cond, scope)?.value;
-                let keep = boolean(&v, &cond.value)
-                    .map_err(|m| self.err(file, cond.value_span.clone(), m))?;
-                if keep == (name == "xacro:if") {
-                    let mut inner = Vec::new();
-                    let mut ignored = Vec::new();
-                    self.children(file, &e.children, scope, macros, &mut inner, &mut ignored)?;
-                    out.extend(inner);
-                }
-                Ok(())
+                self.conditional(file, e, name == "xacro:if", scope, macros, out)
             }
             n if n.starts_with("xacro:") => {
                 self.call(file, e, n, renamed.is_some(), scope, macros, out)
@@ -342,5 +272,133 @@ impl Expander<'_> {
                 Ok(())
             }
         }
+    }
+
+    /// `xacro:arg`: declares an argument with its default, unless given.
+    fn declare_arg(
+        &mut self,
+        file: u32,
+        e: &Element,
+        scope: &ScopeRef,
+        out: &mut Vec<OutNode>,
+    ) -> R<()> {
+        Self::remove_previous_comments(out);
+        self.check_attrs(file, e, &["name", "default"]);
+        let name = self.required(file, e, "name")?;
+        let default = self.required(file, e, "default")?;
+        if !self.args.contains_key(&*name.value) {
+            let ev = self.eval_attr(file, default, scope)?;
+            let lit = ev.lit.map(|l| Literal {
+                name: format!("xacro:arg '{}'", name.value),
+                ..l
+            });
+            self.args
+                .insert(name.value.to_string(), (ev.value.to_py_str(), lit));
+        }
+        Ok(())
+    }
+
+    /// `xacro:element`: a literal element with a computed name (or a xacro
+    /// element, when the name computed is one).
+    #[allow(clippy::too_many_arguments)]
+    fn renamed_element(
+        &mut self,
+        file: u32,
+        node: u32,
+        e: &Element,
+        renamed: Option<&str>,
+        scope: &ScopeRef,
+        macros: &MacrosRef,
+        out: &mut Vec<OutNode>,
+        parent_attributes: &mut Vec<OutAttribute>,
+    ) -> R<()> {
+        let Some(a) = e.attr("xacro:name").filter(|_| renamed.is_none()) else {
+            return Err(self.err(
+                file,
+                e.name_span.clone(),
+                "xacro:element: missing attribute 'xacro:name'",
+            ));
+        };
+        let new_name = self.eval_attr(file, a, scope)?.value.to_py_str();
+        if new_name.is_empty() {
+            return Err(self.err(file, a.value_span.clone(), "xacro:element: empty name"));
+        }
+        if new_name.starts_with("xacro:") {
+            return self.element(
+                file,
+                node,
+                e,
+                Some(&new_name),
+                scope,
+                macros,
+                out,
+                parent_attributes,
+            );
+        }
+        let el = self.regular(file, node, e, &new_name, false, scope, macros)?;
+        out.push(OutNode::Element(Box::new(el)));
+        Ok(())
+    }
+
+    /// `xacro:attribute`: sets an attribute of the enclosing element.
+    fn attribute(
+        &mut self,
+        file: u32,
+        e: &Element,
+        scope: &ScopeRef,
+        parent_attributes: &mut Vec<OutAttribute>,
+    ) -> R<()> {
+        let name_attr = self.required(file, e, "name")?;
+        let value_attr = self.required(file, e, "value")?;
+        let name = self.eval_attr(file, name_attr, scope)?.value.to_py_str();
+        if name.is_empty() {
+            return Err(self.err(
+                file,
+                name_attr.value_span.clone(),
+                "xacro:attribute: empty name",
+            ));
+        }
+        let ev = self.eval_attr(file, value_attr, scope)?;
+        let attribute = OutAttribute {
+            name: name.clone(),
+            namespace: None,
+            value: ev.value.to_py_str(),
+            file,
+            span: value_attr.span.clone(),
+            value_span: value_attr.value_span.clone(),
+            frame: self.frame,
+            segs: ev.segs,
+        };
+        match parent_attributes.iter_mut().find(|a| a.name == name) {
+            Some(existing) => *existing = attribute,
+            None => parent_attributes.push(attribute),
+        }
+        Ok(())
+    }
+
+    /// `xacro:if` (`keep_when` true) and `xacro:unless`: the children,
+    /// when the condition is `keep_when`.
+    fn conditional(
+        &mut self,
+        file: u32,
+        e: &Element,
+        keep_when: bool,
+        scope: &ScopeRef,
+        macros: &MacrosRef,
+        out: &mut Vec<OutNode>,
+    ) -> R<()> {
+        Self::remove_previous_comments(out);
+        self.check_attrs(file, e, &["value"]);
+        let cond = self.required(file, e, "value")?;
+        let v = self.eval_attr(file, cond, scope)?.value;
+        let keep =
+            boolean(&v, &cond.value).map_err(|m| self.err(file, cond.value_span.clone(), m))?;
+        if keep == keep_when {
+            let mut inner = Vec::new();
+            let mut ignored = Vec::new();
+            self.children(file, &e.children, scope, macros, &mut inner, &mut ignored)?;
+            out.extend(inner);
+        }
+        Ok(())
     }
 }

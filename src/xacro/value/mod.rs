@@ -97,6 +97,7 @@ pub struct Dict {
 }
 
 impl Dict {
+    /// The value at `key` (Python equality).
     pub fn get(&self, key: &Value) -> Option<&Value> {
         self.items
             .iter()
@@ -104,6 +105,7 @@ impl Dict {
             .map(|(_, v)| v)
     }
 
+    /// The value at the str key `key`.
     pub fn get_str(&self, key: &str) -> Option<&Value> {
         self.items
             .iter()
@@ -121,14 +123,17 @@ impl Dict {
 }
 
 impl Value {
+    /// A str value.
     pub fn str(s: &str) -> Self {
         Value::Str(Rc::from(s))
     }
 
+    /// A list value.
     pub fn list(items: Vec<Value>) -> Self {
         Value::List(Rc::new(items))
     }
 
+    /// Python's `type(v).__name__`, as messages name it.
     pub fn type_name(&self) -> &'static str {
         match self {
             Value::None => "NoneType",
@@ -211,8 +216,6 @@ impl Value {
         }
     }
 
-    /// Python's `str()`.
-
     /// The items of an iterable (list, tuple, str, dict keys, range).
     pub fn iterate(&self) -> Option<Vec<Value>> {
         Some(match self {
@@ -250,6 +253,7 @@ pub enum Number {
 }
 
 impl Number {
+    /// The number as a float.
     pub fn to_f64(self) -> f64 {
         match self {
             Number::Int(i) => i as f64,

@@ -9,6 +9,7 @@ use std::fmt::Write;
 use super::Value;
 
 impl Value {
+    /// Python's `str()`.
     pub fn to_py_str(&self) -> String {
         match self {
             Value::Str(s) => s.to_string(),
