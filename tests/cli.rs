@@ -259,13 +259,13 @@ fn ik_lock_freezes_a_joint() {
 }
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn package_uris_resolve_through_package_path() {
-    let Some(robots) = common::shared_robots() else {
-        return;
-    };
+    let robots = common::shared_robots();
+    let ur5e = common::shared_robot_file("ur5e/ur5e.package.urdf");
     let out = tool()
         .arg("info")
-        .arg(robots.join("ur5e/ur5e.package.urdf"))
+        .arg(&ur5e)
         .arg("--package-path")
         .arg(&robots)
         .args(["--format", "json"])
@@ -281,7 +281,7 @@ fn package_uris_resolve_through_package_path() {
     // Through ROS_PACKAGE_PATH too.
     let out = tool()
         .arg("info")
-        .arg(robots.join("ur5e/ur5e.package.urdf"))
+        .arg(&ur5e)
         .args(["--format", "json"])
         .env("ROS_PACKAGE_PATH", &robots)
         .output()
@@ -297,13 +297,12 @@ fn package_uris_resolve_through_package_path() {
 }
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn tiago_branching_tree_default_and_explicit_chains() {
-    let Some(robots) = common::shared_robots() else {
-        return;
-    };
+    let tiago = common::shared_robot_file("tiago/tiago.urdf");
     let out = tool()
         .arg("info")
-        .arg(robots.join("tiago/tiago.urdf"))
+        .arg(&tiago)
         .args(["--tip", "arm_tool_link", "--format", "json"])
         .output()
         .unwrap();
@@ -314,7 +313,7 @@ fn tiago_branching_tree_default_and_explicit_chains() {
     assert_eq!(v["independent_joints"].as_array().unwrap().len(), 12);
     let out = tool()
         .arg("fk")
-        .arg(robots.join("tiago/tiago.urdf"))
+        .arg(&tiago)
         .args([
             "--base",
             "arm_tool_link",

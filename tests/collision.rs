@@ -246,20 +246,18 @@ fn mesh_cube_matches_a_box() {
     );
 }
 
-fn shared_collision_model(name: &str) -> Option<(Model, CollisionModel)> {
-    let (urdf, _) = common::shared_robot(name)?;
-    let (_, model) = common::load(&urdf);
+fn shared_collision_model(urdf: &Path, name: &str) -> (Model, CollisionModel) {
+    let (_, model) = common::load(urdf);
     let cm = CollisionModel::new(&model, None, &CollisionOptions::default())
         .unwrap_or_else(|e| panic!("{name}: {e}"));
-    Some((model, cm))
+    (model, cm)
 }
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn disabled_pairs_of_panda_and_ur5e_include_every_adjacent_pair() {
-    for name in ["panda", "ur5e"] {
-        let Some((model, cm)) = shared_collision_model(name) else {
-            return;
-        };
+    for (name, urdf, _) in common::shared_robot_each(&["panda", "ur5e"]) {
+        let (model, cm) = shared_collision_model(&urdf, name);
         let matrix = acm::compute(&model, &cm, 1000, 1);
         let disabled = matrix.link_pairs(&model);
         let is_disabled =
@@ -305,9 +303,8 @@ fn disabled_pairs_of_panda_and_ur5e_include_every_adjacent_pair() {
 }
 
 /// Link pairs in contact (signed distance <= 0) at q = 0, as "a-b" names.
-fn contacts_at_zero(name: &str, mode: MeshMode) -> Option<Vec<String>> {
-    let (urdf, _) = common::shared_robot(name)?;
-    let (_, model) = common::load(&urdf);
+fn contacts_at_zero(urdf: &Path, name: &str, mode: MeshMode) -> Vec<String> {
+    let (_, model) = common::load(urdf);
     let mut cm = CollisionModel::new(&model, None, &CollisionOptions { meshes: mode }).unwrap();
     let hull = CollisionModel::new(&model, None, &CollisionOptions::default()).unwrap();
     let matrix = acm::compute(&model, &hull, 2000, 1);
@@ -347,7 +344,7 @@ fn contacts_at_zero(name: &str, mode: MeshMode) -> Option<Vec<String>> {
             ))
             .collect::<Vec<_>>()
     );
-    Some(names)
+    names
 }
 
 /// The zero configuration is collision-free except where the URDF's own
@@ -362,6 +359,7 @@ fn contacts_at_zero(name: &str, mode: MeshMode) -> Option<Vec<String>> {
 /// Convex hulls add one contact on tiago (torso_lift_link-arm_2_link), 3.9 mm
 /// apart with the real meshes.
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn zero_configuration_of_the_shared_robots() {
     let expected: &[(&str, &[&str], &[&str])] = &[
         ("ur5", &[], &[]),
@@ -382,11 +380,11 @@ fn zero_configuration_of_the_shared_robots() {
             &["torso_lift_link-arm_2_link"],
         ),
     ];
-    for (name, real, hull_only) in expected {
-        let Some(exact) = contacts_at_zero(name, MeshMode::TriangleMesh) else {
-            return;
-        };
-        let hull = contacts_at_zero(name, MeshMode::ConvexHull).unwrap();
+    let names: Vec<&str> = expected.iter().map(|e| e.0).collect();
+    let robots = common::shared_robot_each(&names);
+    for ((name, real, hull_only), (_, urdf, _)) in expected.iter().zip(robots) {
+        let exact = contacts_at_zero(&urdf, name, MeshMode::TriangleMesh);
+        let hull = contacts_at_zero(&urdf, name, MeshMode::ConvexHull);
         let sorted = |v: &[String]| {
             let mut v = v.to_vec();
             v.sort();
@@ -588,10 +586,10 @@ fn collide_reports_distances_and_exits_1_on_contact() {
 
 /// SRDF `<disable_collisions>`: read, and an unknown link is a located error.
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn srdf_disable_collisions_are_read_and_checked() {
-    let Some((model, cm)) = shared_collision_model("panda") else {
-        return;
-    };
+    let (urdf, _) = common::shared_robot("panda");
+    let (model, cm) = shared_collision_model(&urdf, "panda");
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("panda.srdf");
     std::fs::write(
@@ -689,13 +687,11 @@ fn lowest_along(
 /// and a tilted plane, on four robots. (parry 0.31 got the shape/half-space
 /// order wrong: a base 2 mm above the floor was 2 mm deep.)
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn half_spaces_match_a_slab_and_the_lowest_hull_point() {
     use nalgebra::Vector3;
     let dir = tempfile::tempdir().unwrap();
-    for name in ["panda", "ur5e", "xarm7", "tiago"] {
-        let Some((urdf, _)) = common::shared_robot(name) else {
-            return;
-        };
+    for (name, urdf, _) in common::shared_robot_each(&["panda", "ur5e", "xarm7", "tiago"]) {
         let (_, model) = common::load(&urdf);
         let tilt: f64 = 0.4;
         for (normal_yaml, rpy, normal, offset) in [

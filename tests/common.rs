@@ -1,31 +1,139 @@
-//! Helpers shared by the integration tests.
+//! Helpers shared by the integration tests: fixture paths, loading a URDF,
+//! reading the oracles' JSON, and finding the data kept outside the
+//! repository (`../shared` beside the checkout, example-robot-data).
+//!
+//! A test that needs outside data is `#[ignore]`d with a reason naming it, so
+//! a fresh clone's `cargo test` counts it as ignored rather than passed; run
+//! with `--include-ignored`, the helpers here panic naming every missing path
+//! and how to get it, so absent data is a failure, never a silent pass. What
+//! the data says (oracles, references) is each test's business, not this
+//! file's.
 
 use std::path::{Path, PathBuf};
 
 use urdf_tool::model::{self, BuildOptions, Document, Model};
 
+/// The robots in `../shared/robots`, each in a folder of its name.
 pub const ROBOTS: &[&str] = &["ur5", "ur5e", "panda", "xarm7", "tiago"];
 
-/// `../shared/robots`, or None (with the reason printed) when it is absent.
-pub fn shared_robots() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/robots");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!(
-            "skipped: {} is absent (the shared reference robots)",
-            dir.display()
-        );
-        None
-    }
+/// How to get `../shared`, said by every panic about it.
+const SHARED_HOW: &str =
+    "put the shared data folder `shared` beside this checkout (README.md, \"Run the tests\")";
+
+/// How to get example-robot-data, said by every panic about it.
+const EXAMPLE_ROBOT_DATA_HOW: &str = "fetch it with `bash ../shared/tools/get-example-robot-data.sh` (or set URDF_TOOL_CORPUS to its package root)";
+
+/// `paths`, after one check that panics naming every one that is not a file,
+/// so a run reports all the missing data at once, not only the first.
+fn files(paths: Vec<PathBuf>, what: &str, how: &str) -> Vec<PathBuf> {
+    let missing: Vec<String> = paths
+        .iter()
+        .filter(|p| !p.is_file())
+        .map(|p| format!("  {}", p.display()))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "{what} missing:\n{}\n{how}",
+        missing.join("\n")
+    );
+    paths
 }
 
+/// `../shared/NAME` beside the checkout; panics naming it when it is absent.
+pub fn shared_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared")
+        .join(name);
+    assert!(dir.is_dir(), "{} is absent: {SHARED_HOW}", dir.display());
+    dir
+}
+
+/// `../shared/robots`, the five reference robots with Pinocchio's numbers.
+pub fn shared_robots() -> PathBuf {
+    shared_dir("robots")
+}
+
+/// `../shared/robots/REL` for each of `rels` (`"panda/panda.urdf"`), each
+/// checked to be there.
+pub fn shared_robot_files(rels: &[&str]) -> Vec<PathBuf> {
+    let dir = shared_robots();
+    files(
+        rels.iter().map(|r| dir.join(r)).collect(),
+        "shared robot files",
+        SHARED_HOW,
+    )
+}
+
+/// `../shared/robots/REL`, checked to be there.
+pub fn shared_robot_file(rel: &str) -> PathBuf {
+    shared_robot_files(&[rel]).remove(0)
+}
+
+/// Each named shared robot's URDF and its oracle, in the order of `names`;
+/// one panic names every robot folder, oracle or URDF that is missing.
+pub fn shared_robot_each<'a>(names: &[&'a str]) -> Vec<(&'a str, PathBuf, serde_json::Value)> {
+    let dir = shared_robots();
+    let oracles = files(
+        names
+            .iter()
+            .map(|n| dir.join(n).join("oracle.json"))
+            .collect(),
+        "shared robot oracles",
+        SHARED_HOW,
+    );
+    let robots: Vec<(&str, PathBuf, serde_json::Value)> = names
+        .iter()
+        .zip(oracles)
+        .map(|(&name, path)| {
+            let oracle = read_json(&path);
+            let urdf = dir.join(name).join(oracle["urdf"].as_str().unwrap());
+            (name, urdf, oracle)
+        })
+        .collect();
+    files(
+        robots.iter().map(|r| r.1.clone()).collect(),
+        "shared robot URDFs",
+        SHARED_HOW,
+    );
+    robots
+}
+
+/// Each named shared robot's `NAME/NAME.urdf` and its workspace reference
+/// (`NAME/workspace_ref.json`), in the order of `names`; one panic names
+/// every file that is missing.
+pub fn shared_robot_references(names: &[&str]) -> Vec<(PathBuf, serde_json::Value)> {
+    let rels: Vec<String> = names
+        .iter()
+        .flat_map(|n| [format!("{n}/{n}.urdf"), format!("{n}/workspace_ref.json")])
+        .collect();
+    let rels: Vec<&str> = rels.iter().map(String::as_str).collect();
+    shared_robot_files(&rels)
+        .chunks(2)
+        .map(|pair| (pair[0].clone(), read_json(&pair[1])))
+        .collect()
+}
+
+/// The JSON in `path`; panics naming the file when it is not JSON.
+fn read_json(path: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// A shared robot's URDF and its oracle.
+pub fn shared_robot(name: &str) -> (PathBuf, serde_json::Value) {
+    let (_, urdf, oracle) = shared_robot_each(&[name]).remove(0);
+    (urdf, oracle)
+}
+
+/// `fixtures/NAME`, in the repository.
 pub fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("fixtures")
         .join(name)
 }
 
+/// Reads and builds `path` with no package path given; panics
+/// with the path and error when it cannot.
 pub fn load(path: &Path) -> (Document, Model) {
     let options = BuildOptions {
         packages: urdf_tool::packages::PackageResolver::new(&[], false),
@@ -34,15 +142,7 @@ pub fn load(path: &Path) -> (Document, Model) {
     model::load(path, u64::MAX, &options).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// A shared robot's URDF and its oracle.
-pub fn shared_robot(name: &str) -> Option<(PathBuf, serde_json::Value)> {
-    let dir = shared_robots()?.join(name);
-    let oracle: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("oracle.json")).unwrap()).unwrap();
-    let urdf = dir.join(oracle["urdf"].as_str().unwrap());
-    Some((urdf, oracle))
-}
-
+/// A JSON array of numbers.
 pub fn f64s(v: &serde_json::Value) -> Vec<f64> {
     v.as_array()
         .unwrap()
@@ -51,6 +151,7 @@ pub fn f64s(v: &serde_json::Value) -> Vec<f64> {
         .collect()
 }
 
+/// A JSON array of rows of numbers.
 pub fn matrix(v: &serde_json::Value) -> Vec<Vec<f64>> {
     v.as_array().unwrap().iter().map(f64s).collect()
 }
@@ -75,8 +176,8 @@ pub fn oracle_joint_names(oracle: &serde_json::Value, model: &Model, robot: &str
 
 /// The package root of example-robot-data 6.0.0 (69 real URDFs): the
 /// `URDF_TOOL_CORPUS` folder, else where `../shared/tools/get-example-robot-data.sh`
-/// caches it; None (with the reason printed) when it is absent.
-pub fn example_robot_data() -> Option<PathBuf> {
+/// caches it; panics naming where it looked when it is absent.
+pub fn example_robot_data() -> PathBuf {
     let cached = || {
         let cache = std::env::var_os("XDG_CACHE_HOME")
             .map(PathBuf::from)
@@ -87,14 +188,14 @@ pub fn example_robot_data() -> Option<PathBuf> {
     };
     let root = std::env::var_os("URDF_TOOL_CORPUS")
         .map(PathBuf::from)
-        .or_else(cached)?;
-    if root.join("package.xml").is_file() {
-        Some(root)
-    } else {
-        eprintln!(
-            "skipped: example-robot-data 6.0.0 is absent at {} (fetch it with ../shared/tools/get-example-robot-data.sh, or set URDF_TOOL_CORPUS)",
-            root.display()
-        );
-        None
-    }
+        .or_else(cached)
+        .unwrap_or_else(|| {
+            panic!("example-robot-data: neither URDF_TOOL_CORPUS nor XDG_CACHE_HOME nor HOME is set; {EXAMPLE_ROBOT_DATA_HOW}")
+        });
+    files(
+        vec![root.join("package.xml")],
+        "example-robot-data 6.0.0",
+        EXAMPLE_ROBOT_DATA_HOW,
+    );
+    root
 }

@@ -77,10 +77,9 @@ fn reviewed() -> (BTreeSet<String>, Vec<(String, String)>) {
 }
 
 #[test]
+#[ignore = "needs example-robot-data: bash ../shared/tools/get-example-robot-data.sh"]
 fn example_robot_data_loads_as_pinocchio_loads_it_with_only_reviewed_errors() {
-    let Some(root) = common::example_robot_data() else {
-        return;
-    };
+    let root = common::example_robot_data();
     let mut files = Vec::new();
     urdfs(&root.join("robots"), &mut files);
     assert_eq!(files.len(), 69, "example-robot-data 6.0.0 has 69 URDFs");
@@ -158,22 +157,20 @@ impl Drop for Busy {
 /// The files: the shared robots and the three real arms whose round trip
 /// needed the most IK restarts.
 #[test]
+#[ignore = "needs ../shared/robots and example-robot-data: bash ../shared/tools/get-example-robot-data.sh"]
 fn verdicts_do_not_change_under_load() {
-    let Some(robots) = common::shared_robots() else {
-        return;
-    };
-    let mut files: Vec<PathBuf> = common::ROBOTS
-        .iter()
-        .map(|r| common::shared_robot(r).unwrap().0)
+    let robots = common::shared_robots();
+    let mut files: Vec<PathBuf> = common::shared_robot_each(common::ROBOTS)
+        .into_iter()
+        .map(|(_, urdf, _)| urdf)
         .collect();
-    if let Some(erd) = common::example_robot_data() {
-        for f in [
-            "robots/romeo_description/urdf/romeo_small.urdf",
-            "robots/so_arm_description/urdf/so100.urdf",
-            "robots/iris_description/robots/iris.urdf",
-        ] {
-            files.push(erd.join(f));
-        }
+    let erd = common::example_robot_data();
+    for f in [
+        "robots/romeo_description/urdf/romeo_small.urdf",
+        "robots/so_arm_description/urdf/so100.urdf",
+        "robots/iris_description/robots/iris.urdf",
+    ] {
+        files.push(erd.join(f));
     }
     let _busy = Busy(
         (0..2)

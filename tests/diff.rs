@@ -138,10 +138,43 @@ fn reformat(text: &str) -> String {
     out
 }
 
+/// `robot` against itself and against a reformatted copy written to
+/// `dir/STEM/reformatted.urdf`: no change either way.
+fn assert_reformatted_copy_is_no_change(dir: &Path, robot: &Path) {
+    let name = robot.file_stem().unwrap().to_str().unwrap();
+    let folder = dir.join(name);
+    std::fs::create_dir_all(&folder).unwrap();
+    let copy = copy_with(&folder, robot, "reformatted.urdf", reformat);
+    // The copy really is another text: numbers re-spelled, order reversed.
+    let (original, copied) = (
+        std::fs::read_to_string(robot).unwrap(),
+        std::fs::read_to_string(&copy).unwrap(),
+    );
+    assert!(copied.contains("e-1") && copied.contains("<!-- element 1, reordered -->"));
+    let first_link = |t: &str| t.find("<link").unwrap() as f64 / t.len() as f64;
+    assert!(
+        (first_link(&original) - first_link(&copied)).abs() > 0.01,
+        "{name}: order"
+    );
+    let (_, _, same) = compare(robot, robot);
+    assert!(
+        !same.changed(),
+        "{name}: identical files differ: {:?}",
+        same.elements
+    );
+    let (_, _, d) = compare(robot, &copy);
+    assert!(
+        !d.changed(),
+        "{name}: the reformatted copy differs: {:#?}",
+        d.elements
+    );
+    assert!(d.impact.is_none());
+}
+
 #[test]
 fn identical_files_and_reformatted_copies_are_no_change() {
     let dir = tempfile::tempdir().unwrap();
-    let mut robots: Vec<PathBuf> = [
+    let robots: Vec<PathBuf> = [
         "arm_6r.urdf",
         "arm_7r_prismatic_mimic.urdf",
         "planar_2r.urdf",
@@ -149,40 +182,8 @@ fn identical_files_and_reformatted_copies_are_no_change() {
     .iter()
     .map(|f| common::fixture(f))
     .collect();
-    if common::shared_robots().is_some() {
-        for name in common::ROBOTS {
-            robots.push(common::shared_robot(name).unwrap().0);
-        }
-    }
     for robot in &robots {
-        let name = robot.file_stem().unwrap().to_str().unwrap();
-        let folder = dir.path().join(name);
-        std::fs::create_dir_all(&folder).unwrap();
-        let copy = copy_with(&folder, robot, "reformatted.urdf", reformat);
-        // The copy really is another text: numbers re-spelled, order reversed.
-        let (original, copied) = (
-            std::fs::read_to_string(robot).unwrap(),
-            std::fs::read_to_string(&copy).unwrap(),
-        );
-        assert!(copied.contains("e-1") && copied.contains("<!-- element 1, reordered -->"));
-        let first_link = |t: &str| t.find("<link").unwrap() as f64 / t.len() as f64;
-        assert!(
-            (first_link(&original) - first_link(&copied)).abs() > 0.01,
-            "{name}: order"
-        );
-        let (_, _, same) = compare(robot, robot);
-        assert!(
-            !same.changed(),
-            "{name}: identical files differ: {:?}",
-            same.elements
-        );
-        let (_, _, d) = compare(robot, &copy);
-        assert!(
-            !d.changed(),
-            "{name}: the reformatted copy differs: {:#?}",
-            d.elements
-        );
-        assert!(d.impact.is_none());
+        assert_reformatted_copy_is_no_change(dir.path(), robot);
     }
     // The binary: exit 0 and says so.
     let robot = &robots[0];
@@ -195,6 +196,15 @@ fn identical_files_and_reformatted_copies_are_no_change() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(String::from_utf8_lossy(&out.stdout).contains("no semantic change"));
+}
+
+#[test]
+#[ignore = "needs ../shared/robots"]
+fn identical_shared_robots_and_reformatted_copies_are_no_change() {
+    let dir = tempfile::tempdir().unwrap();
+    for (_, robot, _) in common::shared_robot_each(common::ROBOTS) {
+        assert_reformatted_copy_is_no_change(dir.path(), &robot);
+    }
 }
 
 /// The tip poses of both models at the same joint values, through the
@@ -248,10 +258,9 @@ fn configuration(v: &serde_json::Value) -> Vec<(String, f64)> {
 }
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn a_millimetre_on_one_joint_origin_moves_the_tip_by_at_most_that_plus_the_lever_arm() {
-    let Some((panda, _)) = common::shared_robot("panda") else {
-        return;
-    };
+    let (panda, _) = common::shared_robot("panda");
     let dir = tempfile::tempdir().unwrap();
     let old_line = "<origin rpy=\"1.5707963267948966 0 0\" xyz=\"0.0825 0 0\"/>";
     let new_line = "<origin rpy=\"1.5707963267948966 0 0\" xyz=\"0.0835 0 0\"/>";
@@ -499,10 +508,9 @@ fn a_changed_mesh_file_is_found_by_its_content() {
 }
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn a_mass_change_shows_the_gravity_torque_change_that_dynamics_computes() {
-    let Some((panda, _)) = common::shared_robot("panda") else {
-        return;
-    };
+    let (panda, _) = common::shared_robot("panda");
     let dir = tempfile::tempdir().unwrap();
     let new = copy_with(dir.path(), &panda, "heavier.urdf", |t| {
         replace_once(

@@ -31,11 +31,9 @@ fn independent(model: &Model, names: &[String], all: &[f64]) -> Vec<f64> {
 }
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn rnea_gravity_and_mass_matrix_match_pinocchio_on_every_shared_robot() {
-    for name in common::ROBOTS {
-        let Some((urdf, oracle)) = common::shared_robot(name) else {
-            return;
-        };
+    for (name, urdf, oracle) in common::shared_robot_each(common::ROBOTS) {
         let (_, model) = common::load(&urdf);
         let names = common::oracle_joint_names(&oracle, &model, name);
         let dynamics = Dynamics::new(&model, &DynamicsOptions::default()).unwrap();
@@ -95,7 +93,7 @@ fn rnea_gravity_and_mass_matrix_match_pinocchio_on_every_shared_robot() {
             rest_err < 1e-12,
             "{name}: gravity() differs from rnea() at rest by {rest_err:e}"
         );
-        if *name == "panda" {
+        if name == "panda" {
             assert_eq!(reduced_checked, oracle["samples"].as_array().unwrap().len());
         }
     }
@@ -116,83 +114,78 @@ fn random_state(model: &Model, rng: &mut Rng) -> (Vec<f64>, Vec<f64>, Vec<f64>) 
     (q, qd, qdd)
 }
 
-fn models() -> Vec<(String, Model)> {
-    let mut out = vec![
-        (
-            "arm_6r".to_string(),
-            common::load(&common::fixture("arm_6r.urdf")).1,
-        ),
-        (
-            "arm_7r_prismatic_mimic".to_string(),
-            common::load(&common::fixture("arm_7r_prismatic_mimic.urdf")).1,
-        ),
-    ];
-    if common::shared_robots().is_some() {
-        for name in common::ROBOTS {
-            let (urdf, _) = common::shared_robot(name).unwrap();
-            out.push((name.to_string(), common::load(&urdf).1));
-        }
-    }
-    out
-}
-
 /// M(q) is symmetric positive definite, and RNEA = M qdd + C qd + g with
 /// C qd + g = RNEA(q, qd, 0), over independent coordinates (mimic reduced).
 #[test]
 fn mass_matrix_is_spd_and_consistent_with_rnea() {
-    for (name, model) in models() {
-        let dynamics = Dynamics::new(&model, &DynamicsOptions::default()).unwrap();
-        let mut data = DynamicsData::new(&dynamics);
-        for i in 0..50 {
-            let mut rng = Rng::stream(5, i);
-            let (q, qd, qdd) = random_state(&model, &mut rng);
-            let tau = dynamics.rnea(&mut data, &q, &qd, &qdd).to_vec();
-            let bias = dynamics
-                .rnea(&mut data, &q, &qd, &vec![0.0; model.nq()])
-                .to_vec();
-            let m: DMatrix<f64> = dynamics.mass_matrix(&mut data, &q).clone();
-            let scale = m.abs().max().max(1e-12);
+    for name in ["arm_6r", "arm_7r_prismatic_mimic"] {
+        let (_, model) = common::load(&common::fixture(&format!("{name}.urdf")));
+        assert_mass_matrix_is_spd_and_consistent_with_rnea(name, &model);
+    }
+}
+
+#[test]
+#[ignore = "needs ../shared/robots"]
+fn mass_matrix_is_spd_and_consistent_with_rnea_on_every_shared_robot() {
+    for (name, urdf, _) in common::shared_robot_each(common::ROBOTS) {
+        let (_, model) = common::load(&urdf);
+        assert_mass_matrix_is_spd_and_consistent_with_rnea(name, &model);
+    }
+}
+
+/// The checks of the two tests above, on one model.
+fn assert_mass_matrix_is_spd_and_consistent_with_rnea(name: &str, model: &Model) {
+    let dynamics = Dynamics::new(model, &DynamicsOptions::default()).unwrap();
+    let mut data = DynamicsData::new(&dynamics);
+    for i in 0..50 {
+        let mut rng = Rng::stream(5, i);
+        let (q, qd, qdd) = random_state(model, &mut rng);
+        let tau = dynamics.rnea(&mut data, &q, &qd, &qdd).to_vec();
+        let bias = dynamics
+            .rnea(&mut data, &q, &qd, &vec![0.0; model.nq()])
+            .to_vec();
+        let m: DMatrix<f64> = dynamics.mass_matrix(&mut data, &q).clone();
+        let scale = m.abs().max().max(1e-12);
+        assert!(
+            (&m - m.transpose()).abs().max() <= 1e-12 * scale,
+            "{name}: M not symmetric"
+        );
+        let eigen = m.clone().symmetric_eigen();
+        assert!(
+            eigen.eigenvalues.min() > 0.0,
+            "{name}: M not positive definite: {}",
+            eigen.eigenvalues
+        );
+        let mqdd = &m * nalgebra::DVector::from_column_slice(&qdd);
+        for k in 0..model.nq() {
+            let expected = mqdd[k] + bias[k];
             assert!(
-                (&m - m.transpose()).abs().max() <= 1e-12 * scale,
-                "{name}: M not symmetric"
+                (tau[k] - expected).abs() <= 1e-9 * (1.0 + tau[k].abs()),
+                "{name}: coordinate {k}: rnea {} vs M qdd + C qd + g {expected}",
+                tau[k]
             );
-            let eigen = m.clone().symmetric_eigen();
-            assert!(
-                eigen.eigenvalues.min() > 0.0,
-                "{name}: M not positive definite: {}",
-                eigen.eigenvalues
-            );
-            let mqdd = &m * nalgebra::DVector::from_column_slice(&qdd);
-            for k in 0..model.nq() {
-                let expected = mqdd[k] + bias[k];
+        }
+        // Columns of M are RNEA with a unit acceleration and no gravity
+        // or velocity.
+        let no_gravity = Dynamics::new(
+            model,
+            &DynamicsOptions {
+                gravity: nalgebra::Vector3::zeros(),
+                payload: None,
+            },
+        )
+        .unwrap();
+        let mut e = vec![0.0; model.nq()];
+        let zero = vec![0.0; model.nq()];
+        for c in 0..model.nq() {
+            e.fill(0.0);
+            e[c] = 1.0;
+            let column = no_gravity.rnea(&mut data, &q, &zero, &e).to_vec();
+            for r in 0..model.nq() {
                 assert!(
-                    (tau[k] - expected).abs() <= 1e-9 * (1.0 + tau[k].abs()),
-                    "{name}: coordinate {k}: rnea {} vs M qdd + C qd + g {expected}",
-                    tau[k]
+                    (column[r] - m[(r, c)]).abs() <= 1e-10 * scale,
+                    "{name}: M column {c}"
                 );
-            }
-            // Columns of M are RNEA with a unit acceleration and no gravity
-            // or velocity.
-            let no_gravity = Dynamics::new(
-                &model,
-                &DynamicsOptions {
-                    gravity: nalgebra::Vector3::zeros(),
-                    payload: None,
-                },
-            )
-            .unwrap();
-            let mut e = vec![0.0; model.nq()];
-            let zero = vec![0.0; model.nq()];
-            for c in 0..model.nq() {
-                e.fill(0.0);
-                e[c] = 1.0;
-                let column = no_gravity.rnea(&mut data, &q, &zero, &e).to_vec();
-                for r in 0..model.nq() {
-                    assert!(
-                        (column[r] - m[(r, c)]).abs() <= 1e-10 * scale,
-                        "{name}: M column {c}"
-                    );
-                }
             }
         }
     }

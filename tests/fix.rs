@@ -166,18 +166,16 @@ fn foreign_content_and_line_endings_survive() {
 }
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn shared_robots_are_fixed_in_place_only_and_idempotently() {
-    let Some(robots) = common::shared_robots() else {
-        return;
-    };
-    for file in [
+    let files = [
         "ur5/ur5.urdf",
         "ur5e/ur5e.urdf",
         "panda/panda.urdf",
         "xarm7/xarm7.urdf",
         "tiago/tiago.urdf",
-    ] {
-        let path = robots.join(file);
+    ];
+    for (file, path) in files.iter().zip(common::shared_robot_files(&files)) {
         let original = std::fs::read_to_string(&path).unwrap();
         let r = run(false);
         let outcome = fixed(&path, &r);
@@ -197,7 +195,7 @@ fn shared_robots_are_fixed_in_place_only_and_idempotently() {
         }
     }
     // TIAGo's antenna tensors are the only safe repairs on the shared robots.
-    let outcome = fixed(&robots.join("tiago/tiago.urdf"), &run(false));
+    let outcome = fixed(&common::shared_robot_file("tiago/tiago.urdf"), &run(false));
     let fixed_rules: Vec<&str> = outcome.applied.iter().map(|a| a.rule).collect();
     assert_eq!(
         fixed_rules,

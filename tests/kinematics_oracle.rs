@@ -5,11 +5,9 @@ use urdf_tool::kinematics::{Chain, ChainData};
 use crate::common::{self, f64s, matrix};
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn fk_and_jacobian_match_pinocchio_on_every_shared_robot() {
-    for name in common::ROBOTS {
-        let Some((urdf, oracle)) = common::shared_robot(name) else {
-            return;
-        };
+    for (name, urdf, oracle) in common::shared_robot_each(common::ROBOTS) {
         let (_, model) = common::load(&urdf);
         let names = common::oracle_joint_names(&oracle, &model, name);
         let base = model.link_index(oracle["base"].as_str().unwrap()).unwrap();

@@ -80,10 +80,8 @@ fn every_rule_has_a_fixture_that_triggers_it_with_a_stable_rendering() {
 /// Every finding on the shared robots, with why it is real (see the notes in
 /// the test names and messages).
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn shared_robots_have_only_their_real_findings_and_a_full_round_trip() {
-    let Some(robots) = common::shared_robots() else {
-        return;
-    };
     let expected: &[(&str, &[(&str, &str)])] = &[
         ("ur5/ur5.urdf", &[]),
         ("ur5e/ur5e.urdf", &[]),
@@ -113,8 +111,9 @@ fn shared_robots_have_only_their_real_findings_and_a_full_round_trip() {
             ],
         ),
     ];
-    for (file, findings) in expected {
-        let path = robots.join(file);
+    let files: Vec<&str> = expected.iter().map(|e| e.0).collect();
+    let paths = common::shared_robot_files(&files);
+    for ((file, findings), path) in expected.iter().zip(paths) {
         let (_, stdout, stderr) = validate(&[path.to_str().unwrap(), "--format", "json"]);
         let v: serde_json::Value =
             serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{file}: {e}\n{stderr}"));

@@ -250,9 +250,8 @@ fn values_in_the_wrong_unit_are_warned_about() {
 }
 
 /// A short plan of the shared panda, its trajectory as CSV and JSON.
-fn panda_plan(dir: &Path) -> Option<(PathBuf, PathBuf, PathBuf)> {
-    let robots = common::shared_robots()?;
-    let urdf = robots.join("panda/panda.urdf");
+fn panda_plan(dir: &Path) -> (PathBuf, PathBuf, PathBuf) {
+    let urdf = common::shared_robot_file("panda/panda.urdf");
     let waypoints = write(
         dir,
         "wp.json",
@@ -282,15 +281,14 @@ fn panda_plan(dir: &Path) -> Option<(PathBuf, PathBuf, PathBuf)> {
         .arg(&csv)
         .arg("--trajectory-json")
         .arg(&traj_json));
-    Some((urdf, csv, traj_json))
+    (urdf, csv, traj_json)
 }
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn a_plan_is_read_by_dynamics_collide_and_fk() {
     let dir = tempfile::tempdir().unwrap();
-    let Some((urdf, csv, traj_json)) = panda_plan(dir.path()) else {
-        return;
-    };
+    let (urdf, csv, traj_json) = panda_plan(dir.path());
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();

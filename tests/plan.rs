@@ -1,7 +1,7 @@
 //! `plan`: analytic optimum, exact feasibility at 1 ms on every shared
 //! robot (with and without torque limits), clearance, and bad inputs.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use assert_cmd::Command;
 use urdf_tool::dynamics::{Dynamics, DynamicsData, DynamicsOptions};
@@ -11,7 +11,7 @@ use urdf_tool::plan::{self, Binding, Options, Plan, Waypoints};
 use urdf_tool::rng::Rng;
 use urdf_tool::source::Source;
 
-use crate::common::{ROBOTS, fixture, load, shared_robot};
+use crate::common::{ROBOTS, fixture, load, shared_robot, shared_robot_each, shared_robot_file};
 
 fn waypoints(json: &serde_json::Value) -> Waypoints {
     let text = serde_json::to_string_pretty(json).unwrap();
@@ -189,11 +189,9 @@ fn random_waypoints(
 }
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn every_sample_at_1_ms_meets_every_limit_on_the_shared_robots() {
-    for robot in ROBOTS {
-        let Some((urdf, _)) = shared_robot(robot) else {
-            return;
-        };
+    for (robot, urdf, _) in shared_robot_each(ROBOTS) {
         let (_, model) = load(&urdf);
         let chain = Chain::select(&model, None, None).unwrap();
         let names = chain.coordinate_names(&model);
@@ -453,10 +451,10 @@ fn moveit_limits_give_the_acceleration_limits() {
 
 /// Plans panda's straight joint-space swing past a box placed `above` m over
 /// where the elbow (panda_link4's origin) is half way.
-fn elbow_box_plan(above: f64, margin: f64) -> Option<plan::Outcome> {
+fn elbow_box_plan(above: f64, margin: f64) -> plan::Outcome {
     use urdf_tool::collision::scene::Scene;
     use urdf_tool::kinematics::{TreeData, forward_kinematics, world_from_link};
-    let (urdf, _) = shared_robot("panda")?;
+    let (urdf, _) = shared_robot("panda");
     let (_, model) = load(&urdf);
     let chain = Chain::select(&model, None, Some("panda_link8")).unwrap();
     let names = chain.coordinate_names(&model);
@@ -496,15 +494,14 @@ fn elbow_box_plan(above: f64, margin: f64) -> Option<plan::Outcome> {
         cri_distance_m: 0.05,
         provenance: Default::default(),
     };
-    Some(plan::run(&model, &chain, &w, None, &Options::default(), &checks).unwrap())
+    plan::run(&model, &chain, &w, None, &Options::default(), &checks).unwrap()
 }
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn a_box_grazing_the_elbow_is_avoided_in_the_null_space() {
     // The straight path passes 12.8 mm from the box; 13 mm are asked.
-    let Some(o) = elbow_box_plan(0.10, 0.013) else {
-        return;
-    };
+    let o = elbow_box_plan(0.10, 0.013);
     let s = &o.summary;
     assert!(s.repaired, "not repaired: {:?} {:?}", o.notes, s.violations);
     assert!(s.violations.is_empty(), "{:?}", s.violations);
@@ -517,10 +514,9 @@ fn a_box_grazing_the_elbow_is_avoided_in_the_null_space() {
 }
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn a_box_in_the_elbow_path_is_reported_never_passed() {
-    let Some(o) = elbow_box_plan(0.0, 0.02) else {
-        return;
-    };
+    let o = elbow_box_plan(0.0, 0.02);
     let s = &o.summary;
     assert!(!s.repaired);
     let v = s
@@ -674,11 +670,52 @@ fn summary_without_times(text: &str) -> serde_json::Value {
     v
 }
 
+/// One recorded run of the second-order planner: `plan URDF [--tip TIP]
+/// --waypoints fixtures/plan/NAME.json EXTRA...`, its exit code and the
+/// SHA-256 of its trajectory CSV and JSON.
+struct SecondOrderRun<'a> {
+    urdf: PathBuf,
+    tip: Option<&'a str>,
+    name: &'a str,
+    extra: &'a [&'a str],
+    code: i32,
+    csv_sha: &'a str,
+    json_sha: &'a str,
+}
+
 /// Without jerk limits the planner writes what it wrote before jerk limits
 /// existed: the SHA-256 of the trajectory CSV and JSON and the summary
 /// (times zeroed) were recorded with the planner of commit 0238e0c.
 #[test]
 fn without_jerk_limits_the_outputs_are_the_bytes_of_the_second_order_planner() {
+    assert_second_order_bytes(SecondOrderRun {
+        urdf: fixture("arm_6r.urdf"),
+        tip: None,
+        name: "arm_6r_ptp",
+        extra: &["--workspace-samples", "20000"],
+        code: 0,
+        csv_sha: "4a96afac0d16027e48d0bb83c2f6db15d48110824bc32108f3bf7d3a4544de69",
+        json_sha: "a6d489439d2893c5a74e0e0f6883cb052c8699a7a78f84ab362ad38c969c6885",
+    });
+}
+
+/// The panda's recorded run, as the test above.
+#[test]
+#[ignore = "needs ../shared/robots"]
+fn without_jerk_limits_the_panda_outputs_are_the_bytes_of_the_second_order_planner() {
+    assert_second_order_bytes(SecondOrderRun {
+        urdf: shared_robot_file("panda/panda.urdf"),
+        tip: Some("panda_link8"),
+        name: "panda_sine_100_torque",
+        extra: &["--workspace-samples", "0", "--acm-samples", "200"],
+        code: 1,
+        csv_sha: "c4ef64f245d9d2233f55102ae9e0bf86f2902b696a8c95947093495d8617031f",
+        json_sha: "71d1fe3fb399aa820f3421c27d213d5079672cc54d46175f16f43ea9836d68a3",
+    });
+}
+
+/// Runs `run` and compares its outputs with the recorded ones.
+fn assert_second_order_bytes(run: SecondOrderRun<'_>) {
     use sha2::{Digest, Sha256};
     let hex = |b: &[u8]| {
         Sha256::digest(b)
@@ -687,79 +724,64 @@ fn without_jerk_limits_the_outputs_are_the_bytes_of_the_second_order_planner() {
             .collect::<String>()
     };
     let dir = tempfile::tempdir().unwrap();
-    let panda = crate::common::shared_robots().map(|d| d.join("panda/panda.urdf"));
-    let mut cases = vec![(
-        fixture("arm_6r.urdf"),
-        None,
-        "arm_6r_ptp",
-        vec!["--workspace-samples", "20000"],
-        0,
-        "4a96afac0d16027e48d0bb83c2f6db15d48110824bc32108f3bf7d3a4544de69",
-        "a6d489439d2893c5a74e0e0f6883cb052c8699a7a78f84ab362ad38c969c6885",
-    )];
-    if let Some(p) = panda {
-        cases.push((
-            p,
-            Some("panda_link8"),
-            "panda_sine_100_torque",
-            vec!["--workspace-samples", "0", "--acm-samples", "200"],
-            1,
-            "c4ef64f245d9d2233f55102ae9e0bf86f2902b696a8c95947093495d8617031f",
-            "71d1fe3fb399aa820f3421c27d213d5079672cc54d46175f16f43ea9836d68a3",
-        ));
+    let SecondOrderRun {
+        urdf,
+        tip,
+        name,
+        extra,
+        code,
+        csv_sha,
+        json_sha,
+    } = run;
+    let (csv, traj, summary) = (
+        dir.path().join(format!("{name}.csv")),
+        dir.path().join(format!("{name}.json")),
+        dir.path().join(format!("{name}.summary.json")),
+    );
+    let mut cmd = plan_cmd();
+    cmd.arg("plan").arg(&urdf);
+    if let Some(t) = tip {
+        cmd.args(["--tip", t]);
     }
-    for (urdf, tip, name, extra, code, csv_sha, json_sha) in cases {
-        let (csv, traj, summary) = (
-            dir.path().join(format!("{name}.csv")),
-            dir.path().join(format!("{name}.json")),
-            dir.path().join(format!("{name}.summary.json")),
-        );
-        let mut cmd = plan_cmd();
-        cmd.arg("plan").arg(&urdf);
-        if let Some(t) = tip {
-            cmd.args(["--tip", t]);
-        }
-        cmd.arg("--waypoints")
-            .arg(fixture(&format!("plan/{name}.json")))
-            .args(&extra)
-            .arg("--quiet")
-            .arg("--out")
-            .arg(&csv)
-            .arg("--trajectory-json")
-            .arg(&traj)
-            .arg("--json")
-            .arg(&summary)
-            .assert()
-            .code(code);
-        assert_eq!(hex(&std::fs::read(&csv).unwrap()), csv_sha, "{name}: CSV");
-        assert_eq!(
-            hex(&std::fs::read(&traj).unwrap()),
-            json_sha,
-            "{name}: trajectory JSON"
-        );
-        let expected =
-            std::fs::read_to_string(fixture(&format!("plan/expected/{name}.summary.json")))
-                .unwrap();
-        let mut got = summary_without_times(&std::fs::read_to_string(&summary).unwrap());
-        let mut want = summary_without_times(&expected);
-        // What the summary reports besides the plan (added for the report
-        // after 0238e0c): excluded pairs, lin segments, witness points.
-        assert!(got["excluded_pairs"].is_array() && got["lin_segments"].is_array());
-        for key in ["excluded_pairs", "lin_segments"] {
-            got.as_object_mut().unwrap().remove(key);
-        }
-        if let Some(closest) = got["min_distance"].as_object_mut() {
-            for key in ["point_a_m", "point_b_m"] {
-                assert!(closest.remove(key).is_some(), "{name}: witness points");
-            }
-        }
-        // The URDF path is machine-specific only through its SHA-256, which
-        // is in both; nothing else may differ.
-        for v in [&mut got, &mut want] {
-            v.as_object_mut().unwrap().remove("tool_version");
-        }
-        assert_eq!(got, want, "{name}: summary");
+    cmd.arg("--waypoints")
+        .arg(fixture(&format!("plan/{name}.json")))
+        .args(extra)
+        .arg("--quiet")
+        .arg("--out")
+        .arg(&csv)
+        .arg("--trajectory-json")
+        .arg(&traj)
+        .arg("--json")
+        .arg(&summary)
+        .assert()
+        .code(code);
+    assert_eq!(hex(&std::fs::read(&csv).unwrap()), csv_sha, "{name}: CSV");
+    assert_eq!(
+        hex(&std::fs::read(&traj).unwrap()),
+        json_sha,
+        "{name}: trajectory JSON"
+    );
+    let expected =
+        std::fs::read_to_string(fixture(&format!("plan/expected/{name}.summary.json"))).unwrap();
+    let mut got = summary_without_times(&std::fs::read_to_string(&summary).unwrap());
+    let mut want = summary_without_times(&expected);
+    // What the summary reports besides the plan (added for the report
+    // after 0238e0c): excluded pairs, lin segments, witness points.
+    assert!(got["excluded_pairs"].is_array() && got["lin_segments"].is_array());
+    for key in ["excluded_pairs", "lin_segments"] {
+        got.as_object_mut().unwrap().remove(key);
     }
+    if let Some(closest) = got["min_distance"].as_object_mut() {
+        for key in ["point_a_m", "point_b_m"] {
+            assert!(closest.remove(key).is_some(), "{name}: witness points");
+        }
+    }
+    // The URDF path is machine-specific only through its SHA-256, which
+    // is in both; nothing else may differ.
+    for v in [&mut got, &mut want] {
+        v.as_object_mut().unwrap().remove("tool_version");
+    }
+    assert_eq!(got, want, "{name}: summary");
 }
 
 /// The rest-to-rest time optimum of a 1-D move of length `l` under speed
@@ -936,11 +958,9 @@ fn assert_jerk_limited(p: &Plan, what: &str) {
 }
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn every_sample_at_1_ms_meets_the_jerk_limits_on_the_shared_robots() {
-    for robot in ROBOTS {
-        let Some((urdf, _)) = shared_robot(robot) else {
-            return;
-        };
+    for (robot, urdf, _) in shared_robot_each(ROBOTS) {
         let (_, model) = load(&urdf);
         let chain = Chain::select(&model, None, None).unwrap();
         let names = chain.coordinate_names(&model);

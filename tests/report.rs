@@ -548,17 +548,13 @@ fn default_cube(chain: &Chain) -> CubeOptions {
 }
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn iso_poses_are_reachable_inside_the_workspace_above_the_mounting_plane_on_one_branch() {
-    let Some(dir) = common::shared_robots() else {
-        return;
-    };
-    for robot in common::ROBOTS {
-        let folder = dir.join(robot);
-        let reference: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(folder.join("workspace_ref.json")).unwrap(),
-        )
-        .unwrap();
-        let (_, model) = common::load(&folder.join(format!("{robot}.urdf")));
+    for (robot, (urdf, reference)) in common::ROBOTS
+        .iter()
+        .zip(common::shared_robot_references(common::ROBOTS))
+    {
+        let (_, model) = common::load(&urdf);
         let chain = Chain::select(
             &model,
             reference["base"].as_str(),
@@ -1045,11 +1041,9 @@ fn a_xacro_input_hashes_every_file_its_expansion_read() {
 }
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn the_ur5e_acceptance_runs_every_criterion_on_its_tcp() {
-    let Some(robots) = common::shared_robots() else {
-        return;
-    };
-    let ur5e = robots.join("ur5e/ur5e.urdf");
+    let ur5e = common::shared_robot_file("ur5e/ur5e.urdf");
     let dir = tempfile::tempdir().unwrap();
     let json = dir.path().join("ur5e.json");
     let out = tool()

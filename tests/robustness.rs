@@ -12,6 +12,8 @@ use urdf_tool::model::{BuildOptions, Document, Model};
 use urdf_tool::source::Source;
 use urdf_tool::xml::{self, Element, XmlLimits};
 
+use crate::common;
+
 fn validate(args: &[&str]) -> (Option<i32>, String) {
     let out = Command::cargo_bin("urdf-tool")
         .unwrap()
@@ -253,21 +255,23 @@ fn check_text(text: &str) {
     }
 }
 
+/// The fixtures the mutation tests start from.
+const FIXTURE_SEEDS: [&str; 3] = [
+    "arm_6r.urdf",
+    "arm_7r_prismatic_mimic.urdf",
+    "fix/foreign_content.urdf",
+];
+
 fn seeds() -> Vec<String> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut v: Vec<String> = [
-        "fixtures/arm_6r.urdf",
-        "fixtures/arm_7r_prismatic_mimic.urdf",
-        "fixtures/fix/foreign_content.urdf",
-    ]
-    .iter()
-    .map(|f| std::fs::read_to_string(root.join(f)).unwrap())
-    .collect();
-    let panda = root.join("../shared/robots/panda/panda.urdf");
-    if let Ok(t) = std::fs::read_to_string(panda) {
-        v.push(t);
-    }
-    v
+    FIXTURE_SEEDS
+        .iter()
+        .map(|f| std::fs::read_to_string(common::fixture(f)).unwrap())
+        .collect()
+}
+
+/// The shared panda's text, the largest real URDF the mutation tests use.
+fn shared_panda() -> String {
+    std::fs::read_to_string(common::shared_robot_file("panda/panda.urdf")).unwrap()
 }
 
 /// Byte offsets of attribute values and of numbers in `text`.
@@ -382,10 +386,13 @@ fn the_xml_tree_matches_roxmltree_on_every_fixture() {
             }
         }
     }
-    for text in seeds() {
-        assert_parses_as_roxmltree(&text);
-    }
     assert!(n > 20, "only {n} fixtures");
+}
+
+#[test]
+#[ignore = "needs ../shared/robots"]
+fn the_xml_tree_matches_roxmltree_on_the_shared_panda() {
+    assert_parses_as_roxmltree(&shared_panda());
 }
 
 #[test]
@@ -496,64 +503,113 @@ const INSERTS: &[&str] = &[
     ".",
 ];
 
+/// `text` with each of `edits` applied: at a char boundary near the index,
+/// delete up to 2 bytes and insert one of `INSERTS`.
+fn edit_bytes(text: &str, edits: Vec<(prop::sample::Index, usize, usize)>) -> String {
+    let mut text = text.to_string();
+    for (at, insert, delete) in edits {
+        let mut at = at.index(text.len());
+        while !text.is_char_boundary(at) {
+            at -= 1;
+        }
+        let mut end = (at + delete).min(text.len());
+        while !text.is_char_boundary(end) {
+            end += 1;
+        }
+        text = format!("{}{}{}", &text[..at], INSERTS[insert], &text[end..]);
+    }
+    text
+}
+
+/// `text` with one mutation of `kind`: an attribute deleted, two
+/// attributes' values swapped, the text truncated, or a value replaced
+/// with garbage numbers; `a` and `b` pick where.
+fn mutate(text: &str, kind: usize, a: prop::sample::Index, b: prop::sample::Index) -> String {
+    let spans = attribute_spans(text);
+    match kind {
+        0 => {
+            let (s, e) = spans[a.index(spans.len())];
+            format!("{}{}", &text[..s], &text[e..])
+        }
+        1 => {
+            let (s1, e1) = spans[a.index(spans.len())];
+            let (s2, e2) = spans[b.index(spans.len())];
+            let ((s1, e1), (s2, e2)) = if s1 <= s2 {
+                ((s1, e1), (s2, e2))
+            } else {
+                ((s2, e2), (s1, e1))
+            };
+            if e1 > s2 {
+                text.to_string()
+            } else {
+                let v1 = &text[s1..e1];
+                let v2 = &text[s2..e2];
+                let v1 = &v1[v1.find('=').unwrap_or(0)..];
+                let v2 = &v2[v2.find('=').unwrap_or(0)..];
+                let n1 = &text[s1..e1][..text[s1..e1].find('=').unwrap_or(0)];
+                let n2 = &text[s2..e2][..text[s2..e2].find('=').unwrap_or(0)];
+                format!(
+                    "{}{n1}{v2}{}{n2}{v1}{}",
+                    &text[..s1],
+                    &text[e1..s2],
+                    &text[e2..]
+                )
+            }
+        }
+        2 => {
+            let mut cut = a.index(text.len());
+            while !text.is_char_boundary(cut) {
+                cut -= 1;
+            }
+            text[..cut].to_string()
+        }
+        _ => {
+            let (s, e) = spans[a.index(spans.len())];
+            let name = &text[s..e][..text[s..e].find('=').unwrap_or(0)];
+            let garbage = [
+                "nan",
+                "-inf",
+                "1e400",
+                "-0",
+                "0x1F",
+                "1,5",
+                "",
+                "  ",
+                "1 2 3 4 5",
+                "${x}",
+            ][b.index(10)];
+            format!("{}{name}=\"{garbage}\"{}", &text[..s], &text[e..])
+        }
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
     #[test]
-    fn byte_edits_parse_as_roxmltree_does(which in 0usize..4, edits in prop::collection::vec((any::<prop::sample::Index>(), 0usize..INSERTS.len(), 0usize..3), 1..3)) {
-        let seeds = seeds();
-        let mut text = seeds[which % seeds.len()].clone();
-        for (at, insert, delete) in edits {
-            let mut at = at.index(text.len());
-            while !text.is_char_boundary(at) { at -= 1; }
-            let mut end = (at + delete).min(text.len());
-            while !text.is_char_boundary(end) { end += 1; }
-            text = format!("{}{}{}", &text[..at], INSERTS[insert], &text[end..]);
-        }
-        assert_parses_as_roxmltree(&text);
+    fn byte_edits_parse_as_roxmltree_does(which in 0..FIXTURE_SEEDS.len(), edits in prop::collection::vec((any::<prop::sample::Index>(), 0usize..INSERTS.len(), 0usize..3), 1..3)) {
+        assert_parses_as_roxmltree(&edit_bytes(&seeds()[which], edits));
     }
 
+    #[test]
+    fn mutated_urdfs_never_panic(which in 0..FIXTURE_SEEDS.len(), kind in 0usize..4, a in any::<prop::sample::Index>(), b in any::<prop::sample::Index>()) {
+        check_text(&mutate(&seeds()[which], kind, a, b));
+    }
+}
+
+// The panda had a quarter of the cases when it was one of four seeds.
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
 
     #[test]
-    fn mutated_urdfs_never_panic(which in 0usize..4, kind in 0usize..4, a in any::<prop::sample::Index>(), b in any::<prop::sample::Index>()) {
-        let seeds = seeds();
-        let text = &seeds[which % seeds.len()];
-        let spans = attribute_spans(text);
-        let mutated = match kind {
-            // Delete an attribute.
-            0 => {
-                let (s, e) = spans[a.index(spans.len())];
-                format!("{}{}", &text[..s], &text[e..])
-            }
-            // Swap the values of two attributes.
-            1 => {
-                let (s1, e1) = spans[a.index(spans.len())];
-                let (s2, e2) = spans[b.index(spans.len())];
-                let ((s1, e1), (s2, e2)) = if s1 <= s2 { ((s1, e1), (s2, e2)) } else { ((s2, e2), (s1, e1)) };
-                if e1 > s2 { text.clone() } else {
-                    let v1 = &text[s1..e1];
-                    let v2 = &text[s2..e2];
-                    let v1 = &v1[v1.find('=').unwrap_or(0)..];
-                    let v2 = &v2[v2.find('=').unwrap_or(0)..];
-                    let n1 = &text[s1..e1][..text[s1..e1].find('=').unwrap_or(0)];
-                    let n2 = &text[s2..e2][..text[s2..e2].find('=').unwrap_or(0)];
-                    format!("{}{n1}{v2}{}{n2}{v1}{}", &text[..s1], &text[e1..s2], &text[e2..])
-                }
-            }
-            // Truncate.
-            2 => {
-                let mut cut = a.index(text.len());
-                while !text.is_char_boundary(cut) { cut -= 1; }
-                text[..cut].to_string()
-            }
-            // Replace a value with garbage numbers.
-            _ => {
-                let (s, e) = spans[a.index(spans.len())];
-                let name = &text[s..e][..text[s..e].find('=').unwrap_or(0)];
-                let garbage = ["nan", "-inf", "1e400", "-0", "0x1F", "1,5", "", "  ", "1 2 3 4 5", "${x}"][b.index(10)];
-                format!("{}{name}=\"{garbage}\"{}", &text[..s], &text[e..])
-            }
-        };
-        check_text(&mutated);
+    #[ignore = "needs ../shared/robots"]
+    fn byte_edits_of_the_shared_panda_parse_as_roxmltree_does(edits in prop::collection::vec((any::<prop::sample::Index>(), 0usize..INSERTS.len(), 0usize..3), 1..3)) {
+        assert_parses_as_roxmltree(&edit_bytes(&shared_panda(), edits));
+    }
+
+    #[test]
+    #[ignore = "needs ../shared/robots"]
+    fn mutations_of_the_shared_panda_never_panic(kind in 0usize..4, a in any::<prop::sample::Index>(), b in any::<prop::sample::Index>()) {
+        check_text(&mutate(&shared_panda(), kind, a, b));
     }
 }

@@ -80,18 +80,12 @@ fn typed_robot_matches_urdf_rs_on_every_fixture_that_loads() {
 }
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn typed_robot_matches_urdf_rs_on_the_shared_robots() {
-    let Some(dir) = common::shared_robots() else {
-        return;
-    };
     let mut compared = 0;
-    for robot in std::fs::read_dir(&dir).unwrap() {
-        let robot = robot.unwrap().path();
-        if !robot.is_dir() {
-            continue;
-        }
+    for (_, urdf, _) in common::shared_robot_each(common::ROBOTS) {
         let mut files = Vec::new();
-        urdf_files(&robot, &mut files);
+        urdf_files(urdf.parent().unwrap(), &mut files);
         for path in files {
             assert_same(
                 &path.display().to_string(),

@@ -148,81 +148,108 @@ fn vertex_set(h: &Hull) -> Vec<[u64; 3]> {
 
 #[test]
 fn hull_from_candidates_equals_the_hull_of_every_sample() {
-    let mut cases = vec![(common::fixture("cylinder_prr.urdf"), None, None, 60_000)];
-    if let Some(dir) = common::shared_robots() {
-        cases.push((
-            dir.join("panda/panda.urdf"),
-            Some("panda_link0"),
-            Some("panda_link8"),
-            150_000,
-        ));
-    }
-    for (path, base, tip, samples) in cases {
-        let chain = chain_of(&path, base, tip);
-        let options = Options {
-            samples,
-            seed: 7,
-            ..Options::default()
-        };
-        let mut all = Collect(Vec::new());
-        let ws = workspace::analyse(&chain, &options, &mut all).unwrap();
-        assert_eq!(all.0.len() as u64, samples);
-        let direct = Hull::of(&all.0).unwrap();
-        assert_eq!(
-            vertex_set(&ws.hull),
-            vertex_set(&direct),
-            "{}",
-            path.display()
-        );
-        assert!(relative(ws.hull.volume_m3, direct.volume_m3) < 1e-12);
-        assert!(relative(ws.hull.area_m2, direct.area_m2) < 1e-12);
-        // The reach numbers are over every sample too.
-        let max = all.0.iter().map(|p| p.norm()).fold(0.0, f64::max);
-        assert_eq!(ws.reach.max_from_base_m, max);
-    }
+    assert_hull_from_candidates_is_the_hull_of_every_sample(
+        &common::fixture("cylinder_prr.urdf"),
+        None,
+        None,
+        60_000,
+    );
+}
+
+#[test]
+#[ignore = "needs ../shared/robots"]
+fn hull_from_candidates_equals_the_hull_of_every_sample_on_the_shared_panda() {
+    assert_hull_from_candidates_is_the_hull_of_every_sample(
+        &common::shared_robot_file("panda/panda.urdf"),
+        Some("panda_link0"),
+        Some("panda_link8"),
+        150_000,
+    );
+}
+
+/// The checks of the two tests above, on one chain sampled `samples` times.
+fn assert_hull_from_candidates_is_the_hull_of_every_sample(
+    path: &Path,
+    base: Option<&str>,
+    tip: Option<&str>,
+    samples: u64,
+) {
+    let chain = chain_of(&path, base, tip);
+    let options = Options {
+        samples,
+        seed: 7,
+        ..Options::default()
+    };
+    let mut all = Collect(Vec::new());
+    let ws = workspace::analyse(&chain, &options, &mut all).unwrap();
+    assert_eq!(all.0.len() as u64, samples);
+    let direct = Hull::of(&all.0).unwrap();
+    assert_eq!(
+        vertex_set(&ws.hull),
+        vertex_set(&direct),
+        "{}",
+        path.display()
+    );
+    assert!(relative(ws.hull.volume_m3, direct.volume_m3) < 1e-12);
+    assert!(relative(ws.hull.area_m2, direct.area_m2) < 1e-12);
+    // The reach numbers are over every sample too.
+    let max = all.0.iter().map(|p| p.norm()).fold(0.0, f64::max);
+    assert_eq!(ws.reach.max_from_base_m, max);
 }
 
 #[test]
 fn tip_position_matches_forward_kinematics() {
-    let mut paths: Vec<(std::path::PathBuf, Option<&str>, Option<&str>)> = [
+    for f in [
         "planar_2r.urdf",
         "arm_6r.urdf",
         "arm_7r_prismatic_mimic.urdf",
         "annulus_rp.urdf",
         "cylinder_prr.urdf",
-    ]
-    .iter()
-    .map(|f| (common::fixture(f), None, None))
-    .collect();
-    if let Some(dir) = common::shared_robots() {
-        paths.push((
-            dir.join("tiago/tiago.urdf"),
-            Some("base_footprint"),
-            Some("arm_tool_link"),
-        ));
-        paths.push((dir.join("ur5/ur5.urdf"), None, None));
+    ] {
+        assert_tip_position_matches_forward_kinematics(&common::fixture(f), None, None);
     }
-    for (path, base, tip) in paths {
-        let chain = chain_of(&path, base, tip);
-        let bound = chain.reach_bound();
-        let mut rng = urdf_tool::rng::Rng::new(11);
-        for _ in 0..500 {
-            let q: Vec<f64> = (0..chain.dof())
-                .map(|k| rng.uniform(chain.lower[k], chain.upper[k]))
-                .collect();
-            let p = chain.tip_position(&q);
-            let expected = chain.forward(&q).translation.vector;
-            assert!(
-                (p - expected).norm() < 1e-13,
-                "{}: {p:?} vs {expected:?}",
-                path.display()
-            );
-            assert!(
-                p.norm() <= bound,
-                "{}: the reach bound holds",
-                path.display()
-            );
-        }
+}
+
+#[test]
+#[ignore = "needs ../shared/robots"]
+fn tip_position_matches_forward_kinematics_on_shared_robots() {
+    let [tiago, ur5] = [
+        common::shared_robot_file("tiago/tiago.urdf"),
+        common::shared_robot_file("ur5/ur5.urdf"),
+    ];
+    assert_tip_position_matches_forward_kinematics(
+        &tiago,
+        Some("base_footprint"),
+        Some("arm_tool_link"),
+    );
+    assert_tip_position_matches_forward_kinematics(&ur5, None, None);
+}
+
+/// The checks of the two tests above, on one chain.
+fn assert_tip_position_matches_forward_kinematics(
+    path: &Path,
+    base: Option<&str>,
+    tip: Option<&str>,
+) {
+    let chain = chain_of(&path, base, tip);
+    let bound = chain.reach_bound();
+    let mut rng = urdf_tool::rng::Rng::new(11);
+    for _ in 0..500 {
+        let q: Vec<f64> = (0..chain.dof())
+            .map(|k| rng.uniform(chain.lower[k], chain.upper[k]))
+            .collect();
+        let p = chain.tip_position(&q);
+        let expected = chain.forward(&q).translation.vector;
+        assert!(
+            (p - expected).norm() < 1e-13,
+            "{}: {p:?} vs {expected:?}",
+            path.display()
+        );
+        assert!(
+            p.norm() <= bound,
+            "{}: the reach bound holds",
+            path.display()
+        );
     }
 }
 
@@ -240,71 +267,77 @@ fn run_cli(args: &[&str]) -> Vec<u8> {
 
 #[test]
 fn same_json_stl_and_points_at_any_thread_count() {
+    assert_same_outputs_at_any_thread_count(&common::fixture("cylinder_prr.urdf"), &[]);
+}
+
+#[test]
+#[ignore = "needs ../shared/robots"]
+fn same_json_stl_and_points_at_any_thread_count_on_the_shared_panda() {
+    assert_same_outputs_at_any_thread_count(
+        &common::shared_robot_file("panda/panda.urdf"),
+        &["--base", "panda_link0", "--tip", "panda_link8"],
+    );
+}
+
+/// The checks of the two tests above: `workspace ROBOT CHAIN...` with 1 and
+/// 2 threads.
+fn assert_same_outputs_at_any_thread_count(robot: &Path, chain: &[&str]) {
     let dir = tempfile::tempdir().unwrap();
-    let mut robots = vec![(common::fixture("cylinder_prr.urdf"), vec![])];
-    if let Some(shared) = common::shared_robots() {
-        robots.push((
-            shared.join("panda/panda.urdf"),
-            vec!["--base", "panda_link0", "--tip", "panda_link8"],
-        ));
-    }
-    for (robot, chain) in robots {
-        let outputs: Vec<Vec<Vec<u8>>> = ["1", "2"]
-            .iter()
-            .map(|threads| {
-                let file = |name: &str| dir.path().join(format!("{threads}-{name}"));
-                let (json, stl, ascii, points) =
-                    (file("s.json"), file("h.stl"), file("a.stl"), file("p.csv"));
-                let mut args = vec![
-                    "workspace".to_string(),
-                    robot.display().to_string(),
-                    "--samples".into(),
-                    "120000".into(),
-                    "--seed".into(),
-                    "42".into(),
-                    "--threads".into(),
-                    threads.to_string(),
-                    "--format".into(),
-                    "json".into(),
-                    "--quiet".into(),
-                    "--json".into(),
-                    json.display().to_string(),
-                    "--stl".into(),
-                    stl.display().to_string(),
-                    "--points".into(),
-                    points.display().to_string(),
-                ];
-                args.extend(chain.iter().map(|s| s.to_string()));
-                let argv: Vec<&str> = args.iter().map(String::as_str).collect();
-                let stdout = run_cli(&argv);
-                let mut ascii_args = argv.clone();
-                let at = ascii_args.iter().position(|a| *a == "--stl").unwrap();
-                let ascii_path = ascii.display().to_string();
-                ascii_args[at + 1] = &ascii_path;
-                ascii_args.push("--ascii");
-                run_cli(&ascii_args);
-                [json, stl, ascii, points]
-                    .iter()
-                    .map(|p| std::fs::read(p).unwrap())
-                    .chain([stdout])
-                    .collect()
-            })
-            .collect();
-        for (k, name) in ["JSON", "binary STL", "ASCII STL", "points CSV", "stdout"]
-            .iter()
-            .enumerate()
-        {
-            assert!(
-                outputs[0][k] == outputs[1][k],
-                "{}: {name} differs between --threads 1 and 2",
-                robot.display()
-            );
-        }
-        assert_eq!(
-            outputs[0][0], outputs[0][4],
-            "--json and --format json agree"
+    let outputs: Vec<Vec<Vec<u8>>> = ["1", "2"]
+        .iter()
+        .map(|threads| {
+            let file = |name: &str| dir.path().join(format!("{threads}-{name}"));
+            let (json, stl, ascii, points) =
+                (file("s.json"), file("h.stl"), file("a.stl"), file("p.csv"));
+            let mut args = vec![
+                "workspace".to_string(),
+                robot.display().to_string(),
+                "--samples".into(),
+                "120000".into(),
+                "--seed".into(),
+                "42".into(),
+                "--threads".into(),
+                threads.to_string(),
+                "--format".into(),
+                "json".into(),
+                "--quiet".into(),
+                "--json".into(),
+                json.display().to_string(),
+                "--stl".into(),
+                stl.display().to_string(),
+                "--points".into(),
+                points.display().to_string(),
+            ];
+            args.extend(chain.iter().map(|s| s.to_string()));
+            let argv: Vec<&str> = args.iter().map(String::as_str).collect();
+            let stdout = run_cli(&argv);
+            let mut ascii_args = argv.clone();
+            let at = ascii_args.iter().position(|a| *a == "--stl").unwrap();
+            let ascii_path = ascii.display().to_string();
+            ascii_args[at + 1] = &ascii_path;
+            ascii_args.push("--ascii");
+            run_cli(&ascii_args);
+            [json, stl, ascii, points]
+                .iter()
+                .map(|p| std::fs::read(p).unwrap())
+                .chain([stdout])
+                .collect()
+        })
+        .collect();
+    for (k, name) in ["JSON", "binary STL", "ASCII STL", "points CSV", "stdout"]
+        .iter()
+        .enumerate()
+    {
+        assert!(
+            outputs[0][k] == outputs[1][k],
+            "{}: {name} differs between --threads 1 and 2",
+            robot.display()
         );
     }
+    assert_eq!(
+        outputs[0][0], outputs[0][4],
+        "--json and --format json agree"
+    );
 }
 
 /// Triangles of an STL as (normal, vertices), f64.
@@ -648,18 +681,12 @@ fn quiet_means_nothing_on_stderr() {
 }
 
 #[test]
+#[ignore = "needs ../shared/robots"]
 fn shared_robots_match_their_hull_reference_and_converge() {
-    let Some(dir) = common::shared_robots() else {
-        return;
-    };
-    for robot in common::ROBOTS {
-        let folder = dir.join(robot);
-        let Ok(text) = std::fs::read_to_string(folder.join("workspace_ref.json")) else {
-            eprintln!("skipped: {robot} has no workspace_ref.json");
-            continue;
-        };
-        let reference: serde_json::Value = serde_json::from_str(&text).unwrap();
-        let urdf = folder.join(format!("{robot}.urdf"));
+    for (robot, (urdf, reference)) in common::ROBOTS
+        .iter()
+        .zip(common::shared_robot_references(common::ROBOTS))
+    {
         let (_, model) = common::load(&urdf);
         let chain = Chain::select(
             &model,

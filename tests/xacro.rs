@@ -11,19 +11,7 @@ use urdf_tool::packages::PackageResolver;
 use urdf_tool::source::Source;
 use urdf_tool::xacro::{self, XacroOptions};
 
-/// `../shared/xacro`, or None (with the reason printed) when it is absent.
-pub fn shared_xacro() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/xacro");
-    if dir.join("cases.json").is_file() {
-        Some(dir.canonicalize().unwrap())
-    } else {
-        eprintln!(
-            "skipped: {} is absent (the shared xacro cases)",
-            dir.display()
-        );
-        None
-    }
-}
+use crate::common;
 
 pub struct Case {
     pub name: String,
@@ -34,12 +22,33 @@ pub struct Case {
     pub package_dirs: Vec<PathBuf>,
 }
 
+/// The cases of `../shared/xacro` in the order of its `cases.json`; panics
+/// naming the folder, or every case whose `case.json` is missing.
 pub fn cases() -> Vec<Case> {
-    let Some(root) = shared_xacro() else {
-        return Vec::new();
-    };
-    let index: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(root.join("cases.json")).unwrap()).unwrap();
+    let root = common::shared_dir("xacro").canonicalize().unwrap();
+    let index_path = root.join("cases.json");
+    let index: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(&index_path)
+            .unwrap_or_else(|e| panic!("{}: {e}", index_path.display())),
+    )
+    .unwrap();
+    let names: Vec<&str> = index["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["name"].as_str().unwrap())
+        .collect();
+    let missing: Vec<&str> = names
+        .iter()
+        .copied()
+        .filter(|n| !root.join(n).join("case.json").is_file())
+        .collect();
+    assert!(!names.is_empty(), "{}: no cases", index_path.display());
+    assert!(
+        missing.is_empty(),
+        "{}: cases without case.json: {missing:?}",
+        root.display()
+    );
     index["cases"]
         .as_array()
         .unwrap()
@@ -193,6 +202,7 @@ pub fn compare(
 }
 
 #[test]
+#[ignore = "needs ../shared/xacro"]
 fn every_shared_case_expands_as_python_xacro_does() {
     let cases = cases();
     let mut failures = Vec::new();
@@ -215,9 +225,7 @@ fn every_shared_case_expands_as_python_xacro_does() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    if !cases.is_empty() {
-        eprintln!("{} xacro cases equal to Python xacro 2.1.1", cases.len());
-    }
+    eprintln!("{} xacro cases equal to Python xacro 2.1.1", cases.len());
 }
 
 fn options() -> XacroOptions {
@@ -712,6 +720,7 @@ fn the_xacro_command_writes_the_urdf_and_its_source_map() {
 /// `validate` on every shared case's top file runs, its findings in the
 /// .xacro files (the meshes are not shipped, so mesh-not-found is expected).
 #[test]
+#[ignore = "needs ../shared/xacro"]
 fn validate_runs_on_every_shared_case() {
     for case in cases() {
         let mut cmd = tool();
