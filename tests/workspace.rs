@@ -174,7 +174,7 @@ fn assert_hull_from_candidates_is_the_hull_of_every_sample(
     tip: Option<&str>,
     samples: u64,
 ) {
-    let chain = chain_of(&path, base, tip);
+    let chain = chain_of(path, base, tip);
     let options = Options {
         samples,
         seed: 7,
@@ -231,7 +231,7 @@ fn assert_tip_position_matches_forward_kinematics(
     base: Option<&str>,
     tip: Option<&str>,
 ) {
-    let chain = chain_of(&path, base, tip);
+    let chain = chain_of(path, base, tip);
     let bound = chain.reach_bound();
     let mut rng = urdf_tool::rng::Rng::new(11);
     for _ in 0..500 {
