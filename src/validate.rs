@@ -10,11 +10,12 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 
-use crate::config::{Choice, Configs, FlagError, Flags, Settings};
+use crate::config::{Choice, Configs, Flags, Settings};
 use crate::diagnostic::{Diagnostic, Rule, Severity};
 use crate::fix::FixRun;
 use crate::kinematics::{Chain, default_tip};
 use crate::lint::round_trip::{self, RoundTripOptions, RoundTripReport};
+use crate::lint::selector::FlagError;
 use crate::lint::{self, Context, LintOptions};
 use crate::located::LocatedError;
 use crate::mesh::MeshCache;

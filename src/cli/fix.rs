@@ -79,7 +79,7 @@ pub struct FixArgs {
 }
 
 fn rules(list: &[String], flag: &'static str) -> Result<Vec<Rule>, Failure> {
-    Ok(urdf_tool::config::flag_rules(list, flag)?)
+    Ok(urdf_tool::lint::selector::flag_rules(list, flag)?)
 }
 
 #[derive(Serialize)]

@@ -1,13 +1,15 @@
 //! Lint rules over a URDF document and its model.
 //!
 //! Owns the rule registry (one file per rule under `rules/`, one table in
-//! `registry.rs`), the context the checks read, and running them. Rendering
-//! diagnostics is `render`'s job; repairing them is `fix`'s.
+//! `registry.rs`), how users name rules (`selector.rs`), the context the
+//! checks read, and running them. Rendering diagnostics is `render`'s job;
+//! repairing them is `fix`'s.
 
 pub mod fix;
 mod registry;
 pub mod round_trip;
 mod rules;
+pub mod selector;
 pub mod suppress;
 
 use std::path::{Path, PathBuf};

@@ -173,7 +173,7 @@ impl Suppressions {
                         span.clone(),
                         format!(
                             "suppression names `{word}`, which is not a rule code or name{}",
-                            crate::config::rule_hint(word)
+                            super::selector::rule_hint(word)
                         ),
                         "`urdf-tool rules` lists the codes and names",
                     );
