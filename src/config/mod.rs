@@ -7,7 +7,13 @@
 //! located errors (unknown keys and rules are `file:line:column`), and the
 //! precedence of command-line flags over the file over defaults. It does
 //! not run anything: `validate`, `fix` and the robot loaders take the
-//! resolved [`Settings`].
+//! resolved [`Settings`]. The rules a selector names (`U1`, `ALL`,
+//! `missing-inertial`) are [`lint::selector`](crate::lint::selector)'s.
+//!
+//! Lowest first: `paths` (absolute and displayed paths), `schema` (the
+//! tables serde reads), `file` (one [`Config`], checked and located),
+//! `discovery` (which file governs a folder), `resolve` (flags over the
+//! file over defaults) and `show` (what `urdf-tool config` prints).
 //!
 //! The file:
 //!
