@@ -11,13 +11,13 @@ use std::sync::Arc;
 use rayon::prelude::*;
 
 use crate::config::{Choice, Configs, Flags, Settings};
+use crate::diagnostic::LocatedError;
 use crate::diagnostic::{Diagnostic, Rule, Severity};
 use crate::fix::FixRun;
 use crate::kinematics::{Chain, default_tip};
 use crate::lint::round_trip::{self, RoundTripOptions, RoundTripReport};
 use crate::lint::selector::FlagError;
 use crate::lint::{self, Context, LintOptions};
-use crate::located::LocatedError;
 use crate::mesh::MeshCache;
 use crate::model::{BuildOptions, Document, LoadError, Model};
 use crate::packages::PackageResolver;

@@ -112,7 +112,7 @@ pub fn run(cli: Cli) -> ExitCode {
             );
             if located_model
                 || failure
-                    .downcast_ref::<urdf_tool::located::LocatedError>()
+                    .downcast_ref::<urdf_tool::diagnostic::LocatedError>()
                     .is_some()
                 || failure
                     .downcast_ref::<urdf_tool::xacro::XacroError>()

@@ -11,7 +11,7 @@ use std::sync::{Arc, Mutex};
 
 use super::file::Config;
 use super::paths::{absolute, display_path};
-use crate::located::LocatedError;
+use crate::diagnostic::LocatedError;
 
 /// The configuration file's name.
 pub const FILE_NAME: &str = "urdf-tool.toml";

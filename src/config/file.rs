@@ -14,9 +14,10 @@ use toml::Spanned;
 
 use super::paths::absolute;
 use super::schema::{List, RawArgs, RawConfig};
+use crate::diagnostic::LocatedError;
 use crate::diagnostic::{Rule, Severity};
 use crate::lint::selector::{no_rule, rules_named};
-use crate::located::{self, LocatedError};
+use crate::located;
 use crate::source::Source;
 
 /// Configuration files are small; a larger one is refused.

@@ -60,8 +60,8 @@ pub use resolve::{
     Flags, Origin, RoundTripFlags, RoundTripSettings, RuleSetting, Setting, Settings,
 };
 
+use crate::diagnostic::LocatedError;
 use crate::lint::selector::FlagError;
-use crate::located::LocatedError;
 use paths::absolute;
 
 /// Why the settings of a path cannot be resolved.

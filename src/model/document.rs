@@ -115,11 +115,11 @@ impl Document {
             Err(e) => {
                 let mut d = Diagnostic::new(
                     Rule::XacroNotExpanded,
-                    e.span.clone(),
-                    format!("cannot expand this xacro file: {}", e.message),
+                    e.span(),
+                    format!("cannot expand this xacro file: {}", e.error.message),
                 )
                 .with_help("fix the xacro source; `urdf-tool xacro FILE` shows the expansion");
-                d.notes = e.notes;
+                d.notes = e.error.notes;
                 d.file = e.source;
                 return Err(Unreadable {
                     source: top,

@@ -24,7 +24,7 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use crate::diagnostic::{Note, NoteLocation};
+use crate::diagnostic::{LocatedError, Location, Note, NoteLocation, Place};
 use crate::packages::PackageResolver;
 use crate::source::{DEFAULT_MAX_FILE_SIZE, Source, display_path};
 
@@ -145,38 +145,61 @@ pub struct Expansion {
     pub warnings: Vec<Warning>,
 }
 
-/// Why a xacro file could not be expanded, located in the file at fault.
+/// Why a xacro file could not be expanded: the crate's located error (its
+/// file named as messages show it, relative to the working folder), and the
+/// text of the file at fault, for diagnostics that point into it.
 #[derive(Debug, Clone)]
 pub struct XacroError {
-    /// What went wrong, without a place.
-    pub message: String,
-    /// The file and span at fault (None: before any file was read).
+    /// What went wrong, where, and the chain of macro calls and includes
+    /// (innermost first).
+    pub error: LocatedError,
+    /// The file at fault (None: before any file was read).
     pub source: Option<Arc<Source>>,
-    /// Byte span in `source` (empty when `source` is None).
-    pub span: Range<usize>,
-    /// The chain of macro calls and includes, innermost first.
-    pub notes: Vec<Note>,
+}
+
+impl XacroError {
+    /// An error at the bytes `span` of `source` (or at no place when there
+    /// is no source), with `notes`.
+    fn new(
+        message: String,
+        source: Option<Arc<Source>>,
+        span: Range<usize>,
+        notes: Vec<Note>,
+    ) -> Self {
+        let location = source.as_deref().map(|s| Location {
+            file: PathBuf::from(display_path(s.path())),
+            place: Place::Span {
+                start: s.line_column(span.start),
+                span: Some(span),
+            },
+        });
+        Self {
+            error: LocatedError {
+                location,
+                message,
+                notes,
+            },
+            source,
+        }
+    }
+
+    /// The bytes at fault in [`XacroError::source`] (empty without one).
+    pub fn span(&self) -> Range<usize> {
+        match &self.error.location {
+            Some(Location {
+                place: Place::Span {
+                    span: Some(span), ..
+                },
+                ..
+            }) => span.clone(),
+            _ => 0..0,
+        }
+    }
 }
 
 impl std::fmt::Display for XacroError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match &self.source {
-            Some(s) => write!(
-                f,
-                "{}: error: {}",
-                s.locate(self.span.start).replacen(
-                    &s.path().display().to_string(),
-                    &display_path(s.path()),
-                    1
-                ),
-                self.message
-            )?,
-            None => write!(f, "error: {}", self.message)?,
-        }
-        for n in &self.notes {
-            write!(f, "\n  = note: {}", n.render())?;
-        }
-        Ok(())
+        self.error.fmt(f)
     }
 }
 
@@ -223,12 +246,8 @@ fn outside_comments(text: &str) -> impl Iterator<Item = &str> {
 /// Expands the file at `top` (named by the user, so not checked against
 /// the sandbox; every file it includes or loads is).
 pub fn expand(top: &Path, options: &XacroOptions) -> Result<(Source, Expansion), XacroError> {
-    let source = Source::read(top, options.max_file_size).map_err(|e| XacroError {
-        message: e.to_string(),
-        source: None,
-        span: 0..0,
-        notes: Vec::new(),
-    })?;
+    let source = Source::read(top, options.max_file_size)
+        .map_err(|e| XacroError::new(e.to_string(), None, 0..0, Vec::new()))?;
     expand_source(source, options)
 }
 
@@ -283,12 +302,7 @@ fn expand_here(source: Source, options: &XacroOptions) -> Result<(Source, Expans
 
 fn open_error(files: &[Arc<InputFile>], frames: &[Frame], e: expand::OpenError) -> XacroError {
     match e {
-        expand::OpenError::Io(message) => XacroError {
-            message,
-            source: None,
-            span: 0..0,
-            notes: Vec::new(),
-        },
+        expand::OpenError::Io(message) => XacroError::new(message, None, 0..0, Vec::new()),
         expand::OpenError::Xml {
             file,
             offset,
@@ -353,12 +367,12 @@ fn render_error(files: &[Arc<InputFile>], frames: &[Frame], e: expand::XErr) -> 
         })
         .collect();
     notes.extend(frame_notes(files, frames, e.frame));
-    XacroError {
-        message: e.message,
-        source: files.get(e.file as usize).map(|f| f.source.clone()),
-        span: e.span.start as usize..e.span.end as usize,
+    XacroError::new(
+        e.message,
+        files.get(e.file as usize).map(|f| f.source.clone()),
+        e.span.start as usize..e.span.end as usize,
         notes,
-    }
+    )
 }
 
 impl Expansion {
