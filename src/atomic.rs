@@ -236,7 +236,10 @@ mod tests {
         f.write_all(b"x").unwrap();
         drop(f);
         assert_eq!(only_file(dir.path()), ["robot.urdf"]);
-        assert!(IN_FLIGHT.lock().unwrap().is_empty());
+        // Other tests write files of their own meanwhile: only this
+        // test's folder must have left the list.
+        let in_flight = IN_FLIGHT.lock().unwrap();
+        assert!(in_flight.iter().all(|p| !p.starts_with(dir.path())), "{in_flight:?}");
     }
 
     #[cfg(unix)]
