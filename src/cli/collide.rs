@@ -8,9 +8,7 @@ use clap::Args;
 use serde::Serialize;
 
 use super::common::{Exit, Failure, Format, RobotArgs, print};
-use super::input::{
-    Named, Notes, model_list, model_named, model_state, parse_joint_value, read_named,
-};
+use super::input::{JointValueArgs, Notes, model_list, model_named, model_state};
 use urdf_tool::collision::acm::{self, Acm, Reason};
 use urdf_tool::collision::scene::Scene;
 use urdf_tool::collision::{
@@ -42,15 +40,8 @@ pub struct CollideArgs {
         conflicts_with_all = ["input", "q_all"]
     )]
     q_old: Option<String>,
-    /// One joint's position, rad or m, as NAME=VALUE (repeatable): on top
-    /// of --q-all or of every --input record.
-    #[arg(
-        long = "joint",
-        value_name = "NAME=VALUE",
-        allow_hyphen_values = true,
-        value_parser = parse_joint_value
-    )]
-    joints: Vec<(String, f64)>,
+    #[command(flatten)]
+    joint: JointValueArgs,
     /// Configurations, one per record: a CSV whose header names the joints
     /// (`NAME` or `q:NAME`; other columns are ignored), JSON lines
     /// {"q": {"NAME": value}}, or the JSON that ik and plan write. `-` reads
@@ -227,22 +218,25 @@ pub fn run(args: CollideArgs) -> Result<Exit, Failure> {
     if args.q_old.is_some() {
         super::common::warn_all_joints_flag("q");
     }
-    let named: Vec<Named> = match (args.q_all.as_ref().or(args.q_old.as_ref()), &args.input) {
-        (Some(q), _) => vec![model_named(
-            &model,
-            &model_list(&model, q, "--q-all")?,
-            "--q-all",
-        )],
-        (None, Some(path)) => read_named(&model, path)?,
-        (None, None) if !args.joints.is_empty() => vec![Named::flags("--joint")],
-        (None, None) => bail!("give the configuration with --q-all, --joint or --input"),
+    let listed = args
+        .q_all
+        .as_ref()
+        .or(args.q_old.as_ref())
+        .map(|q| {
+            Ok::<_, Failure>(model_named(
+                &model,
+                &model_list(&model, q, "--q-all")?,
+                "--q-all",
+            ))
+        })
+        .transpose()?;
+    let Some(named) = args.joint.given(&model, listed, args.input.as_deref())? else {
+        bail!("give the configuration with --q-all, --joint or --input");
     };
     let mut notes = Notes::default();
     let configurations: Vec<Vec<f64>> = named
         .into_iter()
-        .map(|n| {
-            model_state(&model, &n.with_joints(&model, &args.joints)?, &mut notes).map(|s| s.q)
-        })
+        .map(|n| model_state(&model, &args.joint.on_top(&model, n)?, &mut notes).map(|s| s.q))
         .collect::<Result<_, _>>()?;
     notes.print(args.quiet);
     let options = CollisionOptions {

@@ -11,8 +11,7 @@ use serde::Serialize;
 
 use super::common::{Exit, Failure, Format, RobotArgs, print};
 use super::input::{
-    Named, Notes, State, model_list, model_named, model_state, parse_joint_value, parse_list,
-    read_named,
+    JointValueArgs, Notes, State, model_list, model_named, model_state, parse_list,
 };
 use urdf_tool::dynamics::{Dynamics, DynamicsData, DynamicsOptions, Payload, margins};
 use urdf_tool::kinematics::default_tip;
@@ -44,15 +43,8 @@ pub struct DynamicsArgs {
     qdd_all: Option<String>,
     #[command(flatten)]
     old: OldLists,
-    /// One joint's position, rad or m, as NAME=VALUE (repeatable): on top
-    /// of --q-all or of every --input record.
-    #[arg(
-        long = "joint",
-        value_name = "NAME=VALUE",
-        allow_hyphen_values = true,
-        value_parser = parse_joint_value
-    )]
-    joints: Vec<(String, f64)>,
+    #[command(flatten)]
+    joint: JointValueArgs,
     /// A payload on the tip link: mass in kg, optionally its centre of mass
     /// in the tip frame in m, e.g. `2.5@0,0,0.1`.
     #[arg(long, value_name = "MASS[@X,Y,Z]")]
@@ -314,8 +306,8 @@ pub fn run(args: DynamicsArgs) -> Result<Exit, Failure> {
     let options = DynamicsOptions { gravity, payload };
     let dynamics = Dynamics::new(&model, &options)?;
     let [q_all, qd_all, qdd_all] = args.old.merge(&args.q_all, &args.qd_all, &args.qdd_all);
-    let named: Vec<Named> = match (&q_all, &args.input) {
-        (Some(q), _) => {
+    let listed = match &q_all {
+        Some(q) => {
             let mut n = model_named(&model, &model_list(&model, q, "--q-all")?, "--q-all");
             for (list, slot, what) in [
                 (&qd_all, &mut n.qd, "--qd-all"),
@@ -325,11 +317,12 @@ pub fn run(args: DynamicsArgs) -> Result<Exit, Failure> {
                     *slot = model_named(&model, &model_list(&model, l, what)?, what).q;
                 }
             }
-            vec![n]
+            Some(n)
         }
-        (None, Some(path)) => read_named(&model, path)?,
-        (None, None) if !args.joints.is_empty() => vec![Named::flags("--joint")],
-        (None, None) => bail!("give the states with --input, --q-all or --joint"),
+        None => None,
+    };
+    let Some(named) = args.joint.given(&model, listed, args.input.as_deref())? else {
+        bail!("give the states with --input, --q-all or --joint");
     };
     if q_all.is_none() && (qd_all.is_some() || qdd_all.is_some()) {
         bail!("--qd-all and --qdd-all go with --q-all");
@@ -337,7 +330,7 @@ pub fn run(args: DynamicsArgs) -> Result<Exit, Failure> {
     let mut notes = Notes::default();
     let states: Vec<State> = named
         .into_iter()
-        .map(|n| model_state(&model, &n.with_joints(&model, &args.joints)?, &mut notes))
+        .map(|n| model_state(&model, &args.joint.on_top(&model, n)?, &mut notes))
         .collect::<Result<_, _>>()?;
     notes.print(args.quiet);
     let mut data = DynamicsData::new(&dynamics);

@@ -8,11 +8,12 @@ use nalgebra::{Matrix6xX, UnitQuaternion};
 use serde::Serialize;
 
 use super::common::{ChainArgs, Exit, Failure, Format, RobotArgs, print};
-use super::input::{Named, Notes, chain_list, chain_q, parse_joint_value, read_named};
+use super::input::{JointValueArgs, Notes, chain_list, chain_q};
 use urdf_tool::kinematics::{Chain, ChainData};
 use urdf_tool::model::Transform;
 
 #[derive(Debug, Args)]
+// `joints` is the flattened `--joint` (JointValueArgs), named by its field.
 #[command(group(ArgGroup::new("values").required(true).multiple(true).args(["q", "joints", "input"])))]
 pub struct FkArgs {
     #[command(flatten)]
@@ -28,20 +29,13 @@ pub struct FkArgs {
         conflicts_with = "input"
     )]
     q: Option<String>,
-    /// One joint's value, rad or m, as NAME=VALUE (repeatable): on top of
-    /// --q or of every --input record. A chain joint given no value is held
-    /// at 0 brought into its range (stderr says which).
-    #[arg(
-        long = "joint",
-        value_name = "NAME=VALUE",
-        allow_hyphen_values = true,
-        value_parser = parse_joint_value
-    )]
-    joints: Vec<(String, f64)>,
+    #[command(flatten)]
+    joint: JointValueArgs,
     /// Configurations, one per record: a CSV whose header names the joints
     /// (`NAME` or `q:NAME`; other columns are ignored), JSON lines
     /// {"q": {"NAME": value}}, or the JSON that ik and plan write. `-` reads
-    /// standard input.
+    /// standard input. A chain joint given no value is held at 0 brought
+    /// into its range (stderr says which).
     #[arg(long, value_name = "FILE")]
     input: Option<PathBuf>,
     /// Also output the 6xN geometric Jacobian in the base frame.
@@ -161,22 +155,18 @@ fn render_csv(out: &Output<'_>) -> String {
 pub fn run(args: FkArgs) -> Result<Exit, Failure> {
     let (_, model) = args.robot.load(args.quiet)?;
     let chain: Chain = args.chain.select(&model, args.quiet)?;
-    let named: Vec<Named> = match (&args.q, &args.input) {
-        (Some(q), _) => vec![chain_list(&model, &chain, q, "--q")?],
-        (None, Some(path)) => read_named(&model, path)?,
-        (None, None) => vec![Named::flags("--joint")],
+    let listed = args
+        .q
+        .as_deref()
+        .map(|q| chain_list(&model, &chain, q, "--q"))
+        .transpose()?;
+    let Some(named) = args.joint.given(&model, listed, args.input.as_deref())? else {
+        unreachable!("clap's `values` group requires --q, --joint or --input");
     };
     let mut notes = Notes::default();
     let configurations: Vec<Vec<f64>> = named
         .into_iter()
-        .map(|n| {
-            chain_q(
-                &model,
-                &chain,
-                &n.with_joints(&model, &args.joints)?,
-                &mut notes,
-            )
-        })
+        .map(|n| chain_q(&model, &chain, &args.joint.on_top(&model, n)?, &mut notes))
         .collect::<Result<_, _>>()?;
     notes.print(args.quiet);
     let mut data = ChainData::new(&chain);

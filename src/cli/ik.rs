@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use super::common::{ChainArgs, Exit, Failure, Format, RobotArgs, TIMEOUT_IGNORED, print};
 use super::input::{
-    Named, Notes, chain_list, chain_q, parse_joint_value, parse_list, read_records,
+    JointValueArgs, Named, Notes, chain_list, chain_q, parse_joint_value, parse_list, read_records,
 };
 use urdf_tool::kinematics::Chain;
 use urdf_tool::kinematics::ik::{DEFAULT_MAX_RESTARTS, IkOptions, IkResult, IkSolver};
@@ -44,15 +44,8 @@ pub struct IkArgs {
     /// joint's range].
     #[arg(long, value_name = "V1,V2,..", allow_hyphen_values = true)]
     seed_q: Option<String>,
-    /// One joint's starting value, rad or m, as NAME=VALUE (repeatable; on
-    /// top of --seed-q).
-    #[arg(
-        long = "joint",
-        value_name = "NAME=VALUE",
-        allow_hyphen_values = true,
-        value_parser = parse_joint_value
-    )]
-    joints: Vec<(String, f64)>,
+    #[command(flatten)]
+    joint: JointValueArgs,
     /// Seed of the random restarts (results are reproducible for a seed).
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -368,11 +361,11 @@ pub fn run(args: IkArgs) -> Result<Exit, Failure> {
     let (_, model) = args.robot.load(args.quiet)?;
     let chain = args.chain.select(&model, args.quiet)?;
     let options = options(&args, &model, &chain)?;
-    let mut seed = match &args.seed_q {
+    let seed = match &args.seed_q {
         Some(s) => chain_list(&model, &chain, s, "--seed-q")?,
         None => Named::flags("the seed"),
-    }
-    .with_joints(&model, &args.joints)?;
+    };
+    let mut seed = args.joint.on_top(&model, seed)?;
     // Unnamed coordinates start from the middle of their range.
     let names = chain.coordinate_names(&model);
     for (name, mid) in names.iter().zip(chain.midpoint()) {

@@ -4,6 +4,10 @@
 //! into coordinates by the model's rules (`Model::q_from_names`,
 //! `Chain::q_from_names`). Every error names its place.
 //!
+//! `--joint` is declared here once (`JointValueArgs`) and flattened into fk,
+//! ik, dynamics and collide. The list flags and `--input` stay declared in
+//! each command: what they hold and what they conflict with differ.
+//!
 //! One rule everywhere: a joint given no value is held at its neutral value
 //! (0 brought into its range) and stderr says which; a value far outside a
 //! joint's limits gets a warning naming the unit that was expected.
@@ -12,6 +16,7 @@ use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
 use anyhow::{anyhow, bail};
+use clap::Args;
 
 use super::common::Failure;
 use urdf_tool::kinematics::Chain;
@@ -52,7 +57,7 @@ pub fn read_records(path: &Path) -> Result<Vec<Record>, Failure> {
 }
 
 /// The joint values of every record of `path` (`-`: standard input).
-pub fn read_named(model: &Model, path: &Path) -> Result<Vec<Named>, Failure> {
+fn read_named(model: &Model, path: &Path) -> Result<Vec<Named>, Failure> {
     read_records(path)?
         .iter()
         .map(|r| Named::from_record(model, r))
@@ -166,14 +171,53 @@ impl Named {
         }
         Ok(named)
     }
+}
 
-    /// `--joint NAME=VALUE` positions on top of these values.
-    pub fn with_joints(mut self, model: &Model, joints: &[(String, f64)]) -> Result<Self, Failure> {
-        for (name, v) in joints {
+/// `--joint NAME=VALUE`, the one flag by which fk, ik, dynamics and collide
+/// take a joint's value by name. Each command keeps its own list flag
+/// (`--q`, `--q-all`, `--seed-q`) and its own `--input`: what those hold
+/// (chain coordinates, every joint, states, targets) and what they
+/// conflict with differ from command to command.
+#[derive(Debug, Args)]
+pub(super) struct JointValueArgs {
+    /// One joint's value, rad or m, as NAME=VALUE (repeatable): on top of
+    /// --q, --q-all or every --input record (ik: a starting value, on top
+    /// of --seed-q; a record's seed columns win).
+    #[arg(
+        long = "joint",
+        value_name = "NAME=VALUE",
+        allow_hyphen_values = true,
+        value_parser = parse_joint_value
+    )]
+    joints: Vec<(String, f64)>,
+}
+
+impl JointValueArgs {
+    /// The values a command was given, one per configuration or state: its
+    /// list flag's (`listed`), else every record of its `--input` file,
+    /// else `--joint`'s alone; `None` when it was given none of these.
+    /// `--joint` is not applied yet (`on_top` does, per record).
+    pub(super) fn given(
+        &self,
+        model: &Model,
+        listed: Option<Named>,
+        input: Option<&Path>,
+    ) -> Result<Option<Vec<Named>>, Failure> {
+        Ok(match (listed, input) {
+            (Some(named), _) => Some(vec![named]),
+            (None, Some(path)) => Some(read_named(model, path)?),
+            (None, None) if !self.joints.is_empty() => Some(vec![Named::flags("--joint")]),
+            (None, None) => None,
+        })
+    }
+
+    /// `named` with the `--joint` positions on top.
+    pub(super) fn on_top(&self, model: &Model, mut named: Named) -> Result<Named, Failure> {
+        for (name, v) in &self.joints {
             moving_joint(model, name).map_err(|why| anyhow!("--joint {name}={v}: {why}"))?;
-            self.q.insert(name.clone(), *v);
+            named.q.insert(name.clone(), *v);
         }
-        Ok(self)
+        Ok(named)
     }
 }
 
