@@ -12,11 +12,13 @@
 //!   ones that are themselves unmatched).
 //!
 //! Ambiguous candidates are left unmatched: they show as removed and added.
+//!
+//! Whether two elements' values are all the same is not decided here: the
+//! caller passes that comparison in ([`build`]'s `same_content`), so this
+//! module knows nothing of how values are compared.
 
 use std::collections::HashMap;
 
-use super::changes::{self, Ctx};
-use super::meshes::Meshes;
 use super::side::Side;
 
 /// A one-to-one map between old and new indices.
@@ -69,6 +71,15 @@ pub struct Matching {
     pub links: Map,
     /// Joints, by index into [`crate::model::Model::joints`].
     pub joints: Map,
+}
+
+/// Which element a content comparison is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Element {
+    /// A `<link>`, by index into [`crate::model::Model::links`].
+    Link,
+    /// A `<joint>`, by index into [`crate::model::Model::joints`].
+    Joint,
 }
 
 /// (old, new) index pairs.
@@ -134,8 +145,12 @@ fn by_place(old: &Side, new: &Side, m: &Matching) -> (Pairs, Pairs) {
 }
 
 /// Pairs found by content (see the module docs).
-fn by_content(ctx: &Ctx<'_>) -> (Pairs, Pairs) {
-    let (old, new, m) = (ctx.old, ctx.new, ctx.matching);
+fn by_content(
+    old: &Side,
+    new: &Side,
+    m: &Matching,
+    same_content: &impl Fn(&Matching, Element, usize, usize) -> bool,
+) -> (Pairs, Pairs) {
     let (om, nm) = (&old.model, &new.model);
     // Cheap keys first, so only plausible pairs are compared field by field.
     let link_key = |side: &Side, l: usize| {
@@ -165,7 +180,7 @@ fn by_content(ctx: &Ctx<'_>) -> (Pairs, Pairs) {
                 (Some(a), Some(b)) => m.joints.same(a, b, true),
                 _ => false,
             };
-            if parents_fit && link_key(new, y) == key && changes::link(ctx, x, y).is_empty() {
+            if parents_fit && link_key(new, y) == key && same_content(m, Element::Link, x, y) {
                 links.push((x, y));
             }
         }
@@ -177,7 +192,7 @@ fn by_content(ctx: &Ctx<'_>) -> (Pairs, Pairs) {
     for a in (0..om.joints.len()).filter(|&a| m.joints.old_to_new[a].is_none()) {
         let key = joint_key(old, a);
         for &b in &new_joints {
-            if joint_key(new, b) == key && changes::joint(ctx, a, b).is_empty() {
+            if joint_key(new, b) == key && same_content(m, Element::Joint, a, b) {
                 joints.push((a, b));
             }
         }
@@ -186,7 +201,16 @@ fn by_content(ctx: &Ctx<'_>) -> (Pairs, Pairs) {
 }
 
 /// Matches links and joints by name, then finds renames.
-pub(super) fn build(old: &Side, new: &Side, meshes: &Meshes, materials: bool) -> Matching {
+///
+/// `same_content(m, element, o, n)`: whether old element `o` and new
+/// element `n` have all the same values, their neighbours compared through
+/// `m` (the matching so far, where two elements both still unmatched may be
+/// the same one: [`Map::same`] with `tentative`).
+pub(super) fn build(
+    old: &Side,
+    new: &Side,
+    same_content: impl Fn(&Matching, Element, usize, usize) -> bool,
+) -> Matching {
     let names = |side: &Side, links: bool| -> Vec<String> {
         if links {
             side.model.links.iter().map(|l| l.name.clone()).collect()
@@ -207,16 +231,7 @@ pub(super) fn build(old: &Side, new: &Side, meshes: &Meshes, materials: bool) ->
     loop {
         let (mut links, mut joints) = by_place(old, new, &m);
         if links.is_empty() && joints.is_empty() {
-            let ctx = Ctx {
-                old,
-                new,
-                matching: &m,
-                meshes,
-                materials,
-                tentative: true,
-                notes: Default::default(),
-            };
-            (links, joints) = by_content(&ctx);
+            (links, joints) = by_content(old, new, &m, &same_content);
         }
         if links.is_empty() && joints.is_empty() {
             return m;

@@ -102,7 +102,24 @@ impl Diff {
 /// Compares `old` with `new` and measures the impact of the difference.
 pub fn compare(old: &Side, new: &Side, options: &Options) -> Result<Diff, DiffError> {
     let meshes = Meshes::new(old, new, options.max_file_size)?;
-    let matching = matching::build(old, new, &meshes, options.materials);
+    // While looking for renames, a link or joint unmatched on both sides
+    // may still be the same one (`tentative`).
+    let matching = matching::build(old, new, |m, element, o, n| {
+        let ctx = Ctx {
+            old,
+            new,
+            matching: m,
+            meshes: &meshes,
+            materials: options.materials,
+            tentative: true,
+            notes: Default::default(),
+        };
+        match element {
+            matching::Element::Link => changes::link(&ctx, o, n),
+            matching::Element::Joint => changes::joint(&ctx, o, n),
+        }
+        .is_empty()
+    });
     let ctx = Ctx {
         old,
         new,
