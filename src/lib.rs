@@ -76,6 +76,7 @@ pub mod names;
 pub mod packages;
 pub mod plan;
 pub mod render;
+#[cfg(feature = "report")]
 pub mod report;
 pub mod rng;
 pub mod source;

@@ -439,6 +439,7 @@ fn old_spellings_still_work_and_say_what_replaces_them() {
     assert_eq!(piped.as_bytes(), std::fs::read(&a).unwrap());
 }
 
+#[cfg(feature = "report")]
 #[test]
 fn report_prints_its_json_with_format_json_and_writes_the_pdf_to_dash() {
     let dir = tempfile::tempdir().unwrap();

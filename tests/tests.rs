@@ -14,6 +14,7 @@ mod kinematics_synthetic;
 mod lint;
 mod pipelines;
 mod plan;
+#[cfg(feature = "report")]
 mod report;
 mod robustness;
 mod typed;

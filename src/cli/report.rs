@@ -1,17 +1,33 @@
 //! `urdf-tool report`: arguments -> `report::run` -> the PDF and JSON files.
+//!
+//! The arguments are parsed in every build, so `--help`, completions and
+//! the man page do not depend on the cargo features; a build without the
+//! `report` feature has no PDF code and `run` says how to get it.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
+#[cfg(feature = "report")]
+use std::path::Path;
 
+#[cfg(feature = "report")]
 use anyhow::{Context, anyhow, bail};
 use clap::Args;
 
-use super::common::{ChainArgs, Exit, Failure, RobotArgs, SummaryFormat, is_stdout, print};
+use super::common::{ChainArgs, Exit, Failure, RobotArgs, SummaryFormat};
+#[cfg(feature = "report")]
+use super::common::{is_stdout, print};
+#[cfg(feature = "report")]
 use urdf_tool::located::{self, Format, LocatedError, sha256_hex};
+#[cfg(feature = "report")]
 use urdf_tool::report::{self, HashedFile, Inputs, PlanInput, Status, Template};
+#[cfg(feature = "report")]
 use urdf_tool::source::Source;
+#[cfg(feature = "report")]
 use urdf_tool::workspace;
 
 #[derive(Debug, Args)]
+// Without the PDF nothing reads the arguments: they are parsed only so the
+// command line is the same in every build.
+#[cfg_attr(not(feature = "report"), allow(dead_code))]
 pub struct ReportArgs {
     #[command(flatten)]
     robot: RobotArgs,
@@ -81,6 +97,7 @@ pub struct ReportArgs {
     quiet: bool,
 }
 
+#[cfg(feature = "report")]
 /// Reads an input file and records its hash under `role`.
 fn input_file(path: &Path, role: &str, files: &mut Vec<HashedFile>) -> Result<Source, Failure> {
     let source = located::read(path)?;
@@ -92,6 +109,7 @@ fn input_file(path: &Path, role: &str, files: &mut Vec<HashedFile>) -> Result<So
     Ok(source)
 }
 
+#[cfg(feature = "report")]
 /// A JSON file into `T`, errors located as `file:line:column`.
 fn json_file<T: serde::de::DeserializeOwned>(
     path: &Path,
@@ -108,6 +126,7 @@ fn json_file<T: serde::de::DeserializeOwned>(
     })
 }
 
+#[cfg(feature = "report")]
 fn source_date_epoch() -> Result<Option<i64>, Failure> {
     match std::env::var("SOURCE_DATE_EPOCH") {
         Err(_) => Ok(None),
@@ -120,6 +139,7 @@ fn source_date_epoch() -> Result<Option<i64>, Failure> {
     }
 }
 
+#[cfg(feature = "report")]
 /// Plans `--waypoints` in-process with the test load on the tip link; None
 /// when the plan is infeasible (said on stderr).
 fn plan_in_process(
@@ -193,6 +213,8 @@ fn plan_in_process(
     }
 }
 
+/// The PDF and JSON files of `args`.
+#[cfg(feature = "report")]
 pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = args.threads {
@@ -202,6 +224,16 @@ pub fn run(args: ReportArgs) -> Result<Exit, Failure> {
     pool.install(|| report_with(&args))
 }
 
+/// A build without the `report` feature: exit 2, saying how to get the
+/// report.
+#[cfg(not(feature = "report"))]
+pub fn run(_args: ReportArgs) -> Result<Exit, Failure> {
+    anyhow::bail!(
+        "this urdf-tool was built without the PDF report (the `report` cargo feature); rebuild with the default features: cargo install urdf-tool"
+    )
+}
+
+#[cfg(feature = "report")]
 fn report_with(args: &ReportArgs) -> Result<Exit, Failure> {
     let to_stdout: Vec<&str> = [("-o", Some(&args.output)), ("--json", args.json.as_ref())]
         .into_iter()

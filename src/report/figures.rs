@@ -4,6 +4,7 @@
 //! `pdf.rs` answers to (a system DejaVu registers as "DejaVu Sans"), so a
 //! figure renders the same on every machine.
 
+use plotters::coord::Shift;
 use plotters::coord::ranged1d::{BoldPoints, Ranged};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -15,11 +16,11 @@ use crate::workspace::hull::convex_hull_2d;
 use crate::workspace::{Point, Projection};
 
 /// The family name of the embedded font (its PostScript name).
-pub const FONT: &str = "DejaVuSans";
+pub(super) const FONT: &str = "DejaVuSans";
 
 /// Joint colours, in joint order (repeat past ten); the PDF's legends use
 /// the same.
-pub const PALETTE: [(u8, u8, u8); 10] = [
+pub(super) const PALETTE: [(u8, u8, u8); 10] = [
     (31, 119, 180),
     (255, 127, 14),
     (44, 160, 44),
@@ -33,7 +34,7 @@ pub const PALETTE: [(u8, u8, u8); 10] = [
 ];
 
 /// The line colour of chain coordinate `k` (a 10-colour cycle).
-pub fn joint_colour(k: usize) -> RGBColor {
+pub(super) fn joint_colour(k: usize) -> RGBColor {
     let (r, g, b) = PALETTE[k % PALETTE.len()];
     RGBColor(r, g, b)
 }
@@ -59,11 +60,105 @@ pub struct FigureError {
     pub message: String,
 }
 
-fn fail(figure: &str) -> impl Fn(String) -> FigureError + '_ {
-    move |message| FigureError {
-        figure: figure.to_string(),
-        message,
+/// A plotters result as a figure's result: its error named by the figure.
+trait Drawn<T> {
+    fn drawn(self, figure: &str) -> Result<T, FigureError>;
+}
+
+impl<T, E: std::fmt::Display> Drawn<T> for Result<T, E> {
+    fn drawn(self, figure: &str) -> Result<T, FigureError> {
+        self.map_err(|e| FigureError {
+            figure: figure.to_string(),
+            message: e.to_string(),
+        })
     }
+}
+
+/// A drawing area of an SVG figure.
+type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+
+/// A chart with linear axes on an SVG figure.
+type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The SVG text of a figure of `size` px: a white canvas that `draw`
+/// draws on.
+fn svg(
+    figure: &str,
+    size: (u32, u32),
+    draw: impl FnOnce(&Area<'_>) -> Result<(), FigureError>,
+) -> Result<String, FigureError> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).drawn(figure)?;
+        draw(&root)?;
+        root.present().drawn(figure)?;
+    }
+    Ok(svg)
+}
+
+/// How a chart is framed: its caption, the room around the plot and its
+/// two labelled axes.
+struct Frame {
+    caption: String,
+    caption_size: u32,
+    /// Room for the x labels below the plot and the y labels left of it,
+    /// px.
+    label_areas: (u32, u32),
+    margin_right: u32,
+    /// The x and y ranges, in the plotted units.
+    x: (f64, f64),
+    y: (f64, f64),
+    x_desc: String,
+    y_desc: String,
+    /// At most this many labels on the x and the y axis...
+    labels: (usize, usize),
+    /// ...printed with these decimals.
+    decimals: (usize, usize),
+    /// Light grid lines (plots against time or path) or none (views in a
+    /// plane, where a grid would hide the voxels).
+    grid: bool,
+}
+
+/// The one way every figure sets up a chart: the caption, label areas and
+/// axes of `frame` on `area`, in the embedded font.
+fn chart<'a, 'b>(area: &'a Area<'b>, frame: &Frame, figure: &str) -> Result<Chart<'a, 'b>, FigureError> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(&frame.caption, (FONT, frame.caption_size))
+        .margin_right(frame.margin_right)
+        .x_label_area_size(frame.label_areas.0)
+        .y_label_area_size(frame.label_areas.1)
+        .build_cartesian_2d(frame.x.0..frame.x.1, frame.y.0..frame.y.1)
+        .drawn(figure)?;
+    let (x_decimals, y_decimals) = frame.decimals;
+    let x_label = |v: &f64| tick(*v, x_decimals);
+    let y_label = |v: &f64| tick(*v, y_decimals);
+    let mut mesh = chart.configure_mesh();
+    if frame.grid {
+        mesh.light_line_style(GRID_LIGHT).bold_line_style(GRID_BOLD);
+    } else {
+        mesh.disable_mesh();
+    }
+    mesh.x_desc(frame.x_desc.as_str())
+        .y_desc(frame.y_desc.as_str())
+        .label_style((FONT, 10))
+        .axis_desc_style((FONT, 11))
+        .x_labels(frame.labels.0)
+        .y_labels(frame.labels.1)
+        .x_label_formatter(&x_label)
+        .y_label_formatter(&y_label)
+        .draw()
+        .drawn(figure)?;
+    Ok(chart)
+}
+
+/// `points` closed: the first point again at the end.
+fn closed(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut closed = points.to_vec();
+    if let Some(&first) = points.first() {
+        closed.push(first);
+    }
+    closed
 }
 
 /// A tick label with `decimals` decimals, without "-0.00".
@@ -88,7 +183,7 @@ fn tick_decimals(lo: f64, hi: f64, labels: usize) -> usize {
 
 /// The convex outline of 2-D points, counter-clockwise (the crate's one
 /// 2-D hull, [`convex_hull_2d`]).
-pub fn outline(points: impl Iterator<Item = (f64, f64)>) -> Vec<(f64, f64)> {
+pub(super) fn outline(points: impl Iterator<Item = (f64, f64)>) -> Vec<(f64, f64)> {
     let uv: Vec<Vector2<f64>> = points.map(|(a, b)| Vector2::new(a, b)).collect();
     convex_hull_2d(&uv)
         .into_iter()
@@ -107,7 +202,7 @@ fn equal_ranges(lo: (f64, f64), hi: (f64, f64), w: f64, h: f64) -> ((f64, f64), 
 }
 
 /// What a workspace projection shows besides the voxels.
-pub struct ProjectionOverlay<'a> {
+pub(super) struct ProjectionOverlay<'a> {
     /// Convex hull vertices, base frame, m.
     pub hull_vertices: &'a [Point],
     /// Near-singular tip positions (drawn as dots).
@@ -120,13 +215,13 @@ const AXES: [&str; 3] = ["x", "y", "z"];
 
 /// One voxel projection with the hull outline, the base, the near-singular
 /// tip positions and the ISO cube. `size`: SVG px.
-pub fn projection(
+pub(super) fn projection(
     p: &Projection,
     overlay: &ProjectionOverlay<'_>,
     size: (u32, u32),
 ) -> Result<String, FigureError> {
     let name = format!("{} projection", p.plane.to_uppercase());
-    let f = fail(&name);
+    let figure = name.as_str();
     let axes: [usize; 2] = match p.plane {
         "xy" => [0, 1],
         "xz" => [0, 2],
@@ -149,37 +244,25 @@ pub fn projection(
     let plot_w = f64::from(size.0 - left - right);
     let plot_h = f64::from(size.1 - bottom - top);
     let (xr, yr) = equal_ranges(lo, hi, plot_w, plot_h);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| f(e.to_string()))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(
-                format!(
-                    "{} (seen along {}), base frame",
-                    p.plane.to_uppercase(),
-                    AXES[seen]
-                ),
-                (FONT, 13),
-            )
-            .margin_right(right)
-            .x_label_area_size(bottom)
-            .y_label_area_size(left)
-            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
-            .map_err(|e| f(e.to_string()))?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc(format!("{} (m)", AXES[axes[0]]))
-            .y_desc(format!("{} (m)", AXES[axes[1]]))
-            .label_style((FONT, 10))
-            .axis_desc_style((FONT, 11))
-            .x_labels(6)
-            .y_labels(6)
-            .x_label_formatter(&|v| tick(*v, tick_decimals(xr.0, xr.1, 6)))
-            .y_label_formatter(&|v| tick(*v, tick_decimals(yr.0, yr.1, 6)))
-            .draw()
-            .map_err(|e| f(e.to_string()))?;
+    let frame = Frame {
+        caption: format!(
+            "{} (seen along {}), base frame",
+            p.plane.to_uppercase(),
+            AXES[seen]
+        ),
+        caption_size: 13,
+        label_areas: (bottom, left),
+        margin_right: right,
+        x: xr,
+        y: yr,
+        x_desc: format!("{} (m)", AXES[axes[0]]),
+        y_desc: format!("{} (m)", AXES[axes[1]]),
+        labels: (6, 6),
+        decimals: (tick_decimals(xr.0, xr.1, 6), tick_decimals(yr.0, yr.1, 6)),
+        grid: false,
+    };
+    svg(figure, size, |root| {
+        let mut chart = chart(root, &frame, figure)?;
         // Runs of occupied cells along the second axis, one rectangle each.
         let mut runs = Vec::new();
         for i in 0..p.size[0] {
@@ -202,7 +285,7 @@ pub fn projection(
                 }
             }
         }
-        chart.draw_series(runs).map_err(|e| f(e.to_string()))?;
+        chart.draw_series(runs).drawn(figure)?;
         chart
             .draw_series(
                 overlay
@@ -210,17 +293,13 @@ pub fn projection(
                     .iter()
                     .map(|v| Circle::new((v[axes[0]], v[axes[1]]), 1, SINGULAR.filled())),
             )
-            .map_err(|e| f(e.to_string()))?;
-        let mut closed = outline.clone();
-        if let Some(&first) = outline.first() {
-            closed.push(first);
-        }
+            .drawn(figure)?;
         chart
             .draw_series(std::iter::once(PathElement::new(
-                closed,
+                closed(&outline),
                 HULL.stroke_width(2),
             )))
-            .map_err(|e| f(e.to_string()))?;
+            .drawn(figure)?;
         if let Some((centre, edge, points)) = &overlay.cube {
             let h = 0.5 * edge;
             let (a, b) = (centre[axes[0]], centre[axes[1]]);
@@ -236,14 +315,14 @@ pub fn projection(
                     square,
                     CUBE.stroke_width(2),
                 )))
-                .map_err(|e| f(e.to_string()))?;
+                .drawn(figure)?;
             chart
                 .draw_series(
                     points
                         .iter()
                         .map(|v| Circle::new((v[axes[0]], v[axes[1]]), 2, CUBE.filled())),
                 )
-                .map_err(|e| f(e.to_string()))?;
+                .drawn(figure)?;
         }
         // The base origin.
         chart
@@ -251,17 +330,16 @@ pub fn projection(
                 PathElement::new(vec![(xr.0, 0.0), (xr.1, 0.0)], AXIS),
                 PathElement::new(vec![(0.0, yr.0), (0.0, yr.1)], AXIS),
             ])
-            .map_err(|e| f(e.to_string()))?;
+            .drawn(figure)?;
         chart
             .draw_series(std::iter::once(TriangleMarker::new(
                 (0.0, 0.0),
                 5,
                 BLACK.filled(),
             )))
-            .map_err(|e| f(e.to_string()))?;
-        root.present().map_err(|e| f(e.to_string()))?;
-    }
-    Ok(svg)
+            .drawn(figure)?;
+        Ok(())
+    })
 }
 
 /// `points` (x increasing) reduced to the first, lowest, highest and last
@@ -295,7 +373,7 @@ fn min_max_per_column(points: &[(f64, f64)], range: (f64, f64), columns: usize) 
 
 /// Which quantity a time plot shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Quantity {
+pub(super) enum Quantity {
     /// Joint positions, rad or m.
     Position,
     /// Joint velocities, rad/s or m/s.
@@ -347,17 +425,17 @@ impl Quantity {
 }
 
 /// Per joint: (lower, upper) limit drawn dashed in the joint's colour.
-pub type JointLimits = Vec<Option<(f64, f64)>>;
+pub(super) type JointLimits = Vec<Option<(f64, f64)>>;
 
 /// One quantity of every joint against time, limits dashed.
-pub fn time_plot(
+pub(super) fn time_plot(
     trajectory: &Trajectory,
     quantity: Quantity,
     limits: &JointLimits,
     any_prismatic: bool,
     size: (u32, u32),
 ) -> Result<String, FigureError> {
-    let f = fail(quantity.title());
+    let figure = quantity.title();
     let t0 = trajectory.samples.first().map_or(0.0, |s| s.t_s);
     let t1 = trajectory
         .samples
@@ -380,34 +458,21 @@ pub fn time_plot(
         (lo, hi) = (-1.0, 1.0);
     }
     let pad = 0.05 * (hi - lo).max(1e-6);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| f(e.to_string()))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(
-                format!("{} against time (dashed: limits)", quantity.title()),
-                (FONT, 13),
-            )
-            .margin_right(12)
-            .x_label_area_size(36)
-            .y_label_area_size(62)
-            .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))
-            .map_err(|e| f(e.to_string()))?;
-        chart
-            .configure_mesh()
-            .light_line_style(GRID_LIGHT)
-            .bold_line_style(GRID_BOLD)
-            .x_desc("t (s)")
-            .y_desc(quantity.axis(any_prismatic))
-            .label_style((FONT, 10))
-            .axis_desc_style((FONT, 11))
-            .x_labels(8)
-            .y_labels(6)
-            .x_label_formatter(&|v| tick(*v, tick_decimals(t0, t1, 8)))
-            .y_label_formatter(&|v| tick(*v, tick_decimals(lo - pad, hi + pad, 6)))
-            .draw()
-            .map_err(|e| f(e.to_string()))?;
+    let frame = Frame {
+        caption: format!("{} against time (dashed: limits)", quantity.title()),
+        caption_size: 13,
+        label_areas: (36, 62),
+        margin_right: 12,
+        x: (t0, t1),
+        y: (lo - pad, hi + pad),
+        x_desc: "t (s)".into(),
+        y_desc: quantity.axis(any_prismatic).into(),
+        labels: (8, 6),
+        decimals: (tick_decimals(t0, t1, 8), tick_decimals(lo - pad, hi + pad, 6)),
+        grid: true,
+    };
+    svg(figure, size, |root| {
+        let mut chart = chart(root, &frame, figure)?;
         for (k, limit) in limits.iter().enumerate() {
             if let Some((l, u)) = limit {
                 for v in [*l, *u] {
@@ -418,7 +483,7 @@ pub fn time_plot(
                             4,
                             joint_colour(k).stroke_width(1),
                         ))
-                        .map_err(|e| f(e.to_string()))?;
+                        .drawn(figure)?;
                 }
             }
         }
@@ -437,16 +502,15 @@ pub fn time_plot(
                     min_max_per_column(&series, (t0, t1), columns),
                     joint_colour(k).stroke_width(2),
                 ))
-                .map_err(|e| f(e.to_string()))?;
+                .drawn(figure)?;
         }
-        root.present().map_err(|e| f(e.to_string()))?;
-    }
-    Ok(svg)
+        Ok(())
+    })
 }
 
 /// A convex outline in the figure's plane, m, and how to draw it.
 #[derive(Debug, Clone)]
-pub struct Outline {
+pub(super) struct Outline {
     /// Outline vertices in the plot plane, m.
     pub points: Vec<(f64, f64)>,
     /// What it is (an obstacle's name).
@@ -456,7 +520,7 @@ pub struct Outline {
 /// The boundary of a half-space that is seen edge-on in the figure's plane:
 /// `n . p <= d` is solid (n in the plane's axes).
 #[derive(Debug, Clone)]
-pub struct Boundary {
+pub(super) struct Boundary {
     /// The outward normal in the plot plane.
     pub normal: (f64, f64),
     /// `d` of `n . p <= d`, m.
@@ -468,7 +532,7 @@ pub struct Boundary {
 }
 
 /// What the cell view draws besides the TCP path.
-pub struct CellView<'a> {
+pub(super) struct CellView<'a> {
     /// "xy" or "xz".
     pub plane: &'a str,
     /// The workspace hull projected onto the plane, m.
@@ -487,7 +551,7 @@ pub struct CellView<'a> {
 
 /// The closest approach in a cell view: its witness points (plot plane,
 /// m) and its label.
-pub struct ClosestMark {
+pub(super) struct ClosestMark {
     /// Witness point on the first object, plot plane, m.
     pub a: (f64, f64),
     /// Witness point on the second object, plot plane, m.
@@ -547,9 +611,9 @@ fn boundary_segment(b: &Boundary, x: (f64, f64), y: (f64, f64)) -> Option<[(f64,
 
 /// The TCP path over the workspace hull, the scene's obstacles and the
 /// mounting plane, high-risk spans in red and the closest approach marked.
-pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, FigureError> {
+pub(super) fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, FigureError> {
     let name = format!("cell view {}", view.plane.to_uppercase());
-    let f = fail(&name);
+    let figure = name.as_str();
     let axes: [usize; 2] = if view.plane == "xy" { [0, 1] } else { [0, 2] };
     let bounds = |points: &mut dyn Iterator<Item = &(f64, f64)>,
                   lo: &mut (f64, f64),
@@ -587,36 +651,24 @@ pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, Figure
         f64::from(size.1 - bottom - top),
     );
     let rect = [(xr.0, yr.0), (xr.1, yr.0), (xr.1, yr.1), (xr.0, yr.1)];
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| f(e.to_string()))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(
-                format!(
-                    "TCP path and cell {}, base frame",
-                    view.plane.to_uppercase()
-                ),
-                (FONT, 13),
-            )
-            .margin_right(right)
-            .x_label_area_size(bottom)
-            .y_label_area_size(left)
-            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
-            .map_err(|e| f(e.to_string()))?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc(format!("{} (m)", AXES[axes[0]]))
-            .y_desc(format!("{} (m)", AXES[axes[1]]))
-            .label_style((FONT, 10))
-            .axis_desc_style((FONT, 11))
-            .x_labels(6)
-            .y_labels(6)
-            .x_label_formatter(&|v| tick(*v, tick_decimals(xr.0, xr.1, 6)))
-            .y_label_formatter(&|v| tick(*v, tick_decimals(yr.0, yr.1, 6)))
-            .draw()
-            .map_err(|e| f(e.to_string()))?;
+    let frame = Frame {
+        caption: format!(
+            "TCP path and cell {}, base frame",
+            view.plane.to_uppercase()
+        ),
+        caption_size: 13,
+        label_areas: (bottom, left),
+        margin_right: right,
+        x: xr,
+        y: yr,
+        x_desc: format!("{} (m)", AXES[axes[0]]),
+        y_desc: format!("{} (m)", AXES[axes[1]]),
+        labels: (6, 6),
+        decimals: (tick_decimals(xr.0, xr.1, 6), tick_decimals(yr.0, yr.1, 6)),
+        grid: false,
+    };
+    svg(figure, size, |root| {
+        let mut chart = chart(root, &frame, figure)?;
         // Solid sides of half-spaces seen edge-on, then obstacle outlines.
         for b in view.boundaries.iter().filter(|b| b.solid) {
             let (n, d) = (b.normal, b.offset);
@@ -637,72 +689,53 @@ pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, Figure
             if poly.len() >= 3 {
                 chart
                     .draw_series(std::iter::once(Polygon::new(poly, OBSTACLE_FILL.filled())))
-                    .map_err(|e| f(e.to_string()))?;
+                    .drawn(figure)?;
             }
         }
         for o in &view.obstacles {
             let poly = clip(&o.points, xr, yr);
             if poly.len() >= 3 {
-                let mut closed = poly.clone();
-                closed.push(poly[0]);
+                let outline = closed(&poly);
                 chart
                     .draw_series(std::iter::once(Polygon::new(poly, OBSTACLE_FILL.filled())))
-                    .map_err(|e| f(e.to_string()))?;
+                    .drawn(figure)?;
                 chart
                     .draw_series(std::iter::once(PathElement::new(
-                        closed,
+                        outline,
                         OBSTACLE.stroke_width(1),
                     )))
-                    .map_err(|e| f(e.to_string()))?;
+                    .drawn(figure)?;
             }
         }
         // Boundary lines: obstacles solid grey, the mounting plane dashed.
         for b in &view.boundaries {
-            let (n, d) = (b.normal, b.offset);
-            let line: Vec<(f64, f64)> = if n.1.abs() >= n.0.abs() {
-                [xr.0, xr.1]
-                    .iter()
-                    .map(|&x| (x, (d - n.0 * x) / n.1))
-                    .collect()
-            } else {
-                [yr.0, yr.1]
-                    .iter()
-                    .map(|&y| ((d - n.1 * y) / n.0, y))
-                    .collect()
-            };
-            let inside = clip(&[line[0], line[1], line[1]], xr, yr);
-            if inside.len() >= 2 {
-                let ends = [inside[0], inside[inside.len() - 1]];
+            if let Some(ends) = boundary_segment(b, xr, yr) {
                 if b.solid {
                     chart
                         .draw_series(std::iter::once(PathElement::new(
                             ends.to_vec(),
                             OBSTACLE.stroke_width(2),
                         )))
-                        .map_err(|e| f(e.to_string()))?;
+                        .drawn(figure)?;
                 } else {
                     chart
                         .draw_series(DashedLineSeries::new(ends, 6, 4, MOUNTING.stroke_width(2)))
-                        .map_err(|e| f(e.to_string()))?;
+                        .drawn(figure)?;
                 }
             }
         }
-        let mut closed = view.hull_outline.clone();
-        if let Some(&first) = view.hull_outline.first() {
-            closed.push(first);
-        }
         chart
             .draw_series(std::iter::once(PathElement::new(
-                closed,
+                closed(&view.hull_outline),
                 HULL.stroke_width(1),
             )))
-            .map_err(|e| f(e.to_string()))?;
+            .drawn(figure)?;
         chart
             .draw_series(LineSeries::new(
                 view.path.iter().copied(),
                 TCP_PATH.stroke_width(2),
             ))
-            .map_err(|e| f(e.to_string()))?;
+            .drawn(figure)?;
         // High-risk runs of the path in red.
         let mut k = 0;
         while k < view.path.len() {
@@ -716,7 +749,7 @@ pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, Figure
                         view.path[start..k].iter().copied(),
                         CUBE.stroke_width(3),
                     ))
-                    .map_err(|e| f(e.to_string()))?;
+                    .drawn(figure)?;
             } else {
                 k += 1;
             }
@@ -727,7 +760,7 @@ pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, Figure
                     Circle::new(first, 4, GREEN.filled()),
                     Circle::new(last, 4, BLACK.filled()),
                 ])
-                .map_err(|e| f(e.to_string()))?;
+                .drawn(figure)?;
         }
         if let Some(ClosestMark { a, b, label }) = &view.closest {
             chart
@@ -735,13 +768,13 @@ pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, Figure
                     vec![*a, *b],
                     CLOSEST.stroke_width(2),
                 )))
-                .map_err(|e| f(e.to_string()))?;
+                .drawn(figure)?;
             chart
                 .draw_series([
                     Circle::new(*a, 3, CLOSEST.filled()),
                     Circle::new(*b, 3, CLOSEST.filled()),
                 ])
-                .map_err(|e| f(e.to_string()))?;
+                .drawn(figure)?;
             // The label on the side of the marker with more room.
             let x = if a.0 > 0.5 * (xr.0 + xr.1) {
                 a.0 - 0.42 * (xr.1 - xr.0)
@@ -754,7 +787,7 @@ pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, Figure
             let (w, h) = chart
                 .plotting_area()
                 .estimate_text_size(label, &font)
-                .map_err(|e| f(e.to_string()))?;
+                .drawn(figure)?;
             let (w, h) = (w as i32, h as i32);
             chart
                 .draw_series(std::iter::once(
@@ -762,7 +795,7 @@ pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, Figure
                         + Rectangle::new([(-2, -1), (w + 2, h + 1)], WHITE.filled())
                         + Text::new(label.clone(), (0, 0), font),
                 ))
-                .map_err(|e| f(e.to_string()))?;
+                .drawn(figure)?;
         }
         chart
             .draw_series(std::iter::once(TriangleMarker::new(
@@ -770,24 +803,20 @@ pub fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, Figure
                 5,
                 BLACK.filled(),
             )))
-            .map_err(|e| f(e.to_string()))?;
-        root.present().map_err(|e| f(e.to_string()))?;
-    }
-    Ok(svg)
+            .drawn(figure)?;
+        Ok(())
+    })
 }
 
 /// The `lin` segments' deviations from their lines against the path
 /// fraction, one colour per segment: position (mm) on the left, orientation
 /// (mrad) on the right. `segments`: (label, (%, m, rad) points).
-pub fn lin_deviation(
+pub(super) fn lin_deviation(
     segments: &[(String, Vec<super::motion::LinPoint>)],
     size: (u32, u32),
 ) -> Result<String, FigureError> {
-    let f = fail("lin deviation");
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| f(e.to_string()))?;
+    let figure = "lin deviation";
+    svg(figure, size, |root| {
         let halves = root.split_evenly((1, 2));
         // Axes start at 0.01 mm and 0.01 mrad, so a line held to a
         // micrometre does not look like a large deviation.
@@ -801,27 +830,20 @@ pub fn lin_deviation(
                 .flat_map(|(_, ps)| ps.iter().map(value))
                 .fold(0.01, f64::max)
                 * 1.1;
-            let mut chart = ChartBuilder::on(half)
-                .caption(format!("{what} deviation from the line"), (FONT, 12))
-                .margin_right(12)
-                .x_label_area_size(34)
-                .y_label_area_size(58)
-                .build_cartesian_2d(0.0..100.0, 0.0..top)
-                .map_err(|e| f(e.to_string()))?;
-            chart
-                .configure_mesh()
-                .light_line_style(GRID_LIGHT)
-                .bold_line_style(GRID_BOLD)
-                .x_desc("path (%)")
-                .y_desc(format!("{what} ({unit})"))
-                .label_style((FONT, 10))
-                .axis_desc_style((FONT, 11))
-                .x_labels(6)
-                .y_labels(5)
-                .x_label_formatter(&|v| tick(*v, 0))
-                .y_label_formatter(&|v| tick(*v, tick_decimals(0.0, top, 5)))
-                .draw()
-                .map_err(|e| f(e.to_string()))?;
+            let frame = Frame {
+                caption: format!("{what} deviation from the line"),
+                caption_size: 12,
+                label_areas: (34, 58),
+                margin_right: 12,
+                x: (0.0, 100.0),
+                y: (0.0, top),
+                x_desc: "path (%)".into(),
+                y_desc: format!("{what} ({unit})"),
+                labels: (6, 5),
+                decimals: (0, tick_decimals(0.0, top, 5)),
+                grid: true,
+            };
+            let mut chart = chart(half, &frame, figure)?;
             for (k, (_, points)) in segments.iter().enumerate() {
                 let series: Vec<(f64, f64)> = points.iter().map(|p| (p.0, value(p))).collect();
                 chart
@@ -829,12 +851,11 @@ pub fn lin_deviation(
                         min_max_per_column(&series, (0.0, 100.0), 400),
                         joint_colour(k).stroke_width(2),
                     ))
-                    .map_err(|e| f(e.to_string()))?;
+                    .drawn(figure)?;
             }
         }
-        root.present().map_err(|e| f(e.to_string()))?;
-    }
-    Ok(svg)
+        Ok(())
+    })
 }
 
 #[cfg(test)]

@@ -8,20 +8,22 @@
 //!
 //! Split by concern: [`model`] holds the numbers (the `--json` file),
 //! [`template`] the template, `criteria` the summary's verdicts, [`iso`]
-//! the cube and P1..P5, [`measure`] AP and RP, [`motion`] the plan's
-//! numbers as the report judges them (TCP path, region, lin deviation),
-//! [`figures`] the plotters SVG figures, [`pdf`] the layout primitives and
-//! deterministic serialisation, `sections` what goes on each page.
-//! Command-line parsing is in `cli/report.rs`.
+//! the cube and P1..P5, [`measure`] AP and RP, `motion` the plan's numbers
+//! as the report judges them (TCP path, region, lin deviation), `figures`
+//! the plotters SVG figures, `surface` the points an obstacle's outline is
+//! drawn from, `pdf` the layout primitives and deterministic
+//! serialisation, `sections` what goes on each page (one file per
+//! section). Command-line parsing is in `cli/report.rs`.
 
 mod criteria;
-pub mod figures;
+mod figures;
 pub mod iso;
 pub mod measure;
 pub mod model;
-pub mod motion;
-pub mod pdf;
+mod motion;
+mod pdf;
 mod sections;
+mod surface;
 pub mod template;
 
 use std::path::{Path, PathBuf};
@@ -29,7 +31,9 @@ use std::time::Instant;
 
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 
-pub use model::*;
+pub use figures::FigureError;
+pub use model::{HashedFile, Report, Status};
+pub use pdf::PdfError;
 pub use template::Template;
 
 use crate::diagnostic::Severity;

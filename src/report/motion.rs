@@ -26,7 +26,7 @@ pub(super) struct MotionInputs<'a> {
 }
 
 /// The TCP pose at every sample, base frame.
-pub fn tcp_poses(tool: &Chain, trajectory: &Trajectory) -> Vec<Transform> {
+pub(super) fn tcp_poses(tool: &Chain, trajectory: &Trajectory) -> Vec<Transform> {
     trajectory
         .samples
         .iter()
@@ -36,7 +36,7 @@ pub fn tcp_poses(tool: &Chain, trajectory: &Trajectory) -> Vec<Transform> {
 
 /// The chain's base frame in the root link frame, with every coordinate
 /// outside the chain at rest (as the plan holds them).
-pub fn world_from_base(model: &Model, chain: &Chain) -> Transform {
+pub(super) fn world_from_base(model: &Model, chain: &Chain) -> Transform {
     let mut tree = crate::kinematics::TreeData::new(model);
     crate::kinematics::forward_kinematics(
         model,
@@ -50,12 +50,12 @@ pub fn world_from_base(model: &Model, chain: &Chain) -> Transform {
 /// One point of a `lin` segment's deviation: the fraction of the line
 /// (%), the TCP's distance from the line (m) and its orientation's angle
 /// from the interpolated one (rad).
-pub type LinPoint = (f64, f64, f64);
+pub(super) type LinPoint = (f64, f64, f64);
 
 /// The deviation of the TCP from the straight line (and the slerp of its
 /// orientation) between the first and last samples of the segment, which
 /// lie on it.
-pub fn lin_deviation(
+pub(super) fn lin_deviation(
     trajectory: &Trajectory,
     tcp: &[Transform],
     segment: &LinSegment,
@@ -203,14 +203,14 @@ fn fraction(points: &[Point], inside: impl Fn(&Point) -> bool) -> f64 {
 }
 
 /// A joint's URDF effort rating, N·m or N (None: none given).
-pub fn effort_of(model: &Model, joint: &str) -> Option<f64> {
+pub(super) fn effort_of(model: &Model, joint: &str) -> Option<f64> {
     let j = model.joint_index(joint)?;
     model.joints[j].usable_effort()
 }
 
 /// The TCP position of a sample's base-frame witness point etc. are in the
 /// base frame already; this carries a point of the root frame into it.
-pub fn base_from_world_point(world_from_base: &Transform, p: &Vector3<f64>) -> Point {
+pub(super) fn base_from_world_point(world_from_base: &Transform, p: &Vector3<f64>) -> Point {
     world_from_base
         .inverse_transform_point(&nalgebra::Point3::from(*p))
         .coords

@@ -20,15 +20,15 @@ use printpdf::{
 };
 
 /// A4 in points.
-pub const PAGE_W: f32 = 595.28;
+pub(super) const PAGE_W: f32 = 595.28;
 /// A4 page height, pt.
-pub const PAGE_H: f32 = 841.89;
+pub(super) const PAGE_H: f32 = 841.89;
 /// Left margin (x of the text's left edge), pt.
-pub const LEFT: f32 = 45.0;
+pub(super) const LEFT: f32 = 45.0;
 /// x of the text's right edge, pt.
-pub const RIGHT: f32 = PAGE_W - 45.0;
+pub(super) const RIGHT: f32 = PAGE_W - 45.0;
 /// Text width, pt.
-pub const WIDTH: f32 = RIGHT - LEFT;
+pub(super) const WIDTH: f32 = RIGHT - LEFT;
 const TOP: f32 = 60.0;
 /// Font size of [`Writer::pairs`], pt.
 const PAIRS_SIZE: f32 = 9.5;
@@ -37,7 +37,7 @@ const BOTTOM: f32 = PAGE_H - 56.0;
 
 /// The three embedded faces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Face {
+pub(super) enum Face {
     /// DejaVu Sans.
     Regular,
     /// DejaVu Sans Bold.
@@ -59,20 +59,20 @@ pub enum PdfError {
 }
 
 /// An sRGB colour, 0-255 per channel.
-pub type Rgb8 = (u8, u8, u8);
+pub(super) type Rgb8 = (u8, u8, u8);
 
 /// Body text.
-pub const BLACK: Rgb8 = (0, 0, 0);
+pub(super) const BLACK: Rgb8 = (0, 0, 0);
 /// Secondary text.
-pub const GREY: Rgb8 = (100, 100, 100);
+pub(super) const GREY: Rgb8 = (100, 100, 100);
 /// PASS.
-pub const PASS: Rgb8 = (0, 128, 0);
+pub(super) const PASS: Rgb8 = (0, 128, 0);
 /// WARN.
-pub const WARN: Rgb8 = (200, 120, 0);
+pub(super) const WARN: Rgb8 = (200, 120, 0);
 /// FAIL.
-pub const FAIL: Rgb8 = (200, 0, 0);
+pub(super) const FAIL: Rgb8 = (200, 0, 0);
 /// INCOMPLETE: neither a pass nor a failure.
-pub const INCOMPLETE: Rgb8 = (90, 60, 170);
+pub(super) const INCOMPLETE: Rgb8 = (90, 60, 170);
 
 fn colour(c: Rgb8) -> Color {
     Color::Rgb(Rgb::new(
@@ -93,7 +93,7 @@ fn font_bytes(face: Face) -> &'static [u8] {
 
 /// Horizontal alignment in a table column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Align {
+pub(super) enum Align {
     /// Flush left.
     Left,
     /// Flush right (numbers).
@@ -102,7 +102,7 @@ pub enum Align {
 
 /// A table column: title, width (pt), alignment.
 #[derive(Debug, Clone)]
-pub struct Column {
+pub(super) struct Column {
     /// Header text.
     pub title: String,
     /// Width, pt.
@@ -112,7 +112,7 @@ pub struct Column {
 }
 
 /// A column titled `title`, `width` pt wide.
-pub fn col(title: &str, width: f32, align: Align) -> Column {
+pub(super) fn col(title: &str, width: f32, align: Align) -> Column {
     Column {
         title: title.to_string(),
         width,
@@ -122,7 +122,7 @@ pub fn col(title: &str, width: f32, align: Align) -> Column {
 
 /// A table cell.
 #[derive(Debug, Clone)]
-pub struct Cell {
+pub(super) struct Cell {
     /// The text.
     pub text: String,
     /// Its colour.
@@ -148,7 +148,7 @@ impl From<&str> for Cell {
 }
 
 /// A bold cell in `colour` (a verdict).
-pub fn coloured(text: &str, colour: Rgb8) -> Cell {
+pub(super) fn coloured(text: &str, colour: Rgb8) -> Cell {
     Cell {
         text: text.to_string(),
         colour,
@@ -157,7 +157,7 @@ pub fn coloured(text: &str, colour: Rgb8) -> Cell {
 }
 
 /// The document being laid out.
-pub struct Writer {
+pub(super) struct Writer {
     faces: [ttf_parser::Face<'static>; 3],
     pages: Vec<Vec<Op>>,
     /// Baseline position of the next line, pt from the page top.
@@ -688,7 +688,7 @@ impl Writer {
 
 /// The document information dictionary.
 #[derive(Debug, Clone)]
-pub struct DocumentInfo {
+pub(super) struct DocumentInfo {
     /// Title.
     pub title: String,
     /// Author.
