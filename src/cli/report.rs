@@ -4,9 +4,9 @@
 //! the man page do not depend on the cargo features; a build without the
 //! `report` feature has no PDF code and `run` says how to get it.
 
-use std::path::PathBuf;
 #[cfg(feature = "report")]
 use std::path::Path;
+use std::path::PathBuf;
 
 #[cfg(feature = "report")]
 use anyhow::{Context, anyhow, bail};

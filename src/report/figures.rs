@@ -122,7 +122,11 @@ struct Frame {
 
 /// The one way every figure sets up a chart: the caption, label areas and
 /// axes of `frame` on `area`, in the embedded font.
-fn chart<'a, 'b>(area: &'a Area<'b>, frame: &Frame, figure: &str) -> Result<Chart<'a, 'b>, FigureError> {
+fn chart<'a, 'b>(
+    area: &'a Area<'b>,
+    frame: &Frame,
+    figure: &str,
+) -> Result<Chart<'a, 'b>, FigureError> {
     let mut chart = ChartBuilder::on(area)
         .caption(&frame.caption, (FONT, frame.caption_size))
         .margin_right(frame.margin_right)
@@ -468,7 +472,10 @@ pub(super) fn time_plot(
         x_desc: "t (s)".into(),
         y_desc: quantity.axis(any_prismatic).into(),
         labels: (8, 6),
-        decimals: (tick_decimals(t0, t1, 8), tick_decimals(lo - pad, hi + pad, 6)),
+        decimals: (
+            tick_decimals(t0, t1, 8),
+            tick_decimals(lo - pad, hi + pad, 6),
+        ),
         grid: true,
     };
     svg(figure, size, |root| {
@@ -513,8 +520,6 @@ pub(super) fn time_plot(
 pub(super) struct Outline {
     /// Outline vertices in the plot plane, m.
     pub points: Vec<(f64, f64)>,
-    /// What it is (an obstacle's name).
-    pub name: String,
 }
 
 /// The boundary of a half-space that is seen edge-on in the figure's plane:
@@ -525,8 +530,6 @@ pub(super) struct Boundary {
     pub normal: (f64, f64),
     /// `d` of `n . p <= d`, m.
     pub offset: f64,
-    /// What it is (an obstacle, the mounting plane).
-    pub name: String,
     /// Solid side shaded (an obstacle) or a dashed line (the mounting plane).
     pub solid: bool,
 }

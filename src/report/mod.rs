@@ -36,6 +36,11 @@ pub use model::{HashedFile, Report, Status};
 pub use pdf::PdfError;
 pub use template::Template;
 
+use model::{
+    Audit, Finding, Measured, Reproducibility, RoundTrip, SingularRegion, StepTimes,
+    TestConditions, TitleBlock, WorkspaceNumbers,
+};
+
 use crate::diagnostic::Severity;
 use crate::kinematics::Chain;
 use crate::lint::round_trip::RoundTripOptions;

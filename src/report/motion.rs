@@ -4,7 +4,7 @@
 //! plane, the deviation of `lin` segments from their lines, and the peak
 //! torques against the URDF's effort ratings.
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::UnitQuaternion;
 
 use super::PlanInput;
 use super::model::{JointTorque, LinDeviation, TrajectoryNumbers};
@@ -206,12 +206,4 @@ fn fraction(points: &[Point], inside: impl Fn(&Point) -> bool) -> f64 {
 pub(super) fn effort_of(model: &Model, joint: &str) -> Option<f64> {
     let j = model.joint_index(joint)?;
     model.joints[j].usable_effort()
-}
-
-/// The TCP position of a sample's base-frame witness point etc. are in the
-/// base frame already; this carries a point of the root frame into it.
-pub(super) fn base_from_world_point(world_from_base: &Transform, p: &Vector3<f64>) -> Point {
-    world_from_base
-        .inverse_transform_point(&nalgebra::Point3::from(*p))
-        .coords
 }

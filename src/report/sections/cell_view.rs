@@ -60,7 +60,6 @@ pub(super) fn cell_views(
                         boundaries.push(Boundary {
                             normal: (n[axes[0]], n[axes[1]]),
                             offset: n.dot(&at),
-                            name: o.name.clone(),
                             solid: true,
                         });
                     }
@@ -69,7 +68,6 @@ pub(super) fn cell_views(
                     points: figures::outline(points.iter().map(|p| {
                         project(&(base_from_obstacle * nalgebra::Point3::from(*p)).coords)
                     })),
-                    name: o.name.clone(),
                 }),
                 (_, None) => {
                     if plane == "xy" {
@@ -84,7 +82,6 @@ pub(super) fn cell_views(
             boundaries.push(Boundary {
                 normal: (n[axes[0]], n[axes[1]]),
                 offset: n.dot(&Vector3::from(m.point_m)),
-                name: "mounting plane".into(),
                 solid: false,
             });
         }

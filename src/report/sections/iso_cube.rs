@@ -3,7 +3,7 @@
 
 use super::text::{mm, unit_of, xyz, xyz_mm};
 use crate::report::model::Report;
-use crate::report::pdf::{self, Align, Cell, Face, GREY, WIDTH, Writer, col, coloured};
+use crate::report::pdf::{self, Align, BLACK, Cell, Face, GREY, WIDTH, Writer, col, coloured};
 use crate::units::fixed;
 
 pub(super) fn iso_cube(w: &mut Writer, r: &Report) {

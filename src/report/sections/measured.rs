@@ -5,7 +5,7 @@
 use super::text::{mm, xyz_mm};
 use crate::report::measure::{ISO_CYCLES, ISO_SEQUENCE};
 use crate::report::model::Report;
-use crate::report::pdf::{Align, BLACK, Face, WIDTH, Writer, col};
+use crate::report::pdf::{Align, BLACK, Cell, Face, WIDTH, Writer, col};
 use crate::units::fixed;
 
 pub(super) fn measured(w: &mut Writer, r: &Report) {
@@ -41,19 +41,14 @@ pub(super) fn measured(w: &mut Writer, r: &Report) {
         w.paragraph(Face::Mono, 7.5, BLACK, f);
     }
     w.y += 4.0;
-    let order: Vec<String> = ISO_SEQUENCE
-        .iter()
-        .map(|k| format!("P{}", k + 1))
-        .collect();
+    let order: Vec<String> = ISO_SEQUENCE.iter().map(|k| format!("P{}", k + 1)).collect();
     w.pairs(
         &[
             (
                 "Cycles".into(),
                 format!(
                     "{} in the file, fewest per pose {} (ISO 9283 6.9 asks for {})",
-                    m.cycles_total,
-                    m.fewest_cycles,
-                    ISO_CYCLES
+                    m.cycles_total, m.fewest_cycles, ISO_CYCLES
                 ),
             ),
             (

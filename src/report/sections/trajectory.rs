@@ -5,12 +5,14 @@
 
 use super::text::{mm, rgb};
 use super::{Scene, cell_view, lin};
+use crate::model::Model;
 use crate::report::ReportError;
 use crate::report::figures::{self, Quantity};
 use crate::report::model::Report;
 use crate::report::motion;
-use crate::report::pdf::{self, Align, BLACK, Cell, Face, GREY, LEFT, WIDTH, Writer, col, coloured};
-use crate::model::Model;
+use crate::report::pdf::{
+    self, Align, BLACK, Cell, Face, GREY, LEFT, WIDTH, Writer, col, coloured,
+};
 use crate::units::fixed;
 
 pub(super) fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportError> {
