@@ -239,7 +239,10 @@ mod tests {
         // Other tests write files of their own meanwhile: only this
         // test's folder must have left the list.
         let in_flight = IN_FLIGHT.lock().unwrap();
-        assert!(in_flight.iter().all(|p| !p.starts_with(dir.path())), "{in_flight:?}");
+        assert!(
+            in_flight.iter().all(|p| !p.starts_with(dir.path())),
+            "{in_flight:?}"
+        );
     }
 
     #[cfg(unix)]

@@ -15,8 +15,9 @@ use clap::Args;
 use super::common::{ChainArgs, Exit, Failure, RobotArgs, SummaryFormat};
 #[cfg(feature = "report")]
 use super::common::{is_stdout, print};
+use urdf_tool::diagnostic::LocatedError;
 #[cfg(feature = "report")]
-use urdf_tool::located::{self, Format, LocatedError, sha256_hex};
+use urdf_tool::located::{self, Format, sha256_hex};
 #[cfg(feature = "report")]
 use urdf_tool::report::{self, HashedFile, Inputs, PlanInput, Status, Template};
 #[cfg(feature = "report")]

@@ -16,9 +16,9 @@ use std::path::Path;
 use serde::de::DeserializeOwned;
 use sha2::{Digest, Sha256};
 
+use crate::diagnostic::LocatedError;
 use crate::source::Source;
 
-pub use crate::diagnostic::LocatedError;
 pub use records::{Record, read_records};
 
 /// Reads `path` as UTF-8 text; `-` reads standard input.

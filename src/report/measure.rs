@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::model::{IsoPose, PoseAccuracy};
-use crate::located::LocatedError;
+use crate::diagnostic::LocatedError;
 use crate::source::Source;
 
 /// Cycles ISO 9283:1998 clause 6.9 asks for.

@@ -7,7 +7,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::located::{self, Format, LocatedError};
+use crate::diagnostic::LocatedError;
+use crate::located::{self, Format};
 use crate::source::Source;
 
 /// The default template's text (`templates/report.toml`).
