@@ -151,16 +151,21 @@ impl ElementDiff {
 
 /// Everything the comparisons read.
 pub(super) struct Ctx<'a> {
-    pub old: &'a Side,
-    pub new: &'a Side,
-    pub matching: &'a Matching,
-    pub meshes: &'a Meshes,
-    pub materials: bool,
+    /// The old file.
+    pub(super) old: &'a Side,
+    /// The new file.
+    pub(super) new: &'a Side,
+    /// Which old link or joint is which new one.
+    pub(super) matching: &'a Matching,
+    /// Mesh contents of both files.
+    pub(super) meshes: &'a Meshes,
+    /// Whether visual materials are compared.
+    pub(super) materials: bool,
     /// While looking for renames: a link or joint unmatched on both sides
     /// may still be the same one.
-    pub tentative: bool,
+    pub(super) tentative: bool,
     /// Meshes whose content could not be compared.
-    pub notes: std::cell::RefCell<Vec<String>>,
+    pub(super) notes: std::cell::RefCell<Vec<String>>,
 }
 
 /// The `<robot>` itself: its name.
