@@ -218,18 +218,14 @@ pub fn run(args: CollideArgs) -> Result<Exit, Failure> {
     if args.q_old.is_some() {
         super::common::warn_all_joints_flag("q");
     }
-    let listed = args
-        .q_all
-        .as_ref()
-        .or(args.q_old.as_ref())
-        .map(|q| {
-            Ok::<_, Failure>(model_named(
-                &model,
-                &model_list(&model, q, "--q-all")?,
-                "--q-all",
-            ))
-        })
-        .transpose()?;
+    let listed = match args.q_all.as_ref().or(args.q_old.as_ref()) {
+        Some(q) => Some(model_named(
+            &model,
+            &model_list(&model, q, "--q-all")?,
+            "--q-all",
+        )),
+        None => None,
+    };
     let Some(named) = args.joint.given(&model, listed, args.input.as_deref())? else {
         bail!("give the configuration with --q-all, --joint or --input");
     };
