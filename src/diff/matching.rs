@@ -14,7 +14,7 @@
 //! Ambiguous candidates are left unmatched: they show as removed and added.
 //!
 //! Whether two elements' values are all the same is not decided here: the
-//! caller passes that comparison in ([`build`]'s `same_content`), so this
+//! caller passes that comparison in (`build`'s `same_content`), so this
 //! module knows nothing of how values are compared.
 
 use std::collections::HashMap;

@@ -12,12 +12,12 @@
 //! when asked, by their resolved colour and texture.
 //!
 //! This file owns the result types ([`Value`], [`Change`], [`ElementDiff`])
-//! and what every comparison reads ([`Ctx`]); the comparisons live below
+//! and what every comparison reads (`Ctx`); the comparisons live below
 //! it: `fields` (one field's change and its span, shared by all), `joint`,
 //! `link`, which uses `inertia` (mass properties) and `items` (visuals and
 //! collisions, with `materials`). It does not decide which old element is
 //! compared with which new one: that is [`super::matching`]'s job, and the
-//! matching is read through [`Ctx::matching`].
+//! matching is read through `Ctx::matching`.
 
 mod fields;
 mod inertia;

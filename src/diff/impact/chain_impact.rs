@@ -62,7 +62,7 @@ pub struct ChainImpact {
     pub new_base: String,
     /// Tip link name in the new file.
     pub new_tip: String,
-    /// Plan coordinates (indices into [`Impact::coordinates`]) that move
+    /// Plan coordinates (indices into [`super::Impact::coordinates`]) that move
     /// either chain.
     pub coordinates: Vec<usize>,
     /// Chain coordinates of one file with no partner on the other chain.

@@ -11,7 +11,7 @@ use crate::model::Model;
 /// Gravity torques of one coordinate in both files.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GravityChange {
-    /// Index into [`Impact::coordinates`].
+    /// Index into [`super::Impact::coordinates`].
     pub coordinate: usize,
     /// "N·m" or "N".
     pub unit: &'static str,
