@@ -15,6 +15,7 @@ use clap::Args;
 use super::common::{ChainArgs, Exit, Failure, RobotArgs, SummaryFormat};
 #[cfg(feature = "report")]
 use super::common::{is_stdout, print};
+#[cfg(feature = "report")]
 use urdf_tool::diagnostic::LocatedError;
 #[cfg(feature = "report")]
 use urdf_tool::located::{self, Format, sha256_hex};

@@ -4,8 +4,8 @@
 //!
 //! Steps: waypoints -> joint configurations (IK for poses, dense IK for
 //! `lin` segments) -> rest-to-rest spline pieces ([`path`]) -> TOPP-RA per
-//! piece ([`topp`]), or with jerk limits its third-order refinement
-//! ([`jerk`]) -> resampling at `dt` with an exact check of every
+//! piece (`topp`), or with jerk limits its third-order refinement
+//! (`jerk`) -> resampling at `dt` with an exact check of every
 //! limit at every sample, refining the grid (then tightening it locally)
 //! where a sample between grid points overshoots -> collision, workspace,
 //! collision risk index and takt ([`check`]).
