@@ -9,7 +9,7 @@
 //! a random trailer /ID; here every resource gets a fixed name in order of
 //! use and the /ID is derived from a hash of the report's numbers, so the
 //! same inputs give the same bytes. What goes on which page is in
-//! `sections.rs`.
+//! `sections/`.
 
 use std::collections::BTreeMap;
 
