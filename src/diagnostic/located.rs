@@ -142,15 +142,6 @@ impl LocatedError {
         }
     }
 
-    /// An error with no place (nothing was read yet).
-    pub fn nowhere(message: impl Into<String>) -> Self {
-        Self {
-            location: None,
-            message: message.into(),
-            notes: Vec::new(),
-        }
-    }
-
     /// An error at byte `offset` of `source`.
     pub fn at(source: &Source, offset: usize, message: impl Into<String>) -> Self {
         Self::new(Location::offset(source, offset), message)
@@ -216,11 +207,14 @@ mod tests {
             Location::key(Path::new("ik.json"), "results[0]").to_string(),
             "ik.json: results[0]"
         );
-        let mut e = LocatedError::nowhere("no file");
-        e.notes.push(Note {
-            message: "included".into(),
-            at: None,
-        });
+        let e = LocatedError {
+            location: None,
+            message: "no file".into(),
+            notes: vec![Note {
+                message: "included".into(),
+                at: None,
+            }],
+        };
         assert_eq!(e.to_string(), "error: no file\n  = note: included");
     }
 }
