@@ -8,8 +8,9 @@ use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use urdf_tool::collision::{CollisionData, CollisionModel, CollisionOptions, Pairs, acm};
-use urdf_tool::model::{self, BuildOptions, Model};
+use urdf_tool::model::Model;
 use urdf_tool::rng::Rng;
+use urdf_tool::robot_file::{self, OpenOptions};
 
 fn panda() -> Option<Model> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/robots/panda/panda.urdf");
@@ -17,7 +18,7 @@ fn panda() -> Option<Model> {
         eprintln!("skipped: {} is absent", path.display());
         return None;
     }
-    model::load(&path, u64::MAX, &BuildOptions::default())
+    robot_file::load(&path, u64::MAX, &OpenOptions::default())
         .ok()
         .map(|(_, m)| m)
 }

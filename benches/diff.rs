@@ -25,6 +25,7 @@ use std::time::{Duration, Instant};
 use urdf_tool::diff::{self, Side, Spec};
 use urdf_tool::model::BuildOptions;
 use urdf_tool::packages::PackageResolver;
+use urdf_tool::robot_file::OpenOptions;
 
 mod common;
 use common::{Window, children_jiffies, process_cpu_s, wait_for_idle_up_to};
@@ -73,9 +74,11 @@ struct Times {
 fn library(old: &Path, new: &Path) -> Times {
     let cpu0 = process_cpu_s().unwrap_or(0.0);
     let start = Instant::now();
-    let options = BuildOptions {
-        packages: PackageResolver::new(&[], false),
-        ..BuildOptions::default()
+    let options = OpenOptions {
+        build: BuildOptions {
+            packages: PackageResolver::new(&[], false),
+        },
+        ..OpenOptions::default()
     };
     let a = Side::load(&Spec::File(old.to_path_buf()), u64::MAX, &options).unwrap();
     let b = Side::load(&Spec::File(new.to_path_buf()), u64::MAX, &options).unwrap();

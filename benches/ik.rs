@@ -10,8 +10,8 @@ use std::path::Path;
 
 use urdf_tool::kinematics::Chain;
 use urdf_tool::kinematics::ik::{IkOptions, IkSolver};
-use urdf_tool::model::{self, BuildOptions};
 use urdf_tool::rng::Rng;
+use urdf_tool::robot_file::{self, OpenOptions};
 
 const ROBOTS: &[(&str, &str, &str, &str)] = &[
     ("ur5", "ur5.urdf", "base_link", "tool0"),
@@ -53,7 +53,7 @@ fn main() {
             continue;
         }
         let path = shared.join(name).join(file);
-        let (_, model) = model::load(&path, u64::MAX, &BuildOptions::default()).unwrap();
+        let (_, model) = robot_file::load(&path, u64::MAX, &OpenOptions::default()).unwrap();
         let chain = Chain::select(&model, Some(base), Some(tip)).unwrap();
         let mut solver = IkSolver::new(&chain);
         for mode in ["random", "midpoint"] {

@@ -6,8 +6,8 @@ use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use urdf_tool::kinematics::{Chain, ChainData};
-use urdf_tool::model::{self, BuildOptions};
 use urdf_tool::rng::Rng;
+use urdf_tool::robot_file::{self, OpenOptions};
 
 fn panda() -> Option<Chain> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/robots/panda/panda.urdf");
@@ -15,7 +15,7 @@ fn panda() -> Option<Chain> {
         eprintln!("skipped: {} is absent", path.display());
         return None;
     }
-    let (_, model) = model::load(&path, u64::MAX, &BuildOptions::default()).ok()?;
+    let (_, model) = robot_file::load(&path, u64::MAX, &OpenOptions::default()).ok()?;
     Chain::select(&model, Some("panda_link0"), Some("panda_link8")).ok()
 }
 

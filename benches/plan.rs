@@ -13,8 +13,8 @@ use std::path::Path;
 use std::time::Instant;
 
 use urdf_tool::kinematics::Chain;
-use urdf_tool::model::{self, BuildOptions};
 use urdf_tool::plan::{self, Options, Waypoints};
+use urdf_tool::robot_file::{self, OpenOptions};
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -28,7 +28,7 @@ fn main() {
         eprintln!("skipped: {} is absent", urdf.display());
         return;
     }
-    let (_, model) = model::load(&urdf, u64::MAX, &BuildOptions::default()).unwrap();
+    let (_, model) = robot_file::load(&urdf, u64::MAX, &OpenOptions::default()).unwrap();
     let chain = Chain::select(&model, None, Some("panda_link8")).unwrap();
     println!(
         "threads: {} (RAYON_NUM_THREADS to change)",

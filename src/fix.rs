@@ -12,7 +12,8 @@ use crate::diagnostic::edit::{apply, compatible, element_path, removal_range};
 use crate::diagnostic::{Diagnostic, Edit, Rule, Safety};
 use crate::lint::{self, Context, LintOptions};
 use crate::mesh::MeshCache;
-use crate::model::{BuildOptions, Document, Model, Unreadable};
+use crate::model::{Document, Model, Unreadable};
+use crate::robot_file::{OpenOptions, RobotFile};
 use crate::source::{Source, SourceError};
 
 /// Blocks `--strip` may remove.
@@ -22,8 +23,8 @@ pub const STRIPPABLE: &[&str] = &["gazebo", "transmission", "ros2_control"];
 /// rules' fixes are taken, and which blocks `--strip` removes.
 #[derive(Debug, Clone, Default)]
 pub struct FixRun {
-    /// The packages and xacro arguments the model is built with.
-    pub build: BuildOptions,
+    /// The packages and xacro arguments the file is opened with.
+    pub open: OpenOptions,
     /// What fixes may assume (density, default effort).
     pub fix: lint::FixOptions,
     /// Only these rules (None: all).
@@ -123,7 +124,7 @@ fn lint_text(
     meshes: &mut Option<MeshCache>,
 ) -> Result<Vec<Diagnostic>, Box<Unreadable>> {
     let doc = Document::parse(Source::new(path, text.to_string())).map_err(Box::new)?;
-    Ok(lint_doc(&doc, run, meshes))
+    Ok(lint_doc(&doc.into(), run, meshes))
 }
 
 /// Deletions of the top-level blocks named in `run.strip`.
@@ -401,8 +402,9 @@ impl XacroOutcome {
     }
 }
 
-fn lint_doc(doc: &Document, run: &FixRun, meshes: &mut Option<MeshCache>) -> Vec<Diagnostic> {
-    let (model, build_errors) = Model::build_lenient(doc, &run.build);
+fn lint_doc(file: &RobotFile, run: &FixRun, meshes: &mut Option<MeshCache>) -> Vec<Diagnostic> {
+    let doc = &file.doc;
+    let (model, build_errors) = Model::build_lenient(doc, &run.open.build);
     let meshes = meshes.get_or_insert_with(|| {
         model
             .as_ref()
@@ -420,7 +422,7 @@ fn lint_doc(doc: &Document, run: &FixRun, meshes: &mut Option<MeshCache>) -> Vec
     // that silences nothing is a finding whose fix removes it (the round
     // trip does not run here, so its suppressions are not judged).
     lint::apply_suppressions(
-        doc,
+        file,
         diagnostics,
         &[],
         |rule| lint::rule_ran(rule, model.is_some(), false),
@@ -452,8 +454,8 @@ pub fn fix_xacro(
     let top_path = top.path().to_path_buf();
     let expand = |texts: &HashMap<PathBuf, String>| {
         let options = XacroOptions {
-            args: run.build.xacro_args.clone(),
-            packages: run.build.packages.clone(),
+            args: run.open.xacro_args.clone(),
+            packages: run.open.build.packages.clone(),
             max_file_size,
             overlay: Arc::new(texts.clone()),
             ..XacroOptions::default()
@@ -462,15 +464,16 @@ pub fn fix_xacro(
             .get(&top_path)
             .cloned()
             .unwrap_or_else(|| top.text().to_string());
-        Document::expand(Source::new(&top_path, text), &options).map_err(Box::new)
+        RobotFile::expand(Source::new(&top_path, text), &options).map_err(Box::new)
     };
     for pass in 0..MAX_PASSES {
-        let doc = expand(&texts)?;
-        let Some(expansion) = doc.xacro.clone() else {
+        let file = expand(&texts)?;
+        let Some(expansion) = file.xacro.clone() else {
             break;
         };
+        let doc = &file.doc;
         let expanded = doc.source.text();
-        let diagnostics = lint_doc(&doc, run, &mut meshes);
+        let diagnostics = lint_doc(&file, run, &mut meshes);
         let mut candidates: Vec<(Diagnostic, Vec<crate::xacro::SourceEdit>)> = Vec::new();
         for d in diagnostics.iter().filter(|d| {
             d.fix
@@ -629,8 +632,8 @@ pub fn fix_xacro(
             texts.insert(path, apply(&current, &edits));
         }
     }
-    let doc = expand(&texts)?;
-    let remaining = lint_doc(&doc, run, &mut meshes);
+    let file = expand(&texts)?;
+    let remaining = lint_doc(&file, run, &mut meshes);
     let unfixed = remaining
         .iter()
         .filter(|d| selected(run, d.rule))
@@ -658,9 +661,9 @@ pub fn fix_xacro(
             let placed = if d.file.is_some() {
                 d.clone()
             } else {
-                doc.relocate(d.clone())
+                file.relocate(d.clone())
             };
-            let at = placed.start(&doc.source);
+            let at = placed.start(&file.doc.source);
             Unfixed {
                 code: d.rule.code(),
                 rule: d.rule.name(),

@@ -16,7 +16,8 @@
 //! | located errors, edits | [`diagnostic`], [`located`] |
 //! | package resolution | [`packages`] |
 //! | xacro expansion | [`xacro`] (knows packages, not the model) |
-//! | the model | [`model`]: one URDF text to an immutable [`model::Model`] |
+//! | the model | [`model`]: one URDF text to an immutable [`model::Model`] (knows no xacro) |
+//! | robot files | [`robot_file`]: opens a .urdf or a .xacro file, the one place that knows both |
 //! | algorithms | [`kinematics`], [`dynamics`], [`inertia`], [`mesh`], [`collision`] |
 //! | checks and studies | [`lint`], [`workspace`], [`plan`], [`diff`] |
 //! | commands | [`config`], [`validate`], [`fix`], [`render`], `report` |
@@ -79,6 +80,7 @@ pub mod render;
 #[cfg(feature = "report")]
 pub mod report;
 pub mod rng;
+pub mod robot_file;
 pub mod source;
 pub mod units;
 pub mod validate;

@@ -21,14 +21,15 @@ use crate::lint::{self, Context, LintOptions};
 use crate::mesh::MeshCache;
 use crate::model::{BuildOptions, Document, LoadError, Model};
 use crate::packages::PackageResolver;
+use crate::robot_file::{OpenOptions, RobotFile};
 use crate::source::Source;
 
 /// How to check one file: building the model, the file size limit, the round
 /// trip and the lint rules.
 #[derive(Debug, Clone)]
 pub struct ValidateOptions {
-    /// The packages and xacro arguments the model is built with.
-    pub build: BuildOptions,
+    /// The packages and xacro arguments the file is opened with.
+    pub open: OpenOptions,
     /// Largest file read, bytes (larger files are refused).
     pub max_file_size: u64,
     /// None: no round trip.
@@ -52,7 +53,7 @@ impl Default for ValidateOptions {
     /// pass, on the default chain.
     fn default() -> Self {
         Self {
-            build: BuildOptions::default(),
+            open: OpenOptions::default(),
             max_file_size: crate::source::DEFAULT_MAX_FILE_SIZE,
             round_trip: Some(RoundTripOptions::default()),
             min_success: 1.0,
@@ -376,8 +377,8 @@ pub fn collect_jobs(paths: &[PathBuf], run: &RunOptions) -> Result<Jobs, Collect
             })
             .clone();
         let options = ValidateOptions {
-            build: BuildOptions {
-                packages,
+            open: OpenOptions {
+                build: BuildOptions { packages },
                 xacro_args: settings.xacro_args(),
             },
             max_file_size: run.max_file_size,
@@ -412,7 +413,7 @@ pub fn validate_each(jobs: &[Job]) -> Vec<FileReport> {
 /// enable, with its packages and xacro arguments.
 pub fn fix_run(options: &ValidateOptions) -> FixRun {
     FixRun {
-        build: options.build.clone(),
+        open: options.open.clone(),
         ignore: options.lint.ignore.clone(),
         ..FixRun::default()
     }
@@ -421,8 +422,8 @@ pub fn fix_run(options: &ValidateOptions) -> FixRun {
 /// Checks one file: reads it, builds what it can of the model, runs the rules
 /// and (when `options` asks) the round trip, and applies the suppressions.
 pub fn validate_file(path: &Path, options: &ValidateOptions) -> FileReport {
-    let doc = match Document::load_with(path, options.max_file_size, &options.build) {
-        Ok(doc) => doc,
+    let file = match RobotFile::open(path, options.max_file_size, &options.open) {
+        Ok(file) => file,
         Err(LoadError::Source(e)) => {
             return FileReport::failed(path, None, Vec::new(), Some(e.to_string()));
         }
@@ -431,16 +432,17 @@ pub fn validate_file(path: &Path, options: &ValidateOptions) -> FileReport {
             return FileReport::failed(path, Some(u.source), u.diagnostics, None);
         }
     };
+    let doc = &file.doc;
     // Every rule runs on what could be built: one loader error does not
     // hide the rest of the file's findings.
-    let (model, build_errors) = Model::build_lenient(&doc, &options.build);
+    let (model, build_errors) = Model::build_lenient(doc, &options.open.build);
     let meshes = model
         .as_ref()
         .map(|m| MeshCache::load(lint::mesh_paths(m, true).iter().map(PathBuf::as_path)))
         .unwrap_or_default();
     let fix_options = lint::FixOptions::default();
     let ctx = Context {
-        doc: &doc,
+        doc,
         model: model.as_ref(),
         meshes: &meshes,
         fix: &fix_options,
@@ -465,7 +467,7 @@ pub fn validate_file(path: &Path, options: &ValidateOptions) -> FileReport {
                         && !options.lint.ignore.contains(&Rule::IkRoundTrip)
                     {
                         diagnostics.push(round_trip_finding(
-                            &doc,
+                            doc,
                             &chain,
                             &report,
                             options.min_success,
@@ -478,15 +480,15 @@ pub fn validate_file(path: &Path, options: &ValidateOptions) -> FileReport {
         }
     }
     // On a xacro input, every finding points into the .xacro sources.
-    let diagnostics = diagnostics.into_iter().map(|d| doc.relocate(d)).collect();
+    let diagnostics = diagnostics.into_iter().map(|d| file.relocate(d)).collect();
     let round_trip_ran = model.is_some() && options.round_trip.is_some() && error.is_none();
-    let diagnostics = lint::finish(&doc, diagnostics, &options.lint, |rule| {
+    let diagnostics = lint::finish(&file, diagnostics, &options.lint, |rule| {
         lint::rule_ran(rule, model.is_some(), round_trip_ran)
     });
     FileReport {
         path: path.to_path_buf(),
         robot: Some(doc.robot.name.clone()),
-        source: Some(doc.source),
+        source: Some(file.doc.source),
         diagnostics,
         round_trips,
         fatal: error.is_some(),

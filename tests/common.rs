@@ -11,7 +11,8 @@
 
 use std::path::{Path, PathBuf};
 
-use urdf_tool::model::{self, BuildOptions, Document, Model};
+use urdf_tool::model::{BuildOptions, Model};
+use urdf_tool::robot_file::{self, OpenOptions, RobotFile};
 
 /// The robots in `../shared/robots`, each in a folder of its name.
 pub const ROBOTS: &[&str] = &["ur5", "ur5e", "panda", "xarm7", "tiago"];
@@ -134,12 +135,14 @@ pub fn fixture(name: &str) -> PathBuf {
 
 /// Reads and builds `path` with no package path given; panics
 /// with the path and error when it cannot.
-pub fn load(path: &Path) -> (Document, Model) {
-    let options = BuildOptions {
-        packages: urdf_tool::packages::PackageResolver::new(&[], false),
-        ..BuildOptions::default()
+pub fn load(path: &Path) -> (RobotFile, Model) {
+    let options = OpenOptions {
+        build: BuildOptions {
+            packages: urdf_tool::packages::PackageResolver::new(&[], false),
+        },
+        ..OpenOptions::default()
     };
-    model::load(path, u64::MAX, &options).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    robot_file::load(path, u64::MAX, &options).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// A JSON array of numbers.

@@ -16,6 +16,7 @@ use urdf_tool::diagnostic::{Rule, Severity};
 use urdf_tool::lint::round_trip::RoundTripOptions;
 use urdf_tool::model::BuildOptions;
 use urdf_tool::packages::PackageResolver;
+use urdf_tool::robot_file::OpenOptions;
 use urdf_tool::validate::{ValidateOptions, validate};
 
 use crate::common;
@@ -84,9 +85,11 @@ fn example_robot_data_loads_as_pinocchio_loads_it_with_only_reviewed_errors() {
     urdfs(&root.join("robots"), &mut files);
     assert_eq!(files.len(), 69, "example-robot-data 6.0.0 has 69 URDFs");
     let options = ValidateOptions {
-        build: BuildOptions {
-            packages: PackageResolver::new(&[], false),
-            ..BuildOptions::default()
+        open: OpenOptions {
+            build: BuildOptions {
+                packages: PackageResolver::new(&[], false),
+            },
+            ..OpenOptions::default()
         },
         max_file_size: urdf_tool::source::DEFAULT_MAX_FILE_SIZE,
         round_trip: Some(RoundTripOptions::default()),

@@ -9,6 +9,7 @@ use urdf_tool::dynamics::{Dynamics, DynamicsData, DynamicsOptions};
 use urdf_tool::kinematics::{self, TreeData};
 use urdf_tool::model::BuildOptions;
 use urdf_tool::packages::PackageResolver;
+use urdf_tool::robot_file::OpenOptions;
 
 use crate::common;
 
@@ -20,9 +21,11 @@ fn side(path: &Path) -> Side {
     Side::load(
         &Spec::File(path.to_path_buf()),
         u64::MAX,
-        &BuildOptions {
-            packages: PackageResolver::new(&[], false),
-            ..BuildOptions::default()
+        &OpenOptions {
+            build: BuildOptions {
+                packages: PackageResolver::new(&[], false),
+            },
+            ..OpenOptions::default()
         },
     )
     .unwrap_or_else(|e| panic!("{}: {e}", path.display()))

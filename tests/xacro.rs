@@ -8,6 +8,7 @@ use assert_cmd::Command;
 use urdf_tool::fix::{FixRun, fix_xacro};
 use urdf_tool::model::BuildOptions;
 use urdf_tool::packages::PackageResolver;
+use urdf_tool::robot_file::OpenOptions;
 use urdf_tool::source::Source;
 use urdf_tool::xacro::{self, XacroOptions};
 
@@ -516,9 +517,11 @@ fn fix_on_a_xacro_input_edits_the_source_literals() {
     let dir = locations();
     let top = Source::read(&dir.join("robot.urdf.xacro"), u64::MAX).unwrap();
     let run = FixRun {
-        build: BuildOptions {
-            packages: PackageResolver::new(&[], false),
-            ..BuildOptions::default()
+        open: OpenOptions {
+            build: BuildOptions {
+                packages: PackageResolver::new(&[], false),
+            },
+            ..OpenOptions::default()
         },
         ..FixRun::default()
     };

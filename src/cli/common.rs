@@ -6,8 +6,9 @@ use std::process::ExitCode;
 use clap::{Args, ValueEnum};
 
 use urdf_tool::kinematics::Chain;
-use urdf_tool::model::{self, BuildOptions, Document, Model};
+use urdf_tool::model::{BuildOptions, Model};
 use urdf_tool::packages::PackageResolver;
+use urdf_tool::robot_file::{self, OpenOptions, RobotFile};
 use urdf_tool::source::DEFAULT_MAX_FILE_SIZE;
 
 /// The documented exit codes.
@@ -112,29 +113,32 @@ pub enum Format {
 }
 
 impl RobotArgs {
-    pub fn build_options(&self) -> BuildOptions {
-        BuildOptions {
-            packages: PackageResolver::new(&self.package_path, true)
-                .with_sandbox(self.sandbox.as_deref()),
+    pub fn open_options(&self) -> OpenOptions {
+        OpenOptions {
+            build: BuildOptions {
+                packages: PackageResolver::new(&self.package_path, true)
+                    .with_sandbox(self.sandbox.as_deref()),
+            },
             xacro_args: self.args.clone(),
         }
     }
 
     /// Reads and builds the model; notes (joints treated as fixed, extra
     /// roots) go to stderr.
-    pub fn load(&self, quiet: bool) -> Result<(Document, Model), Failure> {
-        let (doc, model) = model::load(&self.robot, self.max_file_size, &self.build_options())?;
+    pub fn load(&self, quiet: bool) -> Result<(RobotFile, Model), Failure> {
+        let (file, model) =
+            robot_file::load(&self.robot, self.max_file_size, &self.open_options())?;
         if !quiet {
-            if let Some(x) = &doc.xacro {
+            if let Some(x) = &file.xacro {
                 for w in x.warning_lines() {
                     eprintln!("{w}");
                 }
             }
             for note in &model.notes {
-                eprintln!("{}", doc.render_short(note));
+                eprintln!("{}", file.render_short(note));
             }
         }
-        Ok((doc, model))
+        Ok((file, model))
     }
 }
 

@@ -12,6 +12,7 @@ use urdf_tool::diff::threshold::{self, Thresholds};
 use urdf_tool::diff::{self, Chains, Side, SideError, Spec, impact};
 use urdf_tool::model::BuildOptions;
 use urdf_tool::packages::PackageResolver;
+use urdf_tool::robot_file::OpenOptions;
 use urdf_tool::source::DEFAULT_MAX_FILE_SIZE;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -122,9 +123,11 @@ fn located(e: SideError) -> Failure {
 
 pub fn run(args: DiffArgs) -> Result<Exit, Failure> {
     let (old_spec, new_spec) = specs(&args)?;
-    let options = BuildOptions {
-        packages: PackageResolver::new(&args.package_path, true)
-            .with_sandbox(args.sandbox.as_deref()),
+    let options = OpenOptions {
+        build: BuildOptions {
+            packages: PackageResolver::new(&args.package_path, true)
+                .with_sandbox(args.sandbox.as_deref()),
+        },
         xacro_args: args.args.clone(),
     };
     let old = Side::load(&old_spec, args.max_file_size, &options).map_err(located)?;
@@ -132,7 +135,7 @@ pub fn run(args: DiffArgs) -> Result<Exit, Failure> {
     if !args.quiet {
         for (side, which) in [(&old, "old"), (&new, "new")] {
             for note in &side.model.notes {
-                eprintln!("{which}: {}", side.doc.render_short(note));
+                eprintln!("{which}: {}", side.file.render_short(note));
             }
         }
     }

@@ -14,6 +14,7 @@ use urdf_tool::fix::{Applied, FileChange, FixRun, STRIPPABLE, Unfixed, fix, fix_
 use urdf_tool::lint::{DEFAULT_DENSITY, FixOptions};
 use urdf_tool::model::BuildOptions;
 use urdf_tool::packages::PackageResolver;
+use urdf_tool::robot_file::OpenOptions;
 use urdf_tool::source::{DEFAULT_MAX_FILE_SIZE, Source};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -105,9 +106,11 @@ pub fn run(args: FixArgs) -> Result<Exit, Failure> {
         bail!("--density must be a positive number of kg/m³");
     }
     let run = FixRun {
-        build: BuildOptions {
-            packages: PackageResolver::new(&args.package_path, true)
-                .with_sandbox(args.sandbox.as_deref()),
+        open: OpenOptions {
+            build: BuildOptions {
+                packages: PackageResolver::new(&args.package_path, true)
+                    .with_sandbox(args.sandbox.as_deref()),
+            },
             xacro_args: args.args.clone(),
         },
         fix: FixOptions {

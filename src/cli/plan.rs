@@ -290,7 +290,7 @@ pub fn run(args: PlanArgs) -> Result<Exit, Failure> {
             if json_out { ", --format json" } else { "" }
         );
     }
-    let (doc, model) = args.robot.load(args.quiet)?;
+    let (file, model) = args.robot.load(args.quiet)?;
     let chain = args.chain.select(&model, args.quiet)?;
     let waypoints = Waypoints::load(&args.waypoints)?;
     let moveit = args.limits.as_deref().map(MoveitLimits::load).transpose()?;
@@ -335,7 +335,7 @@ pub fn run(args: PlanArgs) -> Result<Exit, Failure> {
         cri_distance_m: args.cri_distance,
         provenance: Provenance {
             robot: model.name.clone(),
-            urdf_sha256: sha256_hex(doc.source.text().as_bytes()),
+            urdf_sha256: sha256_hex(file.doc.source.text().as_bytes()),
             scene_sha256: scene_bytes.as_deref().map(sha256_hex),
             limits_sha256: moveit
                 .as_ref()

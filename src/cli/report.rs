@@ -249,7 +249,7 @@ fn report_with(args: &ReportArgs) -> Result<Exit, Failure> {
             to_stdout.join(", ")
         );
     }
-    let (doc, model) = args.robot.load(args.quiet)?;
+    let (file, model) = args.robot.load(args.quiet)?;
     let chain = args.chain.select(&model, args.quiet)?;
     let mut files = Vec::new();
     let mut template = match &args.template {
@@ -281,7 +281,7 @@ fn report_with(args: &ReportArgs) -> Result<Exit, Failure> {
             path,
             &model,
             &chain,
-            doc.source.text(),
+            file.doc.source.text(),
             context,
             &mut files,
         )? {
@@ -311,10 +311,10 @@ fn report_with(args: &ReportArgs) -> Result<Exit, Failure> {
     }
     let rendered = report::run(Inputs {
         urdf: &args.robot.robot,
-        document: &doc,
+        robot_file: &file,
         model: &model,
         chain: &chain,
-        build: args.robot.build_options(),
+        open: args.robot.open_options(),
         max_file_size: args.robot.max_file_size,
         template,
         workspace: workspace::Options {

@@ -115,7 +115,7 @@ fn progress_bar(total: u64) -> indicatif::ProgressBar {
 
 pub fn run(args: WorkspaceArgs) -> Result<Exit, Failure> {
     let started = Instant::now();
-    let (doc, model) = args.robot.load(args.quiet)?;
+    let (file, model) = args.robot.load(args.quiet)?;
     let chain = args.chain.select(&model, args.quiet)?;
     let options = Options {
         samples: args.samples,
@@ -148,7 +148,7 @@ pub fn run(args: WorkspaceArgs) -> Result<Exit, Failure> {
     let writing = Instant::now();
     let inputs = Inputs {
         urdf: args.robot.robot.display().to_string(),
-        urdf_sha256: urdf_tool::located::sha256_hex(doc.source.text().as_bytes()),
+        urdf_sha256: urdf_tool::located::sha256_hex(file.doc.source.text().as_bytes()),
         model: &model,
         chain: &chain,
     };

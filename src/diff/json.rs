@@ -20,7 +20,7 @@ struct File {
 fn file(side: &Side) -> File {
     File {
         file: side.label.clone(),
-        robot: side.doc.robot.name.clone(),
+        robot: side.file.doc.robot.name.clone(),
         sha256: side.sha256(),
     }
 }

@@ -135,10 +135,10 @@ pub fn compare(old: &Side, new: &Side, options: &Options) -> Result<Diff, DiffEr
         elements.push(ElementDiff {
             kind: ElementKind::Robot,
             status: Status::Changed,
-            old_name: Some(old.doc.robot.name.clone()),
-            new_name: Some(new.doc.robot.name.clone()),
-            old_span: Some(old.doc.root().name_range()),
-            new_span: Some(new.doc.root().name_range()),
+            old_name: Some(old.file.doc.robot.name.clone()),
+            new_name: Some(new.file.doc.robot.name.clone()),
+            old_span: Some(old.file.doc.root().name_range()),
+            new_span: Some(new.file.doc.root().name_range()),
             changes: robot,
         });
     }
@@ -160,8 +160,8 @@ pub fn compare(old: &Side, new: &Side, options: &Options) -> Result<Diff, DiffEr
             _ => side.model.links[i].name.clone(),
         };
         let span = |side: &Side, i: usize| match kind {
-            ElementKind::Joint => side.doc.joint(i).name_range(),
-            _ => side.doc.link(i).name_range(),
+            ElementKind::Joint => side.file.doc.joint(i).name_range(),
+            _ => side.file.doc.link(i).name_range(),
         };
         for n in 0..count_new {
             let element = match map.new_to_old[n] {

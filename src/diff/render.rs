@@ -201,8 +201,16 @@ fn negligible(impact: &Impact, value: f64) -> bool {
 pub fn text(r: &Report<'_>) -> String {
     let mut s = String::new();
     let (old, new) = (r.old, r.new);
-    let _ = writeln!(s, "old: {} (robot '{}')", old.label, old.doc.robot.name);
-    let _ = writeln!(s, "new: {} (robot '{}')", new.label, new.doc.robot.name);
+    let _ = writeln!(
+        s,
+        "old: {} (robot '{}')",
+        old.label, old.file.doc.robot.name
+    );
+    let _ = writeln!(
+        s,
+        "new: {} (robot '{}')",
+        new.label, new.file.doc.robot.name
+    );
     let _ = writeln!(s, "{}", r.headline());
     for e in &r.diff.elements {
         s.push('\n');

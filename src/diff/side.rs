@@ -10,9 +10,10 @@ use std::sync::Arc;
 use super::git::{Blob, GitError, Repo};
 use crate::diagnostic::Diagnostic;
 use crate::model::document::Unreadable;
-use crate::model::{self, BuildOptions, Document, LoadError, Model, ModelError};
+use crate::model::{Document, LoadError, Model, ModelError};
 use crate::packages::PackageResolver;
 use crate::packages::normalize;
+use crate::robot_file::{self, OpenOptions, RobotFile};
 use crate::source::Source;
 use crate::xacro::{self, XacroOptions};
 
@@ -85,8 +86,8 @@ pub struct Side {
     pub label: String,
     /// The URDF, or for a xacro input its expansion (with the source map
     /// that locates everything in the .xacro files).
-    pub doc: Document,
-    /// The model built from `doc`.
+    pub file: RobotFile,
+    /// The model built from `file.doc`.
     pub model: Model,
     /// How this side's `package://` URIs resolve.
     pub packages: PackageResolver,
@@ -132,22 +133,18 @@ fn at_revision(d: Diagnostic, rev: &str) -> Diagnostic {
 
 impl Side {
     /// Reads and builds one input: a URDF or a xacro file (expanded with
-    /// `options.xacro_args`); `options.packages` resolves its URIs.
-    pub fn load(
-        spec: &Spec,
-        max_file_size: u64,
-        options: &BuildOptions,
-    ) -> Result<Self, SideError> {
+    /// `options.xacro_args`); `options.build.packages` resolves its URIs.
+    pub fn load(spec: &Spec, max_file_size: u64, options: &OpenOptions) -> Result<Self, SideError> {
         let label = spec.label();
         match spec {
             Spec::File(path) => {
-                let (doc, model) = model::load(path, max_file_size, options)?;
+                let (file, model) = robot_file::load(path, max_file_size, options)?;
                 Ok(Self {
                     origin: Origin::File(path.clone()),
                     label,
-                    doc,
+                    file,
                     model,
-                    packages: options.packages.clone(),
+                    packages: options.build.packages.clone(),
                 })
             }
             Spec::Git { rev, path } => {
@@ -180,7 +177,7 @@ impl Side {
                         diagnostics,
                     })))
                 };
-                let doc = if xacro::is_xacro(path, source.text()) {
+                let file = if xacro::is_xacro(path, source.text()) {
                     // Expanded where the file is in the working tree, so
                     // relative includes and `$(find)` resolve, with every
                     // source file of the revision read in its place.
@@ -210,28 +207,28 @@ impl Side {
                     }
                     let xo = XacroOptions {
                         args: options.xacro_args.clone(),
-                        packages: options.packages.clone(),
+                        packages: options.build.packages.clone(),
                         max_file_size,
                         overlay: Arc::new(overlay),
                         ..XacroOptions::default()
                     };
-                    Document::expand(Source::new(&top, source.text().to_string()), &xo)
+                    RobotFile::expand(Source::new(&top, source.text().to_string()), &xo)
                         .map_err(unreadable)?
                 } else {
-                    Document::parse(source).map_err(unreadable)?
+                    Document::parse(source).map_err(unreadable)?.into()
                 };
-                let model = match Model::build(&doc, options) {
+                let model = match Model::build(&file.doc, &options.build) {
                     Ok(model) => model,
                     Err(diagnostics) => {
                         let diagnostics = diagnostics
                             .into_iter()
-                            .map(|d| at_revision(doc.relocate(d), rev))
+                            .map(|d| at_revision(file.relocate(d), rev))
                             .collect();
-                        let text = if doc.xacro.is_some() {
+                        let text = if file.xacro.is_some() {
                             // The expanded text, named as the revision.
-                            Source::new(Path::new(&label), doc.source.text().to_string())
+                            Source::new(Path::new(&label), file.doc.source.text().to_string())
                         } else {
-                            doc.source
+                            file.doc.source
                         };
                         return Err(ModelError::Build { text, diagnostics }.into());
                     }
@@ -244,9 +241,9 @@ impl Side {
                         path_in_repo,
                     },
                     label,
-                    doc,
+                    file,
                     model,
-                    packages: options.packages.clone(),
+                    packages: options.build.packages.clone(),
                 })
             }
         }
@@ -255,7 +252,7 @@ impl Side {
     /// `file:line:column` of a span of the document: in the .xacro source
     /// it came from for a xacro input (`REV:file` at a revision).
     pub fn locate(&self, span: &Range<usize>) -> String {
-        if let Some(x) = &self.doc.xacro
+        if let Some(x) = &self.file.xacro
             && let Some(mapped) = x.locate(span)
             && let Some(file) = x.source(mapped.file)
         {
@@ -266,15 +263,19 @@ impl Side {
                 Origin::File(_) => format!("{path}:{at}"),
             };
         }
-        format!("{}:{}", self.label, self.doc.source.line_column(span.start))
+        format!(
+            "{}:{}",
+            self.label,
+            self.file.doc.source.line_column(span.start)
+        )
     }
 
     /// SHA-256 of the file as read (the top .xacro file for a xacro
     /// input), lowercase hex.
     pub fn sha256(&self) -> String {
-        let text = match self.doc.xacro.as_ref().and_then(|x| x.source(0)) {
+        let text = match self.file.xacro.as_ref().and_then(|x| x.source(0)) {
             Some(top) => top.text(),
-            None => self.doc.source.text(),
+            None => self.file.doc.source.text(),
         };
         crate::located::sha256_hex(text.as_bytes())
     }

@@ -20,6 +20,7 @@ use crate::diagnostic::{Diagnostic, Rule, Severity};
 use crate::mesh::MeshCache;
 use crate::model::{Document, Model, Shape};
 use crate::packages::MeshResolution;
+use crate::robot_file::RobotFile;
 
 /// What a rule's check reads.
 pub struct Context<'a> {
@@ -114,23 +115,23 @@ pub fn rule_ran(rule: Rule, model_built: bool, round_trip_ran: bool) -> bool {
 /// `located` is false the findings are in the expanded text and are
 /// relocated for the match (their offsets, and fixes, are kept).
 pub fn apply_suppressions(
-    doc: &Document,
+    file: &RobotFile,
     diagnostics: Vec<Diagnostic>,
     ignore: &[Rule],
     ran: impl Fn(Rule) -> bool,
     located: bool,
 ) -> Vec<Diagnostic> {
-    let mut suppressions = suppress::Suppressions::of(doc);
+    let mut suppressions = suppress::Suppressions::of(file);
     if suppressions.is_empty() {
         return diagnostics;
     }
     let mut kept: Vec<Diagnostic> = diagnostics
         .into_iter()
         .filter(|d| {
-            let silenced = if located || doc.xacro.is_none() {
-                suppressions.silences(d, &doc.source)
+            let silenced = if located || file.xacro.is_none() {
+                suppressions.silences(d, &file.doc.source)
             } else {
-                suppressions.silences(&doc.relocate(d.clone()), &doc.source)
+                suppressions.silences(&file.relocate(d.clone()), &file.doc.source)
             };
             !silenced
         })
@@ -139,12 +140,12 @@ pub fn apply_suppressions(
         let unused: Vec<Diagnostic> = suppressions
             .unused(|r| !ignore.contains(&r) && ran(r))
             .into_iter()
-            .filter(|d| !suppressions.silences(d, &doc.source))
+            .filter(|d| !suppressions.silences(d, &file.doc.source))
             .collect();
         if !unused.is_empty() {
             kept.extend(unused);
             // In file order, as the rules' findings are.
-            let top = doc.source.path();
+            let top = file.doc.source.path();
             fn key<'a>(d: &'a Diagnostic, top: &'a Path) -> (&'a Path, usize) {
                 (d.file.as_ref().map_or(top, |f| f.path()), d.span.start)
             }
@@ -155,15 +156,15 @@ pub fn apply_suppressions(
 }
 
 /// The last step of a lint run, on findings already located where users
-/// edit them ([`Document::relocate`]): applies the inline suppressions
+/// edit them ([`RobotFile::relocate`]): applies the inline suppressions
 /// ([`apply_suppressions`]) and sets the severities of `options`.
 pub fn finish(
-    doc: &Document,
+    file: &RobotFile,
     diagnostics: Vec<Diagnostic>,
     options: &LintOptions,
     ran: impl Fn(Rule) -> bool,
 ) -> Vec<Diagnostic> {
-    let mut out = apply_suppressions(doc, diagnostics, &options.ignore, ran, true);
+    let mut out = apply_suppressions(file, diagnostics, &options.ignore, ran, true);
     if !options.severity.is_empty() {
         for d in &mut out {
             if let Some((_, s)) = options.severity.iter().find(|(r, _)| *r == d.rule) {

@@ -30,7 +30,7 @@ use std::sync::Arc;
 
 use crate::diagnostic::edit::removal_range;
 use crate::diagnostic::{Diagnostic, Edit, Rule, Safety};
-use crate::model::Document;
+use crate::robot_file::RobotFile;
 use crate::source::{LineColumn, Source};
 use crate::xml::{Element, Tree};
 
@@ -84,9 +84,10 @@ enum Scope {
 impl Suppressions {
     /// The directives of `doc`'s files: the file itself, or for a xacro
     /// input every .xacro source the expansion read.
-    pub fn of(doc: &Document) -> Self {
+    pub fn of(file: &RobotFile) -> Self {
+        let doc = &file.doc;
         let mut files = Vec::new();
-        match &doc.xacro {
+        match &file.xacro {
             None => {
                 if doc.source.text().contains(MARKER) {
                     let source = Arc::new(doc.source.clone());
@@ -111,7 +112,7 @@ impl Suppressions {
     }
 
     /// Whether a directive silences `d` (located where users edit it, as
-    /// [`Document::relocate`] places it); every directive that does is
+    /// [`RobotFile::relocate`] places it); every directive that does is
     /// marked used.
     pub fn silences(&mut self, d: &Diagnostic, checked: &Source) -> bool {
         let primary = d.file.as_deref().unwrap_or(checked);

@@ -7,19 +7,15 @@
 //! located diagnostics and the caller exits 2. Everything a usable file can
 //! still get wrong is left to the model builder and the lint rules.
 
-use std::path::Path;
-use std::sync::Arc;
-
-use super::BuildOptions;
 use crate::diagnostic::{Diagnostic, Rule};
 use crate::source::{Source, SourceError};
-use crate::xacro::{self, Expansion, XacroOptions};
 use crate::xml::{self, Element, Tree, XmlLimits};
 
 /// A URDF file that parsed.
 #[derive(Debug, Clone)]
 pub struct Document {
-    /// The URDF text (for a xacro input: its expansion).
+    /// The URDF text (for a xacro input: its expansion, see
+    /// [`crate::robot_file`]).
     pub source: Source,
     /// The XML tree of `source`; [`Document::root`] reads it.
     pub tree: Tree,
@@ -29,10 +25,6 @@ pub struct Document {
     /// Tree indices of the `<link>` and `<joint>` children of `<robot>`.
     link_children: Vec<u32>,
     joint_children: Vec<u32>,
-    /// For a xacro input: the expansion that made `source` (its files and
-    /// its source map); diagnostics are located in the .xacro files
-    /// through [`Document::relocate`].
-    pub xacro: Option<Arc<Expansion>>,
 }
 
 /// A file that could not be read as a URDF, with why, located.
@@ -74,90 +66,6 @@ pub const JOINT_TYPES: &[&str] = &[
 ];
 
 impl Document {
-    /// Reads and parses `path` (a xacro file is expanded, with no
-    /// arguments and packages found through the environment).
-    pub fn load(path: &Path, max_file_size: u64) -> Result<Self, LoadError> {
-        let options = BuildOptions {
-            packages: crate::packages::PackageResolver::new(&[], true),
-            ..BuildOptions::default()
-        };
-        Self::load_with(path, max_file_size, &options)
-    }
-
-    /// Reads and parses `path`; a xacro file (a `.xacro` name, or the xacro
-    /// namespace declared and used) is expanded first with the arguments
-    /// and packages of `options`, and every file it opens is bounded by
-    /// the packages' sandbox.
-    pub fn load_with(
-        path: &Path,
-        max_file_size: u64,
-        options: &BuildOptions,
-    ) -> Result<Self, LoadError> {
-        let source = Source::read(path, max_file_size)?;
-        if xacro::is_xacro(path, source.text()) {
-            let xo = XacroOptions {
-                args: options.xacro_args.clone(),
-                packages: options.packages.clone(),
-                max_file_size,
-                ..XacroOptions::default()
-            };
-            return Self::expand(source, &xo).map_err(|u| LoadError::Invalid(Box::new(u)));
-        }
-        Self::parse(source).map_err(|u| LoadError::Invalid(Box::new(u)))
-    }
-
-    /// Expands a xacro source and parses the result; every diagnostic is
-    /// located in the xacro files.
-    pub fn expand(source: Source, options: &XacroOptions) -> Result<Self, Unreadable> {
-        let top = source.clone();
-        let (expanded, expansion) = match xacro::expand_source(source, options) {
-            Ok(r) => r,
-            Err(e) => {
-                let mut d = Diagnostic::new(
-                    Rule::XacroNotExpanded,
-                    e.span(),
-                    format!("cannot expand this xacro file: {}", e.error.message),
-                )
-                .with_help("fix the xacro source; `urdf-tool xacro FILE` shows the expansion");
-                d.notes = e.error.notes;
-                d.file = e.source;
-                return Err(Unreadable {
-                    source: top,
-                    diagnostics: vec![d],
-                });
-            }
-        };
-        let expansion = Arc::new(expansion);
-        match Self::parse(expanded) {
-            Ok(mut doc) => {
-                doc.xacro = Some(expansion);
-                Ok(doc)
-            }
-            Err(u) => Err(Unreadable {
-                diagnostics: u
-                    .diagnostics
-                    .into_iter()
-                    .map(|d| expansion.relocate(d))
-                    .collect(),
-                source: u.source,
-            }),
-        }
-    }
-
-    /// `d` located where a user edits it: in the .xacro sources for an
-    /// expanded document, as it is otherwise.
-    pub fn relocate(&self, d: Diagnostic) -> Diagnostic {
-        match &self.xacro {
-            Some(x) => x.relocate(d),
-            None => d,
-        }
-    }
-
-    /// `d` in its one-line form, located where a user edits it.
-    pub fn render_short(&self, d: &Diagnostic) -> String {
-        self.relocate(d.clone()).render_short(&self.source)
-    }
-
     /// Parses a source already in memory.
     pub fn parse(source: Source) -> Result<Self, Unreadable> {
         let fail = |source: Source, diagnostics| Unreadable {
@@ -210,7 +118,6 @@ impl Document {
             robot,
             link_children,
             joint_children,
-            xacro: None,
         })
     }
 
@@ -527,7 +434,7 @@ mod tests {
     use super::*;
 
     fn parse(text: &str) -> Result<Document, Unreadable> {
-        Document::parse(Source::new(Path::new("t.urdf"), text.to_string()))
+        Document::parse(Source::new(std::path::Path::new("t.urdf"), text.to_string()))
     }
 
     fn first_error(text: &str) -> (Rule, String, String) {

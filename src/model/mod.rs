@@ -432,19 +432,3 @@ pub enum ModelError {
         diagnostics: Vec<Diagnostic>,
     },
 }
-
-/// Reads `path` and builds its model.
-pub fn load(
-    path: &std::path::Path,
-    max_file_size: u64,
-    options: &BuildOptions,
-) -> Result<(Document, Model), ModelError> {
-    let doc = Document::load_with(path, max_file_size, options)?;
-    match Model::build(&doc, options) {
-        Ok(model) => Ok((doc, model)),
-        Err(diagnostics) => Err(ModelError::Build {
-            diagnostics: diagnostics.into_iter().map(|d| doc.relocate(d)).collect(),
-            text: doc.source,
-        }),
-    }
-}

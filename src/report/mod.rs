@@ -44,8 +44,9 @@ use model::{
 use crate::diagnostic::Severity;
 use crate::kinematics::Chain;
 use crate::lint::round_trip::RoundTripOptions;
-use crate::model::{BuildOptions, Document, Model};
+use crate::model::Model;
 use crate::plan::{Summary, Trajectory};
+use crate::robot_file::{OpenOptions, RobotFile};
 use crate::validate::{FileReport, ValidateOptions};
 use crate::workspace::{self, Workspace};
 
@@ -84,13 +85,13 @@ pub struct Inputs<'a> {
     pub urdf: &'a Path,
     /// That file read: its text, or for a xacro input its expansion and
     /// the files the expansion read.
-    pub document: &'a Document,
+    pub robot_file: &'a RobotFile,
     /// The robot.
     pub model: &'a Model,
     /// The base->tip chain (the template's TCP is appended to it here).
     pub chain: &'a Chain,
-    /// How the model was built (packages, xacro arguments).
-    pub build: BuildOptions,
+    /// How the robot file was opened (packages, xacro arguments).
+    pub open: OpenOptions,
     /// Largest file read, bytes.
     pub max_file_size: u64,
     /// The report template.
@@ -275,9 +276,9 @@ fn cube_options(
 /// model was built from), then for a xacro input every xacro and YAML file
 /// the expansion read, the top file first: an include changed on disk
 /// changes the block even where the expansion comes out the same.
-fn robot_files(path: &str, document: &Document) -> Vec<HashedFile> {
-    let text = document.source.text().as_bytes();
-    let Some(expansion) = &document.xacro else {
+fn robot_files(path: &str, robot_file: &RobotFile) -> Vec<HashedFile> {
+    let text = robot_file.doc.source.text().as_bytes();
+    let Some(expansion) = &robot_file.xacro else {
         return vec![HashedFile {
             role: "urdf".into(),
             path: path.to_string(),
@@ -338,7 +339,7 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
         ..RoundTripOptions::default()
     };
     let validate_options = ValidateOptions {
-        build: inputs.build.clone(),
+        open: inputs.open.clone(),
         max_file_size: inputs.max_file_size,
         round_trip: (chain.dof() > 0).then(|| rt_options.clone()),
         // The round trip is judged by its own criterion, not as an audit error.
@@ -422,7 +423,7 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
     };
     let o = &template.organisation;
     let urdf = inputs.urdf.display().to_string();
-    let mut files = robot_files(&urdf, inputs.document);
+    let mut files = robot_files(&urdf, inputs.robot_file);
     let urdf_sha256 = files[0].sha256.clone();
     let xacro_sources = files.len() - 1;
     files.extend(mesh_files(model));

@@ -23,8 +23,8 @@ struct Item<'a> {
 
 /// The `kind` (`visual` or `collision`) items of `link`, in file order.
 fn collect<'a>(side: &'a Side, link: usize, kind: &'static str) -> Vec<Item<'a>> {
-    let l = &side.doc.robot.links[link];
-    let elements: Vec<Element<'a>> = side.doc.link(link).children_named(kind).collect();
+    let l = &side.file.doc.robot.links[link];
+    let elements: Vec<Element<'a>> = side.file.doc.link(link).children_named(kind).collect();
     if kind == "visual" {
         l.visual
             .iter()
@@ -32,7 +32,7 @@ fn collect<'a>(side: &'a Side, link: usize, kind: &'static str) -> Vec<Item<'a>>
             .map(|(v, e)| Item {
                 origin: &v.origin,
                 geometry: &v.geometry,
-                material: materials::resolve(&side.doc.robot.materials, &v.material),
+                material: materials::resolve(&side.file.doc.robot.materials, &v.material),
                 name: v.name.as_deref(),
                 element: e,
             })
@@ -296,7 +296,7 @@ fn item_label(kind: &str, index: usize, item: &Item<'_>) -> String {
 /// Adds to `out` the changes of link `o`'s (old) `kind` items against link
 /// `n`'s (new): `kind` is `visual` or `collision`.
 pub(super) fn items(ctx: &Ctx<'_>, o: usize, n: usize, kind: &'static str, out: &mut Vec<Change>) {
-    let (ae, be) = (ctx.old.doc.link(o), ctx.new.doc.link(n));
+    let (ae, be) = (ctx.old.file.doc.link(o), ctx.new.file.doc.link(n));
     let (xs, ys) = (collect(ctx.old, o, kind), collect(ctx.new, n, kind));
     for (i, j) in pair_items(ctx, &xs, &ys) {
         match (i, j) {

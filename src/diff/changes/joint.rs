@@ -10,7 +10,7 @@ use crate::units::{angle, shortest};
 
 /// The changes of joint `o` (old) against joint `n` (new).
 pub(in crate::diff) fn joint(ctx: &Ctx<'_>, o: usize, n: usize) -> Vec<Change> {
-    let (od, nd) = (&ctx.old.doc, &ctx.new.doc);
+    let (od, nd) = (&ctx.old.file.doc, &ctx.new.file.doc);
     let (a, b) = (&od.robot.joints[o], &nd.robot.joints[n]);
     let (am, bm) = (&ctx.old.model.joints[o], &ctx.new.model.joints[n]);
     let mut f = Fields::new(od.joint(o), nd.joint(n), String::new());

@@ -5,7 +5,7 @@ use super::{Change, Ctx, inertia, items};
 
 /// The changes of link `o` (old) against link `n` (new).
 pub(in crate::diff) fn link(ctx: &Ctx<'_>, o: usize, n: usize) -> Vec<Change> {
-    let (od, nd) = (&ctx.old.doc, &ctx.new.doc);
+    let (od, nd) = (&ctx.old.file.doc, &ctx.new.file.doc);
     let mut f = Fields::new(od.link(o), nd.link(n), String::new());
     inertia::inertial(&mut f, &od.robot.links[o], &nd.robot.links[n]);
     let mut out = f.out;

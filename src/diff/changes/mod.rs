@@ -170,11 +170,15 @@ pub(super) struct Ctx<'a> {
 
 /// The `<robot>` itself: its name.
 pub(super) fn robot(ctx: &Ctx<'_>) -> Vec<Change> {
-    let mut f = Fields::new(ctx.old.doc.root(), ctx.new.doc.root(), String::new());
+    let mut f = Fields::new(
+        ctx.old.file.doc.root(),
+        ctx.new.file.doc.root(),
+        String::new(),
+    );
     f.text(
         "name",
-        &ctx.old.doc.robot.name,
-        &ctx.new.doc.robot.name,
+        &ctx.old.file.doc.robot.name,
+        &ctx.new.file.doc.robot.name,
         &[],
         "name",
     );

@@ -35,8 +35,6 @@ use crate::xml::Element;
 pub struct BuildOptions {
     /// Resolves `package://` and relative mesh paths.
     pub packages: PackageResolver,
-    /// `NAME:=VALUE` arguments for a xacro input.
-    pub xacro_args: Vec<(String, String)>,
 }
 
 impl Model {

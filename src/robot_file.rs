@@ -1,0 +1,191 @@
+//! Opening a robot file of either kind, the one place that knows both
+//! `model` and `xacro`: a URDF is parsed as it is; a xacro file (a `.xacro`
+//! name, or the xacro namespace declared and used) is expanded first, and
+//! every finding on it is located in the .xacro sources a user edits.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use crate::diagnostic::{Diagnostic, Rule};
+use crate::model::{BuildOptions, Document, LoadError, Model, ModelError, Unreadable};
+use crate::source::Source;
+use crate::xacro::{self, Expansion, XacroOptions};
+
+/// How to open a robot file: what the model builder needs, and the
+/// arguments of a xacro input.
+#[derive(Debug, Clone, Default)]
+pub struct OpenOptions {
+    /// The model builder's options (package resolution and its sandbox,
+    /// which also bounds every file a xacro expansion opens).
+    pub build: BuildOptions,
+    /// `NAME:=VALUE` arguments for a xacro input.
+    pub xacro_args: Vec<(String, String)>,
+}
+
+/// A robot file that parsed: the URDF document, and for a xacro input the
+/// expansion that made it.
+#[derive(Debug, Clone)]
+pub struct RobotFile {
+    /// The URDF document (for a xacro input: of its expansion).
+    pub doc: Document,
+    /// For a xacro input: the expansion that made `doc.source` (its files
+    /// and its source map); diagnostics are located in the .xacro files
+    /// through [`RobotFile::relocate`].
+    pub xacro: Option<Arc<Expansion>>,
+}
+
+impl From<Document> for RobotFile {
+    fn from(doc: Document) -> Self {
+        Self { doc, xacro: None }
+    }
+}
+
+impl RobotFile {
+    /// Reads and parses `path`; a xacro file is expanded first with the
+    /// arguments and packages of `options`, and every file it opens is
+    /// bounded by the packages' sandbox.
+    pub fn open(path: &Path, max_file_size: u64, options: &OpenOptions) -> Result<Self, LoadError> {
+        let source = Source::read(path, max_file_size)?;
+        if xacro::is_xacro(path, source.text()) {
+            let xo = XacroOptions {
+                args: options.xacro_args.clone(),
+                packages: options.build.packages.clone(),
+                max_file_size,
+                ..XacroOptions::default()
+            };
+            return Self::expand(source, &xo).map_err(|u| LoadError::Invalid(Box::new(u)));
+        }
+        Ok(Document::parse(source)
+            .map_err(|u| LoadError::Invalid(Box::new(u)))?
+            .into())
+    }
+
+    /// Expands a xacro source and parses the result; every diagnostic is
+    /// located in the xacro files.
+    pub fn expand(source: Source, options: &XacroOptions) -> Result<Self, Unreadable> {
+        let top = source.clone();
+        let (expanded, expansion) = match xacro::expand_source(source, options) {
+            Ok(r) => r,
+            Err(e) => {
+                let mut d = Diagnostic::new(
+                    Rule::XacroNotExpanded,
+                    e.span(),
+                    format!("cannot expand this xacro file: {}", e.error.message),
+                )
+                .with_help("fix the xacro source; `urdf-tool xacro FILE` shows the expansion");
+                d.notes = e.error.notes;
+                d.file = e.source;
+                return Err(Unreadable {
+                    source: top,
+                    diagnostics: vec![d],
+                });
+            }
+        };
+        let expansion = Arc::new(expansion);
+        match Document::parse(expanded) {
+            Ok(doc) => Ok(Self {
+                doc,
+                xacro: Some(expansion),
+            }),
+            Err(u) => Err(Unreadable {
+                diagnostics: u
+                    .diagnostics
+                    .into_iter()
+                    .map(|d| expansion.relocate(d))
+                    .collect(),
+                source: u.source,
+            }),
+        }
+    }
+
+    /// `d` located where a user edits it: in the .xacro sources for an
+    /// expanded document, as it is otherwise.
+    pub fn relocate(&self, d: Diagnostic) -> Diagnostic {
+        match &self.xacro {
+            Some(x) => x.relocate(d),
+            None => d,
+        }
+    }
+
+    /// `d` in its one-line form, located where a user edits it.
+    pub fn render_short(&self, d: &Diagnostic) -> String {
+        self.relocate(d.clone()).render_short(&self.doc.source)
+    }
+}
+
+/// Opens `path` ([`RobotFile::open`]) and builds its model; the builder's
+/// diagnostics come back located where a user edits them.
+pub fn load(
+    path: &Path,
+    max_file_size: u64,
+    options: &OpenOptions,
+) -> Result<(RobotFile, Model), ModelError> {
+    let file = RobotFile::open(path, max_file_size, options)?;
+    match Model::build(&file.doc, &options.build) {
+        Ok(model) => Ok((file, model)),
+        Err(diagnostics) => Err(ModelError::Build {
+            diagnostics: diagnostics.into_iter().map(|d| file.relocate(d)).collect(),
+            text: file.doc.source,
+        }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    }
+
+    #[test]
+    fn a_urdf_opens_without_an_expansion() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = write(
+            dir.path(),
+            "r.urdf",
+            "<robot name=\"r\"><link name=\"a\"/></robot>",
+        );
+        let file = RobotFile::open(&path, 1 << 20, &OpenOptions::default()).unwrap();
+        assert!(file.xacro.is_none());
+        assert_eq!(file.doc.link_count(), 1);
+    }
+
+    #[test]
+    fn a_xacro_file_is_expanded_with_its_arguments() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = write(
+            dir.path(),
+            "r.urdf.xacro",
+            "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\
+             <xacro:arg name=\"n\" default=\"a\"/><link name=\"$(arg n)\"/></robot>",
+        );
+        let options = OpenOptions {
+            xacro_args: vec![("n".into(), "base".into())],
+            ..OpenOptions::default()
+        };
+        let (file, model) = load(&path, 1 << 20, &options).unwrap();
+        assert!(file.xacro.is_some());
+        assert_eq!(model.links[0].name, "base");
+    }
+
+    #[test]
+    fn a_build_error_on_a_xacro_input_points_into_the_xacro_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let text = "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n\
+                    <link name=\"a\"/>\n<link name=\"a\"/>\n</robot>";
+        let path = write(dir.path(), "r.urdf.xacro", text);
+        let Err(ModelError::Build { diagnostics, .. }) =
+            load(&path, 1 << 20, &OpenOptions::default())
+        else {
+            panic!("a duplicate link must not build");
+        };
+        let file = diagnostics[0]
+            .file
+            .as_ref()
+            .expect("located in the .xacro file");
+        assert_eq!(file.path(), path);
+    }
+}
