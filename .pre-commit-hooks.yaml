@@ -6,10 +6,10 @@
   description: Located checks of URDF and xacro robot descriptions (static checks; no round trip)
   entry: urdf-tool validate --no-round-trip --format concise
   language: rust
-  files: \.urdf(\.xacro)?$
+  files: \.(urdf|xacro)$
 - id: urdf-tool-fix
   name: urdf-tool validate --fix
   description: Apply the safe fixes to staged robot files, then report what is left
   entry: urdf-tool validate --fix --no-round-trip --format concise
   language: rust
-  files: \.urdf(\.xacro)?$
+  files: \.(urdf|xacro)$

@@ -10,6 +10,7 @@ use crate::diagnostic::{Diagnostic, Rule};
 use crate::model::{BuildOptions, Document, LoadError, Model, ModelError, Unreadable};
 use crate::source::Source;
 use crate::xacro::{self, Expansion, XacroOptions};
+use crate::xml::{self, XmlLimits};
 
 /// How to open a robot file: what the model builder needs, and the
 /// arguments of a xacro input.
@@ -43,7 +44,9 @@ impl From<Document> for RobotFile {
 impl RobotFile {
     /// Reads and parses `path`; a xacro file is expanded first with the
     /// arguments and packages of `options`, and every file it opens is
-    /// bounded by the packages' sandbox.
+    /// bounded by the packages' sandbox. A xacro file whose expansion is no
+    /// robot (no `<robot>` root, or no `<link>`: a library of macros or
+    /// properties) is [`LoadError::NotARobot`].
     pub fn open(path: &Path, max_file_size: u64, options: &OpenOptions) -> Result<Self, LoadError> {
         let source = Source::read(path, max_file_size)?;
         if xacro::is_xacro(path, source.text()) {
@@ -53,7 +56,21 @@ impl RobotFile {
                 max_file_size,
                 ..XacroOptions::default()
             };
-            return Self::expand(source, &xo).map_err(|u| LoadError::Invalid(Box::new(u)));
+            let (expanded, expansion) =
+                expand_text(source, &xo).map_err(|u| LoadError::Invalid(Box::new(u)))?;
+            let not_a_robot = |why: String| LoadError::NotARobot {
+                path: path.to_path_buf(),
+                why,
+            };
+            return match parse_expansion(expanded, expansion) {
+                Ok(file) if file.doc.link_count() > 0 => Ok(file),
+                Ok(_) => Err(not_a_robot(NO_LINK.to_string())),
+                // Parsed again, so only where parsing failed.
+                Err(u) => Err(match library_reason(&u.source) {
+                    Some(why) => not_a_robot(why),
+                    None => LoadError::Invalid(Box::new(u)),
+                }),
+            };
         }
         Ok(Document::parse(source)
             .map_err(|u| LoadError::Invalid(Box::new(u)))?
@@ -63,39 +80,8 @@ impl RobotFile {
     /// Expands a xacro source and parses the result; every diagnostic is
     /// located in the xacro files.
     pub fn expand(source: Source, options: &XacroOptions) -> Result<Self, Unreadable> {
-        let top = source.clone();
-        let (expanded, expansion) = match xacro::expand_source(source, options) {
-            Ok(r) => r,
-            Err(e) => {
-                let mut d = Diagnostic::new(
-                    Rule::XacroNotExpanded,
-                    e.span(),
-                    format!("cannot expand this xacro file: {}", e.error.message),
-                )
-                .with_help("fix the xacro source; `urdf-tool xacro FILE` shows the expansion");
-                d.notes = e.error.notes;
-                d.file = e.source;
-                return Err(Unreadable {
-                    source: top,
-                    diagnostics: vec![d],
-                });
-            }
-        };
-        let expansion = Arc::new(expansion);
-        match Document::parse(expanded) {
-            Ok(doc) => Ok(Self {
-                doc,
-                xacro: Some(expansion),
-            }),
-            Err(u) => Err(Unreadable {
-                diagnostics: u
-                    .diagnostics
-                    .into_iter()
-                    .map(|d| expansion.relocate(d))
-                    .collect(),
-                source: u.source,
-            }),
-        }
+        let (expanded, expansion) = expand_text(source, options)?;
+        parse_expansion(expanded, expansion)
     }
 
     /// `d` located where a user edits it: in the .xacro sources for an
@@ -111,6 +97,73 @@ impl RobotFile {
     pub fn render_short(&self, d: &Diagnostic) -> String {
         self.relocate(d.clone()).render_short(&self.doc.source)
     }
+}
+
+/// The xacro step: the expanded text and its source map, or why the
+/// expansion failed, located in the .xacro file.
+fn expand_text(
+    source: Source,
+    options: &XacroOptions,
+) -> Result<(Source, Arc<Expansion>), Unreadable> {
+    let top = source.clone();
+    match xacro::expand_source(source, options) {
+        Ok((expanded, expansion)) => Ok((expanded, Arc::new(expansion))),
+        Err(e) => {
+            let mut d = Diagnostic::new(
+                Rule::XacroNotExpanded,
+                e.span(),
+                format!("cannot expand this xacro file: {}", e.error.message),
+            )
+            .with_help("fix the xacro source; `urdf-tool xacro FILE` shows the expansion");
+            d.notes = e.error.notes;
+            d.file = e.source;
+            Err(Unreadable {
+                source: top,
+                diagnostics: vec![d],
+            })
+        }
+    }
+}
+
+/// Parses an expansion, locating its diagnostics in the .xacro files.
+fn parse_expansion(expanded: Source, expansion: Arc<Expansion>) -> Result<RobotFile, Unreadable> {
+    match Document::parse(expanded) {
+        Ok(doc) => Ok(RobotFile {
+            doc,
+            xacro: Some(expansion),
+        }),
+        Err(u) => Err(Unreadable {
+            diagnostics: u
+                .diagnostics
+                .into_iter()
+                .map(|d| expansion.relocate(d))
+                .collect(),
+            source: u.source,
+        }),
+    }
+}
+
+/// Why an expansion with a `<robot>` root but no link is no robot.
+const NO_LINK: &str =
+    "its expansion has no <link>: it defines macros or properties for robot files to include";
+
+/// Why an expansion is no robot, when it is none: its root is not
+/// `<robot>`, or it has no `<link>` (a xacro file that only defines macros,
+/// properties or arguments is included by robots, not one itself). Text
+/// that is not XML is left to the parser's diagnostics.
+fn library_reason(expanded: &Source) -> Option<String> {
+    let tree = xml::parse(expanded, XmlLimits::default()).ok()?;
+    let root = tree.root(expanded);
+    if root.name() != "robot" {
+        return Some(format!(
+            "its root element is <{}>, not <robot>",
+            root.name()
+        ));
+    }
+    root.children_named("link")
+        .next()
+        .is_none()
+        .then(|| NO_LINK.to_string())
 }
 
 /// Opens `path` ([`RobotFile::open`]) and builds its model; the builder's

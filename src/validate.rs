@@ -83,6 +83,10 @@ pub struct FileReport {
     pub fatal: bool,
     /// An error with no place in the file (I/O, size, a chain that does not exist).
     pub error: Option<String>,
+    /// Why the file is no robot, when it is none (a xacro library of
+    /// macros or properties): nothing was checked, and the output formats
+    /// count it apart from the robots.
+    pub library: Option<String>,
 }
 
 impl FileReport {
@@ -100,6 +104,7 @@ impl FileReport {
             round_trips: Vec::new(),
             fatal: true,
             error,
+            library: None,
         }
     }
 
@@ -137,6 +142,9 @@ pub enum SkipReason {
     Ignored,
     /// Matched by `--exclude GLOB`.
     Excluded(String),
+    /// A folder holding one of [`IGNORE_MARKERS`] (colcon, ament and catkin
+    /// leave such folders out of a workspace; so does the walk).
+    Marker(&'static str),
     /// Matched by a glob of the `exclude` list of a configuration file.
     Config {
         /// The glob that matched.
@@ -147,26 +155,42 @@ pub enum SkipReason {
 }
 
 impl SkipReason {
-    /// A short name of the reason: `hidden`, `.gitignore`, `--exclude` or
-    /// `exclude`.
+    /// A short name of the reason: `hidden`, `.gitignore`, `--exclude`,
+    /// `exclude` or the marker file's name.
     pub fn as_str(&self) -> &str {
         match self {
             SkipReason::Hidden => "hidden",
             SkipReason::Ignored => ".gitignore",
+            SkipReason::Marker(name) => name,
             SkipReason::Excluded(_) => "--exclude",
             SkipReason::Config { .. } => "exclude",
         }
     }
 }
 
-/// Whether a walked file is a robot to check: `*.urdf` and `*.urdf.xacro`
-/// (any case), the entry points of description packages; macro libraries
-/// are named `*.xacro` and are checked through the files that include them.
-pub fn is_robot_file(path: &Path) -> bool {
+/// Whether a walked file may be a robot: `*.urdf` and `*.xacro` (any
+/// case). Each is opened; a xacro file whose expansion is no robot (a
+/// library of macros or properties, see [`crate::robot_file`]) is counted
+/// apart and not checked, since the robots that include it are.
+pub fn is_description_file(path: &Path) -> bool {
     path.file_name().and_then(|n| n.to_str()).is_some_and(|n| {
         let n = n.to_ascii_lowercase();
-        n.ends_with(".urdf") || n.ends_with(".urdf.xacro")
+        n.ends_with(".urdf") || n.ends_with(".xacro")
     })
+}
+
+/// Files that leave the folder holding them out of a colcon, ament or
+/// catkin workspace; a folder walk leaves it out too (a workspace root
+/// would otherwise show each finding of `src/` again in `build/` and
+/// `install/`).
+pub const IGNORE_MARKERS: &[&str] = &["COLCON_IGNORE", "AMENT_IGNORE", "CATKIN_IGNORE"];
+
+/// The ignore marker `dir` holds, if any.
+fn ignore_marker(dir: &Path) -> Option<&'static str> {
+    IGNORE_MARKERS
+        .iter()
+        .find(|m| dir.join(m).is_file())
+        .copied()
 }
 
 /// The robot files named by `paths`: files as given (whatever their name,
@@ -214,20 +238,26 @@ pub fn collect_files(
         walker
             .overrides(overrides.clone())
             .sort_by_file_name(|a, b| a.cmp(b));
-        if let Some(configs) = configs {
-            let configs = configs.clone();
-            walker.filter_entry(move |e| {
-                let is_dir = e.file_type().is_some_and(|t| t.is_dir());
-                e.depth() == 0
-                    || !e.path().parent().is_some_and(|parent| {
-                        configs
-                            .for_folder(parent)
-                            .ok()
-                            .flatten()
-                            .is_some_and(|c| c.excluded(e.path(), is_dir).is_some())
-                    })
-            });
-        }
+        let configs = configs.cloned();
+        walker.filter_entry(move |e| {
+            let is_dir = e.file_type().is_some_and(|t| t.is_dir());
+            if e.depth() == 0 {
+                return true;
+            }
+            if is_dir && ignore_marker(e.path()).is_some() {
+                return false;
+            }
+            let Some(configs) = &configs else {
+                return true;
+            };
+            !e.path().parent().is_some_and(|parent| {
+                configs
+                    .for_folder(parent)
+                    .ok()
+                    .flatten()
+                    .is_some_and(|c| c.excluded(e.path(), is_dir).is_some())
+            })
+        });
         let walker = walker.build();
         let mut visited_dirs = std::collections::BTreeSet::new();
         let mut found = Vec::new();
@@ -235,7 +265,7 @@ pub fn collect_files(
             let path = entry.path().to_path_buf();
             if entry.file_type().is_some_and(|t| t.is_dir()) {
                 visited_dirs.insert(path);
-            } else if is_robot_file(&path) {
+            } else if is_description_file(&path) {
                 found.push(path);
             }
         }
@@ -255,7 +285,7 @@ pub fn collect_files(
                 let left_out = if is_dir {
                     !visited_dirs.contains(&child)
                 } else {
-                    is_robot_file(&child) && !taken.contains(&child)
+                    is_description_file(&child) && !taken.contains(&child)
                 };
                 // A VCS folder is never a robot: not worth a word.
                 if !left_out || (is_dir && child.file_name().is_some_and(|n| n == ".git")) {
@@ -268,10 +298,12 @@ pub fn collect_files(
                     .iter()
                     .find(|(_, m)| m.matched(&child, is_dir).is_ignore())
                     .map(|(g, _)| (*g).clone());
-                let why = match excluded_by {
-                    Some(glob) => SkipReason::Excluded(glob),
-                    None if hidden => SkipReason::Hidden,
-                    None => config_excludes(&child, is_dir).unwrap_or(SkipReason::Ignored),
+                let marker = is_dir.then(|| ignore_marker(&child)).flatten();
+                let why = match (excluded_by, marker) {
+                    (Some(glob), _) => SkipReason::Excluded(glob),
+                    (None, Some(marker)) => SkipReason::Marker(marker),
+                    (None, None) if hidden => SkipReason::Hidden,
+                    (None, None) => config_excludes(&child, is_dir).unwrap_or(SkipReason::Ignored),
                 };
                 out.skipped.push(Skipped { path: child, why });
             }
@@ -343,7 +375,7 @@ pub enum CollectError {
     #[error("{0}")]
     Walk(String),
     /// No robot file under the paths (listed, joined with `, `).
-    #[error("no *.urdf or *.urdf.xacro files under {0}")]
+    #[error("no *.urdf or *.xacro files under {0}")]
     NoFiles(String),
 }
 
@@ -431,6 +463,13 @@ pub fn validate_file(path: &Path, options: &ValidateOptions) -> FileReport {
             let u = *u;
             return FileReport::failed(path, Some(u.source), u.diagnostics, None);
         }
+        Err(LoadError::NotARobot { why, .. }) => {
+            return FileReport {
+                fatal: false,
+                library: Some(why),
+                ..FileReport::failed(path, None, Vec::new(), None)
+            };
+        }
     };
     let doc = &file.doc;
     // Every rule runs on what could be built: one loader error does not
@@ -493,6 +532,7 @@ pub fn validate_file(path: &Path, options: &ValidateOptions) -> FileReport {
         round_trips,
         fatal: error.is_some(),
         error,
+        library: None,
     }
 }
 

@@ -198,17 +198,11 @@ fn verdicts_do_not_change_under_load() {
             ])
             .output()
             .unwrap();
-        let mut v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        // Measured IK times are the only numbers allowed to differ.
-        for f in v["files"].as_array_mut().unwrap() {
-            for rt in f["round_trips"].as_array_mut().unwrap() {
-                let rt = rt.as_object_mut().unwrap();
-                rt.remove("median_ik_time_us");
-                rt.remove("max_ik_time_us");
-            }
-            f.as_object_mut().unwrap().remove("round_trip");
-        }
-        (out.status.code(), v)
+        // Without --timings nothing measured is printed: whole outputs compare.
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+        )
     };
     let first = run();
     for i in 1..4 {

@@ -67,13 +67,8 @@ fn every_rule_has_a_fixture_that_triggers_it_with_a_stable_rendering() {
             0
         };
         assert_eq!(code, Some(expected), "{file}\n{stdout}{stderr}");
-        // Measured times vary from run to run; everything else is stable.
-        let stable: String = stdout
-            .lines()
-            .filter(|l| !l.contains("IK time"))
-            .map(|l| format!("{l}\n"))
-            .collect();
-        insta::assert_snapshot!(format!("rule_{}", rule.name()), stable);
+        // Without --timings nothing measured is printed: the output is stable.
+        insta::assert_snapshot!(format!("rule_{}", rule.name()), stdout);
     }
 }
 
@@ -163,10 +158,26 @@ fn json_output_has_the_documented_schema() {
             "passed",
             "max_position_error_m",
             "max_rotation_error_rad",
-            "median_ik_time_us",
         ] {
             assert!(rt.get(key).is_some(), "round_trip lacks {key}");
         }
+        // Measured times only when asked for: they differ run to run.
+        assert!(rt.get("median_ik_time_us").is_none(), "{rt}");
+    }
+    assert_eq!(v["summary"]["libraries"], 0);
+    assert_eq!(v["libraries"], serde_json::json!([]));
+    let (_, timed, _) = validate(&[
+        "fixtures/arm_6r.urdf",
+        "--format",
+        "json",
+        "--samples",
+        "10",
+        "--timings",
+    ]);
+    let timed: serde_json::Value = serde_json::from_str(&timed).unwrap();
+    let rt = &timed["files"][0]["round_trip"];
+    for key in ["median_ik_time_us", "max_ik_time_us"] {
+        assert!(rt[key].as_f64().is_some_and(|t| t >= 0.0), "{key} in {rt}");
     }
     let d = &files[0]["diagnostics"][0];
     for key in [

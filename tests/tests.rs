@@ -16,6 +16,7 @@ mod pipelines;
 mod plan;
 #[cfg(feature = "report")]
 mod report;
+mod repositories;
 mod robustness;
 mod typed;
 mod workspace;

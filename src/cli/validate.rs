@@ -199,6 +199,14 @@ pub struct ValidateArgs {
     /// fixes applied).
     #[arg(short, long)]
     quiet: bool,
+    /// List on stderr each file that is no robot (a xacro library of
+    /// macros or properties) and why.
+    #[arg(short, long, conflicts_with = "quiet")]
+    verbose: bool,
+    /// Print the measured IK times of the round trip (text and JSON); they
+    /// differ from run to run, so by default the output does not carry them.
+    #[arg(long)]
+    timings: bool,
     /// Colour in text output.
     #[arg(long, value_enum, default_value = "auto")]
     color: Color,
@@ -249,6 +257,13 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
         }
     }
     let reports = validate_each(&jobs.jobs);
+    if args.verbose {
+        for r in &reports {
+            if let Some(why) = &r.library {
+                eprintln!("note: {}: not a robot: {why}", r.path.display());
+            }
+        }
+    }
     let fixable = |rule: Rule| urdf_tool::lint::spec(rule).fix.is_some();
     let text = match args.format {
         OutputFormat::Text => {
@@ -259,10 +274,16 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
                     std::io::stdout().is_terminal() && std::env::var_os("NO_COLOR").is_none()
                 }
             };
-            render::text::render(&reports, render::text::Style { color })
+            render::text::render(
+                &reports,
+                render::text::Style {
+                    color,
+                    timings: args.timings,
+                },
+            )
         }
         OutputFormat::Concise => render::concise::render(&reports),
-        OutputFormat::Json => render::json::render(&reports, &fixable),
+        OutputFormat::Json => render::json::render(&reports, &fixable, args.timings),
         OutputFormat::Sarif => render::sarif::render(&reports),
         OutputFormat::Github => render::github::render(&reports),
     };

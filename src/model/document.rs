@@ -45,6 +45,19 @@ pub enum LoadError {
     /// The text is not a readable URDF (fatal diagnostics).
     #[error("{}", render_unreadable(.0))]
     Invalid(Box<Unreadable>),
+    /// The file is well formed but describes no robot: an expanded xacro
+    /// file with no `<robot>` root or no `<link>`, a library of macros or
+    /// properties that robot files include.
+    #[error(
+        "{}: not a robot: {why}; check the robot files that include it",
+        crate::source::display_path(path)
+    )]
+    NotARobot {
+        /// The file.
+        path: std::path::PathBuf,
+        /// Why it is none.
+        why: String,
+    },
 }
 
 fn render_unreadable(u: &Unreadable) -> String {
@@ -434,7 +447,10 @@ mod tests {
     use super::*;
 
     fn parse(text: &str) -> Result<Document, Unreadable> {
-        Document::parse(Source::new(std::path::Path::new("t.urdf"), text.to_string()))
+        Document::parse(Source::new(
+            std::path::Path::new("t.urdf"),
+            text.to_string(),
+        ))
     }
 
     fn first_error(text: &str) -> (Rule, String, String) {

@@ -37,15 +37,18 @@ struct JsonRoundTrip<'a> {
     median_position_error_m: f64,
     max_rotation_error_rad: f64,
     median_rotation_error_rad: f64,
-    median_ik_time_us: f64,
-    max_ik_time_us: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    median_ik_time_us: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    max_ik_time_us: Option<f64>,
     joints: &'a [String],
     worst_q: &'a [f64],
     seed: u64,
 }
 
-impl<'a> From<&'a RoundTripReport> for JsonRoundTrip<'a> {
-    fn from(r: &'a RoundTripReport) -> Self {
+impl<'a> JsonRoundTrip<'a> {
+    /// `timings`: with the measured IK times, which differ run to run.
+    fn new(r: &'a RoundTripReport, timings: bool) -> Self {
         Self {
             base: &r.base,
             tip: &r.tip,
@@ -55,8 +58,8 @@ impl<'a> From<&'a RoundTripReport> for JsonRoundTrip<'a> {
             median_position_error_m: r.median_position_error_m,
             max_rotation_error_rad: r.max_rotation_error_rad,
             median_rotation_error_rad: r.median_rotation_error_rad,
-            median_ik_time_us: r.median_ik_time_us,
-            max_ik_time_us: r.max_ik_time_us,
+            median_ik_time_us: timings.then_some(r.median_ik_time_us),
+            max_ik_time_us: timings.then_some(r.max_ik_time_us),
             joints: &r.joints,
             worst_q: &r.worst_q,
             seed: r.seed,
@@ -74,9 +77,17 @@ struct JsonFile<'a> {
     round_trips: Vec<JsonRoundTrip<'a>>,
 }
 
+/// A file that is not a robot (a xacro library of macros or properties).
+#[derive(Serialize)]
+struct JsonLibrary<'a> {
+    path: String,
+    why: &'a str,
+}
+
 #[derive(Serialize)]
 struct Summary {
     files: usize,
+    libraries: usize,
     errors: usize,
     warnings: usize,
     infos: usize,
@@ -85,20 +96,37 @@ struct Summary {
 #[derive(Serialize)]
 struct Output<'a> {
     files: Vec<JsonFile<'a>>,
+    libraries: Vec<JsonLibrary<'a>>,
     summary: Summary,
 }
 
-/// The reports as one JSON document (files with their findings, and a
-/// summary of counts); `fixable` says whether a rule offers a fix.
-pub fn render(reports: &[FileReport], fixable: &dyn Fn(crate::diagnostic::Rule) -> bool) -> String {
+/// The reports as one JSON document (files with their findings, the files
+/// that are no robot, and a summary of counts); `fixable` says whether a
+/// rule offers a fix; `timings` adds the measured IK times.
+pub fn render(
+    reports: &[FileReport],
+    fixable: &dyn Fn(crate::diagnostic::Rule) -> bool,
+    timings: bool,
+) -> String {
+    let libraries: Vec<JsonLibrary<'_>> = reports
+        .iter()
+        .filter_map(|r| {
+            Some(JsonLibrary {
+                path: display_path(&r.path),
+                why: r.library.as_deref()?,
+            })
+        })
+        .collect();
     let mut summary = Summary {
-        files: reports.len(),
+        files: reports.len() - libraries.len(),
+        libraries: libraries.len(),
         errors: 0,
         warnings: 0,
         infos: 0,
     };
     let files = reports
         .iter()
+        .filter(|r| r.library.is_none())
         .map(|r| {
             let (e, w, i) = count(&r.diagnostics);
             summary.errors += e + usize::from(r.error.is_some());
@@ -128,11 +156,22 @@ pub fn render(reports: &[FileReport], fixable: &dyn Fn(crate::diagnostic::Rule) 
                 robot: r.robot.as_deref(),
                 error: r.error.as_deref(),
                 diagnostics,
-                round_trip: r.round_trips.first().map(JsonRoundTrip::from),
-                round_trips: r.round_trips.iter().map(JsonRoundTrip::from).collect(),
+                round_trip: r
+                    .round_trips
+                    .first()
+                    .map(|t| JsonRoundTrip::new(t, timings)),
+                round_trips: r
+                    .round_trips
+                    .iter()
+                    .map(|t| JsonRoundTrip::new(t, timings))
+                    .collect(),
             }
         })
         .collect();
-    let out = Output { files, summary };
+    let out = Output {
+        files,
+        libraries,
+        summary,
+    };
     serde_json::to_string_pretty(&out).unwrap_or_default()
 }

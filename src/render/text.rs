@@ -13,6 +13,9 @@ use crate::validate::FileReport;
 pub struct Style {
     /// Whether to colour the output with ANSI escapes.
     pub color: bool,
+    /// Whether to print measured times (IK solves), which differ from run
+    /// to run; without, the output depends only on the inputs.
+    pub timings: bool,
 }
 
 impl Style {
@@ -128,7 +131,12 @@ fn plural(n: usize, word: &str) -> String {
 pub fn render(reports: &[FileReport], style: Style) -> String {
     let mut out = String::new();
     let (mut errors, mut warnings, mut infos) = (0, 0, 0);
+    let mut libraries = 0;
     for r in reports {
+        if r.library.is_some() {
+            libraries += 1;
+            continue;
+        }
         if let Some(e) = &r.error {
             let path = display_path(&r.path);
             // I/O errors already name the file.
@@ -147,9 +155,9 @@ pub fn render(reports: &[FileReport], style: Style) -> String {
         warnings += w;
         infos += i;
         for rt in &r.round_trips {
-            let _ = writeln!(
+            let _ = write!(
                 out,
-                "{}: round trip {} -> {}: {}/{} passed; position error max {:.2e} m (median {:.2e}), rotation error max {:.2e} rad (median {:.2e}); IK time median {:.0} us, max {:.0} us",
+                "{}: round trip {} -> {}: {}/{} passed; position error max {:.2e} m (median {:.2e}), rotation error max {:.2e} rad (median {:.2e})",
                 display_path(&r.path),
                 rt.base,
                 rt.tip,
@@ -159,9 +167,15 @@ pub fn render(reports: &[FileReport], style: Style) -> String {
                 rt.median_position_error_m,
                 rt.max_rotation_error_rad,
                 rt.median_rotation_error_rad,
-                rt.median_ik_time_us,
-                rt.max_ik_time_us
             );
+            if style.timings {
+                let _ = write!(
+                    out,
+                    "; IK time median {:.0} us, max {:.0} us",
+                    rt.median_ik_time_us, rt.max_ik_time_us
+                );
+            }
+            out.push('\n');
         }
     }
     let _ = writeln!(
@@ -171,7 +185,19 @@ pub fn render(reports: &[FileReport], style: Style) -> String {
         plural(errors, "error"),
         plural(warnings, "warning"),
         plural(infos, "info"),
-        plural(reports.len(), "file")
+        plural(reports.len() - libraries, "file")
     );
+    if libraries > 0 {
+        out.pop();
+        let noun = if libraries == 1 {
+            "library"
+        } else {
+            "libraries"
+        };
+        let _ = writeln!(
+            out,
+            " ({libraries} macro {noun} skipped: not a robot, --verbose lists them)"
+        );
+    }
     out
 }
