@@ -49,7 +49,8 @@
 //! let doc = Document::parse(Source::new(Path::new("two_link.urdf"), urdf.to_string()))
 //!     .expect("a readable URDF");
 //! let model = Model::build(&doc, &BuildOptions::default()).expect("a tree");
-//! // Default chain: the root link to the end of the longest chain.
+//! // Default chain: the root link to the tool frame (here, the end of the
+//! // longest chain: no link is named like a tool frame).
 //! let chain = Chain::select(&model, None, None).expect("a chain");
 //! assert_eq!(chain.coordinate_names(&model), ["shoulder"]);
 //! // q in rad; the pose of `tool` in the `base` frame, translation in m.

@@ -144,3 +144,94 @@ fn every_ignore_marker_of_colcon_ament_and_catkin_leaves_its_folder_out() {
         assert!(err.contains(&format!("install/ ({marker})")), "{err}");
     }
 }
+
+/// An arm with a parallel gripper and a TCP, written as Franka writes
+/// theirs: the fingers are the longest chain, the TCP is the tool frame.
+fn gripper_arm(tcp_z_m: f64) -> String {
+    let joint = |name: &str, kind: &str, parent: &str, child: &str, xyz: &str, extra: &str| {
+        format!(
+            "<joint name=\"{name}\" type=\"{kind}\"><parent link=\"{parent}\"/><child link=\"{child}\"/>\
+             <origin xyz=\"{xyz}\"/><axis xyz=\"0 1 0\"/>\
+             <limit lower=\"-2\" upper=\"2\" effort=\"10\" velocity=\"1\"/>{extra}</joint>\n"
+        )
+    };
+    let link = |name: &str| {
+        format!(
+            "<link name=\"{name}\"><inertial><mass value=\"1\"/>\
+             <inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial></link>\n"
+        )
+    };
+    let mut s = String::from("<robot name=\"gripper_arm\">\n");
+    for l in [
+        "base",
+        "l1",
+        "l2",
+        "hand",
+        "leftfinger",
+        "rightfinger",
+        "hand_tcp",
+    ] {
+        s += &link(l);
+    }
+    s += &joint("j1", "revolute", "base", "l1", "0 0 0.3", "");
+    s += &joint("j2", "revolute", "l1", "l2", "0 0 0.4", "");
+    s += &joint("hand_joint", "fixed", "l2", "hand", "0 0 0.1", "");
+    s += &joint(
+        "finger_joint1",
+        "prismatic",
+        "hand",
+        "leftfinger",
+        "0 0 0.05",
+        "",
+    );
+    s += &joint(
+        "finger_joint2",
+        "prismatic",
+        "hand",
+        "rightfinger",
+        "0 0 0.05",
+        "<mimic joint=\"finger_joint1\"/>",
+    );
+    s += &joint(
+        "tcp_joint",
+        "fixed",
+        "hand",
+        "hand_tcp",
+        &format!("0 0 {tcp_z_m}"),
+        "",
+    );
+    s + "</robot>\n"
+}
+
+#[test]
+fn the_default_chain_ends_at_the_tool_frame_not_a_finger() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("arm.urdf");
+    std::fs::write(&path, gripper_arm(0.1034)).unwrap();
+    let (code, _, err) = run(&["fk", path.to_str().unwrap(), "--q", "0,0"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.starts_with(
+            "chain: base -> hand_tcp (2 coordinates: j1, j2; base default, tip default = tool frame"
+        ),
+        "{err}"
+    );
+}
+
+#[test]
+fn diff_fails_the_documented_gate_on_a_10_mm_tcp_change() {
+    let dir = tempfile::tempdir().unwrap();
+    let (old, new) = (dir.path().join("old.urdf"), dir.path().join("new.urdf"));
+    std::fs::write(&old, gripper_arm(0.1034)).unwrap();
+    std::fs::write(&new, gripper_arm(0.1134)).unwrap();
+    // As docs/ci.md gates a pull request.
+    let (code, out, err) = run(&[
+        "diff",
+        old.to_str().unwrap(),
+        new.to_str().unwrap(),
+        "--fail-above",
+        "1mm,0.1deg,5%",
+    ]);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(out.contains("hand_tcp"), "{out}");
+}

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
 
-use urdf_tool::kinematics::Chain;
+use urdf_tool::kinematics::{Chain, choose_tip};
 use urdf_tool::model::{BuildOptions, Model};
 use urdf_tool::packages::PackageResolver;
 use urdf_tool::robot_file::{self, OpenOptions, RobotFile};
@@ -100,7 +100,7 @@ pub struct ChainArgs {
     /// Base link of the chain [default: the root link].
     #[arg(long, value_name = "LINK")]
     pub base: Option<String>,
-    /// Tip link of the chain [default: the end of the longest chain].
+    /// Tip link of the chain [default: the tool frame, never a gripper finger].
     #[arg(long, value_name = "LINK")]
     pub tip: Option<String>,
 }
@@ -153,7 +153,7 @@ impl ChainArgs {
     }
 }
 
-/// "chain: base -> tip (6 coordinates; tip: default, the longest chain)".
+/// "chain: base -> tool0 (6 coordinates: ...; base default, tip default = tool frame: ...)".
 pub fn describe_chain(model: &Model, chain: &Chain, args: &ChainArgs) -> String {
     let how = |given: bool| if given { "given" } else { "default" };
     format!(
@@ -166,9 +166,9 @@ pub fn describe_chain(model: &Model, chain: &Chain, args: &ChainArgs) -> String 
         how(args.base.is_some()),
         how(args.tip.is_some()),
         if args.tip.is_none() {
-            " = end of the longest chain"
+            format!(" = {}", choose_tip(model, chain.base_link).rule)
         } else {
-            ""
+            String::new()
         },
     )
 }

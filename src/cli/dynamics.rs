@@ -59,7 +59,7 @@ pub struct DynamicsArgs {
         allow_hyphen_values = true
     )]
     payload_inertia: Option<String>,
-    /// The link carrying the payload [default: the end of the longest chain].
+    /// The link carrying the payload [default: the tool frame, as for fk].
     #[arg(long, value_name = "LINK")]
     tip: Option<String>,
     /// Gravity acceleration in the root link frame, m/s².

@@ -189,7 +189,7 @@ pub struct ValidateArgs {
     /// Base link of the round-trip chain [default: the root].
     #[arg(long, value_name = "LINK")]
     base: Option<String>,
-    /// Tip link of the round-trip chain [default: the end of the longest chain].
+    /// Tip link of the round-trip chain [default: the tool frame, see README].
     #[arg(long, value_name = "LINK")]
     tip: Option<String>,
     /// Refuse files larger than this many bytes.

@@ -7,7 +7,10 @@
 //! allocate. Inverse kinematics lives in [`ik`].
 
 pub mod ik;
+pub mod tip;
 mod values;
+
+pub use tip::{TipChoice, TipRule, choose_tip};
 
 use nalgebra::{Matrix3, Matrix6xX, Rotation3, Translation3, Vector3};
 
@@ -228,9 +231,8 @@ impl Chain {
         })
     }
 
-    /// The chain from `base` (default: the root link) to `tip` (default: the
-    /// leaf below `base` with the most moving joints on its path, then the
-    /// most joints, then the smallest name).
+    /// The chain from `base` (default: the root link) to `tip` (default:
+    /// [`default_tip`], the tool frame).
     pub fn select(
         model: &Model,
         base: Option<&str>,
@@ -442,26 +444,10 @@ impl Chain {
     }
 }
 
-/// The leaf below `base` ending the longest chain: most moving joints, then
-/// most joints, then the smallest link name. `base` itself if it is a leaf.
+/// The default tip below `base`: the arm's tool frame, never a link a
+/// gripper moves ([`choose_tip`] says which rule chose it).
 pub fn default_tip(model: &Model, base: usize) -> usize {
-    let mut best = (0usize, 0usize, base);
-    let mut stack = vec![(base, 0usize, 0usize)];
-    while let Some((link, moving, depth)) = stack.pop() {
-        if model.child_joints[link].is_empty() {
-            let better = (moving, depth) > (best.0, best.1)
-                || ((moving, depth) == (best.0, best.1)
-                    && model.links[link].name < model.links[best.2].name);
-            if better || best.2 == base {
-                best = (moving, depth, link);
-            }
-        }
-        for &j in &model.child_joints[link] {
-            let m = usize::from(model.joints[j].joint_type.is_moving());
-            stack.push((model.joints[j].child_link, moving + m, depth + 1));
-        }
-    }
-    best.2
+    choose_tip(model, base).link
 }
 
 /// `base_from_joint * motion(value)` with the motion applied in place.

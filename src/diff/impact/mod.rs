@@ -48,7 +48,7 @@ use crate::workspace::{self, WorkspaceError};
 /// Which chains to measure.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Chains {
-    /// The default chain (root to the end of the longest chain) of the old
+    /// The default chain (root to the tool frame, `default_tip`) of the old
     /// file, found in the new one; else the new file's, found in the old.
     Default,
     /// `--base` and `--tip` (names from either file; the other default).
