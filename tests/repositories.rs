@@ -119,12 +119,13 @@ fn a_robot_that_needs_an_argument_nobody_gave_is_an_error_naming_it() {
     std::fs::write(
         &path,
         "<robot name=\"arm\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n\
-         <xacro:arg name=\"arm_type\"/>\n<link name=\"$(arg arm_type)_base\"/>\n</robot>\n",
+         <link name=\"$(arg arm_type)_base\"/>\n</robot>\n",
     )
     .unwrap();
     let (code, out, err) = run(&["validate", dir.path().to_str().unwrap(), "--no-round-trip"]);
     assert_eq!(code, 2, "{out}{err}");
-    assert!(out.contains("arm_type"), "{out}");
+    assert!(out.contains("undefined substitution argument arm_type"), "{out}");
+    assert!(out.contains("arm_type:=VALUE"), "{out}");
     assert!(!out.contains("macro librar"), "{out}");
 }
 
@@ -234,4 +235,86 @@ fn diff_fails_the_documented_gate_on_a_10_mm_tcp_change() {
     ]);
     assert_eq!(code, 1, "{out}{err}");
     assert!(out.contains("hand_tcp"), "{out}");
+}
+
+/// A xacro robot whose link name needs the `n` argument (no default).
+fn needs_arg(dir: &std::path::Path) -> std::path::PathBuf {
+    let path = dir.join("arm.urdf.xacro");
+    std::fs::write(
+        &path,
+        "<robot name=\"arm\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n\
+         <link name=\"$(arg n)\"/><link name=\"tool0\"><inertial><mass value=\"1\"/>\
+         <inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial></link>\n\
+         <joint name=\"j\" type=\"revolute\"><parent link=\"$(arg n)\"/><child link=\"tool0\"/>\
+         <axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n</robot>\n",
+    )
+    .unwrap();
+    path
+}
+
+#[test]
+fn every_command_takes_both_spellings_of_a_xacro_argument() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = needs_arg(dir.path());
+    let p = path.to_str().unwrap();
+    let commands: [&[&str]; 9] = [
+        &["validate", p, "--no-round-trip"],
+        &["info", p],
+        &["fk", p, "--q", "0"],
+        &["ik", p, "--target", "0 0 0 0 0 0 1"],
+        &["dynamics", p, "--q", "0"],
+        &["xacro", p],
+        &["workspace", p, "--samples", "50"],
+        &["fix", p, "-o", "-"],
+        &["collide", p, "--q", "0"],
+    ];
+    for command in commands {
+        let (code, out, err) = run(command);
+        assert_eq!(code, 2, "{command:?} without the argument: {out}{err}");
+        assert!(
+            format!("{out}{err}").contains("n:=VALUE"),
+            "{command:?}: {out}{err}"
+        );
+        for spelling in [["n:=base"].as_slice(), ["--arg", "n:=base"].as_slice()] {
+            let mut args: Vec<&str> = command.to_vec();
+            // After the file, as xacro and ROS write it.
+            args.splice(2..2, spelling.iter().copied());
+            let out = tool().current_dir(dir.path()).args(&args).output().unwrap();
+            let code = out.status.code().unwrap();
+            assert!(
+                code == 0 || code == 1,
+                "{args:?}: {}{}",
+                String::from_utf8_lossy(&out.stdout),
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+    }
+    let (code, out, err) = run(&["diff", p, p, "n:=base"]);
+    assert_eq!(code, 0, "{out}{err}");
+}
+
+#[test]
+fn the_configurations_per_file_args_apply_to_every_command() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = needs_arg(dir.path());
+    std::fs::write(
+        dir.path().join("urdf-tool.toml"),
+        "[xacro]\nper-file-args = { \"arm.urdf.xacro\" = { n = \"base\" } }\n",
+    )
+    .unwrap();
+    let p = path.to_str().unwrap();
+    for command in [
+        vec!["info", p],
+        vec!["fk", p, "--q", "0"],
+        vec!["xacro", p],
+        vec!["validate", p, "--no-round-trip"],
+    ] {
+        let (code, out, err) = run(&command);
+        assert_eq!(code, 0, "{command:?}: {out}{err}");
+    }
+    let (_, urdf, _) = run(&["xacro", p]);
+    assert!(urdf.contains("<link name=\"base\"/>"), "{urdf}");
+    // The command line wins over the file.
+    let (_, urdf, _) = run(&["xacro", p, "n:=other"]);
+    assert!(urdf.contains("<link name=\"other\"/>"), "{urdf}");
 }

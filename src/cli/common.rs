@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
 
+use urdf_tool::config::{Choice, Flags, ResolveError, settings_for};
 use urdf_tool::kinematics::{Chain, choose_tip};
 use urdf_tool::model::{BuildOptions, Model};
 use urdf_tool::packages::PackageResolver;
@@ -66,6 +67,10 @@ pub struct RobotArgs {
     /// The URDF (or xacro) file; `-` reads standard input.
     #[arg(value_name = "ROBOT")]
     pub robot: PathBuf,
+    /// Arguments of a xacro input after the file, as xacro and ROS write
+    /// them: NAME:=VALUE (the same as --arg).
+    #[arg(value_name = "NAME:=VALUE", value_parser = parse_mapping)]
+    pub mappings: Vec<(String, String)>,
     /// A ROS package root, a folder holding packages, or a ROS 2 install
     /// prefix, for `package://NAME/...` URIs (repeatable). Searched before
     /// AMENT_PREFIX_PATH, ROS_PACKAGE_PATH and the folders above the file.
@@ -82,6 +87,72 @@ pub struct RobotArgs {
     /// Repeatable.
     #[arg(long = "arg", value_name = "NAME:=VALUE", value_parser = parse_mapping)]
     pub args: Vec<(String, String)>,
+}
+
+/// The xacro arguments of a command line: those after the file
+/// (`NAME:=VALUE`, as xacro takes them), then the `--arg` ones; a later
+/// one of a name wins, as in xacro.
+pub fn given_args(
+    mappings: &[(String, String)],
+    args: &[(String, String)],
+) -> Vec<(String, String)> {
+    mappings.iter().chain(args).cloned().collect()
+}
+
+/// A xacro argument: (name, value).
+pub type Mapping = (String, String);
+
+/// Splits positional words into paths and `NAME:=VALUE` mappings, for
+/// commands whose positionals are a list of files (validate, diff): a word
+/// holding `:=` that names no existing file is a mapping.
+pub fn split_mappings<T: AsRef<std::ffi::OsStr>>(
+    words: &[T],
+) -> Result<(Vec<PathBuf>, Vec<Mapping>), Failure> {
+    let mut paths = Vec::new();
+    let mut mappings = Vec::new();
+    for w in words {
+        let w = w.as_ref();
+        match w.to_str() {
+            Some(s) if s.contains(":=") && !std::path::Path::new(w).exists() => {
+                mappings.push(parse_mapping(s).map_err(|e| anyhow::anyhow!(e))?);
+            }
+            _ => paths.push(PathBuf::from(w)),
+        }
+    }
+    Ok((paths, mappings))
+}
+
+/// How to open `robot`: the packages and xacro arguments the command line
+/// gives, over those of the `urdf-tool.toml` governing the file (its
+/// `[packages] paths`, `[xacro] args` and `per-file-args`), as validate
+/// reads them; standard input (`-`) has no configuration.
+pub fn open_options(
+    robot: &std::path::Path,
+    package_paths: &[PathBuf],
+    xacro_args: Vec<(String, String)>,
+    sandbox: Option<&std::path::Path>,
+) -> Result<OpenOptions, Failure> {
+    let (package_paths, xacro_args) = if is_stdout(robot) {
+        (package_paths.to_vec(), xacro_args)
+    } else {
+        let flags = Flags {
+            package_paths: package_paths.to_vec(),
+            xacro_args,
+            ..Flags::default()
+        };
+        let settings = settings_for(robot, Choice::Discover, &flags).map_err(|e| match e {
+            // Printed as a located diagnostic, without an `error:` prefix.
+            ResolveError::Config(e) => Failure::from(e),
+            other => anyhow::anyhow!(other),
+        })?;
+        (settings.package_paths(), settings.xacro_args())
+    };
+    Ok(OpenOptions {
+        build: BuildOptions {
+            packages: PackageResolver::new(&package_paths, true).with_sandbox(sandbox),
+        },
+        xacro_args,
+    })
 }
 
 /// `NAME:=VALUE`, as xacro reads its command-line mappings.
@@ -113,21 +184,22 @@ pub enum Format {
 }
 
 impl RobotArgs {
-    pub fn open_options(&self) -> OpenOptions {
-        OpenOptions {
-            build: BuildOptions {
-                packages: PackageResolver::new(&self.package_path, true)
-                    .with_sandbox(self.sandbox.as_deref()),
-            },
-            xacro_args: self.args.clone(),
-        }
+    /// The packages and xacro arguments of the robot file: the command
+    /// line's over those of the `urdf-tool.toml` that governs it.
+    pub fn open_options(&self) -> Result<OpenOptions, Failure> {
+        open_options(
+            &self.robot,
+            &self.package_path,
+            given_args(&self.mappings, &self.args),
+            self.sandbox.as_deref(),
+        )
     }
 
     /// Reads and builds the model; notes (joints treated as fixed, extra
     /// roots) go to stderr.
     pub fn load(&self, quiet: bool) -> Result<(RobotFile, Model), Failure> {
         let (file, model) =
-            robot_file::load(&self.robot, self.max_file_size, &self.open_options())?;
+            robot_file::load(&self.robot, self.max_file_size, &self.open_options()?)?;
         if !quiet {
             if let Some(x) = &file.xacro {
                 for w in x.warning_lines() {

@@ -6,13 +6,10 @@ use std::path::PathBuf;
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 
-use super::common::{ChainArgs, Exit, Failure, print};
+use super::common::{ChainArgs, Exit, Failure, given_args, open_options, print, split_mappings};
 use urdf_tool::diff::render::Report;
 use urdf_tool::diff::threshold::{self, Thresholds};
 use urdf_tool::diff::{self, Chains, Side, SideError, Spec, impact};
-use urdf_tool::model::BuildOptions;
-use urdf_tool::packages::PackageResolver;
-use urdf_tool::robot_file::OpenOptions;
 use urdf_tool::source::DEFAULT_MAX_FILE_SIZE;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -27,8 +24,9 @@ enum OutputFormat {
 pub struct DiffArgs {
     /// OLD and NEW robot files. `git:REV:PATH` reads PATH (relative to the
     /// current folder) as it is at git revision REV. With --git, give NEW
-    /// only.
-    #[arg(value_name = "FILE", num_args = 1..=2, required = true)]
+    /// only. Arguments of a xacro input may follow, as xacro and ROS write
+    /// them: NAME:=VALUE (the same as --arg, given to both files).
+    #[arg(value_name = "FILE", num_args = 1.., required = true)]
     files: Vec<String>,
     /// Read OLD from this git revision: the same path as NEW, at REV
     /// (`--git origin/main robot.urdf`).
@@ -90,9 +88,9 @@ pub struct DiffArgs {
     quiet: bool,
 }
 
-fn specs(args: &DiffArgs) -> Result<(Spec, Spec), Failure> {
-    let parse = |s: &str| Spec::parse(s).map_err(anyhow::Error::msg);
-    match (&args.git, args.files.as_slice()) {
+fn specs(args: &DiffArgs, files: &[PathBuf]) -> Result<(Spec, Spec), Failure> {
+    let parse = |p: &PathBuf| Spec::parse(&p.to_string_lossy()).map_err(anyhow::Error::msg);
+    match (&args.git, files) {
         (Some(rev), [new]) => {
             let new = parse(new)?;
             let Spec::File(path) = &new else {
@@ -122,14 +120,18 @@ fn located(e: SideError) -> Failure {
 }
 
 pub fn run(args: DiffArgs) -> Result<Exit, Failure> {
-    let (old_spec, new_spec) = specs(&args)?;
-    let options = OpenOptions {
-        build: BuildOptions {
-            packages: PackageResolver::new(&args.package_path, true)
-                .with_sandbox(args.sandbox.as_deref()),
-        },
-        xacro_args: args.args.clone(),
+    let (files, mappings) = split_mappings(&args.files)?;
+    let (old_spec, new_spec) = specs(&args, &files)?;
+    // The new file's urdf-tool.toml governs both sides.
+    let governing = match &new_spec {
+        Spec::File(path) | Spec::Git { path, .. } => path.clone(),
     };
+    let options = open_options(
+        &governing,
+        &args.package_path,
+        given_args(&mappings, &args.args),
+        args.sandbox.as_deref(),
+    )?;
     let old = Side::load(&old_spec, args.max_file_size, &options).map_err(located)?;
     let new = Side::load(&new_spec, args.max_file_size, &options).map_err(located)?;
     if !args.quiet {

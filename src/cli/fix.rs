@@ -8,13 +8,10 @@ use anyhow::{anyhow, bail};
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
-use super::common::{Exit, Failure, print};
+use super::common::{Exit, Failure, given_args, open_options, print};
 use urdf_tool::diagnostic::Rule;
 use urdf_tool::fix::{Applied, FileChange, FixRun, STRIPPABLE, Unfixed, fix, fix_xacro};
 use urdf_tool::lint::{DEFAULT_DENSITY, FixOptions};
-use urdf_tool::model::BuildOptions;
-use urdf_tool::packages::PackageResolver;
-use urdf_tool::robot_file::OpenOptions;
 use urdf_tool::source::{DEFAULT_MAX_FILE_SIZE, Source};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -28,6 +25,10 @@ pub struct FixArgs {
     /// The URDF file to repair, or a xacro file (its sources are edited).
     #[arg(value_name = "ROBOT")]
     robot: PathBuf,
+    /// Arguments of a xacro input after the file, as xacro and ROS write
+    /// them: NAME:=VALUE (the same as --arg).
+    #[arg(value_name = "NAME:=VALUE", value_parser = super::common::parse_mapping)]
+    mappings: Vec<(String, String)>,
     /// Write the repaired file here (refused if it exists, unless --force).
     #[arg(short, long, value_name = "OUT", conflicts_with = "in_place")]
     output: Option<PathBuf>,
@@ -106,13 +107,12 @@ pub fn run(args: FixArgs) -> Result<Exit, Failure> {
         bail!("--density must be a positive number of kg/m³");
     }
     let run = FixRun {
-        open: OpenOptions {
-            build: BuildOptions {
-                packages: PackageResolver::new(&args.package_path, true)
-                    .with_sandbox(args.sandbox.as_deref()),
-            },
-            xacro_args: args.args.clone(),
-        },
+        open: open_options(
+            &args.robot,
+            &args.package_path,
+            given_args(&args.mappings, &args.args),
+            args.sandbox.as_deref(),
+        )?,
         fix: FixOptions {
             density: args.density,
             default_effort: args.default_effort,

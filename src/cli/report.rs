@@ -314,7 +314,7 @@ fn report_with(args: &ReportArgs) -> Result<Exit, Failure> {
         robot_file: &file,
         model: &model,
         chain: &chain,
-        open: args.robot.open_options(),
+        open: args.robot.open_options()?,
         max_file_size: args.robot.max_file_size,
         template,
         workspace: workspace::Options {

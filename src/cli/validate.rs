@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::{anyhow, bail};
 use clap::{Args, ValueEnum};
 
-use super::common::{Exit, Failure, TIMEOUT_IGNORED, print};
+use super::common::{Exit, Failure, TIMEOUT_IGNORED, given_args, print, split_mappings};
 use urdf_tool::config::{Choice, Flags, RoundTripFlags};
 use urdf_tool::diagnostic::{Rule, Severity};
 use urdf_tool::fix::{FixFileError, fix_file};
@@ -160,7 +160,8 @@ impl SettingsArgs {
 #[derive(Debug, Args)]
 pub struct ValidateArgs {
     /// URDF or xacro files, or folders searched recursively for *.urdf and
-    /// *.urdf.xacro.
+    /// *.xacro; arguments of xacro inputs may follow, as xacro and ROS write
+    /// them: NAME:=VALUE (the same as --arg).
     #[arg(value_name = "PATH", required = true)]
     paths: Vec<PathBuf>,
     #[command(flatten)]
@@ -216,21 +217,29 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
     if args.timeout_ms.is_some() {
         eprintln!("{TIMEOUT_IGNORED}");
     }
-    if args.fix && args.paths.iter().any(|p| p.as_os_str() == "-") {
+    let (paths, mappings) = split_mappings(&args.paths)?;
+    if paths.is_empty() {
+        bail!("give a file or folder to check (NAME:=VALUE words are xacro arguments)");
+    }
+    if args.fix && paths.iter().any(|p| p.as_os_str() == "-") {
         bail!(
             "--fix rewrites files, and `-` (stdin) is none: `urdf-tool fix - -o -` prints the fixed text"
         );
     }
     let run = RunOptions {
         config: args.settings.choice(),
-        flags: args.settings.flags()?,
+        flags: {
+            let mut flags = args.settings.flags()?;
+            flags.xacro_args = given_args(&mappings, &flags.xacro_args);
+            flags
+        },
         sandbox: args.sandbox.clone(),
         max_file_size: args.max_file_size,
         base: args.base.clone(),
         tip: args.tip.clone(),
         all_chains: args.all_chains,
     };
-    let jobs = collect_jobs(&args.paths, &run).map_err(|e| match e {
+    let jobs = collect_jobs(&paths, &run).map_err(|e| match e {
         // Printed as located diagnostics, without an `error:` prefix.
         CollectError::Config(e) => Failure::from(e),
         other => anyhow!(other),

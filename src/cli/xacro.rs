@@ -6,8 +6,7 @@ use std::path::PathBuf;
 use anyhow::anyhow;
 use clap::Args;
 
-use super::common::{Exit, Failure, parse_mapping};
-use urdf_tool::packages::PackageResolver;
+use super::common::{Exit, Failure, given_args, open_options, parse_mapping};
 use urdf_tool::source::DEFAULT_MAX_FILE_SIZE;
 use urdf_tool::xacro::{self, XacroOptions};
 
@@ -19,6 +18,10 @@ pub struct XacroArgs {
     /// Arguments as xacro takes them: NAME:=VALUE (`<xacro:arg>` values).
     #[arg(value_name = "NAME:=VALUE", value_parser = parse_mapping)]
     mappings: Vec<(String, String)>,
+    /// An argument, as NAME:=VALUE, spelled as every other command takes
+    /// it (the same as a NAME:=VALUE after the file). Repeatable.
+    #[arg(long = "arg", value_name = "NAME:=VALUE", value_parser = parse_mapping)]
+    args: Vec<(String, String)>,
     /// A ROS package root or a folder holding package roots, for
     /// `$(find pkg)` (repeatable; then ROS_PACKAGE_PATH, AMENT_PREFIX_PATH).
     #[arg(long = "package-path", value_name = "DIR")]
@@ -42,10 +45,15 @@ pub struct XacroArgs {
 }
 
 pub fn run(args: XacroArgs) -> Result<Exit, Failure> {
+    let open = open_options(
+        &args.top,
+        &args.package_path,
+        given_args(&args.mappings, &args.args),
+        args.sandbox.as_deref(),
+    )?;
     let options = XacroOptions {
-        args: args.mappings.clone(),
-        packages: PackageResolver::new(&args.package_path, true)
-            .with_sandbox(args.sandbox.as_deref()),
+        args: open.xacro_args,
+        packages: open.build.packages,
         max_file_size: args.max_file_size,
         ..XacroOptions::default()
     };
