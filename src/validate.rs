@@ -568,22 +568,63 @@ fn round_trip_finding(
         || doc.link(chain.tip_link).name_range(),
         |a| a.value_range.clone(),
     );
-    let q: Vec<String> = r.worst_q.iter().map(|v| format!("{v:.6}")).collect();
-    Diagnostic::new(
-        Rule::IkRoundTrip,
-        span,
-        format!(
-            "round trip {} -> {}: {} of {} samples passed, below --min-success {:.1} %",
-            r.base,
-            r.tip,
-            r.passed,
-            r.samples,
-            100.0 * min_success
-        ),
-    )
-    .with_help(format!(
+    // Six decimals, as `fk --q` takes them; beyond 1e6, significant digits.
+    let q: Vec<String> = r
+        .worst_q
+        .iter()
+        .map(|v| {
+            if v.abs() < 1e6 {
+                format!("{v:.6}")
+            } else {
+                format!("{v:.6e}")
+            }
+        })
+        .collect();
+    let head = format!(
+        "round trip {} -> {}: {} of {} samples passed, below --min-success {:.1} %",
+        r.base,
+        r.tip,
+        r.passed,
+        r.samples,
+        100.0 * min_success
+    );
+    let worst = format!(
         "worst sample q = [{}] ({}); try `urdf-tool fk --q` and `urdf-tool ik` on it",
         q.join(", "),
         r.joints.join(", ")
+    );
+    if r.model_failures == 0 {
+        // Every failure was reachable from next to its configuration: the
+        // search missed, the model is not at fault.
+        let mut d = Diagnostic::new(
+            Rule::IkRoundTrip,
+            span,
+            format!(
+                "{head}; IK reached each of the {} that failed when started next to its configuration: the search missed, the model is not at fault",
+                r.search_failures
+            ),
+        )
+        .with_help(format!("more --max-restarts may find them; {worst}"));
+        d.severity = Severity::Info;
+        return d;
+    }
+    let (p, a) = r.near_start_error;
+    let why = if p.is_finite() && a.is_finite() {
+        format!(
+            "{} fail even with IK started {} from the sampled configuration (left {} m, {} rad): the chain's kinematics cannot be resolved to the tolerances there",
+            r.model_failures,
+            round_trip::NEAR_START_OFFSET,
+            crate::units::significant(p, 3),
+            crate::units::significant(a, 3),
+        )
+    } else {
+        format!(
+            "{} fail with a non-finite error: forward kinematics overflows in the chain's range",
+            r.model_failures
+        )
+    };
+    Diagnostic::new(Rule::IkRoundTrip, span, format!("{head}; {why}"))
+    .with_help(format!(
+        "check the chain's scale, axes and origins (a length far beyond the robot's, an origin far from the base); {worst}"
     ))
 }

@@ -124,7 +124,10 @@ fn a_robot_that_needs_an_argument_nobody_gave_is_an_error_naming_it() {
     .unwrap();
     let (code, out, err) = run(&["validate", dir.path().to_str().unwrap(), "--no-round-trip"]);
     assert_eq!(code, 2, "{out}{err}");
-    assert!(out.contains("undefined substitution argument arm_type"), "{out}");
+    assert!(
+        out.contains("undefined substitution argument arm_type"),
+        "{out}"
+    );
     assert!(out.contains("arm_type:=VALUE"), "{out}");
     assert!(!out.contains("macro librar"), "{out}");
 }

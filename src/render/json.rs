@@ -43,6 +43,9 @@ struct JsonRoundTrip<'a> {
     max_ik_time_us: Option<f64>,
     joints: &'a [String],
     worst_q: &'a [f64],
+    retried: usize,
+    search_failures: usize,
+    model_failures: usize,
     seed: u64,
 }
 
@@ -62,6 +65,9 @@ impl<'a> JsonRoundTrip<'a> {
             max_ik_time_us: timings.then_some(r.max_ik_time_us),
             joints: &r.joints,
             worst_q: &r.worst_q,
+            retried: r.retried,
+            search_failures: r.search_failures,
+            model_failures: r.model_failures,
             seed: r.seed,
         }
     }

@@ -168,6 +168,9 @@ pub fn render(reports: &[FileReport], style: Style) -> String {
                 rt.max_rotation_error_rad,
                 rt.median_rotation_error_rad,
             );
+            if rt.retried > 0 {
+                let _ = write!(out, "; {} passed on a retry", rt.retried);
+            }
             if style.timings {
                 let _ = write!(
                     out,
