@@ -756,3 +756,144 @@ fn validate_runs_on_every_shared_case() {
         }
     }
 }
+
+/// Include globs as Python's glob reads them: `*`, `?` and `[seq]`, from a
+/// top file named without a folder, with dot files left out.
+#[test]
+fn include_globs_match_classes_and_work_from_a_top_file_without_a_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in [
+        "include1.xml",
+        "include2.xml",
+        "include3.xml",
+        ".include4.xml",
+    ] {
+        let link = name.trim_start_matches('.').trim_end_matches(".xml");
+        std::fs::write(
+            dir.path().join(name),
+            format!("<a xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><link name=\"{link}\"/></a>"),
+        )
+        .unwrap();
+    }
+    let expand = |spec: &str| {
+        std::fs::write(
+            dir.path().join("top.xacro"),
+            format!(
+                "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><xacro:include filename=\"{spec}\"/></robot>"
+            ),
+        )
+        .unwrap();
+        let out = tool()
+            .current_dir(dir.path())
+            .args(["xacro", "top.xacro"])
+            .output()
+            .unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{spec}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8(out.stdout).unwrap();
+        let names: Vec<String> = text
+            .split("<link name=\"")
+            .skip(1)
+            .map(|s| s[..s.find('"').unwrap()].to_string())
+            .collect();
+        names
+    };
+    assert_eq!(expand("include*.xml"), ["include1", "include2", "include3"]);
+    assert_eq!(expand("include?.xml"), ["include1", "include2", "include3"]);
+    assert_eq!(expand("include[1-2].xml"), ["include1", "include2"]);
+    assert_eq!(expand("include[!1].xml"), ["include2", "include3"]);
+    assert_eq!(expand(".include*.xml"), ["include4"]);
+}
+
+/// `xmlns:*` declared on an included file's root move to the element
+/// holding the include (xacro's `import_xml_namespaces`); a clash keeps the
+/// first URI with a warning.
+#[test]
+fn namespaces_of_an_included_root_move_to_the_includer() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("sensor.xacro"),
+        "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\" xmlns:sensor=\"urn:sensor\" xmlns:a=\"urn:other\"><link name=\"s\"/></robot>",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("top.xacro"),
+        "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\" xmlns:a=\"urn:a\"><xacro:include filename=\"sensor.xacro\"/></robot>",
+    )
+    .unwrap();
+    let out = tool()
+        .current_dir(dir.path())
+        .args(["xacro", "top.xacro"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    let root = &text[text.find("<robot").unwrap()..];
+    let root = &root[..root.find('>').unwrap()];
+    assert!(root.contains(" xmlns:sensor=\"urn:sensor\""), "{root}");
+    assert!(root.contains(" xmlns:a=\"urn:a\""), "{root}");
+    assert!(!root.contains("urn:other"), "{root}");
+    assert!(
+        stderr
+            .contains("inconsistent namespace redefinitions for xmlns:a: old urn:a, new urn:other"),
+        "{stderr}"
+    );
+}
+
+/// `xacro.print_location()` says where expansion is: the macro call, then
+/// the files, as xacro prints them.
+#[test]
+fn print_location_names_the_macro_call_and_the_file_stack() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("inner.xacro"),
+        "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n<xacro:macro name=\"m\">\
+         <link name=\"a${xacro.print_location()}\"/></xacro:macro>\n<xacro:m/>\n</robot>",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("top.xacro"),
+        "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n<xacro:include filename=\"inner.xacro\"/>\n</robot>",
+    )
+    .unwrap();
+    let out = tool()
+        .current_dir(dir.path())
+        .args(["xacro", "top.xacro"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        stderr.contains(
+            "print_location: when instantiating macro: m (inner.xacro:3:2); in file: inner.xacro; included from: top.xacro"
+        ),
+        "{stderr}"
+    );
+}
+
+/// `-o` into a folder that does not exist makes it, as xacro does.
+#[test]
+fn xacro_output_into_a_missing_folder_makes_it() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("top.xacro"),
+        "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><link name=\"a\"/></robot>",
+    )
+    .unwrap();
+    let out = tool()
+        .current_dir(dir.path())
+        .args(["xacro", "top.xacro", "-o", "build/urdf/robot.urdf"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(dir.path().join("build/urdf/robot.urdf")).unwrap();
+    assert!(text.contains("<link name=\"a\"/>"), "{text}");
+}

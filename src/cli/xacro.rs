@@ -65,6 +65,11 @@ pub fn run(args: XacroArgs) -> Result<Exit, Failure> {
     }
     match args.output.as_deref() {
         Some(out) if out != std::path::Path::new("-") => {
+            // As xacro does, a missing output folder is made.
+            if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+                std::fs::create_dir_all(dir)
+                    .map_err(|e| anyhow!("cannot make the folder {}: {e}", dir.display()))?;
+            }
             urdf_tool::atomic::write(out, urdf.text().as_bytes())
                 .map_err(|e| anyhow!("cannot write {}: {e}", out.display()))?
         }

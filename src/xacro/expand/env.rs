@@ -132,8 +132,13 @@ impl Env for ScopeEnv<'_, '_> {
 
     fn message(&mut self, kind: &str, text: &str) {
         let file = self.ex.current_file();
+        let message = if kind == "print_location" {
+            self.ex.location_lines()
+        } else {
+            format!("{kind}: {text}")
+        };
         self.ex.warnings.push(Warning {
-            message: format!("{kind}: {text}"),
+            message,
             file,
             span: 0..0,
             frame: self.ex.frame,

@@ -15,19 +15,20 @@ use super::{Expander, OpenError, R};
 use crate::packages::normalize;
 use crate::xacro::FrameKind;
 use crate::xacro::input::{Attribute, Element, Node};
-use crate::xacro::output::OutNode;
+use crate::xacro::output::{OutAttribute, OutNode};
 
-/// A `*`/`?` wildcard match of one file name.
-fn wildcard(pattern: &[u8], name: &[u8]) -> bool {
-    match (pattern.first(), name.first()) {
-        (None, None) => true,
-        (Some(b'*'), _) => {
-            wildcard(&pattern[1..], name) || (!name.is_empty() && wildcard(pattern, &name[1..]))
-        }
-        (Some(b'?'), Some(_)) => wildcard(&pattern[1..], &name[1..]),
-        (Some(p), Some(n)) if p == n => wildcard(&pattern[1..], &name[1..]),
-        _ => false,
-    }
+/// The matcher of one file-name pattern as Python's `glob` reads it
+/// (`fnmatch`: `*`, `?`, `[seq]`, `[!seq]`; braces are literal), or None
+/// when it is no valid pattern.
+fn file_name_matcher(pattern: &str) -> Option<globset::GlobMatcher> {
+    // fnmatch has no `{a,b}` alternation: a brace is itself.
+    let literal_braces = pattern.replace('{', "[{]").replace('}', "[}]");
+    globset::GlobBuilder::new(&literal_braces)
+        .literal_separator(true)
+        .backslash_escape(false)
+        .build()
+        .ok()
+        .map(|g| g.compile_matcher())
 }
 
 impl Expander<'_> {
@@ -39,6 +40,7 @@ impl Expander<'_> {
         scope: &ScopeRef,
         macros: &MacrosRef,
         out: &mut Vec<OutNode>,
+        parent_attributes: &mut Vec<OutAttribute>,
     ) -> R<()> {
         self.check_attrs(file, e, &["filename", "ns", "optional"]);
         let filename = self.required(file, e, "filename")?;
@@ -95,6 +97,7 @@ impl Expander<'_> {
                     return Err(err);
                 }
             };
+            self.import_namespaces(id, parent_attributes);
             let saved = self.push_frame(FrameKind::Include, file, e.name_span.clone());
             self.file_stack.push(id);
             self.include_depth += 1;
@@ -107,6 +110,46 @@ impl Expander<'_> {
         Self::remove_previous_comments(out);
         out.extend(included);
         Ok(())
+    }
+
+    /// `import_xml_namespaces`: the `xmlns:*` declarations of an included
+    /// file's root move to the element holding the include (the output's
+    /// root for a top-level include); a prefix already declared there with
+    /// another URI keeps its first one, with a warning.
+    fn import_namespaces(&mut self, id: u32, parent_attributes: &mut Vec<OutAttribute>) {
+        let f = self.files[id as usize].clone();
+        let Some(Node::Element(root)) = f.nodes.first() else {
+            return;
+        };
+        for (prefix, uri) in &root.namespaces {
+            // The default namespace is no `xmlns:` attribute; xacro's own
+            // declaration is dropped from every output element.
+            if prefix.is_empty() || &**prefix == "xacro" {
+                continue;
+            }
+            let name = format!("xmlns:{prefix}");
+            match parent_attributes.iter().find(|a| a.name == name) {
+                Some(old) if old.value != **uri => {
+                    let message = format!(
+                        "inconsistent namespace redefinitions for {name}: old {}, new {uri} ({})",
+                        old.value,
+                        crate::source::display_path(f.source.path())
+                    );
+                    self.warn(id, root.name_span.clone(), message);
+                }
+                Some(_) => {}
+                None => parent_attributes.push(OutAttribute {
+                    name,
+                    namespace: None,
+                    value: uri.to_string(),
+                    file: id,
+                    span: root.name_span.clone(),
+                    value_span: root.name_span.clone(),
+                    frame: self.frame,
+                    segs: Vec::new(),
+                }),
+            }
+        }
     }
 
     /// The tables an include writes into: its own namespace (`ns`), made
@@ -151,20 +194,30 @@ impl Expander<'_> {
         path: PathBuf,
     ) -> Vec<PathBuf> {
         if spec.contains(['*', '?', '[']) {
-            let dir = path.parent().unwrap_or(Path::new("."));
+            // A top file named without a folder has "" for its folder.
+            let dir = path
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(Path::new("."));
             let pattern = path
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default();
-            let mut found: Vec<PathBuf> = std::fs::read_dir(dir)
-                .map(|entries| {
-                    entries
-                        .filter_map(|e| e.ok())
-                        .filter(|e| wildcard(pattern.as_bytes(), e.file_name().as_encoded_bytes()))
-                        .map(|e| normalize(&e.path()))
-                        .collect()
-                })
-                .unwrap_or_default();
+            let matcher = file_name_matcher(&pattern);
+            // glob's wildcards do not match a leading dot.
+            let hidden_ok = pattern.starts_with('.');
+            let mut found: Vec<PathBuf> = match (std::fs::read_dir(dir), &matcher) {
+                (Ok(entries), Some(m)) => entries
+                    .filter_map(|e| e.ok())
+                    .filter(|e| {
+                        let name = e.file_name();
+                        (hidden_ok || !name.as_encoded_bytes().starts_with(b"."))
+                            && m.is_match(&name)
+                    })
+                    .map(|e| normalize(&path.with_file_name(e.file_name())))
+                    .collect(),
+                _ => Vec::new(),
+            };
             found.sort();
             if found.is_empty() {
                 self.warn(

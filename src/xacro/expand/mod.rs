@@ -183,6 +183,49 @@ impl<'o> Expander<'o> {
         self.file_stack.last().copied().unwrap_or(0)
     }
 
+    /// Where expansion is, as `xacro.print_location()` says it: the macro
+    /// calls innermost first (each with its call site), then the files
+    /// being processed, the current one first.
+    fn location_lines(&self) -> String {
+        let path = |file: u32| {
+            self.files.get(file as usize).map_or_else(String::new, |f| {
+                crate::source::display_path(f.source.path())
+            })
+        };
+        let mut lines = Vec::new();
+        let mut frame = self.frame;
+        while let Some(f) = self.frames.get(frame as usize) {
+            if let FrameKind::Macro(name) = &f.kind {
+                let at = self
+                    .files
+                    .get(f.file as usize)
+                    .map_or_else(String::new, |s| {
+                        format!(":{}", s.source.line_column(f.span.start as usize))
+                    });
+                let lead = if lines.is_empty() {
+                    "when instantiating macro:"
+                } else {
+                    "instantiated from:"
+                };
+                lines.push(format!("{lead} {name} ({}{at})", path(f.file)));
+            }
+            frame = f.parent;
+        }
+        let mut lead = if lines.is_empty() {
+            "when processing file:"
+        } else {
+            "in file:"
+        };
+        for &file in self.file_stack.iter().rev() {
+            lines.push(format!("{lead} {}", path(file)));
+            lead = "included from:";
+        }
+        if self.file_stack.is_empty() {
+            lines.push(format!("{lead} {}", path(0)));
+        }
+        format!("print_location: {}", lines.join("; "))
+    }
+
     fn push_frame(&mut self, kind: FrameKind, file: u32, span: Range<u32>) -> u32 {
         let saved = self.frame;
         self.frames.push(Frame {

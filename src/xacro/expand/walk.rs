@@ -245,7 +245,7 @@ impl Expander<'_> {
         let name = renamed.unwrap_or(&e.name);
         match name {
             "xacro:insert_block" => self.insert_block(file, e, scope, macros, out),
-            "xacro:include" => self.include(file, e, scope, macros, out),
+            "xacro:include" => self.include(file, e, scope, macros, out, parent_attributes),
             "xacro:property" => self.property(file, node, e, scope, out),
             "xacro:macro" => self.define_macro(file, node, e, macros, out),
             "xacro:arg" => self.declare_arg(file, e, scope, out),
