@@ -897,3 +897,27 @@ fn xacro_output_into_a_missing_folder_makes_it() {
     let text = std::fs::read_to_string(dir.path().join("build/urdf/robot.urdf")).unwrap();
     assert!(text.contains("<link name=\"a\"/>"), "{text}");
 }
+
+/// A comment an `<xacro:if>` body ends with is the body's, not a
+/// description of the xacro element after the `if` (Python xacro 2.1.1
+/// keeps it: its empty-text marker stops the removal); a comment right
+/// before a xacro element goes with it.
+#[test]
+fn a_comment_ending_an_if_body_stays_and_one_before_a_property_goes() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("t.xacro"),
+        "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n  <link name=\"a\"/>\n  \
+         <xacro:if value=\"1\"><link name=\"b\"/><!-- kept --></xacro:if><xacro:property name=\"p\" value=\"1\"/>\n  \
+         <!-- dropped --><xacro:property name=\"q\" value=\"2\"/>\n  <link name=\"c\"/>\n</robot>\n",
+    )
+    .unwrap();
+    let out = tool()
+        .current_dir(dir.path())
+        .args(["xacro", "t.xacro"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("<link name=\"b\"/><!-- kept -->"), "{text}");
+    assert!(!text.contains("dropped"), "{text}");
+}

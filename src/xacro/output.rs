@@ -83,6 +83,10 @@ pub enum OutNode {
         frame: u32,
     },
     Comment(String),
+    /// Where Python xacro's empty text node (`_empty_text_node`) sits: it
+    /// stops `remove_previous_comments` while it is the current one
+    /// (`Expander::barrier`); it writes nothing.
+    Barrier(u64),
 }
 
 /// One output element in the map.
@@ -316,7 +320,11 @@ impl Writer {
                         // Of a run of white-space-only texts (what removed
                         // xacro elements leave), keep the last.
                         let blank = |n: &OutNode| matches!(n, OutNode::Text { text, .. } if text.trim().is_empty());
-                        if blank(&e.children[i]) && e.children.get(i + 1).is_some_and(blank) {
+                        // Markers write nothing: the next node is past them.
+                        let next = e.children[i + 1..]
+                            .iter()
+                            .find(|n| !matches!(n, OutNode::Barrier(_)));
+                        if blank(&e.children[i]) && next.is_some_and(blank) {
                             i += 1;
                             continue;
                         }
@@ -336,6 +344,7 @@ impl Writer {
                             });
                         }
                     }
+                    OutNode::Barrier(_) => {}
                     OutNode::Comment(c) => {
                         self.out.push_str("<!--");
                         self.out.push_str(&c.replace("--", "- -"));

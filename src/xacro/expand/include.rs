@@ -107,8 +107,9 @@ impl Expander<'_> {
             self.frame = saved;
             included.extend(r?);
         }
-        Self::remove_previous_comments(out);
+        let barrier = self.remove_previous_comments(out);
         out.extend(included);
+        Self::place_barrier(out, barrier);
         Ok(())
     }
 

@@ -185,8 +185,9 @@ impl Expander<'_> {
             ));
         }
         let inner = self.expand_body(&site, &local, &local_macros)?;
-        Self::remove_previous_comments(out);
+        let barrier = self.remove_previous_comments(out);
         out.extend(inner);
+        Self::place_barrier(out, barrier);
         Ok(())
     }
 

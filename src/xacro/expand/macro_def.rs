@@ -135,7 +135,8 @@ impl Expander<'_> {
         macros: &MacrosRef,
         out: &mut Vec<OutNode>,
     ) -> R<()> {
-        Self::remove_previous_comments(out);
+        let barrier = self.remove_previous_comments(out);
+        Self::place_barrier(out, barrier);
         self.check_attrs(file, e, &["name", "params"]);
         let name_attr = self.required(file, e, "name")?;
         let mut name = name_attr.value.to_string();

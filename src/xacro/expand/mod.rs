@@ -106,6 +106,13 @@ pub struct Expander<'o> {
     deprecated: Vec<String>,
     /// Nesting of the output element being built.
     depth: usize,
+    /// Python's `_empty_text_node`, the one marker that stops comment
+    /// removal: the [`OutNode::Barrier`] with this id is where it is now
+    /// (0: nowhere yet); a barrier with another id has moved away.
+    barrier: u64,
+    /// Whether the element being handled has a next sibling (Python moves
+    /// the marker only then).
+    has_next: bool,
 }
 
 /// Python xacro's `get_boolean_value`.
@@ -143,6 +150,8 @@ impl<'o> Expander<'o> {
                 .map(|(k, v)| (k.clone(), (v.clone(), None)))
                 .collect(),
             macro_depth: 0,
+            barrier: 0,
+            has_next: false,
             include_depth: 0,
             macro_calls: 0,
             output_bytes: 0,

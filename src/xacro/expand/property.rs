@@ -35,7 +35,8 @@ impl Expander<'_> {
         scope: &ScopeRef,
         out: &mut Vec<OutNode>,
     ) -> R<()> {
-        Self::remove_previous_comments(out);
+        let barrier = self.remove_previous_comments(out);
+        Self::place_barrier(out, barrier);
         self.check_attrs(
             file,
             e,

@@ -152,10 +152,13 @@ impl Expander<'_> {
     ) -> R<()> {
         let f = self.files[file as usize].clone();
         let mut eval_comments = false;
-        for &c in children {
+        // The enclosing element's, restored for its handler after these.
+        let has_next = self.has_next;
+        for (k, &c) in children.iter().enumerate() {
             match &f.nodes[c as usize] {
                 Node::Element(e) => {
                     eval_comments = false;
+                    self.has_next = k + 1 < children.len();
                     self.element(file, c, e, None, scope, macros, out, parent_attributes)?;
                 }
                 Node::Text { text, span, exact } => {
@@ -205,26 +208,50 @@ impl Expander<'_> {
                 }
             }
         }
+        self.has_next = has_next;
         Ok(())
     }
 
     /// `remove_previous_comments`: comments just before a xacro element
-    /// describe it, and go with it.
-    pub(super) fn remove_previous_comments(out: &mut Vec<OutNode>) {
+    /// describe it, and go with it. Stopped by anything else (white space
+    /// of at most one line break is passed over), after which Python moves
+    /// its empty-text marker behind the element when the element has a
+    /// next sibling: then this returns the marker's new id, and the caller
+    /// pushes [`OutNode::Barrier`] with it after the element's output, so
+    /// comments its expansion ends with stay.
+    pub(super) fn remove_previous_comments(&mut self, out: &mut Vec<OutNode>) -> Option<u64> {
         let mut i = out.len();
-        loop {
-            let mut j = i;
-            if j > 0
-                && matches!(&out[j - 1], OutNode::Text { text, .. } if is_space(text) && text.matches('\n').count() <= 1)
-            {
-                j -= 1;
+        while i > 0 {
+            match &out[i - 1] {
+                // A marker that has moved on is not there any more.
+                OutNode::Barrier(id) if *id != self.barrier => i -= 1,
+                OutNode::Text { text, .. } if is_space(text) && text.matches('\n').count() <= 1 => {
+                    i -= 1;
+                }
+                OutNode::Comment(c) => {
+                    let eval_comments = c.contains("xacro:eval-comments");
+                    out.remove(i - 1);
+                    i -= 1;
+                    if eval_comments {
+                        return None;
+                    }
+                }
+                _ => {
+                    if !self.has_next {
+                        return None;
+                    }
+                    self.barrier += 1;
+                    return Some(self.barrier);
+                }
             }
-            if j > 0 && matches!(out[j - 1], OutNode::Comment(_)) {
-                out.remove(j - 1);
-                i = j - 1;
-            } else {
-                return;
-            }
+        }
+        None
+    }
+
+    /// Pushes the marker [`Self::remove_previous_comments`] placed, if any.
+    pub(super) fn place_barrier(out: &mut Vec<OutNode>, barrier: Option<u64>) {
+        if let Some(id) = barrier {
+            out.push(OutNode::Barrier(id));
         }
     }
 
@@ -282,7 +309,8 @@ impl Expander<'_> {
         scope: &ScopeRef,
         out: &mut Vec<OutNode>,
     ) -> R<()> {
-        Self::remove_previous_comments(out);
+        let barrier = self.remove_previous_comments(out);
+        Self::place_barrier(out, barrier);
         self.check_attrs(file, e, &["name", "default"]);
         let name = self.required(file, e, "name")?;
         let default = self.required(file, e, "default")?;
@@ -387,7 +415,7 @@ impl Expander<'_> {
         macros: &MacrosRef,
         out: &mut Vec<OutNode>,
     ) -> R<()> {
-        Self::remove_previous_comments(out);
+        let barrier = self.remove_previous_comments(out);
         self.check_attrs(file, e, &["value"]);
         let cond = self.required(file, e, "value")?;
         let v = self.eval_attr(file, cond, scope)?.value;
@@ -399,6 +427,8 @@ impl Expander<'_> {
             self.children(file, &e.children, scope, macros, &mut inner, &mut ignored)?;
             out.extend(inner);
         }
+        // Placed before the body was expanded: the body may have moved it.
+        Self::place_barrier(out, barrier);
         Ok(())
     }
 }
