@@ -321,3 +321,26 @@ fn the_configurations_per_file_args_apply_to_every_command() {
     let (_, urdf, _) = run(&["xacro", p, "n:=other"]);
     assert!(urdf.contains("<link name=\"other\"/>"), "{urdf}");
 }
+
+#[test]
+fn rules_lists_every_rule_as_json() {
+    let (code, out, _) = run(&["rules", "--format", "json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let codes: Vec<&str> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["code"].as_str().unwrap())
+        .collect();
+    let all: Vec<&str> = urdf_tool::diagnostic::Rule::ALL
+        .iter()
+        .map(|r| r.code())
+        .collect();
+    assert_eq!(codes, all);
+    let (_, one, _) = run(&["rules", "missing-inertial", "--format", "json"]);
+    let one: serde_json::Value = serde_json::from_str(&one).unwrap();
+    assert_eq!(one["code"], "U101");
+    assert_eq!(one["fix"], "safe");
+    assert!(one["example"].as_str().unwrap().contains("<link"));
+}

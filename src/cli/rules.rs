@@ -17,9 +17,70 @@ pub struct RulesArgs {
     /// Accepted by every subcommand; `rules` writes nothing on stderr.
     #[arg(long, short)]
     quiet: bool,
+    /// `json`: every rule (or the one named) as an object: code, name,
+    /// default severity, fix, summary, explanation, example.
+    #[arg(long, value_enum, default_value = "text")]
+    format: RulesFormat,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum RulesFormat {
+    Text,
+    Json,
+}
+
+/// One rule in `--format json`.
+#[derive(serde::Serialize)]
+struct JsonRule {
+    code: &'static str,
+    name: &'static str,
+    severity: String,
+    /// `safe`, `unsafe`, or null without a fix.
+    fix: Option<&'static str>,
+    /// What the fix does, when there is one.
+    fix_title: Option<&'static str>,
+    summary: &'static str,
+    explanation: &'static str,
+    example: &'static str,
+}
+
+fn json_rule(r: &urdf_tool::lint::RuleSpec) -> JsonRule {
+    JsonRule {
+        code: r.rule.code(),
+        name: r.rule.name(),
+        severity: r.rule.default_severity().to_string(),
+        fix: r.fix.map(|(safety, _)| match safety {
+            Safety::Safe => "safe",
+            Safety::Unsafe => "unsafe",
+        }),
+        fix_title: r.fix.map(|(_, what)| what),
+        summary: r.summary,
+        explanation: r.explanation,
+        example: r.example,
+    }
+}
+
+/// The rule `name` names (a code or a name), or an error with the closest.
+fn named(name: &str) -> Result<Rule, Failure> {
+    Rule::from_code_or_name(name.trim()).ok_or_else(|| {
+        anyhow!(
+            "no rule `{name}`{} (`urdf-tool rules` lists them)",
+            urdf_tool::names::hint(name.trim(), "rules", Rule::ALL.iter().map(|r| r.name()))
+        )
+    })
 }
 
 pub fn run(args: RulesArgs) -> Result<Exit, Failure> {
+    if args.format == RulesFormat::Json {
+        let json = match &args.rule {
+            None => serde_json::to_string_pretty(
+                &REGISTRY.iter().map(|r| json_rule(r)).collect::<Vec<_>>(),
+            ),
+            Some(name) => serde_json::to_string_pretty(&json_rule(spec(named(name)?))),
+        }?;
+        print(&json);
+        return Ok(Exit::Clean);
+    }
     let mut s = String::new();
     match args.rule {
         None => {
@@ -46,16 +107,7 @@ pub fn run(args: RulesArgs) -> Result<Exit, Failure> {
             }
         }
         Some(name) => {
-            let rule = Rule::from_code_or_name(name.trim()).ok_or_else(|| {
-                anyhow!(
-                    "no rule `{name}`{} (`urdf-tool rules` lists them)",
-                    urdf_tool::names::hint(
-                        name.trim(),
-                        "rules",
-                        Rule::ALL.iter().map(|r| r.name())
-                    )
-                )
-            })?;
+            let rule = named(&name)?;
             let r = spec(rule);
             let _ = writeln!(
                 s,
