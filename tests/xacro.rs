@@ -921,3 +921,47 @@ fn a_comment_ending_an_if_body_stays_and_one_before_a_property_goes() {
     assert!(text.contains("<link name=\"b\"/><!-- kept -->"), "{text}");
     assert!(!text.contains("dropped"), "{text}");
 }
+
+/// A finding whose value comes from a dotted or subscript access of a
+/// property names the property and the key in its note.
+#[test]
+fn notes_name_the_property_a_dotted_or_subscript_access_reads() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("r.urdf.xacro");
+    let inertia = "<inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>";
+    std::fs::write(
+        &path,
+        format!(
+            "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n\
+             <xacro:property name=\"arm\" value=\"${{xacro.dotify(dict(mass=-1.0))}}\"/>\n\
+             <xacro:property name=\"masses\" value=\"${{[-2.0, 3.0]}}\"/>\n\
+             <link name=\"a\"><inertial><mass value=\"${{arm.mass}}\"/>{inertia}</inertial></link>\n\
+             <link name=\"b\"><inertial><mass value=\"${{masses[0]}}\"/>{inertia}</inertial></link>\n\
+             <joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>\n</robot>\n"
+        ),
+    )
+    .unwrap();
+    let out = tool()
+        .args([
+            "validate",
+            path.to_str().unwrap(),
+            "--no-round-trip",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains(
+            "the value of key 'mass' of property 'arm' (computed here), used by `${arm.mass}`"
+        ),
+        "{text}"
+    );
+    assert!(
+        text.contains(
+            "the value of item 0 of property 'masses' (computed here), used by `${masses[0]}`"
+        ),
+        "{text}"
+    );
+}

@@ -110,11 +110,13 @@ impl Expansion {
                         } else {
                             "written here"
                         };
+                        let message = if l.name.is_empty() {
+                            format!("the value {how}, used by `{expression}`")
+                        } else {
+                            format!("the value of {} ({how}), used by `{expression}`", l.name)
+                        };
                         let mut notes = vec![Note {
-                            message: format!(
-                                "the value of {} ({how}), used by `{expression}`",
-                                l.name
-                            ),
+                            message,
                             at: note_location(&self.files, *file, span),
                         }];
                         notes.extend(self.frames_of(frame));
@@ -431,8 +433,12 @@ impl Expansion {
                     let expression = self.expression_text(*file, span);
                     match literal {
                         Some(l) if l.computed => Err(format!(
-                            "the value of {} is computed by `{}` at {}; change the expression or its inputs",
-                            l.name,
+                            "the value{} is computed by `{}` at {}; change the expression or its inputs",
+                            if l.name.is_empty() {
+                                String::new()
+                            } else {
+                                format!(" of {}", l.name)
+                            },
                             self.expression_text(l.file, &l.span),
                             describe(l.file, &l.span)
                         )),

@@ -211,7 +211,7 @@ impl Expander<'_> {
             file: origin.file,
             span: whole.clone(),
             frame: self.frame,
-            name: String::new(),
+            name: accessed_name(&parsed).unwrap_or_default(),
             computed: true,
         });
         let mut env = ScopeEnv {
@@ -351,5 +351,49 @@ impl Expander<'_> {
                 ),
             )),
         }
+    }
+}
+
+/// What a dotted or subscript access of a property reads, for notes:
+/// `key 'mass' of property 'arm'` (`arm.mass`, `arm['mass']`), `item 0 of
+/// property 'masses'` (`masses[0]`), `` `arm.link.mass` of property 'arm' ``
+/// deeper. None for any other expression.
+fn accessed_name(e: &Expr) -> Option<String> {
+    fn path(e: &Expr, out: &mut String) -> Option<String> {
+        match e {
+            Expr::Name(n) => Some(n.clone()),
+            Expr::Attr(base, attr) => {
+                let root = path(base, out)?;
+                out.push('.');
+                out.push_str(attr);
+                Some(root)
+            }
+            Expr::Index(base, key) => {
+                let root = path(base, out)?;
+                let Expr::Const(k) = &**key else {
+                    return None;
+                };
+                out.push('[');
+                out.push_str(&k.repr());
+                out.push(']');
+                Some(root)
+            }
+            _ => None,
+        }
+    }
+    let mut access = String::new();
+    let root = path(e, &mut access)?;
+    let depth = access.matches(['.', '[']).count();
+    match e {
+        _ if depth == 0 => None,
+        Expr::Attr(_, attr) if depth == 1 => Some(format!("key '{attr}' of property '{root}'")),
+        Expr::Index(_, key) if depth == 1 => match &**key {
+            Expr::Const(k @ Value::Str(_)) => {
+                Some(format!("key {} of property '{root}'", k.repr()))
+            }
+            Expr::Const(k) => Some(format!("item {} of property '{root}'", k.repr())),
+            _ => None,
+        },
+        _ => Some(format!("`{root}{access}` of property '{root}'")),
     }
 }
