@@ -296,7 +296,19 @@ pub struct FileResolver<'r> {
     /// The folder of the file; relative URIs start here.
     dir: PathBuf,
     enclosing: RefCell<Option<Enclosing>>,
-    cache: RefCell<HashMap<String, Result<PathBuf, String>>>,
+    cache: RefCell<HashMap<String, Result<(PathBuf, Found), String>>>,
+}
+
+/// How a package was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Found {
+    /// In the ament index of a ROS 2 install prefix.
+    AmentIndex,
+    /// By the name a package.xml gives.
+    Manifest,
+    /// Only by a folder's name (no package.xml names it): Pinocchio's way,
+    /// which ROS does not follow.
+    FolderName,
 }
 
 impl FileResolver<'_> {
@@ -354,6 +366,12 @@ impl FileResolver<'_> {
 
     /// The root folder of package `name`, or where it was looked for.
     pub fn package(&self, name: &str) -> Result<PathBuf, String> {
+        self.package_found(name).map(|(root, _)| root)
+    }
+
+    /// The root folder of package `name` and how it was found, or where
+    /// it was looked for.
+    pub fn package_found(&self, name: &str) -> Result<(PathBuf, Found), String> {
         if let Some(hit) = self.cache.borrow().get(name) {
             return hit.clone();
         }
@@ -364,7 +382,7 @@ impl FileResolver<'_> {
         found
     }
 
-    fn find(&self, name: &str) -> Result<PathBuf, String> {
+    fn find(&self, name: &str) -> Result<(PathBuf, Found), String> {
         let p = self.packages;
         let enclosing = self.enclosing();
         let valid = !name.is_empty() && name != "." && name != ".." && !name.contains('\\');
@@ -375,33 +393,42 @@ impl FileResolver<'_> {
                 .chain(enclosing.prefixes.iter().map(PathBuf::as_path));
             for prefix in ament {
                 if prefix.join(AMENT_MARKERS).join(name).is_file() {
-                    return Ok(prefix.join("share").join(name));
+                    return Ok((prefix.join("share").join(name), Found::AmentIndex));
                 }
             }
             // 2. ROS 1: package.xml names.
             if let Some(root) = p.manifests.get(name) {
-                return Ok(root.clone());
+                return Ok((root.clone(), Found::Manifest));
             }
             if let Some((_, root)) = enclosing.package.as_ref().filter(|(n, _)| n == name) {
-                return Ok(root.clone());
+                return Ok((root.clone(), Found::Manifest));
             }
-            // 3. Pinocchio: folders named as the package.
+            // 3. Pinocchio: folders named as the package (a manifest's
+            // still, when the folder holds a package.xml).
+            let by_folder = |d: PathBuf| {
+                let how = if d.join("package.xml").is_file() {
+                    Found::Manifest
+                } else {
+                    Found::FolderName
+                };
+                Ok((d, how))
+            };
             for d in p.folder_roots() {
                 if d.file_name().is_some_and(|f| f == name) && d.is_dir() {
-                    return Ok(d);
+                    return by_folder(d);
                 }
                 let candidate = d.join(name);
                 if candidate.is_dir() {
-                    return Ok(candidate);
+                    return by_folder(candidate);
                 }
             }
             for d in &enclosing.ancestors {
                 if d.file_name().is_some_and(|f| f == name) {
-                    return Ok(d.clone());
+                    return by_folder(d.clone());
                 }
                 let candidate = d.join(name);
                 if candidate.is_dir() {
-                    return Ok(candidate);
+                    return by_folder(candidate);
                 }
             }
         }

@@ -965,3 +965,45 @@ fn notes_name_the_property_a_dotted_or_subscript_access_reads() {
         "{text}"
     );
 }
+
+/// `$(find pkg)` resolved only by a folder's name (no package.xml) says so:
+/// ROS would not find it.
+#[test]
+fn find_by_folder_name_only_says_ros_would_not_find_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let pkg = dir.path().join("mypkg");
+    std::fs::create_dir_all(pkg.join("urdf")).unwrap();
+    std::fs::write(
+        pkg.join("urdf/parts.xacro"),
+        "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><link name=\"a\"/></robot>",
+    )
+    .unwrap();
+    std::fs::write(
+        pkg.join("urdf/top.urdf.xacro"),
+        "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\
+         <xacro:include filename=\"$(find mypkg)/urdf/parts.xacro\"/>\
+         <xacro:include filename=\"$(find mypkg)/urdf/parts.xacro\" ns=\"again\"/></robot>",
+    )
+    .unwrap();
+    let run = || {
+        let out = tool()
+            .args(["xacro", pkg.join("urdf/top.urdf.xacro").to_str().unwrap()])
+            .output()
+            .unwrap();
+        String::from_utf8(out.stderr).unwrap()
+    };
+    let stderr = run();
+    assert_eq!(
+        stderr
+            .matches("found by its folder name only: no package.xml names it there")
+            .count(),
+        1,
+        "once per package: {stderr}"
+    );
+    std::fs::write(
+        pkg.join("package.xml"),
+        "<package format=\"3\"><name>mypkg</name></package>",
+    )
+    .unwrap();
+    assert!(!run().contains("folder name only"));
+}

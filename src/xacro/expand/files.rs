@@ -9,8 +9,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::{Expander, OpenError};
-use crate::packages::normalize;
+use crate::packages::{Found, normalize};
 use crate::source::Source;
+use crate::xacro::Warning;
 use crate::xacro::input::{self, InputFile};
 
 impl Expander<'_> {
@@ -102,8 +103,22 @@ impl Expander<'_> {
             .resolvers
             .entry(file)
             .or_insert_with(|| options.packages.for_file(&path));
-        match resolver.package(package) {
-            Ok(root) => Ok(normalize(&absolute(&root)).display().to_string()),
+        match resolver.package_found(package) {
+            Ok((root, how)) => {
+                let root = normalize(&absolute(&root)).display().to_string();
+                if how == Found::FolderName && !self.folder_named.iter().any(|p| p == package) {
+                    self.folder_named.push(package.to_string());
+                    self.warnings.push(Warning {
+                        message: format!(
+                            "$(find {package}) is {root}, found by its folder name only: no package.xml names it there, so ROS would not find it"
+                        ),
+                        file,
+                        span: 0..0,
+                        frame: self.frame,
+                    });
+                }
+                Ok(root)
+            }
             Err(searched) => Err(format!("package '{package}' not found: {searched}")),
         }
     }

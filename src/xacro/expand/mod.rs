@@ -104,6 +104,8 @@ pub struct Expander<'o> {
     resolving: Vec<(usize, String)>,
     /// Deprecated global names already warned about.
     deprecated: Vec<String>,
+    /// Packages `$(find)` found by folder name only, already noted.
+    folder_named: Vec<String>,
     /// Nesting of the output element being built.
     depth: usize,
     /// Python's `_empty_text_node`, the one marker that stops comment
@@ -151,6 +153,7 @@ impl<'o> Expander<'o> {
                 .collect(),
             macro_depth: 0,
             barrier: 0,
+            folder_named: Vec::new(),
             has_next: false,
             include_depth: 0,
             macro_calls: 0,
