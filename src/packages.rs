@@ -296,8 +296,11 @@ pub struct FileResolver<'r> {
     /// The folder of the file; relative URIs start here.
     dir: PathBuf,
     enclosing: RefCell<Option<Enclosing>>,
-    cache: RefCell<HashMap<String, Result<(PathBuf, Found), String>>>,
+    cache: RefCell<HashMap<String, PackageLookup>>,
 }
+
+/// A package's root and how it was found, or where it was looked for.
+pub type PackageLookup = Result<(PathBuf, Found), String>;
 
 /// How a package was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -371,7 +374,7 @@ impl FileResolver<'_> {
 
     /// The root folder of package `name` and how it was found, or where
     /// it was looked for.
-    pub fn package_found(&self, name: &str) -> Result<(PathBuf, Found), String> {
+    pub fn package_found(&self, name: &str) -> PackageLookup {
         if let Some(hit) = self.cache.borrow().get(name) {
             return hit.clone();
         }
@@ -382,7 +385,7 @@ impl FileResolver<'_> {
         found
     }
 
-    fn find(&self, name: &str) -> Result<(PathBuf, Found), String> {
+    fn find(&self, name: &str) -> PackageLookup {
         let p = self.packages;
         let enclosing = self.enclosing();
         let valid = !name.is_empty() && name != "." && name != ".." && !name.contains('\\');
