@@ -757,6 +757,27 @@ fn validate_runs_on_every_shared_case() {
     }
 }
 
+/// Writes `files` (name, text) into a fresh folder and runs urdf-tool there
+/// with `args`: the folder, the exit code, stdout and stderr.
+fn run_in(
+    files: &[(&str, &str)],
+    args: &[&str],
+) -> (tempfile::TempDir, Option<i32>, String, String) {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, text) in files {
+        let path = dir.path().join(name);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, text).unwrap();
+    }
+    let out = tool().current_dir(dir.path()).args(args).output().unwrap();
+    let code = out.status.code();
+    let (stdout, stderr) = (
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    );
+    (dir, code, stdout, stderr)
+}
+
 /// Include globs as Python's glob reads them: `*`, `?` and `[seq]`, from a
 /// top file named without a folder, with dot files left out.
 #[test]
@@ -814,24 +835,19 @@ fn include_globs_match_classes_and_work_from_a_top_file_without_a_folder() {
 /// first URI with a warning.
 #[test]
 fn namespaces_of_an_included_root_move_to_the_includer() {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("sensor.xacro"),
-        "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\" xmlns:sensor=\"urn:sensor\" xmlns:a=\"urn:other\"><link name=\"s\"/></robot>",
-    )
-    .unwrap();
-    std::fs::write(
-        dir.path().join("top.xacro"),
-        "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\" xmlns:a=\"urn:a\"><xacro:include filename=\"sensor.xacro\"/></robot>",
-    )
-    .unwrap();
-    let out = tool()
-        .current_dir(dir.path())
-        .args(["xacro", "top.xacro"])
-        .output()
-        .unwrap();
-    let text = String::from_utf8(out.stdout).unwrap();
-    let stderr = String::from_utf8(out.stderr).unwrap();
+    let (_, _, text, stderr) = run_in(
+        &[
+            (
+                "sensor.xacro",
+                "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\" xmlns:sensor=\"urn:sensor\" xmlns:a=\"urn:other\"><link name=\"s\"/></robot>",
+            ),
+            (
+                "top.xacro",
+                "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\" xmlns:a=\"urn:a\"><xacro:include filename=\"sensor.xacro\"/></robot>",
+            ),
+        ],
+        &["xacro", "top.xacro"],
+    );
     let root = &text[text.find("<robot").unwrap()..];
     let root = &root[..root.find('>').unwrap()];
     assert!(root.contains(" xmlns:sensor=\"urn:sensor\""), "{root}");
@@ -848,24 +864,20 @@ fn namespaces_of_an_included_root_move_to_the_includer() {
 /// the files, as xacro prints them.
 #[test]
 fn print_location_names_the_macro_call_and_the_file_stack() {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("inner.xacro"),
-        "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n<xacro:macro name=\"m\">\
-         <link name=\"a${xacro.print_location()}\"/></xacro:macro>\n<xacro:m/>\n</robot>",
-    )
-    .unwrap();
-    std::fs::write(
-        dir.path().join("top.xacro"),
-        "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n<xacro:include filename=\"inner.xacro\"/>\n</robot>",
-    )
-    .unwrap();
-    let out = tool()
-        .current_dir(dir.path())
-        .args(["xacro", "top.xacro"])
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8(out.stderr).unwrap();
+    let (_, _, _, stderr) = run_in(
+        &[
+            (
+                "inner.xacro",
+                "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n<xacro:macro name=\"m\">\
+                 <link name=\"a${xacro.print_location()}\"/></xacro:macro>\n<xacro:m/>\n</robot>",
+            ),
+            (
+                "top.xacro",
+                "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n<xacro:include filename=\"inner.xacro\"/>\n</robot>",
+            ),
+        ],
+        &["xacro", "top.xacro"],
+    );
     assert!(
         stderr.contains(
             "print_location: when instantiating macro: m (inner.xacro:3:2); in file: inner.xacro; included from: top.xacro"
@@ -877,23 +889,14 @@ fn print_location_names_the_macro_call_and_the_file_stack() {
 /// `-o` into a folder that does not exist makes it, as xacro does.
 #[test]
 fn xacro_output_into_a_missing_folder_makes_it() {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("top.xacro"),
-        "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><link name=\"a\"/></robot>",
-    )
-    .unwrap();
-    let out = tool()
-        .current_dir(dir.path())
-        .args(["xacro", "top.xacro", "-o", "build/urdf/robot.urdf"])
-        .output()
-        .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let (dir, code, _, stderr) = run_in(
+        &[(
+            "top.xacro",
+            "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><link name=\"a\"/></robot>",
+        )],
+        &["xacro", "top.xacro", "-o", "build/urdf/robot.urdf"],
     );
+    assert_eq!(code, Some(0), "{stderr}");
     let text = std::fs::read_to_string(dir.path().join("build/urdf/robot.urdf")).unwrap();
     assert!(text.contains("<link name=\"a\"/>"), "{text}");
 }
@@ -904,20 +907,15 @@ fn xacro_output_into_a_missing_folder_makes_it() {
 /// before a xacro element goes with it.
 #[test]
 fn a_comment_ending_an_if_body_stays_and_one_before_a_property_goes() {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("t.xacro"),
-        "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n  <link name=\"a\"/>\n  \
-         <xacro:if value=\"1\"><link name=\"b\"/><!-- kept --></xacro:if><xacro:property name=\"p\" value=\"1\"/>\n  \
-         <!-- dropped --><xacro:property name=\"q\" value=\"2\"/>\n  <link name=\"c\"/>\n</robot>\n",
-    )
-    .unwrap();
-    let out = tool()
-        .current_dir(dir.path())
-        .args(["xacro", "t.xacro"])
-        .output()
-        .unwrap();
-    let text = String::from_utf8(out.stdout).unwrap();
+    let (_, _, text, _) = run_in(
+        &[(
+            "t.xacro",
+            "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n  <link name=\"a\"/>\n  \
+             <xacro:if value=\"1\"><link name=\"b\"/><!-- kept --></xacro:if><xacro:property name=\"p\" value=\"1\"/>\n  \
+             <!-- dropped --><xacro:property name=\"q\" value=\"2\"/>\n  <link name=\"c\"/>\n</robot>\n",
+        )],
+        &["xacro", "t.xacro"],
+    );
     assert!(text.contains("<link name=\"b\"/><!-- kept -->"), "{text}");
     assert!(!text.contains("dropped"), "{text}");
 }
