@@ -335,7 +335,11 @@ mod tests {
     /// revolute one, range 0..`range`) then a revolute one whose origin is
     /// `reach_m` out along x.
     fn chain(kind: &str, range: f64, reach_m: f64) -> (Model, Chain) {
-        let axis = if kind == "prismatic" { "1 0 0" } else { "0 0 1" };
+        let axis = if kind == "prismatic" {
+            "1 0 0"
+        } else {
+            "0 0 1"
+        };
         let text = format!(
             "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\
              <joint name=\"slide\" type=\"{kind}\"><parent link=\"a\"/><child link=\"b\"/>\
@@ -355,7 +359,13 @@ mod tests {
             max_restarts,
             ..RoundTripOptions::default()
         };
-        run(chain, vec!["slide".into(), "turn".into()], "a", "c", &options)
+        run(
+            chain,
+            vec!["slide".into(), "turn".into()],
+            "a",
+            "c",
+            &options,
+        )
     }
 
     #[test]
@@ -376,7 +386,10 @@ mod tests {
         let (_, chain) = chain("revolute", 1.5, 1e12);
         let r = report(&chain, 0);
         assert!(r.model_failures > 0, "{r:?}");
-        assert!(r.near_start_error.0 > 0.0 || r.near_start_error.1 > 0.0, "{r:?}");
+        assert!(
+            r.near_start_error.0 > 0.0 || r.near_start_error.1 > 0.0,
+            "{r:?}"
+        );
     }
 
     #[test]
