@@ -1117,3 +1117,122 @@ fn xacro_inputs_are_expanded_and_located_in_their_source_at_both_revisions() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// A xacro robot reading its link's mass from a YAML file and its arm
+/// from a macro library.
+const XACRO_TOP: &str = r#"<?xml version="1.0"?>
+<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:property name="p" value="${xacro.load_yaml('params.yaml')}"/>
+  <xacro:include filename="arm.xacro"/>
+  <link name="base"/>
+  <xacro:arm parent="base" mass="${p['mass']}"/>
+</robot>
+"#;
+
+const XACRO_ARM: &str = r#"<?xml version="1.0"?>
+<robot xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:macro name="arm" params="parent mass">
+    <link name="arm">
+      <inertial><mass value="${mass}"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    </link>
+    <joint name="j" type="revolute">
+      <parent link="${parent}"/><child link="arm"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>
+      <limit lower="-1" upper="1" effort="10" velocity="1"/>
+    </joint>
+  </xacro:macro>
+</robot>
+"#;
+
+#[test]
+fn a_xacro_input_at_a_revision_reads_nothing_from_the_working_tree() {
+    let dir = tempfile::tempdir().unwrap();
+    let repo = dir.path();
+    git(repo, &["init", "-q"]);
+    std::fs::create_dir_all(repo.join("urdf")).unwrap();
+    std::fs::write(repo.join("urdf/robot.urdf.xacro"), XACRO_TOP).unwrap();
+    std::fs::write(repo.join("urdf/arm.xacro"), XACRO_ARM).unwrap();
+    std::fs::write(repo.join("urdf/params.yaml"), "mass: 1\n").unwrap();
+    git(repo, &["add", "."]);
+    git(repo, &["commit", "-qm", "robot"]);
+    let run = |args: &[&str]| tool().current_dir(repo).args(args).output().unwrap();
+    let both = [
+        "diff",
+        "git:HEAD:urdf/robot.urdf.xacro",
+        "git:HEAD:urdf/robot.urdf.xacro",
+    ];
+
+    // Edits on disk that were never committed are not the revision's.
+    std::fs::write(repo.join("urdf/params.yaml"), "mass: 2\n").unwrap();
+    std::fs::write(repo.join("urdf/arm.xacro"), XACRO_ARM.replace("0.1", "0.2")).unwrap();
+    let out = run(&both);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = run(&[
+        "diff",
+        "--git",
+        "HEAD",
+        "urdf/robot.urdf.xacro",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let fields: Vec<String> = json(&out)["elements"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|e| e["changes"].as_array().unwrap().clone())
+        .map(|c| c["field"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(fields, ["origin xyz", "mass"]);
+
+    // An include and a YAML file that are not at the revision: exit 2,
+    // never read from the working tree, where they are.
+    for (committed, missing) in [("arm.xacro", "params.yaml"), ("params.yaml", "arm.xacro")] {
+        git(repo, &["rm", "-q", "--cached", &format!("urdf/{missing}")]);
+        git(repo, &["add", &format!("urdf/{committed}")]);
+        git(repo, &["commit", "-qm", &format!("without {missing}")]);
+        let out = run(&both);
+        assert_eq!(out.status.code(), Some(2));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            stderr.contains(&format!("HEAD:urdf/{missing} is not at HEAD")),
+            "{stderr}"
+        );
+        assert!(stderr.contains("HEAD:urdf/robot.urdf.xacro:"), "{stderr}");
+        git(repo, &["add", &format!("urdf/{missing}")]);
+        git(repo, &["commit", "-qm", &format!("with {missing}")]);
+    }
+
+    // A wildcard include matches the revision's files, not the disk's.
+    std::fs::write(
+        repo.join("urdf/robot.urdf.xacro"),
+        XACRO_TOP.replace("arm.xacro", "ar*.xacro"),
+    )
+    .unwrap();
+    git(repo, &["commit", "-qam", "wildcard"]);
+    std::fs::write(
+        repo.join("urdf/art.xacro"),
+        "<robot><link name=\"extra\"/></robot>",
+    )
+    .unwrap();
+    let out = run(&[
+        "diff",
+        "git:HEAD~1:urdf/robot.urdf.xacro",
+        "git:HEAD:urdf/robot.urdf.xacro",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+}

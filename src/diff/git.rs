@@ -69,12 +69,24 @@ pub enum Blob {
     /// The path leaves the repository through a symbolic link: the file is
     /// not versioned.
     OutsideTree,
+    /// The commit has the file but its content is not in the object store:
+    /// why (a blob a partial clone did not fetch, a Git LFS pointer).
+    NotInStore(&'static str),
+}
+
+/// What git stores in place of a file kept by Git LFS starts so.
+const LFS_POINTER: &[u8] = b"version https://git-lfs.github.com/spec/v1\n";
+
+/// A git command run in `dir` that never fetches: a partial clone's missing
+/// blob is answered as missing, not fetched from its remote.
+fn git(dir: &Path) -> Command {
+    let mut command = Command::new("git");
+    command.arg("-C").arg(dir).env("GIT_NO_LAZY_FETCH", "1");
+    command
 }
 
 fn run(dir: &Path, args: &[&str]) -> Result<std::process::Output, GitError> {
-    Command::new("git")
-        .arg("-C")
-        .arg(dir)
+    git(dir)
         .args(args)
         .stdin(Stdio::null())
         .output()
@@ -183,8 +195,9 @@ impl Repo {
         Ok(parts.join("/"))
     }
 
-    /// Every file of `commit` as (path relative to the top, size in bytes).
-    pub fn list(&self, commit: &str) -> Result<Vec<(String, u64)>, GitError> {
+    /// Every file of `commit` as (path relative to the top, size in bytes;
+    /// None when its content is not in the object store).
+    pub fn list(&self, commit: &str) -> Result<Vec<(String, Option<u64>)>, GitError> {
         let out = run(&self.toplevel, &["ls-tree", "-r", "-l", "-z", commit])?;
         if !out.status.success() {
             return Err(GitError::Failed {
@@ -201,7 +214,8 @@ impl Repo {
                 let (meta, path) = entry.split_once('\t')?;
                 let fields: Vec<&str> = meta.split_whitespace().collect();
                 match fields.as_slice() {
-                    [_, "blob", _, size] => Some((path.to_string(), size.parse().ok()?)),
+                    // git prints the size of a blob it does not have as `BAD`.
+                    [_, "blob", _, size] => Some((path.to_string(), size.parse().ok())),
                     _ => None,
                 }
             })
@@ -210,7 +224,9 @@ impl Repo {
 
     /// Reads the files `paths` (relative to the top, `/` separators) at
     /// `commit`, in one `git cat-file --batch` process. Files above
-    /// `max_size` bytes are an error.
+    /// `max_size` bytes are an error. Nothing is fetched: a file whose
+    /// content is missing from the object store, or is a Git LFS pointer,
+    /// is [`Blob::NotInStore`].
     pub fn read(
         &self,
         commit: &str,
@@ -228,9 +244,7 @@ impl Repo {
         if let Some(p) = paths.iter().find(|p| p.contains('\n')) {
             return Err(failed(format!("a file name holds a line break: {p:?}")));
         }
-        let mut child = Command::new("git")
-            .arg("-C")
-            .arg(&self.toplevel)
+        let mut child = git(&self.toplevel)
             .args(["cat-file", "--batch", "--follow-symlinks"])
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
@@ -289,7 +303,11 @@ impl Repo {
                             .read_exact(&mut bytes)
                             .map_err(|e| failed(e.to_string()))?;
                         bytes.pop();
-                        Blob::Content(bytes)
+                        if bytes.starts_with(LFS_POINTER) {
+                            Blob::NotInStore("a Git LFS pointer")
+                        } else {
+                            Blob::Content(bytes)
+                        }
                     }
                     // A folder or a submodule: not a file.
                     [_, _, n] => {
@@ -311,7 +329,54 @@ impl Repo {
         if !output.status.success() {
             return Err(failed(first_line(&output.stderr)));
         }
+        self.not_in_store(commit, paths, &mut blobs)?;
         Ok(blobs)
+    }
+
+    /// Turns the missing `blobs` whose path the commit's tree has into
+    /// [`Blob::NotInStore`] (`ls-tree` reads trees only).
+    fn not_in_store(
+        &self,
+        commit: &str,
+        paths: &[String],
+        blobs: &mut [Blob],
+    ) -> Result<(), GitError> {
+        let missing: Vec<&str> = paths
+            .iter()
+            .zip(blobs.iter())
+            .filter(|(_, b)| **b == Blob::Missing)
+            .map(|(p, _)| p.as_str())
+            .collect();
+        let mut in_tree = std::collections::HashSet::new();
+        // A bounded command line per call.
+        for chunk in missing.chunks(1000) {
+            let mut args = vec!["--literal-pathspecs", "ls-tree", "-z", commit, "--"];
+            args.extend(chunk);
+            let out = run(&self.toplevel, &args)?;
+            if !out.status.success() {
+                return Err(GitError::Failed {
+                    command: format!("git ls-tree {commit}"),
+                    message: first_line(&out.stderr),
+                });
+            }
+            // "<mode> <type> <object>\t<path>\0"
+            for entry in out.stdout.split(|&b| b == 0) {
+                if let Ok(entry) = std::str::from_utf8(entry)
+                    && let Some((meta, path)) = entry.split_once('\t')
+                    && let [mode, "blob", _] = meta.split(' ').collect::<Vec<_>>()[..]
+                    // A symbolic link that leads nowhere is missing.
+                    && mode != "120000"
+                {
+                    in_tree.insert(path.to_string());
+                }
+            }
+        }
+        for (path, blob) in paths.iter().zip(blobs.iter_mut()) {
+            if *blob == Blob::Missing && in_tree.contains(path) {
+                *blob = Blob::NotInStore("a blob this clone has not fetched");
+            }
+        }
+        Ok(())
     }
 }
 
@@ -373,13 +438,53 @@ mod tests {
         #[cfg(unix)]
         assert_eq!(blobs[4], Blob::OutsideTree);
         let listed = repo.list(&commit).unwrap();
-        assert!(listed.contains(&("a/x.txt".to_string(), 4)), "{listed:?}");
-        assert!(listed.contains(&("big.bin".to_string(), 70_000)));
+        assert!(
+            listed.contains(&("a/x.txt".to_string(), Some(4))),
+            "{listed:?}"
+        );
+        assert!(listed.contains(&("big.bin".to_string(), Some(70_000))));
         assert!(matches!(
             repo.commit("no-such-branch"),
             Err(GitError::UnknownRevision { .. })
         ));
         assert!(repo.read(&commit, &paths[3..4], 100).is_err());
+
+        // Content the object store does not have: a blob gone from it (as
+        // in a partial clone) and a Git LFS pointer.
+        std::fs::write(root.join("gone.stl"), "solid gone\n").unwrap();
+        std::fs::write(
+            root.join("lfs.stl"),
+            "version https://git-lfs.github.com/spec/v1\noid sha256:4d7a\nsize 12345\n",
+        )
+        .unwrap();
+        git(root, &["add", "gone.stl", "lfs.stl"]);
+        git(root, &["commit", "-qm", "two"]);
+        let commit = repo.commit("HEAD").unwrap();
+        let out = Command::new("git")
+            .arg("-C")
+            .arg(root)
+            .args(["rev-parse", "HEAD:gone.stl"])
+            .output()
+            .unwrap();
+        let oid = String::from_utf8(out.stdout).unwrap().trim().to_string();
+        std::fs::remove_file(root.join(".git/objects").join(&oid[..2]).join(&oid[2..])).unwrap();
+        let paths: Vec<String> = ["gone.stl", "lfs.stl", "nope.stl"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        assert_eq!(
+            repo.read(&commit, &paths, u64::MAX).unwrap(),
+            vec![
+                Blob::NotInStore("a blob this clone has not fetched"),
+                Blob::NotInStore("a Git LFS pointer"),
+                Blob::Missing
+            ]
+        );
+        assert!(
+            repo.list(&commit)
+                .unwrap()
+                .contains(&("gone.stl".to_string(), None))
+        );
         let elsewhere = tempfile::tempdir().unwrap();
         assert!(matches!(
             Repo::discover(elsewhere.path()),

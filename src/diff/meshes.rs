@@ -176,6 +176,9 @@ impl Meshes {
                 let content = match blob {
                     Blob::Content(bytes) => Content::Sha256(sha256_hex(&bytes)),
                     Blob::Missing => Content::Unavailable(format!("no file {path} at {commit}")),
+                    Blob::NotInStore(why) => Content::Unavailable(format!(
+                        "{path} at {commit} is not in the object store ({why})"
+                    )),
                     Blob::OutsideTree => {
                         // Through a symbolic link out of the repository:
                         // unversioned, so what is on disk now.

@@ -213,7 +213,12 @@ pub fn compare(old: &Side, new: &Side, options: &Options) -> Result<Diff, DiffEr
         }
     }
     let mut notes = meshes.notes.clone();
-    notes.extend(ctx.notes.take());
+    // Once per mesh, however many visuals and collisions use it.
+    for note in ctx.notes.take() {
+        if !notes.contains(&note) {
+            notes.push(note);
+        }
+    }
     let impact = if elements.is_empty() {
         None
     } else {

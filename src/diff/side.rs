@@ -15,7 +15,7 @@ use crate::packages::PackageResolver;
 use crate::packages::normalize;
 use crate::robot_file::{self, OpenOptions, RobotFile};
 use crate::source::Source;
-use crate::xacro::{self, XacroOptions};
+use crate::xacro::{self, Snapshot, XacroOptions};
 
 /// Which robot file to read, as the command line names it.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -118,6 +118,87 @@ pub enum SideError {
 /// by name, since which ones it reads is known only after expanding.
 const XACRO_SOURCE_EXTENSIONS: &[&str] = &["xacro", "urdf", "yaml", "yml", "xml"];
 
+/// Options reading the xacro sources of `commit` (named `rev`) in their
+/// places in the working tree, and nothing else inside the repository: the
+/// `.xacro`, `.urdf`, `.yaml`, `.yml` and `.xml` files up to
+/// `max_file_size` bytes; any other file of the commit, and a file it does
+/// not have, is an error when an include or `xacro.load_yaml` reads it. A
+/// file reached through a symbolic link out of the repository is not
+/// versioned: read from disk (within the sandbox of `packages`).
+fn snapshot(
+    repo: &Repo,
+    commit: &str,
+    rev: &str,
+    max_file_size: u64,
+    packages: &PackageResolver,
+) -> Result<XacroOptions, GitError> {
+    let key = |p: &str| {
+        PathBuf::from(crate::source::display_path(&normalize(
+            &repo.toplevel.join(p),
+        )))
+    };
+    let mut withheld = HashMap::new();
+    let mut wanted = Vec::new();
+    for (p, size) in repo.list(commit)? {
+        let source = Path::new(&p)
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| XACRO_SOURCE_EXTENSIONS.contains(&e));
+        match size {
+            _ if !source => {
+                withheld.insert(
+                    key(&p),
+                    format!(
+                        "not read at a revision: only .{} files are",
+                        XACRO_SOURCE_EXTENSIONS.join(", .")
+                    ),
+                );
+            }
+            Some(size) if size > max_file_size => {
+                withheld.insert(
+                    key(&p),
+                    format!(
+                        "{size} bytes, above the limit of {max_file_size} bytes (raise it with --max-file-size)"
+                    ),
+                );
+            }
+            _ => wanted.push(p),
+        }
+    }
+    let blobs = repo.read(commit, &wanted, max_file_size)?;
+    let mut overlay = HashMap::new();
+    for (p, blob) in wanted.iter().zip(blobs) {
+        let text = match blob {
+            Blob::Content(bytes) => String::from_utf8(bytes).map_err(|_| "not UTF-8 text".into()),
+            Blob::NotInStore(why) => Err(format!("not in the object store ({why})")),
+            Blob::OutsideTree => {
+                let on_disk = repo.toplevel.join(p);
+                if packages.allows(&on_disk) {
+                    Source::read(&on_disk, max_file_size)
+                        .map(|s| s.text().to_string())
+                        .map_err(|e| e.to_string())
+                } else {
+                    Err("a symbolic link to outside the sandbox; not opened".into())
+                }
+            }
+            Blob::Missing => Err("a symbolic link that leads to no file".into()),
+        };
+        match text {
+            Ok(text) => overlay.insert(key(p), text),
+            Err(why) => withheld.insert(key(p), why),
+        };
+    }
+    Ok(XacroOptions {
+        overlay: Arc::new(overlay),
+        snapshot: Some(Arc::new(Snapshot {
+            root: repo.toplevel.clone(),
+            name: rev.to_string(),
+            withheld,
+        })),
+        ..XacroOptions::default()
+    })
+}
+
 /// `d` located in the file at the revision: its file renamed `REV:path`.
 fn at_revision(d: Diagnostic, rev: &str) -> Diagnostic {
     let mut d = d;
@@ -182,35 +263,11 @@ impl Side {
                     // relative includes and `$(find)` resolve, with every
                     // source file of the revision read in its place.
                     let top = repo.toplevel.join(&path_in_repo);
-                    let wanted: Vec<String> = repo
-                        .list(&commit)?
-                        .into_iter()
-                        .filter(|(p, size)| {
-                            *size <= max_file_size
-                                && Path::new(p)
-                                    .extension()
-                                    .and_then(|e| e.to_str())
-                                    .is_some_and(|e| XACRO_SOURCE_EXTENSIONS.contains(&e))
-                        })
-                        .map(|(p, _)| p)
-                        .collect();
-                    let blobs = repo.read(&commit, &wanted, max_file_size)?;
-                    let mut overlay = HashMap::new();
-                    for (p, blob) in wanted.iter().zip(blobs) {
-                        if let Blob::Content(bytes) = blob
-                            && let Ok(text) = String::from_utf8(bytes)
-                        {
-                            let key =
-                                crate::source::display_path(&normalize(&repo.toplevel.join(p)));
-                            overlay.insert(PathBuf::from(key), text);
-                        }
-                    }
                     let xo = XacroOptions {
                         args: options.xacro_args.clone(),
                         packages: options.build.packages.clone(),
                         max_file_size,
-                        overlay: Arc::new(overlay),
-                        ..XacroOptions::default()
+                        ..snapshot(&repo, &commit, rev, max_file_size, &options.build.packages)?
                     };
                     RobotFile::expand(Source::new(&top, source.text().to_string()), &xo)
                         .map_err(unreadable)?

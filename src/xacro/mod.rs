@@ -75,6 +75,24 @@ pub struct XacroOptions {
     /// Texts to read instead of the files at these paths (as the expansion
     /// names them): `fix` expands its edited sources before writing them.
     pub overlay: Arc<std::collections::HashMap<PathBuf, String>>,
+    /// A folder whose files are read from `overlay` only, never from disk.
+    pub snapshot: Option<Arc<Snapshot>>,
+}
+
+/// The files under a folder as they are somewhere else than on disk (a
+/// commit): [`XacroOptions::overlay`] holds every text of it, so a file
+/// under `root` that the overlay lacks is an error, not a read from disk,
+/// and wildcard includes there match the snapshot's files.
+#[derive(Debug, Clone, Default)]
+pub struct Snapshot {
+    /// The folder, absolute.
+    pub root: PathBuf,
+    /// What messages call the snapshot: a file it lacks is
+    /// "NAME:PATH is not at NAME", PATH relative to `root`.
+    pub name: String,
+    /// Files of the snapshot the overlay does not hold (named as the
+    /// overlay names files), each with why it is not read.
+    pub withheld: std::collections::HashMap<PathBuf, String>,
 }
 
 impl Default for XacroOptions {
@@ -85,6 +103,7 @@ impl Default for XacroOptions {
             limits: Limits::default(),
             max_file_size: DEFAULT_MAX_FILE_SIZE,
             overlay: Arc::default(),
+            snapshot: None,
         }
     }
 }

@@ -1,6 +1,7 @@
 //! The files an expansion reads: xacro files parsed once per path, other
 //! texts (YAML) kept for their positions, every path checked against the
-//! sandbox and the size limit (or read from the overlay), and relative
+//! sandbox and the size limit (or read from the overlay, the only source
+//! inside a snapshot), and relative
 //! names and `$(find pkg)` resolved as Python xacro resolves them.
 //!
 //! Owns reading and naming files; what is done with them is the caller's.
@@ -11,6 +12,7 @@ use std::sync::Arc;
 use super::{Expander, OpenError};
 use crate::packages::normalize;
 use crate::source::Source;
+use crate::xacro::Snapshot;
 use crate::xacro::input::{self, InputFile};
 
 impl Expander<'_> {
@@ -27,10 +29,44 @@ impl Expander<'_> {
         normalize(&dir.join(p))
     }
 
-    /// Reads a file (within the sandbox and the size limit).
+    /// The snapshot `path` is in, and `path` relative to its root.
+    fn in_snapshot(&self, path: &Path) -> Option<(&Snapshot, PathBuf)> {
+        let snapshot = self.options.snapshot.as_deref()?;
+        let rel = normalize(&absolute(path))
+            .strip_prefix(&snapshot.root)
+            .ok()?
+            .to_path_buf();
+        Some((snapshot, rel))
+    }
+
+    /// The files of the snapshot directly in folder `dir`, or None when
+    /// `dir` is not in a snapshot (it is on disk).
+    pub(super) fn snapshot_files_in(&self, dir: &Path) -> Option<Vec<PathBuf>> {
+        let (snapshot, _) = self.in_snapshot(dir)?;
+        let dir = normalize(&absolute(dir));
+        Some(
+            self.options
+                .overlay
+                .keys()
+                .chain(snapshot.withheld.keys())
+                .filter(|p| normalize(&absolute(p)).parent() == Some(dir.as_path()))
+                .cloned()
+                .collect(),
+        )
+    }
+
+    /// Reads a file (within the sandbox and the size limit), from the
+    /// overlay when it holds it; never from disk inside a snapshot.
     pub(super) fn read(&self, path: &Path) -> Result<Source, String> {
         if let Some(text) = self.options.overlay.get(path) {
             return Ok(Source::new(path, text.clone()));
+        }
+        if let Some((snapshot, rel)) = self.in_snapshot(path) {
+            let name = format!("{}:{}", snapshot.name, rel.display());
+            return Err(match snapshot.withheld.get(path) {
+                Some(why) => format!("{name}: {why}"),
+                None => format!("{name} is not at {}", snapshot.name),
+            });
         }
         let packages = &self.options.packages;
         if !packages.allows(path) {

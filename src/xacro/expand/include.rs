@@ -156,15 +156,22 @@ impl Expander<'_> {
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default();
-            let mut found: Vec<PathBuf> = std::fs::read_dir(dir)
-                .map(|entries| {
-                    entries
-                        .filter_map(|e| e.ok())
-                        .filter(|e| wildcard(pattern.as_bytes(), e.file_name().as_encoded_bytes()))
-                        .map(|e| normalize(&e.path()))
-                        .collect()
-                })
-                .unwrap_or_default();
+            let matches = |p: &Path| {
+                p.file_name()
+                    .is_some_and(|n| wildcard(pattern.as_bytes(), n.as_encoded_bytes()))
+            };
+            let mut found: Vec<PathBuf> = match self.snapshot_files_in(dir) {
+                Some(files) => files.into_iter().filter(|p| matches(p)).collect(),
+                None => std::fs::read_dir(dir)
+                    .map(|entries| {
+                        entries
+                            .filter_map(|e| e.ok())
+                            .map(|e| normalize(&e.path()))
+                            .filter(|p| matches(p))
+                            .collect()
+                    })
+                    .unwrap_or_default(),
+            };
             found.sort();
             if found.is_empty() {
                 self.warn(
