@@ -1236,3 +1236,87 @@ fn a_xacro_input_at_a_revision_reads_nothing_from_the_working_tree() {
         String::from_utf8_lossy(&out.stdout)
     );
 }
+
+#[test]
+fn a_mesh_not_in_the_object_store_says_so_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let repo = dir.path();
+    git(repo, &["init", "-q"]);
+    std::fs::create_dir_all(repo.join("urdf/meshes")).unwrap();
+    std::fs::write(repo.join("urdf/meshes/arm.stl"), stl(0.1)).unwrap();
+    // What Git LFS commits in place of a mesh (the real one is on disk).
+    let pointer = "version https://git-lfs.github.com/spec/v1\noid sha256:0b1e\nsize 134\n";
+    std::fs::write(repo.join("urdf/meshes/hand.stl"), pointer).unwrap();
+    // Each mesh used twice: by the visual and by the collision.
+    let robot = MESH_ROBOT.replace(
+        "<collision><geometry><mesh filename=\"meshes/arm.stl\"/></geometry></collision>",
+        "<visual><geometry><mesh filename=\"meshes/arm.stl\"/></geometry></visual>\n    \
+         <collision><geometry><mesh filename=\"meshes/arm.stl\"/></geometry></collision>\n    \
+         <visual><geometry><mesh filename=\"meshes/hand.stl\"/></geometry></visual>\n    \
+         <collision><geometry><mesh filename=\"meshes/hand.stl\"/></geometry></collision>",
+    );
+    std::fs::write(repo.join("urdf/robot.urdf"), &robot).unwrap();
+    git(repo, &["add", "."]);
+    git(repo, &["commit", "-qm", "robot"]);
+    std::fs::write(repo.join("urdf/meshes/hand.stl"), stl(0.2)).unwrap();
+    std::fs::write(
+        repo.join("urdf/robot.urdf"),
+        robot.replace("upper=\"1\"", "upper=\"1.5\""),
+    )
+    .unwrap();
+    // arm.stl's blob gone from the object store, as in a partial clone.
+    let out = std::process::Command::new("git")
+        .arg("-C")
+        .arg(repo)
+        .args(["rev-parse", "HEAD:urdf/meshes/arm.stl"])
+        .output()
+        .unwrap();
+    let oid = String::from_utf8(out.stdout).unwrap().trim().to_string();
+    std::fs::remove_file(repo.join(".git/objects").join(&oid[..2]).join(&oid[2..])).unwrap();
+
+    let out = tool()
+        .current_dir(repo)
+        .args([
+            "diff",
+            "--git",
+            "HEAD",
+            "urdf/robot.urdf",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = json(&out);
+    let fields: Vec<&str> = v["elements"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|e| e["changes"].as_array().unwrap())
+        .map(|c| c["field"].as_str().unwrap())
+        .collect();
+    assert_eq!(fields, ["limit upper"], "{v:#}");
+    let notes: Vec<&str> = v["notes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n.as_str().unwrap())
+        .collect();
+    assert_eq!(notes.len(), 2, "{notes:#?}");
+    for (mesh, why) in [
+        ("arm.stl", "a blob this clone has not fetched"),
+        ("hand.stl", "a Git LFS pointer"),
+    ] {
+        let note = notes.iter().find(|n| n.contains(mesh)).unwrap();
+        assert!(
+            note.contains(&format!("not in the object store ({why})")),
+            "{note}"
+        );
+        assert!(!note.contains("no file"), "{note}");
+    }
+}
