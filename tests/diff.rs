@@ -1320,3 +1320,58 @@ fn a_mesh_not_in_the_object_store_says_so_once() {
         assert!(!note.contains("no file"), "{note}");
     }
 }
+
+#[test]
+fn a_continuous_joints_lower_and_upper_limits_are_not_compared() {
+    let dir = tempfile::tempdir().unwrap();
+    let wheel = TWO_FRAMES.replace("type=\"revolute\"", "type=\"continuous\"");
+    let old = inline(dir.path(), "old.urdf", &wheel);
+    // Lower and upper mean nothing on a continuous joint.
+    let ranged = inline(
+        dir.path(),
+        "ranged.urdf",
+        &wheel.replace("lower=\"-1\" upper=\"1\"", "lower=\"-3\" upper=\"3\""),
+    );
+    let d = diff::compare(&old, &ranged, &diff::Options::default()).unwrap();
+    assert!(!d.changed(), "{:#?}", d.elements);
+    // Effort and velocity still do.
+    let stronger = inline(
+        dir.path(),
+        "stronger.urdf",
+        &wheel.replace(
+            "lower=\"-1\" upper=\"1\" effort=\"10\"",
+            "lower=\"-2\" upper=\"2\" effort=\"12\"",
+        ),
+    );
+    let d = diff::compare(&old, &stronger, &diff::Options::default()).unwrap();
+    let fields: Vec<&str> = d.elements[0]
+        .changes
+        .iter()
+        .map(|c| c.field.as_str())
+        .collect();
+    assert_eq!(fields, ["limit effort"]);
+    // Made revolute: the type changes, and the range is the impact's.
+    let revolute = inline(dir.path(), "revolute.urdf", TWO_FRAMES);
+    let d = diff::compare(&old, &revolute, &diff::Options::default()).unwrap();
+    let fields: Vec<&str> = d.elements[0]
+        .changes
+        .iter()
+        .map(|c| c.field.as_str())
+        .collect();
+    assert_eq!(fields, ["type"]);
+    let ranges = &d.impact.unwrap().chains[0].ranges;
+    assert_eq!(ranges.len(), 1, "{ranges:#?}");
+    // A limit added to a continuous joint says no range.
+    let bare = inline(
+        dir.path(),
+        "bare.urdf",
+        &wheel.replace(
+            "    <limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"1\"/>\n",
+            "",
+        ),
+    );
+    let d = diff::compare(&bare, &old, &diff::Options::default()).unwrap();
+    let c = &d.elements[0].changes[0];
+    assert_eq!(c.field, "limit");
+    assert_eq!(c.new.to_string(), "effort 10 N·m, velocity 1 rad/s");
+}

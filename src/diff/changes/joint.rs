@@ -53,27 +53,33 @@ pub(in crate::diff) fn joint(ctx: &Ctx<'_>, o: usize, n: usize) -> Vec<Change> {
             Some("xyz"),
         );
     }
+    // URDF ignores a continuous joint's lower and upper limits (a type
+    // change to or from continuous is the change of range).
+    let continuous = |t: JointType| t == JointType::Continuous;
+    let positions = !continuous(am.joint_type) && !continuous(bm.joint_type);
     let (al, bl) = (f.old.child("limit"), f.new.child("limit"));
     match (al.is_some(), bl.is_some()) {
         (false, false) => {}
         (true, true) => {
             let (x, y) = (&a.limit, &b.limit);
-            f.scalar(
-                "limit lower",
-                x.lower,
-                y.lower,
-                units.position,
-                &["limit"],
-                "lower",
-            );
-            f.scalar(
-                "limit upper",
-                x.upper,
-                y.upper,
-                units.position,
-                &["limit"],
-                "upper",
-            );
+            if positions {
+                f.scalar(
+                    "limit lower",
+                    x.lower,
+                    y.lower,
+                    units.position,
+                    &["limit"],
+                    "lower",
+                );
+                f.scalar(
+                    "limit upper",
+                    x.upper,
+                    y.upper,
+                    units.position,
+                    &["limit"],
+                    "upper",
+                );
+            }
             f.scalar(
                 "limit effort",
                 x.effort,
@@ -117,12 +123,19 @@ pub(in crate::diff) fn joint(ctx: &Ctx<'_>, o: usize, n: usize) -> Vec<Change> {
             }
         }
         (had, _) => {
-            let describe = |l: &urdf_rs::JointLimit| {
+            let describe = |l: &urdf_rs::JointLimit, t: JointType| {
+                let range = if continuous(t) {
+                    String::new()
+                } else {
+                    format!(
+                        "lower {} upper {} {}, ",
+                        shortest(l.lower),
+                        shortest(l.upper),
+                        units.position
+                    )
+                };
                 Value::Text(format!(
-                    "lower {} upper {} {}, effort {} {}, velocity {} {}",
-                    shortest(l.lower),
-                    shortest(l.upper),
-                    units.position,
+                    "{range}effort {} {}, velocity {} {}",
                     shortest(l.effort),
                     units.effort,
                     shortest(l.velocity),
@@ -130,9 +143,9 @@ pub(in crate::diff) fn joint(ctx: &Ctx<'_>, o: usize, n: usize) -> Vec<Change> {
                 ))
             };
             let (old, new) = if had {
-                (describe(&a.limit), Value::Absent)
+                (describe(&a.limit, am.joint_type), Value::Absent)
             } else {
-                (Value::Absent, describe(&b.limit))
+                (Value::Absent, describe(&b.limit, bm.joint_type))
             };
             f.push("limit", old, new, None, &["limit"], None);
         }
