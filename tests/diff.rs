@@ -409,7 +409,7 @@ fn a_renamed_link_and_joint_are_renames() {
     );
     // Same robot under other names: nothing moves.
     let impact = d.impact.unwrap();
-    assert_eq!(impact.max_displacement_m(), 0.0);
+    assert_eq!(impact.max_displacement_m(), Some(0.0));
     assert!(impact.chains[0].same_coordinates());
     let out = tool().arg("diff").arg(&robot).arg(&new).output().unwrap();
     assert_eq!(out.status.code(), Some(1));
@@ -1374,4 +1374,45 @@ fn a_continuous_joints_lower_and_upper_limits_are_not_compared() {
     let c = &d.elements[0].changes[0];
     assert_eq!(c.field, "limit");
     assert_eq!(c.new.to_string(), "effort 10 N·m, velocity 1 rad/s");
+}
+
+#[test]
+fn a_chain_missing_from_one_file_is_not_measured_rather_than_0_m() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("old.urdf"), TWO_FRAMES).unwrap();
+    // The joint turned around: 'arm' is the new root, 'base' below it, so
+    // no chain from base to the old tip exists in the new file.
+    std::fs::write(
+        dir.path().join("new.urdf"),
+        TWO_FRAMES.replace(
+            "<parent link=\"base\"/><child link=\"arm\"/>",
+            "<parent link=\"arm\"/><child link=\"base\"/>",
+        ),
+    )
+    .unwrap();
+    let run = |format: &str| {
+        let out = tool()
+            .current_dir(dir.path())
+            .args(["diff", "old.urdf", "new.urdf", "--format", format])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let markdown = run("markdown");
+    assert!(
+        markdown.contains("Tip displacement and rotation **not measured**"),
+        "{markdown}"
+    );
+    assert!(
+        markdown.contains("**Not measured**: chain base -> "),
+        "{markdown}"
+    );
+    assert!(
+        !markdown.contains("**0 m**") && !markdown.contains("| chain |"),
+        "{markdown}"
+    );
+    let text = run("text");
+    assert!(text.contains("not measured: chain base -> "), "{text}");
+    assert!(!text.contains("tip displacement"), "{text}");
 }

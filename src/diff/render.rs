@@ -455,59 +455,67 @@ pub fn markdown(r: &Report<'_>) -> String {
         return s;
     };
     let _ = write!(s, "{}.", r.counts());
-    let _ = write!(
-        s,
-        " Largest tip displacement **{}**, rotation **{}**",
-        length(impact.max_displacement_m()),
-        angle(impact.max_rotation_rad())
-    );
+    match (impact.max_displacement_m(), impact.max_rotation_rad()) {
+        (Some(d), Some(a)) => {
+            let _ = write!(
+                s,
+                " Largest tip displacement **{}**, rotation **{}**",
+                length(d),
+                angle(a)
+            );
+        }
+        _ => s.push_str(" Tip displacement and rotation **not measured**"),
+    }
     let robot = &impact.robot;
     if robot.old_mass_kg != robot.new_mass_kg {
         let _ = write!(s, "; total mass {}", mass_line(impact, "→"));
     }
-    s.push_str(".\n\n");
+    s.push_str(".\n");
 
-    s.push_str("| chain | tip displacement | tip rotation | joint ranges |");
-    let workspace = impact.chains.iter().any(|c| c.workspace.is_some());
-    if workspace {
-        s.push_str(" workspace hull | largest reach |");
-    }
-    s.push_str("\n| --- | ---: | ---: | --- |");
-    if workspace {
-        s.push_str(" ---: | ---: |");
-    }
-    s.push('\n');
-    for c in &impact.chains {
-        let mut ranges: Vec<String> = c
-            .ranges
-            .iter()
-            .map(|x| cell(&range_change(x, "→")))
-            .collect();
-        if ranges.is_empty() {
-            ranges.push("unchanged".into());
+    // No table without a measured chain (the reason follows).
+    if !impact.chains.is_empty() {
+        s.push_str("\n| chain | tip displacement | tip rotation | joint ranges |");
+        let workspace = impact.chains.iter().any(|c| c.workspace.is_some());
+        if workspace {
+            s.push_str(" workspace hull | largest reach |");
         }
-        let _ = write!(
-            s,
-            "| {} | {} | {} | {} |",
-            code(&chain_title(c)),
-            length(c.displacement.value),
-            angle(c.rotation.value),
-            ranges.join("<br>")
-        );
-        if let Some(w) = &c.workspace {
-            let _ = write!(
-                s,
-                " {} → {} m³ ({}) | {} → {} |",
-                significant(w.old_hull_volume_m3, 4),
-                significant(w.new_hull_volume_m3, 4),
-                signed_percent(w.old_hull_volume_m3, w.new_hull_volume_m3),
-                length(w.old_max_reach_m),
-                length(w.new_max_reach_m)
-            );
-        } else if workspace {
-            s.push_str(" | |");
+        s.push_str("\n| --- | ---: | ---: | --- |");
+        if workspace {
+            s.push_str(" ---: | ---: |");
         }
         s.push('\n');
+        for c in &impact.chains {
+            let mut ranges: Vec<String> = c
+                .ranges
+                .iter()
+                .map(|x| cell(&range_change(x, "→")))
+                .collect();
+            if ranges.is_empty() {
+                ranges.push("unchanged".into());
+            }
+            let _ = write!(
+                s,
+                "| {} | {} | {} | {} |",
+                code(&chain_title(c)),
+                length(c.displacement.value),
+                angle(c.rotation.value),
+                ranges.join("<br>")
+            );
+            if let Some(w) = &c.workspace {
+                let _ = write!(
+                    s,
+                    " {} → {} m³ ({}) | {} → {} |",
+                    significant(w.old_hull_volume_m3, 4),
+                    significant(w.new_hull_volume_m3, 4),
+                    signed_percent(w.old_hull_volume_m3, w.new_hull_volume_m3),
+                    length(w.old_max_reach_m),
+                    length(w.new_max_reach_m)
+                );
+            } else if workspace {
+                s.push_str(" | |");
+            }
+            s.push('\n');
+        }
     }
     let _ = writeln!(
         s,

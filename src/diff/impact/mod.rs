@@ -193,20 +193,22 @@ impl Impact {
             .collect()
     }
 
-    /// Largest tip displacement over all chains, m.
-    pub fn max_displacement_m(&self) -> f64 {
+    /// Largest tip displacement over the measured chains, m; None when no
+    /// chain was measured.
+    pub fn max_displacement_m(&self) -> Option<f64> {
         self.chains
             .iter()
             .map(|c| c.displacement.value)
-            .fold(0.0, f64::max)
+            .reduce(f64::max)
     }
 
-    /// Largest tip rotation over all chains, rad.
-    pub fn max_rotation_rad(&self) -> f64 {
+    /// Largest tip rotation over the measured chains, rad; None when no
+    /// chain was measured.
+    pub fn max_rotation_rad(&self) -> Option<f64> {
         self.chains
             .iter()
             .map(|c| c.rotation.value)
-            .fold(0.0, f64::max)
+            .reduce(f64::max)
     }
 }
 
