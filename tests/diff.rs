@@ -1416,3 +1416,68 @@ fn a_chain_missing_from_one_file_is_not_measured_rather_than_0_m() {
     assert!(text.contains("not measured: chain base -> "), "{text}");
     assert!(!text.contains("tip displacement"), "{text}");
 }
+
+#[test]
+fn a_file_that_loads_with_an_error_fails_the_gate() {
+    let dir = tempfile::tempdir().unwrap();
+    let stray = TWO_FRAMES.replace(
+        "<link name=\"cam_a\"/>",
+        "<link name=\"cam_a\"/>\n  <link name=\"stray\"/>",
+    );
+    std::fs::write(dir.path().join("clean.urdf"), TWO_FRAMES).unwrap();
+    std::fs::write(dir.path().join("stray.urdf"), &stray).unwrap();
+    std::fs::write(dir.path().join("stray2.urdf"), &stray).unwrap();
+    let run = |args: &[&str]| {
+        tool()
+            .current_dir(dir.path())
+            .arg("diff")
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let line = line_of(&stray, "\"stray\"");
+    let why = format!(
+        "the new file loads with an error: stray.urdf:{line}:15: error[U007/multiple-roots]: link 'stray' is not connected"
+    );
+    // A second root link added: a change that moves nothing, yet the gate fails.
+    let out = run(&["clean.urdf", "stray.urdf", "--fail-above", "1m,90deg"]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("--fail-above 1m,90deg: exceeded"), "{text}");
+    assert!(text.contains(&why), "{text}");
+    // The same error in both files and no change: the gate still fails,
+    // for both files, in every format; without a gate, no change is exit 0.
+    let out = run(&[
+        "stray2.urdf",
+        "stray.urdf",
+        "--fail-above",
+        "1mm",
+        "--format",
+        "markdown",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let markdown = String::from_utf8_lossy(&out.stdout);
+    assert!(markdown.contains("no semantic change"), "{markdown}");
+    assert!(
+        markdown.contains("**Gate** `--fail-above 1mm`: **exceeded**"),
+        "{markdown}"
+    );
+    assert!(markdown.contains(&why), "{markdown}");
+    assert!(
+        markdown.contains("the old file loads with an error: stray2.urdf:"),
+        "{markdown}"
+    );
+    let out = run(&[
+        "stray2.urdf",
+        "stray.urdf",
+        "--fail-above",
+        "1mm",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(json(&out)["gate"]["exceeded"].as_array().unwrap().len(), 2);
+    assert_eq!(run(&["stray2.urdf", "stray.urdf"]).status.code(), Some(0));
+    let out = run(&["clean.urdf", "clean.urdf", "--fail-above", "1mm"]);
+    assert_eq!(out.status.code(), Some(0));
+}

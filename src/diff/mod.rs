@@ -29,6 +29,7 @@ pub use impact::{Chains, Impact};
 pub use side::{Side, SideError, Spec};
 pub use threshold::Thresholds;
 
+use crate::diagnostic::Severity;
 use changes::Ctx;
 use matching::Matching;
 use meshes::Meshes;
@@ -78,6 +79,9 @@ pub struct Diff {
     pub notes: Vec<String>,
     /// None when nothing changed (nothing to measure).
     pub impact: Option<Impact>,
+    /// Errors the loader found in either file without refusing it (a link
+    /// connected to no other), located: a `--fail-above` gate fails on them.
+    pub load_errors: Vec<String>,
 }
 
 impl Diff {
@@ -229,5 +233,27 @@ pub fn compare(old: &Side, new: &Side, options: &Options) -> Result<Diff, DiffEr
         matching,
         notes,
         impact,
+        load_errors: load_errors(old, "old")
+            .chain(load_errors(new, "new"))
+            .collect(),
     })
+}
+
+/// The error-severity findings the model of `side` was built despite, as
+/// sentences naming the file (`which`: "old" or "new") and the place.
+fn load_errors<'a>(side: &'a Side, which: &'a str) -> impl Iterator<Item = String> + 'a {
+    side.model
+        .notes
+        .iter()
+        .filter(|d| d.severity == Severity::Error)
+        .map(move |d| {
+            format!(
+                "the {which} file loads with an error: {}: {}[{}/{}]: {}",
+                side.locate(&d.span),
+                d.severity,
+                d.rule.code(),
+                d.rule.name(),
+                d.message
+            )
+        })
 }

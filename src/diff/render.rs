@@ -432,6 +432,29 @@ fn short_digest(v: &str) -> String {
     }
 }
 
+/// The `--fail-above` verdict, when there is a gate.
+fn markdown_gate(s: &mut String, r: &Report<'_>) {
+    let Some((t, exceeded)) = &r.gate else {
+        return;
+    };
+    if exceeded.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n**Gate** {}: every impact is within the limits.",
+            code(&format!("--fail-above {}", t.text))
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "\n**Gate** {}: **exceeded**",
+            code(&format!("--fail-above {}", t.text))
+        );
+        for e in exceeded {
+            let _ = writeln!(s, "- {}", cell(&e.0));
+        }
+    }
+}
+
 /// The pull-request comment: a summary line, the kinematic impact table,
 /// and the details collapsed.
 pub fn markdown(r: &Report<'_>) -> String {
@@ -452,6 +475,10 @@ pub fn markdown(r: &Report<'_>) -> String {
         s.push_str(
             "no semantic change (formatting, comments, element order and number spelling aside).\n",
         );
+        // A gate fails without a change when a file loads with an error.
+        if r.gate.as_ref().is_some_and(|(_, e)| !e.is_empty()) {
+            markdown_gate(&mut s, r);
+        }
         return s;
     };
     let _ = write!(s, "{}.", r.counts());
@@ -535,24 +562,7 @@ pub fn markdown(r: &Report<'_>) -> String {
         }
         s.push_str(" (held at 0 while sampling).\n");
     }
-    if let Some((t, exceeded)) = &r.gate {
-        if exceeded.is_empty() {
-            let _ = writeln!(
-                s,
-                "\n**Gate** {}: every impact is within the limits.",
-                code(&format!("--fail-above {}", t.text))
-            );
-        } else {
-            let _ = writeln!(
-                s,
-                "\n**Gate** {}: **exceeded**",
-                code(&format!("--fail-above {}", t.text))
-            );
-            for e in exceeded {
-                let _ = writeln!(s, "- {}", cell(&e.0));
-            }
-        }
-    }
+    markdown_gate(&mut s, r);
 
     let _ = writeln!(s, "\n<details><summary>Changes ({n})</summary>\n");
     s.push_str("| element | change | old | new | old file | new file |\n");

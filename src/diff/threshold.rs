@@ -12,8 +12,9 @@
 //! - a mass (`kg`, `g`): the change of the total mass.
 //!
 //! A chain whose coordinates differ between the files (a joint added,
-//! removed or made fixed on it), and a chain that could not be measured,
-//! exceed every limit: no number bounds them.
+//! removed or made fixed on it), a chain that could not be measured, and
+//! a file that loads with an error (two root links), exceed every limit:
+//! no number bounds them.
 
 use std::fmt::Write as _;
 
@@ -118,13 +119,17 @@ pub struct Exceeded(pub String);
 /// The impacts of `diff` above the limits `t`.
 pub fn exceeded(diff: &Diff, t: &Thresholds) -> Vec<Exceeded> {
     let mut out = Vec::new();
-    let Some(impact) = &diff.impact else {
-        return out;
-    };
     if t.is_empty() {
         return out;
     }
     let mut say = |s: String| out.push(Exceeded(s));
+    // No number bounds what a model built despite an error does.
+    for e in &diff.load_errors {
+        say(e.clone());
+    }
+    let Some(impact) = &diff.impact else {
+        return out;
+    };
     for why in &impact.unmeasured {
         say(format!("not measured: {why}"));
     }
