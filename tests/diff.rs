@@ -1481,3 +1481,63 @@ fn a_file_that_loads_with_an_error_fails_the_gate() {
     let out = run(&["clean.urdf", "clean.urdf", "--fail-above", "1mm"]);
     assert_eq!(out.status.code(), Some(0));
 }
+
+#[test]
+fn numbers_print_to_their_precision() {
+    let dir = tempfile::tempdir().unwrap();
+    // An inertial frame turned about z: the link-frame tensor and its
+    // principal moments are computed, with rounding.
+    let turned = TWO_FRAMES
+        .replace(
+            "<origin xyz=\"0.1 0 0\" rpy=\"0 0 0\"/>",
+            "<origin xyz=\"0.1 0 0\" rpy=\"0.3 0.2 0.1\"/>",
+        )
+        .replace(
+            "ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.02\"",
+            "ixx=\"0.00666\" ixy=\"0\" ixz=\"0\" iyy=\"0.02\"",
+        )
+        .replace("<mass value=\"1\"/>", "<mass value=\"1.2\"/>");
+    let old = inline(dir.path(), "old.urdf", &turned);
+    let new = inline(
+        dir.path(),
+        "new.urdf",
+        &turned
+            .replace("<mass value=\"1.2\"/>", "<mass value=\"1.200053\"/>")
+            .replace("izz=\"0.03\"", "izz=\"0.0301\"")
+            .replace("effort=\"10\"", "effort=\"10.3\""),
+    );
+    let d = diff::compare(&old, &new, &diff::Options::default()).unwrap();
+    let shown: Vec<String> = d
+        .elements
+        .iter()
+        .flat_map(|e| &e.changes)
+        .map(|c| {
+            format!(
+                "{}: {} -> {} ({})",
+                c.field,
+                c.old,
+                c.new,
+                c.detail.as_deref().unwrap_or("")
+            )
+        })
+        .collect();
+    assert_eq!(
+        shown,
+        [
+            "limit effort: 10 N·m -> 10.3 N·m (+0.3 N·m)",
+            "mass: 1.2 kg -> 1.200053 kg (+5.3e-5 kg)",
+            "inertia: 0.00666 0.02 0.03 kg·m² -> 0.00666 0.02 0.0301 kg·m² (principal moments 0, 0, +0.0001 kg·m²)",
+        ]
+    );
+    // A difference has the digits of the numbers as written, no more.
+    let fine = inline(
+        dir.path(),
+        "fine.urdf",
+        &turned.replace("effort=\"10\"", "effort=\"10.000000000000002\""),
+    );
+    let d = diff::compare(&old, &fine, &diff::Options::default()).unwrap();
+    assert_eq!(
+        d.elements[0].changes[0].detail.as_deref(),
+        Some("+2e-15 N·m")
+    );
+}

@@ -10,8 +10,9 @@ use crate::units::{angle, length, shortest};
 use crate::xml::Element;
 
 /// Rotations closer than this (rad) are the same; it only absorbs the
-/// rounding of rpy -> matrix (a turn of 2 pi is 2.4e-16 from the identity).
-const SAME_ANGLE_RAD: f64 = 1e-12;
+/// rounding of rpy -> matrix (a turn of 2 pi is 2.4e-16 from the identity)
+/// or of an eigen decomposition.
+pub(super) const SAME_ANGLE_RAD: f64 = 1e-12;
 
 /// The span of `attr` on the element reached by `path` below `e`, or of the
 /// deepest element on the way that exists.
@@ -86,7 +87,7 @@ impl<'e> Fields<'e> {
                 field,
                 Value::Numbers(vec![old], unit),
                 Value::Numbers(vec![new], unit),
-                Some(delta(new - old, unit)),
+                Some(delta(old, new, unit)),
                 path,
                 Some(attr),
             );
@@ -174,14 +175,55 @@ pub(in crate::diff) fn rotation_between(a: &Transform, b: &Transform) -> f64 {
     crate::kinematics::rotation_angle((a.rotation.inverse() * b.rotation).matrix())
 }
 
-/// "+0.001 m"-style signed difference, rounded to 12 significant digits
-/// so that `3.5 - 3.228604` reads 0.271396 and not 0.2713960000000002.
-fn delta(d: f64, unit: &str) -> String {
+/// Decimals of `v` as [`shortest`] writes it (`0.00666`: 5, `1.5e8`: -7).
+fn decimals(v: f64) -> i32 {
+    let s = format!("{v:e}");
+    let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+    let fraction = mantissa.split_once('.').map_or(0, |(_, f)| f.len() as i32);
+    fraction - exponent.parse::<i32>().unwrap_or(0)
+}
+
+/// `new - old` to the precision the two numbers are written with: their
+/// exact difference has no more decimals than the more precise of them, so
+/// `1.2 -> 1.200053` is 5.3e-5, not the subtraction's 5.30000000001e-5.
+fn difference(old: f64, new: f64) -> f64 {
+    let d = new - old;
+    if !d.is_finite() {
+        return d;
+    }
+    let places = decimals(old).max(decimals(new)).clamp(0, 400) as usize;
+    format!("{d:.places$}").parse().unwrap_or(d)
+}
+
+/// "+0.001 m"-style signed difference of two numbers as written, to their
+/// precision (see `difference`).
+pub(super) fn delta(old: f64, new: f64, unit: &str) -> String {
+    let d = difference(old, new);
     let sign = if d > 0.0 { "+" } else { "" };
-    let rounded: f64 = format!("{d:.11e}").parse().unwrap_or(d);
     if unit.is_empty() {
-        format!("{sign}{}", shortest(rounded))
+        format!("{sign}{}", shortest(d))
     } else {
-        format!("{sign}{} {unit}", shortest(rounded))
+        format!("{sign}{} {unit}", shortest(d))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn differences_have_the_digits_of_their_numbers() {
+        assert_eq!(difference(1.2, 1.200053), 5.3e-5);
+        assert_eq!(difference(3.228604, 3.5), 0.271396);
+        assert_eq!(difference(0.1, 0.3), 0.2);
+        assert_eq!(difference(1.5e8, 1.50000001e8), 1.0);
+        assert_eq!(difference(1e16, 2e16), 1e16);
+        assert_eq!(difference(1e-300, 3e-300), 2e-300);
+        assert_eq!(difference(5e-324, 0.0), -5e-324);
+        assert!(difference(0.0, f64::INFINITY).is_infinite());
+        assert!(difference(f64::NAN, 1.0).is_nan());
+        assert_eq!(delta(1.2, 1.200053, "kg"), "+5.3e-5 kg");
+        assert_eq!(delta(2.0, 1.9, "rad"), "-0.1 rad");
+        assert_eq!(delta(1.0, 1.0, ""), "0");
     }
 }

@@ -5,9 +5,9 @@
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 use super::Value;
-use super::fields::Fields;
+use super::fields::{Fields, SAME_ANGLE_RAD, delta};
 use crate::model::origin_transform;
-use crate::units::{angle, length};
+use crate::units::{angle, length, written};
 
 /// Relative tolerance on link-frame inertia tensors, which are computed
 /// (`R I R^T`) and so carry rounding.
@@ -81,12 +81,18 @@ fn mass_properties(l: &urdf_rs::Link, present: bool) -> MassProperties {
     }
 }
 
-/// Principal moments (ascending, kg·m²) and the matching unit axes.
+/// Principal moments (ascending, kg·m²) and the matching unit axes. The
+/// moments are rounded to the 12 significant digits a computed number is
+/// written with, which drops the decomposition's rounding (a diagonal
+/// `0.00666` is 0.00666, not 0.006659999999999999).
 fn principal(tensor: &Matrix3<f64>) -> ([f64; 3], [Vector3<f64>; 3]) {
     let eigen = SymmetricEigen::new(*tensor);
     let mut order = [0usize, 1, 2];
     order.sort_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]));
-    let moments = order.map(|i| eigen.eigenvalues[i]);
+    let moments = order.map(|i| {
+        let m = eigen.eigenvalues[i];
+        written(m).parse().unwrap_or(m)
+    });
     let axes = order.map(|i| eigen.eigenvectors.column(i).into_owned());
     (moments, axes)
 }
@@ -101,10 +107,10 @@ fn inertia_change(old: &Matrix3<f64>, new: &Matrix3<f64>) -> Option<(Value, Valu
     let (om, oa) = principal(old);
     let (nm, na) = principal(new);
     let mut detail = format!(
-        "principal moments {:+.3e}, {:+.3e}, {:+.3e} kg·m²",
-        nm[0] - om[0],
-        nm[1] - om[1],
-        nm[2] - om[2]
+        "principal moments {}, {}, {} kg·m²",
+        delta(om[0], nm[0], ""),
+        delta(om[1], nm[1], ""),
+        delta(om[2], nm[2], "")
     );
     // An axis is defined only where its moment stands apart from the others.
     let distinct = |m: &[f64; 3], k: usize| {
@@ -113,9 +119,16 @@ fn inertia_change(old: &Matrix3<f64>, new: &Matrix3<f64>) -> Option<(Value, Valu
     };
     let turned: Vec<f64> = (0..3)
         .filter(|&k| distinct(&om, k) && distinct(&nm, k))
-        .map(|k| oa[k].dot(&na[k]).abs().clamp(0.0, 1.0).acos())
+        // atan2 rather than acos: exact near 0, where acos of a rounded
+        // cosine reads 1.5e-8 rad for parallel axes.
+        .map(|k| {
+            let (a, b) = (oa[k], na[k]);
+            a.cross(&b).norm().atan2(a.dot(&b).abs())
+        })
         .collect();
-    if let Some(max) = turned.iter().copied().reduce(f64::max) {
+    if let Some(max) = turned.iter().copied().reduce(f64::max)
+        && max > SAME_ANGLE_RAD
+    {
         detail.push_str(&format!("; principal axes turned up to {}", angle(max)));
     }
     Some((
