@@ -409,7 +409,7 @@ fn a_renamed_link_and_joint_are_renames() {
     );
     // Same robot under other names: nothing moves.
     let impact = d.impact.unwrap();
-    assert_eq!(impact.max_displacement_m(), 0.0);
+    assert_eq!(impact.max_displacement_m(), Some(0.0));
     assert!(impact.chains[0].same_coordinates());
     let out = tool().arg("diff").arg(&robot).arg(&new).output().unwrap();
     assert_eq!(out.status.code(), Some(1));
@@ -1115,5 +1115,429 @@ fn xacro_inputs_are_expanded_and_located_in_their_source_at_both_revisions() {
         Some(0),
         "{}",
         String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// A xacro robot reading its link's mass from a YAML file and its arm
+/// from a macro library.
+const XACRO_TOP: &str = r#"<?xml version="1.0"?>
+<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:property name="p" value="${xacro.load_yaml('params.yaml')}"/>
+  <xacro:include filename="arm.xacro"/>
+  <link name="base"/>
+  <xacro:arm parent="base" mass="${p['mass']}"/>
+</robot>
+"#;
+
+const XACRO_ARM: &str = r#"<?xml version="1.0"?>
+<robot xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:macro name="arm" params="parent mass">
+    <link name="arm">
+      <inertial><mass value="${mass}"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    </link>
+    <joint name="j" type="revolute">
+      <parent link="${parent}"/><child link="arm"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>
+      <limit lower="-1" upper="1" effort="10" velocity="1"/>
+    </joint>
+  </xacro:macro>
+</robot>
+"#;
+
+#[test]
+fn a_xacro_input_at_a_revision_reads_nothing_from_the_working_tree() {
+    let dir = tempfile::tempdir().unwrap();
+    let repo = dir.path();
+    git(repo, &["init", "-q"]);
+    std::fs::create_dir_all(repo.join("urdf")).unwrap();
+    std::fs::write(repo.join("urdf/robot.urdf.xacro"), XACRO_TOP).unwrap();
+    std::fs::write(repo.join("urdf/arm.xacro"), XACRO_ARM).unwrap();
+    std::fs::write(repo.join("urdf/params.yaml"), "mass: 1\n").unwrap();
+    git(repo, &["add", "."]);
+    git(repo, &["commit", "-qm", "robot"]);
+    let run = |args: &[&str]| tool().current_dir(repo).args(args).output().unwrap();
+    let both = [
+        "diff",
+        "git:HEAD:urdf/robot.urdf.xacro",
+        "git:HEAD:urdf/robot.urdf.xacro",
+    ];
+
+    // Edits on disk that were never committed are not the revision's.
+    std::fs::write(repo.join("urdf/params.yaml"), "mass: 2\n").unwrap();
+    std::fs::write(repo.join("urdf/arm.xacro"), XACRO_ARM.replace("0.1", "0.2")).unwrap();
+    let out = run(&both);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = run(&[
+        "diff",
+        "--git",
+        "HEAD",
+        "urdf/robot.urdf.xacro",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let fields: Vec<String> = json(&out)["elements"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|e| e["changes"].as_array().unwrap().clone())
+        .map(|c| c["field"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(fields, ["origin xyz", "mass"]);
+
+    // An include and a YAML file that are not at the revision: exit 2,
+    // never read from the working tree, where they are.
+    for (committed, missing) in [("arm.xacro", "params.yaml"), ("params.yaml", "arm.xacro")] {
+        git(repo, &["rm", "-q", "--cached", &format!("urdf/{missing}")]);
+        git(repo, &["add", &format!("urdf/{committed}")]);
+        git(repo, &["commit", "-qm", &format!("without {missing}")]);
+        let out = run(&both);
+        assert_eq!(out.status.code(), Some(2));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            stderr.contains(&format!("HEAD:urdf/{missing} is not at HEAD")),
+            "{stderr}"
+        );
+        assert!(stderr.contains("HEAD:urdf/robot.urdf.xacro:"), "{stderr}");
+        git(repo, &["add", &format!("urdf/{missing}")]);
+        git(repo, &["commit", "-qm", &format!("with {missing}")]);
+    }
+
+    // A wildcard include matches the revision's files, not the disk's.
+    std::fs::write(
+        repo.join("urdf/robot.urdf.xacro"),
+        XACRO_TOP.replace("arm.xacro", "ar*.xacro"),
+    )
+    .unwrap();
+    git(repo, &["commit", "-qam", "wildcard"]);
+    std::fs::write(
+        repo.join("urdf/art.xacro"),
+        "<robot><link name=\"extra\"/></robot>",
+    )
+    .unwrap();
+    let out = run(&[
+        "diff",
+        "git:HEAD~1:urdf/robot.urdf.xacro",
+        "git:HEAD:urdf/robot.urdf.xacro",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+}
+
+#[test]
+fn a_mesh_not_in_the_object_store_says_so_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let repo = dir.path();
+    git(repo, &["init", "-q"]);
+    std::fs::create_dir_all(repo.join("urdf/meshes")).unwrap();
+    std::fs::write(repo.join("urdf/meshes/arm.stl"), stl(0.1)).unwrap();
+    // What Git LFS commits in place of a mesh (the real one is on disk).
+    let pointer = "version https://git-lfs.github.com/spec/v1\noid sha256:0b1e\nsize 134\n";
+    std::fs::write(repo.join("urdf/meshes/hand.stl"), pointer).unwrap();
+    // Each mesh used twice: by the visual and by the collision.
+    let robot = MESH_ROBOT.replace(
+        "<collision><geometry><mesh filename=\"meshes/arm.stl\"/></geometry></collision>",
+        "<visual><geometry><mesh filename=\"meshes/arm.stl\"/></geometry></visual>\n    \
+         <collision><geometry><mesh filename=\"meshes/arm.stl\"/></geometry></collision>\n    \
+         <visual><geometry><mesh filename=\"meshes/hand.stl\"/></geometry></visual>\n    \
+         <collision><geometry><mesh filename=\"meshes/hand.stl\"/></geometry></collision>",
+    );
+    std::fs::write(repo.join("urdf/robot.urdf"), &robot).unwrap();
+    git(repo, &["add", "."]);
+    git(repo, &["commit", "-qm", "robot"]);
+    std::fs::write(repo.join("urdf/meshes/hand.stl"), stl(0.2)).unwrap();
+    std::fs::write(
+        repo.join("urdf/robot.urdf"),
+        robot.replace("upper=\"1\"", "upper=\"1.5\""),
+    )
+    .unwrap();
+    // arm.stl's blob gone from the object store, as in a partial clone.
+    let out = std::process::Command::new("git")
+        .arg("-C")
+        .arg(repo)
+        .args(["rev-parse", "HEAD:urdf/meshes/arm.stl"])
+        .output()
+        .unwrap();
+    let oid = String::from_utf8(out.stdout).unwrap().trim().to_string();
+    std::fs::remove_file(repo.join(".git/objects").join(&oid[..2]).join(&oid[2..])).unwrap();
+
+    let out = tool()
+        .current_dir(repo)
+        .args([
+            "diff",
+            "--git",
+            "HEAD",
+            "urdf/robot.urdf",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = json(&out);
+    let fields: Vec<&str> = v["elements"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|e| e["changes"].as_array().unwrap())
+        .map(|c| c["field"].as_str().unwrap())
+        .collect();
+    assert_eq!(fields, ["limit upper"], "{v:#}");
+    let notes: Vec<&str> = v["notes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n.as_str().unwrap())
+        .collect();
+    assert_eq!(notes.len(), 2, "{notes:#?}");
+    for (mesh, why) in [
+        ("arm.stl", "a blob this clone has not fetched"),
+        ("hand.stl", "a Git LFS pointer"),
+    ] {
+        let note = notes.iter().find(|n| n.contains(mesh)).unwrap();
+        assert!(
+            note.contains(&format!("not in the object store ({why})")),
+            "{note}"
+        );
+        assert!(!note.contains("no file"), "{note}");
+    }
+}
+
+#[test]
+fn a_continuous_joints_lower_and_upper_limits_are_not_compared() {
+    let dir = tempfile::tempdir().unwrap();
+    let wheel = TWO_FRAMES.replace("type=\"revolute\"", "type=\"continuous\"");
+    let old = inline(dir.path(), "old.urdf", &wheel);
+    // Lower and upper mean nothing on a continuous joint.
+    let ranged = inline(
+        dir.path(),
+        "ranged.urdf",
+        &wheel.replace("lower=\"-1\" upper=\"1\"", "lower=\"-3\" upper=\"3\""),
+    );
+    let d = diff::compare(&old, &ranged, &diff::Options::default()).unwrap();
+    assert!(!d.changed(), "{:#?}", d.elements);
+    // Effort and velocity still do.
+    let stronger = inline(
+        dir.path(),
+        "stronger.urdf",
+        &wheel.replace(
+            "lower=\"-1\" upper=\"1\" effort=\"10\"",
+            "lower=\"-2\" upper=\"2\" effort=\"12\"",
+        ),
+    );
+    let d = diff::compare(&old, &stronger, &diff::Options::default()).unwrap();
+    let fields: Vec<&str> = d.elements[0]
+        .changes
+        .iter()
+        .map(|c| c.field.as_str())
+        .collect();
+    assert_eq!(fields, ["limit effort"]);
+    // Made revolute: the type changes, and the range is the impact's.
+    let revolute = inline(dir.path(), "revolute.urdf", TWO_FRAMES);
+    let d = diff::compare(&old, &revolute, &diff::Options::default()).unwrap();
+    let fields: Vec<&str> = d.elements[0]
+        .changes
+        .iter()
+        .map(|c| c.field.as_str())
+        .collect();
+    assert_eq!(fields, ["type"]);
+    let ranges = &d.impact.unwrap().chains[0].ranges;
+    assert_eq!(ranges.len(), 1, "{ranges:#?}");
+    // A limit added to a continuous joint says no range.
+    let bare = inline(
+        dir.path(),
+        "bare.urdf",
+        &wheel.replace(
+            "    <limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"1\"/>\n",
+            "",
+        ),
+    );
+    let d = diff::compare(&bare, &old, &diff::Options::default()).unwrap();
+    let c = &d.elements[0].changes[0];
+    assert_eq!(c.field, "limit");
+    assert_eq!(c.new.to_string(), "effort 10 N·m, velocity 1 rad/s");
+}
+
+#[test]
+fn a_chain_missing_from_one_file_is_not_measured_rather_than_0_m() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("old.urdf"), TWO_FRAMES).unwrap();
+    // The joint turned around: 'arm' is the new root, 'base' below it, so
+    // no chain from base to the old tip exists in the new file.
+    std::fs::write(
+        dir.path().join("new.urdf"),
+        TWO_FRAMES.replace(
+            "<parent link=\"base\"/><child link=\"arm\"/>",
+            "<parent link=\"arm\"/><child link=\"base\"/>",
+        ),
+    )
+    .unwrap();
+    let run = |format: &str| {
+        let out = tool()
+            .current_dir(dir.path())
+            .args(["diff", "old.urdf", "new.urdf", "--format", format])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let markdown = run("markdown");
+    assert!(
+        markdown.contains("Tip displacement and rotation **not measured**"),
+        "{markdown}"
+    );
+    assert!(
+        markdown.contains("**Not measured**: chain base -> "),
+        "{markdown}"
+    );
+    assert!(
+        !markdown.contains("**0 m**") && !markdown.contains("| chain |"),
+        "{markdown}"
+    );
+    let text = run("text");
+    assert!(text.contains("not measured: chain base -> "), "{text}");
+    assert!(!text.contains("tip displacement"), "{text}");
+}
+
+#[test]
+fn a_file_that_loads_with_an_error_fails_the_gate() {
+    let dir = tempfile::tempdir().unwrap();
+    let stray = TWO_FRAMES.replace(
+        "<link name=\"cam_a\"/>",
+        "<link name=\"cam_a\"/>\n  <link name=\"stray\"/>",
+    );
+    std::fs::write(dir.path().join("clean.urdf"), TWO_FRAMES).unwrap();
+    std::fs::write(dir.path().join("stray.urdf"), &stray).unwrap();
+    std::fs::write(dir.path().join("stray2.urdf"), &stray).unwrap();
+    let run = |args: &[&str]| {
+        tool()
+            .current_dir(dir.path())
+            .arg("diff")
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let line = line_of(&stray, "\"stray\"");
+    let why = format!(
+        "the new file loads with an error: stray.urdf:{line}:15: error[U007/multiple-roots]: link 'stray' is not connected"
+    );
+    // A second root link added: a change that moves nothing, yet the gate fails.
+    let out = run(&["clean.urdf", "stray.urdf", "--fail-above", "1m,90deg"]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("--fail-above 1m,90deg: exceeded"), "{text}");
+    assert!(text.contains(&why), "{text}");
+    // The same error in both files and no change: the gate still fails,
+    // for both files, in every format; without a gate, no change is exit 0.
+    let out = run(&[
+        "stray2.urdf",
+        "stray.urdf",
+        "--fail-above",
+        "1mm",
+        "--format",
+        "markdown",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let markdown = String::from_utf8_lossy(&out.stdout);
+    assert!(markdown.contains("no semantic change"), "{markdown}");
+    assert!(
+        markdown.contains("**Gate** `--fail-above 1mm`: **exceeded**"),
+        "{markdown}"
+    );
+    assert!(markdown.contains(&why), "{markdown}");
+    assert!(
+        markdown.contains("the old file loads with an error: stray2.urdf:"),
+        "{markdown}"
+    );
+    let out = run(&[
+        "stray2.urdf",
+        "stray.urdf",
+        "--fail-above",
+        "1mm",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(json(&out)["gate"]["exceeded"].as_array().unwrap().len(), 2);
+    assert_eq!(run(&["stray2.urdf", "stray.urdf"]).status.code(), Some(0));
+    let out = run(&["clean.urdf", "clean.urdf", "--fail-above", "1mm"]);
+    assert_eq!(out.status.code(), Some(0));
+}
+
+#[test]
+fn numbers_print_to_their_precision() {
+    let dir = tempfile::tempdir().unwrap();
+    // An inertial frame turned about z: the link-frame tensor and its
+    // principal moments are computed, with rounding.
+    let turned = TWO_FRAMES
+        .replace(
+            "<origin xyz=\"0.1 0 0\" rpy=\"0 0 0\"/>",
+            "<origin xyz=\"0.1 0 0\" rpy=\"0.3 0.2 0.1\"/>",
+        )
+        .replace(
+            "ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.02\"",
+            "ixx=\"0.00666\" ixy=\"0\" ixz=\"0\" iyy=\"0.02\"",
+        )
+        .replace("<mass value=\"1\"/>", "<mass value=\"1.2\"/>");
+    let old = inline(dir.path(), "old.urdf", &turned);
+    let new = inline(
+        dir.path(),
+        "new.urdf",
+        &turned
+            .replace("<mass value=\"1.2\"/>", "<mass value=\"1.200053\"/>")
+            .replace("izz=\"0.03\"", "izz=\"0.0301\"")
+            .replace("effort=\"10\"", "effort=\"10.3\""),
+    );
+    let d = diff::compare(&old, &new, &diff::Options::default()).unwrap();
+    let shown: Vec<String> = d
+        .elements
+        .iter()
+        .flat_map(|e| &e.changes)
+        .map(|c| {
+            format!(
+                "{}: {} -> {} ({})",
+                c.field,
+                c.old,
+                c.new,
+                c.detail.as_deref().unwrap_or("")
+            )
+        })
+        .collect();
+    assert_eq!(
+        shown,
+        [
+            "limit effort: 10 N·m -> 10.3 N·m (+0.3 N·m)",
+            "mass: 1.2 kg -> 1.200053 kg (+5.3e-5 kg)",
+            "inertia: 0.00666 0.02 0.03 kg·m² -> 0.00666 0.02 0.0301 kg·m² (principal moments 0, 0, +0.0001 kg·m²)",
+        ]
+    );
+    // A difference has the digits of the numbers as written, no more.
+    let fine = inline(
+        dir.path(),
+        "fine.urdf",
+        &turned.replace("effort=\"10\"", "effort=\"10.000000000000002\""),
+    );
+    let d = diff::compare(&old, &fine, &diff::Options::default()).unwrap();
+    assert_eq!(
+        d.elements[0].changes[0].detail.as_deref(),
+        Some("+2e-15 N·m")
     );
 }

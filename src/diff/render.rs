@@ -432,6 +432,29 @@ fn short_digest(v: &str) -> String {
     }
 }
 
+/// The `--fail-above` verdict, when there is a gate.
+fn markdown_gate(s: &mut String, r: &Report<'_>) {
+    let Some((t, exceeded)) = &r.gate else {
+        return;
+    };
+    if exceeded.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n**Gate** {}: every impact is within the limits.",
+            code(&format!("--fail-above {}", t.text))
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "\n**Gate** {}: **exceeded**",
+            code(&format!("--fail-above {}", t.text))
+        );
+        for e in exceeded {
+            let _ = writeln!(s, "- {}", cell(&e.0));
+        }
+    }
+}
+
 /// The pull-request comment: a summary line, the kinematic impact table,
 /// and the details collapsed.
 pub fn markdown(r: &Report<'_>) -> String {
@@ -452,62 +475,74 @@ pub fn markdown(r: &Report<'_>) -> String {
         s.push_str(
             "no semantic change (formatting, comments, element order and number spelling aside).\n",
         );
+        // A gate fails without a change when a file loads with an error.
+        if r.gate.as_ref().is_some_and(|(_, e)| !e.is_empty()) {
+            markdown_gate(&mut s, r);
+        }
         return s;
     };
     let _ = write!(s, "{}.", r.counts());
-    let _ = write!(
-        s,
-        " Largest tip displacement **{}**, rotation **{}**",
-        length(impact.max_displacement_m()),
-        angle(impact.max_rotation_rad())
-    );
+    match (impact.max_displacement_m(), impact.max_rotation_rad()) {
+        (Some(d), Some(a)) => {
+            let _ = write!(
+                s,
+                " Largest tip displacement **{}**, rotation **{}**",
+                length(d),
+                angle(a)
+            );
+        }
+        _ => s.push_str(" Tip displacement and rotation **not measured**"),
+    }
     let robot = &impact.robot;
     if robot.old_mass_kg != robot.new_mass_kg {
         let _ = write!(s, "; total mass {}", mass_line(impact, "→"));
     }
-    s.push_str(".\n\n");
+    s.push_str(".\n");
 
-    s.push_str("| chain | tip displacement | tip rotation | joint ranges |");
-    let workspace = impact.chains.iter().any(|c| c.workspace.is_some());
-    if workspace {
-        s.push_str(" workspace hull | largest reach |");
-    }
-    s.push_str("\n| --- | ---: | ---: | --- |");
-    if workspace {
-        s.push_str(" ---: | ---: |");
-    }
-    s.push('\n');
-    for c in &impact.chains {
-        let mut ranges: Vec<String> = c
-            .ranges
-            .iter()
-            .map(|x| cell(&range_change(x, "→")))
-            .collect();
-        if ranges.is_empty() {
-            ranges.push("unchanged".into());
+    // No table without a measured chain (the reason follows).
+    if !impact.chains.is_empty() {
+        s.push_str("\n| chain | tip displacement | tip rotation | joint ranges |");
+        let workspace = impact.chains.iter().any(|c| c.workspace.is_some());
+        if workspace {
+            s.push_str(" workspace hull | largest reach |");
         }
-        let _ = write!(
-            s,
-            "| {} | {} | {} | {} |",
-            code(&chain_title(c)),
-            length(c.displacement.value),
-            angle(c.rotation.value),
-            ranges.join("<br>")
-        );
-        if let Some(w) = &c.workspace {
-            let _ = write!(
-                s,
-                " {} → {} m³ ({}) | {} → {} |",
-                significant(w.old_hull_volume_m3, 4),
-                significant(w.new_hull_volume_m3, 4),
-                signed_percent(w.old_hull_volume_m3, w.new_hull_volume_m3),
-                length(w.old_max_reach_m),
-                length(w.new_max_reach_m)
-            );
-        } else if workspace {
-            s.push_str(" | |");
+        s.push_str("\n| --- | ---: | ---: | --- |");
+        if workspace {
+            s.push_str(" ---: | ---: |");
         }
         s.push('\n');
+        for c in &impact.chains {
+            let mut ranges: Vec<String> = c
+                .ranges
+                .iter()
+                .map(|x| cell(&range_change(x, "→")))
+                .collect();
+            if ranges.is_empty() {
+                ranges.push("unchanged".into());
+            }
+            let _ = write!(
+                s,
+                "| {} | {} | {} | {} |",
+                code(&chain_title(c)),
+                length(c.displacement.value),
+                angle(c.rotation.value),
+                ranges.join("<br>")
+            );
+            if let Some(w) = &c.workspace {
+                let _ = write!(
+                    s,
+                    " {} → {} m³ ({}) | {} → {} |",
+                    significant(w.old_hull_volume_m3, 4),
+                    significant(w.new_hull_volume_m3, 4),
+                    signed_percent(w.old_hull_volume_m3, w.new_hull_volume_m3),
+                    length(w.old_max_reach_m),
+                    length(w.new_max_reach_m)
+                );
+            } else if workspace {
+                s.push_str(" | |");
+            }
+            s.push('\n');
+        }
     }
     let _ = writeln!(
         s,
@@ -527,24 +562,7 @@ pub fn markdown(r: &Report<'_>) -> String {
         }
         s.push_str(" (held at 0 while sampling).\n");
     }
-    if let Some((t, exceeded)) = &r.gate {
-        if exceeded.is_empty() {
-            let _ = writeln!(
-                s,
-                "\n**Gate** {}: every impact is within the limits.",
-                code(&format!("--fail-above {}", t.text))
-            );
-        } else {
-            let _ = writeln!(
-                s,
-                "\n**Gate** {}: **exceeded**",
-                code(&format!("--fail-above {}", t.text))
-            );
-            for e in exceeded {
-                let _ = writeln!(s, "- {}", cell(&e.0));
-            }
-        }
-    }
+    markdown_gate(&mut s, r);
 
     let _ = writeln!(s, "\n<details><summary>Changes ({n})</summary>\n");
     s.push_str("| element | change | old | new | old file | new file |\n");

@@ -207,17 +207,25 @@ impl Expander<'_> {
             let matcher = file_name_matcher(&pattern);
             // glob's wildcards do not match a leading dot.
             let hidden_ok = pattern.starts_with('.');
-            let mut found: Vec<PathBuf> = match (std::fs::read_dir(dir), &matcher) {
-                (Ok(entries), Some(m)) => entries
-                    .filter_map(|e| e.ok())
-                    .filter(|e| {
-                        let name = e.file_name();
-                        (hidden_ok || !name.as_encoded_bytes().starts_with(b"."))
-                            && m.is_match(&name)
-                    })
-                    .map(|e| normalize(&path.with_file_name(e.file_name())))
+            let matches = |name: &std::ffi::OsStr| {
+                matcher.as_ref().is_some_and(|m| {
+                    (hidden_ok || !name.as_encoded_bytes().starts_with(b".")) && m.is_match(name)
+                })
+            };
+            let mut found: Vec<PathBuf> = match self.snapshot_files_in(dir) {
+                Some(files) => files
+                    .into_iter()
+                    .filter(|p| p.file_name().is_some_and(matches))
                     .collect(),
-                _ => Vec::new(),
+                None => std::fs::read_dir(dir)
+                    .map(|entries| {
+                        entries
+                            .filter_map(|e| e.ok())
+                            .filter(|e| matches(&e.file_name()))
+                            .map(|e| normalize(&path.with_file_name(e.file_name())))
+                            .collect()
+                    })
+                    .unwrap_or_default(),
             };
             found.sort();
             if found.is_empty() {
