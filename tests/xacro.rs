@@ -1005,3 +1005,60 @@ fn find_by_folder_name_only_says_ros_would_not_find_it() {
     .unwrap();
     assert!(!run().contains("folder name only"));
 }
+
+/// Namespaces an include in a macro body declares go up to the element
+/// holding the call, as xacro's handle_macro_call lifts them.
+#[test]
+fn namespaces_lift_out_of_a_macro_body() {
+    let (_, code, text, stderr) = run_in(
+        &[
+            (
+                "namespace.xml",
+                "<a xmlns:xacro=\"http://www.ros.org/xacro\" xmlns:b=\"http://www.ros.org/b\"/>",
+            ),
+            (
+                "top.xacro",
+                "<a xmlns:xacro=\"http://www.ros.org/wiki/xacro\" xmlns:a=\"http://www.ros.org/a\">\
+                 <xacro:macro name=\"test\"><xacro:include filename=\"namespace.xml\"/></xacro:macro>\
+                 <xacro:test/></a>",
+            ),
+        ],
+        &["xacro", "top.xacro"],
+    );
+    assert_eq!(code, Some(0), "{stderr}");
+    assert!(text.contains("xmlns:b=\"http://www.ros.org/b\""), "{text}");
+}
+
+/// `--root-dir DIR`: a relative TOP and `$(cwd)` are read against DIR, as
+/// xacro's --root-dir does.
+#[test]
+fn root_dir_resolves_the_top_file_and_cwd() {
+    let (dir, _, _, _) = run_in(
+        &[
+            (
+                "elsewhere/foo.xml.xacro",
+                "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><xacro:include filename=\"bar.xml.xacro\"/>\
+                 <link name=\"c\"><visual><geometry><mesh filename=\"$(cwd)/m.stl\"/></geometry></visual></link></robot>",
+            ),
+            (
+                "elsewhere/bar.xml.xacro",
+                "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><link name=\"my_link\"/></robot>",
+            ),
+        ],
+        &[],
+    );
+    let run = |args: &[&str]| {
+        let out = tool().current_dir(dir.path()).args(args).output().unwrap();
+        (out.status.code(), String::from_utf8(out.stdout).unwrap())
+    };
+    assert_eq!(run(&["xacro", "foo.xml.xacro"]).0, Some(2));
+    let (code, text) = run(&["xacro", "foo.xml.xacro", "--root-dir", "elsewhere"]);
+    assert_eq!(code, Some(0));
+    assert!(text.contains("<link name=\"my_link\"/>"), "{text}");
+    let root = std::fs::canonicalize(dir.path().join("elsewhere")).unwrap();
+    assert!(
+        text.contains(&format!("{}/m.stl", root.display()))
+            || text.contains(&format!("{}/m.stl", dir.path().join("elsewhere").display())),
+        "{text}"
+    );
+}

@@ -29,6 +29,11 @@ pub struct XacroArgs {
     /// Open no included or loaded file outside this folder.
     #[arg(long, value_name = "DIR")]
     sandbox: Option<PathBuf>,
+    /// Resolve TOP, when relative, and `$(cwd)` against this folder, as
+    /// xacro's --root-dir does (the output path stays relative to the
+    /// current folder).
+    #[arg(long = "root-dir", value_name = "DIR")]
+    root_dir: Option<PathBuf>,
     /// Write the URDF here instead of stdout (`-` for stdout).
     #[arg(short, long, value_name = "OUT")]
     output: Option<PathBuf>,
@@ -45,8 +50,12 @@ pub struct XacroArgs {
 }
 
 pub fn run(args: XacroArgs) -> Result<Exit, Failure> {
+    let top = match &args.root_dir {
+        Some(root) if args.top.is_relative() && args.top.as_os_str() != "-" => root.join(&args.top),
+        _ => args.top.clone(),
+    };
     let open = open_options(
-        &args.top,
+        &top,
         &args.package_path,
         given_args(&args.mappings, &args.args),
         args.sandbox.as_deref(),
@@ -55,9 +64,10 @@ pub fn run(args: XacroArgs) -> Result<Exit, Failure> {
         args: open.xacro_args,
         packages: open.build.packages,
         max_file_size: args.max_file_size,
+        root_dir: args.root_dir.clone(),
         ..XacroOptions::default()
     };
-    let (urdf, expansion) = xacro::expand(&args.top, &options)?;
+    let (urdf, expansion) = xacro::expand(&top, &options)?;
     if !args.quiet {
         for w in expansion.warning_lines() {
             eprintln!("{w}");

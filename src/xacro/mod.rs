@@ -77,6 +77,9 @@ pub struct XacroOptions {
     pub overlay: Arc<std::collections::HashMap<PathBuf, String>>,
     /// A folder whose files are read from `overlay` only, never from disk.
     pub snapshot: Option<Arc<Snapshot>>,
+    /// xacro's `--root-dir`: what `$(cwd)` names (None: the current
+    /// folder). The caller resolves the top file against it.
+    pub root_dir: Option<PathBuf>,
 }
 
 /// The files under a folder as they are somewhere else than on disk (a
@@ -104,6 +107,7 @@ impl Default for XacroOptions {
             max_file_size: DEFAULT_MAX_FILE_SIZE,
             overlay: Arc::default(),
             snapshot: None,
+            root_dir: None,
         }
     }
 }

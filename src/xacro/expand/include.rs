@@ -97,7 +97,8 @@ impl Expander<'_> {
                     return Err(err);
                 }
             };
-            self.import_namespaces(id, parent_attributes);
+            let declared = self.root_namespaces(id);
+            self.import_namespaces(declared, parent_attributes);
             let saved = self.push_frame(FrameKind::Include, file, e.name_span.clone());
             self.file_stack.push(id);
             self.include_depth += 1;
@@ -113,42 +114,58 @@ impl Expander<'_> {
         Ok(())
     }
 
-    /// `import_xml_namespaces`: the `xmlns:*` declarations of an included
-    /// file's root move to the element holding the include (the output's
-    /// root for a top-level include); a prefix already declared there with
-    /// another URI keeps its first one, with a warning.
-    fn import_namespaces(&mut self, id: u32, parent_attributes: &mut Vec<OutAttribute>) {
-        let f = self.files[id as usize].clone();
+    /// The `xmlns:*` declarations of an included file's root, as
+    /// attributes (the default namespace is none; xacro's own declaration
+    /// is dropped from every output element).
+    fn root_namespaces(&self, id: u32) -> Vec<OutAttribute> {
+        let f = &self.files[id as usize];
         let Some(Node::Element(root)) = f.nodes.first() else {
-            return;
+            return Vec::new();
         };
-        for (prefix, uri) in &root.namespaces {
-            // The default namespace is no `xmlns:` attribute; xacro's own
-            // declaration is dropped from every output element.
-            if prefix.is_empty() || &**prefix == "xacro" {
-                continue;
-            }
-            let name = format!("xmlns:{prefix}");
-            match parent_attributes.iter().find(|a| a.name == name) {
-                Some(old) if old.value != **uri => {
+        root.namespaces
+            .iter()
+            .filter(|(prefix, _)| !prefix.is_empty() && &**prefix != "xacro")
+            .map(|(prefix, uri)| OutAttribute {
+                name: format!("xmlns:{prefix}"),
+                namespace: None,
+                value: uri.to_string(),
+                file: id,
+                span: root.name_span.clone(),
+                value_span: root.name_span.clone(),
+                frame: self.frame,
+                segs: Vec::new(),
+            })
+            .collect()
+    }
+
+    /// `import_xml_namespaces`: `xmlns:*` declarations (of an included
+    /// file's root, or lifted from a macro's body) move to the element
+    /// holding the include or call (the output's root at top level); a
+    /// prefix already declared there with another URI keeps its first one,
+    /// with a warning.
+    pub(super) fn import_namespaces(
+        &mut self,
+        declared: Vec<OutAttribute>,
+        parent_attributes: &mut Vec<OutAttribute>,
+    ) {
+        for a in declared
+            .into_iter()
+            .filter(|a| a.name.starts_with("xmlns:"))
+        {
+            match parent_attributes.iter().find(|p| p.name == a.name) {
+                Some(old) if old.value != a.value => {
+                    let file = self.files[a.file as usize].clone();
                     let message = format!(
-                        "inconsistent namespace redefinitions for {name}: old {}, new {uri} ({})",
+                        "inconsistent namespace redefinitions for {}: old {}, new {} ({})",
+                        a.name,
                         old.value,
-                        crate::source::display_path(f.source.path())
+                        a.value,
+                        crate::source::display_path(file.source.path())
                     );
-                    self.warn(id, root.name_span.clone(), message);
+                    self.warn(a.file, a.span.clone(), message);
                 }
                 Some(_) => {}
-                None => parent_attributes.push(OutAttribute {
-                    name,
-                    namespace: None,
-                    value: uri.to_string(),
-                    file: id,
-                    span: root.name_span.clone(),
-                    value_span: root.name_span.clone(),
-                    frame: self.frame,
-                    segs: Vec::new(),
-                }),
+                None => parent_attributes.push(a),
             }
         }
     }

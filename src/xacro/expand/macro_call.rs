@@ -16,7 +16,7 @@ use super::scope::{Block, Macro, MacroEntry, Macros, MacrosRef, Scope, ScopeRef,
 use super::{Expander, R, XErr};
 use crate::xacro::FrameKind;
 use crate::xacro::input::{Element, Node};
-use crate::xacro::output::{Literal, OutNode};
+use crate::xacro::output::{Literal, OutAttribute, OutNode};
 use crate::xacro::value::Value;
 
 impl Expander<'_> {
@@ -131,6 +131,7 @@ impl Expander<'_> {
         scope: &ScopeRef,
         macros: &MacrosRef,
         out: &mut Vec<OutNode>,
+        parent_attributes: &mut Vec<OutAttribute>,
     ) -> R<()> {
         let mut skip: Vec<&str> = Vec::new();
         if renamed {
@@ -184,8 +185,10 @@ impl Expander<'_> {
                 ),
             ));
         }
-        let inner = self.expand_body(&site, &local, &local_macros)?;
+        let (inner, body_attributes) = self.expand_body(&site, &local, &local_macros)?;
         let barrier = self.remove_previous_comments(out);
+        // Namespaces the body gathered (from includes in it) go up a level.
+        self.import_namespaces(body_attributes, parent_attributes);
         out.extend(inner);
         Self::place_barrier(out, barrier);
         Ok(())
@@ -366,7 +369,7 @@ impl Expander<'_> {
         site: &CallSite<'_>,
         local: &ScopeRef,
         local_macros: &MacrosRef,
-    ) -> R<Vec<OutNode>> {
+    ) -> R<(Vec<OutNode>, Vec<OutAttribute>)> {
         let m = site.m;
         let saved = self.push_frame(
             FrameKind::Macro(m.name.clone()),
@@ -378,18 +381,18 @@ impl Expander<'_> {
         let r = match &body.nodes[m.node as usize] {
             Node::Element(def) => {
                 let mut inner = Vec::new();
-                let mut ignored = Vec::new();
+                let mut attributes = Vec::new();
                 self.children(
                     m.file,
                     &def.children,
                     local,
                     local_macros,
                     &mut inner,
-                    &mut ignored,
+                    &mut attributes,
                 )
-                .map(|()| inner)
+                .map(|()| (inner, attributes))
             }
-            _ => Ok(Vec::new()),
+            _ => Ok((Vec::new(), Vec::new())),
         };
         self.macro_depth -= 1;
         self.frame = saved;

@@ -158,7 +158,7 @@ impl Expander<'_> {
             self.warn(
                 file,
                 name_attr.value_span.clone(),
-                format!("macro names must not contain the prefix 'xacro:': {name}"),
+                format!("macro names must not contain prefix 'xacro:': {name}"),
             );
             name = stripped.to_string();
         }

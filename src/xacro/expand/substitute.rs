@@ -257,7 +257,11 @@ impl Expander<'_> {
         };
         let fail = |ex: &Self, m: String| ex.err(origin.file, whole.clone(), m);
         if text == "cwd" {
-            let cwd = std::env::current_dir().map_err(|e| fail(self, e.to_string()))?;
+            let cwd = match &self.options.root_dir {
+                Some(root) => Ok(absolute(root)),
+                None => std::env::current_dir(),
+            }
+            .map_err(|e| fail(self, e.to_string()))?;
             return Ok((cwd.display().to_string(), None));
         }
         if let Some(expression) = text.strip_prefix("eval ") {

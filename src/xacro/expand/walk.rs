@@ -290,9 +290,16 @@ impl Expander<'_> {
             "xacro:if" | "xacro:unless" => {
                 self.conditional(file, e, name == "xacro:if", scope, macros, out)
             }
-            n if n.starts_with("xacro:") => {
-                self.call(file, e, n, renamed.is_some(), scope, macros, out)
-            }
+            n if n.starts_with("xacro:") => self.call(
+                file,
+                e,
+                n,
+                renamed.is_some(),
+                scope,
+                macros,
+                out,
+                parent_attributes,
+            ),
             _ => {
                 let el = self.regular(file, node, e, name, true, scope, macros)?;
                 out.push(OutNode::Element(Box::new(el)));
