@@ -1062,3 +1062,84 @@ fn root_dir_resolves_the_top_file_and_cwd() {
         "{text}"
     );
 }
+
+/// The tests of Python xacro 2.1.1's suite (tools/xacro-suite) that cannot
+/// pass through any other expander: two read xacro's module state after a
+/// failure (`filestack`, `print_location()` called afterwards), and
+/// print_location's exact lines name "string" for a source that has no file
+/// where ours names the file the harness writes.
+const SUITE_MODULE_STATE: &[&str] = &[
+    "test_error_reporting",
+    "test_broken_include_error_reporting",
+    "test_print_location",
+];
+/// Those that compare Python's exact message text; the same facts are
+/// checked in `python_wordings_are_the_same_facts_in_ours`.
+const SUITE_WORDING: &[&str] = &[
+    "test_double_underscore_property_name_raises",
+    "test_invalid_property_definitions",
+    "test_recursive_definition",
+];
+
+#[test]
+#[ignore = "needs python3 and xacro 2.1.1 from PyPI: bash tools/xacro-suite/run.sh target/debug/urdf-tool"]
+fn python_xacros_own_suite_passes_but_module_state_and_wording() {
+    let out = std::process::Command::new("bash")
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .arg("tools/xacro-suite/run.sh")
+        .arg(env!("CARGO_BIN_EXE_urdf-tool"))
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    if out.status.code() == Some(3) {
+        // The one skip: PyPI out of reach (CI fetches example-robot-data the same way).
+        eprintln!("skipped: {}", String::from_utf8_lossy(&out.stderr));
+        return;
+    }
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let ran: usize = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("ran ")?.split(' ').next()?.parse().ok())
+        .unwrap_or_else(|| panic!("no summary line: {stdout}"));
+    assert!(ran >= 120, "{stdout}");
+    let unexpected: Vec<&str> = stdout
+        .lines()
+        .filter_map(|l| l.strip_prefix("FAIL "))
+        .filter(|l| {
+            let name = l.split(' ').next().unwrap_or("");
+            !SUITE_MODULE_STATE.contains(&name) && !SUITE_WORDING.contains(&name)
+        })
+        .collect();
+    assert!(unexpected.is_empty(), "{}", unexpected.join("\n"));
+}
+
+/// The facts of the suite's wording tests, in our words: each is an error
+/// naming what is wrong.
+#[test]
+fn python_wordings_are_the_same_facts_in_ours() {
+    let cases = [
+        (
+            "<a xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><xacro:property name=\"__hidden\"/></a>",
+            "__hidden",
+        ),
+        (
+            "<a xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><xacro:property name=\"p\" value=\"\" default=\"\"/>${p}</a>",
+            "mutually exclusive",
+        ),
+        (
+            "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><xacro:property name=\"a\" value=\"${a2}\"/>\
+             <xacro:property name=\"a2\" value=\"${2*a}\"/><a doubled=\"${a2}\"/></robot>",
+            "a2 -> a -> a2",
+        ),
+    ];
+    for (source, fact) in cases {
+        let (_, code, _, stderr) = run_in(&[("t.xacro", source)], &["xacro", "t.xacro"]);
+        assert_eq!(code, Some(2), "{source}: {stderr}");
+        assert!(stderr.contains(fact), "{source}: {stderr}");
+    }
+}
