@@ -344,3 +344,115 @@ fn rules_lists_every_rule_as_json() {
     assert_eq!(one["fix"], "safe");
     assert!(one["example"].as_str().unwrap().contains("<link"));
 }
+
+/// An arm whose inertials live in a YAML file named by a xacro argument, as
+/// UR, Franka and xArm keep theirs.
+fn yaml_arm(dir: &std::path::Path, mass: &str) -> std::path::PathBuf {
+    let inertia = "<inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/>";
+    std::fs::write(
+        dir.join("inertia.yaml"),
+        format!("# inertials, kg\nlink1:\n  mass: {mass}   # from CAD\nlink2: {{mass: 2.0}}\n"),
+    )
+    .unwrap();
+    let top = dir.join("arm.urdf.xacro");
+    std::fs::write(
+        &top,
+        format!(
+            "<robot name=\"arm\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n\
+             <xacro:property name=\"inertials\" value=\"${{xacro.load_yaml('$(arg config)')}}\"/>\n\
+             <xacro:macro name=\"arm_link\" params=\"name\">\n\
+             <link name=\"${{name}}\"><inertial><mass value=\"${{inertials[name]['mass']}}\"/>{inertia}</inertial></link>\n\
+             </xacro:macro>\n<xacro:arm_link name=\"link1\"/>\n<xacro:arm_link name=\"link2\"/>\n\
+             <joint name=\"j\" type=\"revolute\"><parent link=\"link1\"/><child link=\"link2\"/><axis xyz=\"0 0 1\"/>\
+             <limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n</robot>\n"
+        ),
+    )
+    .unwrap();
+    top
+}
+
+#[test]
+fn a_value_from_yaml_is_located_in_the_yaml_with_either_argument_spelling() {
+    let dir = tempfile::tempdir().unwrap();
+    let top = yaml_arm(dir.path(), "-1.5");
+    let top = top.to_str().unwrap();
+    for spelling in [
+        ["config:=inertia.yaml"].as_slice(),
+        ["--arg", "config:=inertia.yaml"].as_slice(),
+    ] {
+        let mut args = vec!["validate", top];
+        args.extend_from_slice(spelling);
+        args.extend(["--no-round-trip", "--format", "concise"]);
+        let out = tool().current_dir(dir.path()).args(&args).output().unwrap();
+        let text = String::from_utf8(out.stdout).unwrap();
+        assert!(
+            text.contains("inertia.yaml:3:9: U102"),
+            "{spelling:?}: {text}"
+        );
+    }
+}
+
+#[test]
+fn fix_edits_the_yaml_scalar_and_keeps_the_rest_of_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let top = yaml_arm(dir.path(), "1.5");
+    // Inverted limits, written in a second YAML file.
+    std::fs::write(
+        dir.path().join("limits.yaml"),
+        "j:\n  lower: 1.0  # rad\n  upper: -1.0\n",
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(&top).unwrap().replace(
+        "lower=\"-1\" upper=\"1\"",
+        "lower=\"${xacro.load_yaml('limits.yaml').j.lower}\" upper=\"${xacro.load_yaml('limits.yaml')['j']['upper']}\"",
+    );
+    std::fs::write(&top, text).unwrap();
+    let out = tool()
+        .current_dir(dir.path())
+        .args([
+            "fix",
+            top.to_str().unwrap(),
+            "config:=inertia.yaml",
+            "--in-place",
+            "--no-backup",
+        ])
+        .output()
+        .unwrap();
+    let said = format!(
+        "{}{}",
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap()
+    );
+    assert!(said.contains("wrote limits.yaml"), "{said}");
+    assert!(
+        said.contains("fixed limits.yaml:2:10 [U202/joint-limit-inverted]"),
+        "{said}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("limits.yaml")).unwrap(),
+        "j:\n  lower: -1.0  # rad\n  upper: 1.0\n"
+    );
+}
+
+#[test]
+fn a_diff_of_a_yaml_value_points_at_the_yaml_lines() {
+    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let (old, new) = (yaml_arm(a.path(), "1.5"), yaml_arm(b.path(), "1.8"));
+    let out = tool()
+        .args([
+            "diff",
+            old.to_str().unwrap(),
+            new.to_str().unwrap(),
+            "--arg",
+        ])
+        .arg(format!("config:={}", "inertia.yaml"))
+        .output()
+        .unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        text.contains(&format!("{}/inertia.yaml:3:9", a.path().display()))
+            && text.contains(&format!("{}/inertia.yaml:3:9", b.path().display())),
+        "{text}{stderr}"
+    );
+}

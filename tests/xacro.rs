@@ -751,7 +751,12 @@ fn validate_runs_on_every_shared_case() {
             let file = d["file"].as_str().unwrap_or_else(|| {
                 panic!("{}: a finding located in the expanded text: {d}", case.name)
             });
-            assert!(file.ends_with(".xacro"), "{}: {file}", case.name);
+            // In the .xacro sources, or in the YAML file a value was read from.
+            assert!(
+                file.ends_with(".xacro") || file.ends_with(".yaml"),
+                "{}: {file}",
+                case.name
+            );
             assert!(d["line"].as_u64().unwrap() >= 1);
         }
     }

@@ -222,7 +222,18 @@ fn run_xacro(args: &FixArgs, source: &Source, run: &FixRun) -> Result<Exit, Fail
         .filter(|f| f.original != f.fixed)
         .collect();
     let target = if args.in_place {
-        Some(args.robot.clone())
+        // The files written: the top file, or the sources it includes and
+        // the YAML files it loads.
+        Some(match changed.as_slice() {
+            [] => args.robot.clone(),
+            files => PathBuf::from(
+                files
+                    .iter()
+                    .map(|f| f.path.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            ),
+        })
     } else {
         args.output.clone()
     };

@@ -5,9 +5,10 @@
 //! Owns the conversion only; finding and reading the file is the
 //! expander's job.
 
+use std::ops::Range;
 use std::rc::Rc;
 
-use super::value::{Dict, Value};
+use super::value::{Dict, Value, YamlOrigin};
 
 /// xacro's unit tags and the factor to the SI unit.
 const UNITS: &[(&str, f64)] = &[
@@ -116,18 +117,108 @@ impl<'de> serde::Deserialize<'de> for Node {
 }
 
 /// Parses `text`; `eval(expr)` evaluates the expression of a unit tag
-/// (xacro allows `!degrees pi/4`) to a number.
+/// (xacro allows `!degrees pi/4`) to a number. Each mapping's dict carries
+/// where its scalar values are written in `text` (`file` is the
+/// expansion's id of it), so a value used in the URDF is located in the
+/// YAML file.
 pub fn parse(
     text: &str,
+    file: u32,
     eval: &mut dyn FnMut(&str) -> Result<f64, String>,
 ) -> Result<Value, YamlError> {
     let doc: Node = serde_norway::from_str(text).map_err(|e| YamlError {
         message: e.to_string(),
         offset: e.location().map(|l| l.index()),
     })?;
-    convert(doc, eval).map_err(|message| YamlError {
+    let spans = locate(text);
+    let place = spans.as_ref().map(|s| (file, s));
+    convert(doc, place, eval).map_err(|message| YamlError {
         message,
         offset: None,
+    })
+}
+
+/// Where a YAML node is written: a scalar's bytes (and whether it has a
+/// tag), or the keys and nodes of a mapping. Sequences and aliases are not
+/// located.
+enum Spans {
+    Scalar(Range<u32>, bool),
+    Map(Vec<(String, Spans)>),
+    Other,
+}
+
+/// The spans of the first document of `text`, from saphyr's marked events
+/// (serde_norway keeps no positions); None when the two parsers disagree
+/// on its shape or it cannot be read.
+fn locate(text: &str) -> Option<Spans> {
+    // Char indices to byte offsets.
+    let offsets: Vec<usize> = text
+        .char_indices()
+        .map(|(b, _)| b)
+        .chain(std::iter::once(text.len()))
+        .collect();
+    let byte = |m: saphyr_parser::Marker| offsets.get(m.index()).map(|&b| b as u32);
+    let mut events = saphyr_parser::Parser::new_from_str(text);
+    loop {
+        let (ev, span) = events.next()?.ok()?;
+        if !matches!(
+            ev,
+            saphyr_parser::Event::StreamStart | saphyr_parser::Event::DocumentStart(_)
+        ) {
+            return node(ev, span, &mut events, &byte, text);
+        }
+    }
+}
+
+fn node<'a>(
+    ev: saphyr_parser::Event<'a>,
+    span: saphyr_parser::Span,
+    events: &mut saphyr_parser::Parser<'a, saphyr_parser::StrInput<'a>>,
+    byte: &dyn Fn(saphyr_parser::Marker) -> Option<u32>,
+    text: &str,
+) -> Option<Spans> {
+    use saphyr_parser::Event;
+    Some(match ev {
+        Event::Scalar(value, _, _, tag) => {
+            let (start, end) = (byte(span.start)?, byte(span.end)?);
+            // Sanity: a plain scalar's bytes are its value.
+            let written = text.get(start as usize..end as usize)?;
+            if tag.is_none() && !written.contains(&*value) && !value.is_empty() {
+                return None;
+            }
+            Spans::Scalar(start..end, tag.is_some())
+        }
+        Event::MappingStart(..) => {
+            let mut entries = Vec::new();
+            loop {
+                let (k, kspan) = events.next()?.ok()?;
+                let key = match k {
+                    Event::MappingEnd => break,
+                    Event::Scalar(key, ..) => key.into_owned(),
+                    other => {
+                        // A complex key: skip it and its value.
+                        node(other, kspan, events, byte, text)?;
+                        let (v, vspan) = events.next()?.ok()?;
+                        node(v, vspan, events, byte, text)?;
+                        continue;
+                    }
+                };
+                let (v, vspan) = events.next()?.ok()?;
+                entries.push((key, node(v, vspan, events, byte, text)?));
+            }
+            Spans::Map(entries)
+        }
+        Event::SequenceStart(..) => {
+            loop {
+                let (e, espan) = events.next()?.ok()?;
+                if matches!(e, Event::SequenceEnd) {
+                    break;
+                }
+                node(e, espan, events, byte, text)?;
+            }
+            Spans::Other
+        }
+        _ => Spans::Other,
     })
 }
 
@@ -140,7 +231,11 @@ fn scalar_text(v: &Node) -> Option<String> {
     }
 }
 
-fn convert(v: Node, eval: &mut dyn FnMut(&str) -> Result<f64, String>) -> Result<Value, String> {
+fn convert(
+    v: Node,
+    place: Option<(u32, &Spans)>,
+    eval: &mut dyn FnMut(&str) -> Result<f64, String>,
+) -> Result<Value, String> {
     Ok(match v {
         Node::Null => Value::None,
         Node::Bool(b) => Value::Bool(b),
@@ -150,18 +245,47 @@ fn convert(v: Node, eval: &mut dyn FnMut(&str) -> Result<f64, String>) -> Result
         Node::Seq(items) => Value::list(
             items
                 .into_iter()
-                .map(|i| convert(i, eval))
+                .map(|i| convert(i, None, eval))
                 .collect::<Result<_, _>>()?,
         ),
         Node::Map(m) => {
+            let entries = match place {
+                Some((_, Spans::Map(entries))) => Some(entries),
+                _ => None,
+            };
+            // The last entry of a key, as the later duplicate wins.
+            let spans_of = |key: &Value| {
+                let Value::Str(key) = key else {
+                    return None;
+                };
+                entries?
+                    .iter()
+                    .rev()
+                    .find(|(k, _)| k == &**key)
+                    .map(|(_, s)| s)
+            };
+            let mut origin = YamlOrigin::default();
             let mut d = Dict {
                 items: Vec::with_capacity(m.len()),
                 dotted: true,
+                origin: None,
             };
             for (k, v) in m {
-                let k = convert(k, eval)?;
-                let v = convert(v, eval)?;
+                let k = convert(k, None, eval)?;
+                let spans = spans_of(&k);
+                if let (Some(Spans::Scalar(span, tagged)), Value::Str(key)) = (spans, &k) {
+                    origin.values.push((key.to_string(), span.clone(), *tagged));
+                }
+                let v = convert(
+                    v,
+                    place.and(spans).map(|s| (place.map_or(0, |p| p.0), s)),
+                    eval,
+                )?;
                 d.insert(k, v);
+            }
+            if let Some((file, _)) = place {
+                origin.file = file;
+                d.origin = Some(Rc::new(origin));
             }
             Value::Dict(Rc::new(d))
         }
@@ -190,7 +314,10 @@ mod tests {
     #[test]
     fn documents_become_dotted_dicts_with_units() {
         let text = "a:\n  b: 1\n  c: [1.5, x]\nd: !degrees 90\ne: !millimeters 5\nf: null\n";
-        let v = parse(text, &mut |s| s.parse::<f64>().map_err(|e| e.to_string())).unwrap();
+        let v = parse(text, 0, &mut |s| {
+            s.parse::<f64>().map_err(|e| e.to_string())
+        })
+        .unwrap();
         let Value::Dict(d) = v else { panic!() };
         assert!(d.dotted);
         assert_eq!(
@@ -200,9 +327,9 @@ mod tests {
         assert_eq!(d.get_str("d").unwrap().to_py_str(), "1.5707963267948966");
         assert_eq!(d.get_str("e").unwrap().to_py_str(), "0.005");
         assert_eq!(d.get_str("f").unwrap().to_py_str(), "None");
-        let dup = parse("a: 1\nb: 2\na: 3\n", &mut |_| Ok(0.0)).unwrap();
+        let dup = parse("a: 1\nb: 2\na: 3\n", 0, &mut |_| Ok(0.0)).unwrap();
         assert_eq!(dup.to_py_str(), "{'a': 3, 'b': 2}");
-        let err = parse("a: [1,", &mut |_| Ok(0.0)).unwrap_err();
+        let err = parse("a: [1,", 0, &mut |_| Ok(0.0)).unwrap_err();
         assert!(err.offset.is_some(), "{}", err.message);
     }
 }

@@ -145,6 +145,7 @@ fn dotify(call: &Call) -> Result<Value> {
     call.arity(1, 1)?;
     match &call.args[0] {
         Value::Dict(d) => Ok(Value::Dict(Rc::new(Dict {
+            origin: d.origin.clone(),
             items: d.items.clone(),
             dotted: true,
         }))),

@@ -59,7 +59,7 @@ impl Expander<'_> {
                 Err(e) => Err(e.message),
             }
         };
-        match yaml::parse(&text, &mut unit) {
+        match yaml::parse(&text, file, &mut unit) {
             Ok(v) => {
                 self.yaml.insert(path, v.clone());
                 Ok(v)

@@ -220,7 +220,11 @@ impl Expander<'_> {
         };
         let result = Evaluator::new(&mut env).eval(&parsed);
         match result {
-            Ok(v) => Ok((v, lit)),
+            Ok(v) => {
+                // A value read from a YAML mapping is written in the YAML.
+                let lit = self.yaml_literal(&parsed, scope).or(lit);
+                Ok((v, lit))
+            }
             Err(e) => {
                 if let Some(mut p) = self.pending.take() {
                     p.context
@@ -355,6 +359,39 @@ impl Expander<'_> {
                 ),
             )),
         }
+    }
+}
+
+impl Expander<'_> {
+    /// Where a dotted or subscript access (`arm.mass`, `p['arm']['mass']`)
+    /// reads a scalar of a YAML mapping: that value in the YAML file,
+    /// written (or computed, where a unit tag converted it).
+    fn yaml_literal(&mut self, e: &Expr, scope: &ScopeRef) -> Option<Literal> {
+        let (base, key) = match e {
+            Expr::Attr(base, key) => (base, key.clone()),
+            Expr::Index(base, key) => match &**key {
+                Expr::Const(Value::Str(k)) => (base, k.to_string()),
+                _ => return None,
+            },
+            _ => return None,
+        };
+        let mut env = ScopeEnv {
+            ex: self,
+            scope: scope.clone(),
+        };
+        let Ok(Value::Dict(d)) = Evaluator::new(&mut env).eval(base) else {
+            self.pending = None;
+            return None;
+        };
+        let origin = d.origin.as_ref()?;
+        let (span, tagged) = origin.value(&key)?;
+        Some(Literal {
+            file: origin.file,
+            span,
+            frame: crate::xacro::NO_FRAME,
+            name: accessed_name(e).unwrap_or_else(|| format!("key '{key}' of a YAML mapping")),
+            computed: tagged,
+        })
     }
 }
 

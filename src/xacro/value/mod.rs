@@ -94,6 +94,29 @@ impl std::fmt::Debug for Namespace {
 pub struct Dict {
     pub items: Vec<(Value, Value)>,
     pub dotted: bool,
+    /// For a mapping of a YAML file: where its scalar values are written.
+    pub origin: Option<Rc<YamlOrigin>>,
+}
+
+/// Where the scalar values of one YAML mapping are written: its file (an
+/// expansion file id, set by the loader) and, per key, the value's byte
+/// range and whether a unit tag converted it (then it is computed, not
+/// written as used).
+#[derive(Debug, Default)]
+pub struct YamlOrigin {
+    pub file: u32,
+    pub values: Vec<(String, std::ops::Range<u32>, bool)>,
+}
+
+impl YamlOrigin {
+    /// The written value of key `key`, and whether a unit tag converted it.
+    pub fn value(&self, key: &str) -> Option<(std::ops::Range<u32>, bool)> {
+        self.values
+            .iter()
+            .rev()
+            .find(|(k, _, _)| k == key)
+            .map(|(_, span, tagged)| (span.clone(), *tagged))
+    }
 }
 
 impl Dict {
