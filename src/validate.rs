@@ -169,13 +169,15 @@ impl SkipReason {
 }
 
 /// Whether a walked file may be a robot: `*.urdf` and `*.xacro` (any
-/// case). Each is opened; a xacro file whose expansion is no robot (a
-/// library of macros or properties, see [`crate::robot_file`]) is counted
-/// apart and not checked, since the robots that include it are.
+/// case), but not MoveIt's semantic descriptions (`*.srdf.xacro`: a
+/// `<robot>` of groups, not of links). Each is opened; a xacro file whose
+/// expansion is no robot (a library of macros or properties, see
+/// [`crate::robot_file`]) is counted apart and not checked, since the
+/// robots that include it are.
 pub fn is_description_file(path: &Path) -> bool {
     path.file_name().and_then(|n| n.to_str()).is_some_and(|n| {
         let n = n.to_ascii_lowercase();
-        n.ends_with(".urdf") || n.ends_with(".xacro")
+        (n.ends_with(".urdf") || n.ends_with(".xacro")) && !n.ends_with(".srdf.xacro")
     })
 }
 
