@@ -1148,3 +1148,23 @@ fn python_wordings_are_the_same_facts_in_ours() {
         assert!(stderr.contains(fact), "{source}: {stderr}");
     }
 }
+
+/// An include that names no file says how its path was computed: each
+/// substitution's value (an empty one makes `arms//dof`).
+#[test]
+fn a_missing_include_shows_how_its_path_was_computed() {
+    let (_, code, _, stderr) = run_in(
+        &[(
+            "top.xacro",
+            "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\
+             <xacro:property name=\"arm\" value=\"\"/><xacro:property name=\"dof\" value=\"7\"/>\
+             <xacro:include filename=\"arms/${arm}/${dof}dof/${arm}macro.xacro\"/></robot>",
+        )],
+        &["xacro", "top.xacro"],
+    );
+    assert_eq!(code, Some(2));
+    assert!(
+        stderr.contains("the filename `arms/${arm}/${dof}dof/${arm}macro.xacro` is `arms//7dof/macro.xacro` (${arm} = '', ${dof} = 7)"),
+        "{stderr}"
+    );
+}

@@ -76,11 +76,26 @@ impl Expander<'_> {
                 Ok(id) => id,
                 Err(OpenError::Io(_)) if optional => continue,
                 Err(OpenError::Io(m)) => {
-                    return Err(self.err(
+                    let mut err = self.err(
                         file,
                         filename.value_span.clone(),
                         format!("cannot include: {m}"),
-                    ));
+                    );
+                    // How the path was made, where substitutions made it.
+                    if filename.value.contains('$') {
+                        let parts = self.substitution_values(&filename.value, scope);
+                        let parts = if parts.is_empty() {
+                            String::new()
+                        } else {
+                            format!(" ({})", parts.join(", "))
+                        };
+                        err.context.push((
+                            format!("the filename `{}` is `{spec}`{parts}", filename.value),
+                            file,
+                            filename.value_span.clone(),
+                        ));
+                    }
+                    return Err(err);
                 }
                 Err(OpenError::Xml {
                     file: bad,
@@ -112,6 +127,40 @@ impl Expander<'_> {
         out.extend(included);
         Self::place_barrier(out, barrier);
         Ok(())
+    }
+
+    /// `${expr} = 'value'` for each `${...}` of `text` (at most eight), as
+    /// `scope` evaluates it: how a computed path came out (an empty value
+    /// makes `arms//dof`). One that does not evaluate is left out.
+    fn substitution_values(&mut self, text: &str, scope: &ScopeRef) -> Vec<String> {
+        let Ok(tokens) = super::lex::lex(text) else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        for t in tokens.iter().take(64) {
+            if let super::lex::Token::Expr(r) = t {
+                let inner = &text[r.clone()];
+                let head = format!("${{{inner}}} = ");
+                if out.iter().any(|o: &String| o.starts_with(&head)) {
+                    continue;
+                }
+                let Ok(parsed) = self.parsed(inner) else {
+                    continue;
+                };
+                let mut env = super::env::ScopeEnv {
+                    ex: self,
+                    scope: scope.clone(),
+                };
+                match crate::xacro::eval::Evaluator::new(&mut env).eval(&parsed) {
+                    Ok(v) => out.push(format!("{head}{}", v.repr())),
+                    Err(_) => self.pending = None,
+                }
+                if out.len() == 8 {
+                    break;
+                }
+            }
+        }
+        out
     }
 
     /// The `xmlns:*` declarations of an included file's root, as
