@@ -456,3 +456,30 @@ fn a_diff_of_a_yaml_value_points_at_the_yaml_lines() {
         "{text}{stderr}"
     );
 }
+
+#[test]
+fn json_paths_are_all_relative_to_the_working_folder_under_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let top = yaml_arm(dir.path(), "-1.5");
+    // Given absolute, with the working folder above it.
+    let out = tool()
+        .current_dir(dir.path())
+        .args([
+            "validate",
+            top.to_str().unwrap(),
+            "config:=inertia.yaml",
+            "--no-round-trip",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let f = &v["files"][0];
+    assert_eq!(f["path"], "arm.urdf.xacro");
+    let d = &f["diagnostics"][0];
+    assert_eq!(d["file"], "inertia.yaml", "{d}");
+    for n in d["notes"].as_array().unwrap() {
+        assert_eq!(n["at"]["path"], "arm.urdf.xacro", "{n}");
+    }
+}

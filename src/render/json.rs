@@ -23,8 +23,34 @@ struct JsonDiagnostic<'a> {
     /// source of a xacro input).
     #[serde(skip_serializing_if = "Option::is_none")]
     file: Option<String>,
-    #[serde(skip_serializing_if = "<[_]>::is_empty")]
-    notes: &'a [crate::diagnostic::Note],
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    notes: Vec<crate::diagnostic::Note>,
+}
+
+/// Every path of the JSON in one form: relative to the working folder
+/// where it lies under it (a package found by absolute path, a file given
+/// absolute), else absolute, so `path`, `file` and the notes' paths never
+/// mix the two for files in the same checkout.
+struct Paths {
+    cwd: Option<std::path::PathBuf>,
+}
+
+impl Paths {
+    fn new() -> Self {
+        Self {
+            cwd: std::env::current_dir().ok(),
+        }
+    }
+
+    fn shown(&self, path: &str) -> String {
+        let p = std::path::Path::new(path);
+        match (&self.cwd, p.is_absolute()) {
+            (Some(cwd), true) => p
+                .strip_prefix(cwd)
+                .map_or_else(|_| path.to_string(), display_path),
+            _ => path.to_string(),
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -114,11 +140,12 @@ pub fn render(
     fixable: &dyn Fn(crate::diagnostic::Rule) -> bool,
     timings: bool,
 ) -> String {
+    let paths = Paths::new();
     let libraries: Vec<JsonLibrary<'_>> = reports
         .iter()
         .filter_map(|r| {
             Some(JsonLibrary {
-                path: display_path(&r.path),
+                path: paths.shown(&display_path(&r.path)),
                 why: r.library.as_deref()?,
             })
         })
@@ -152,13 +179,26 @@ pub fn render(
                         end_column: end.column,
                         help: d.help.as_deref(),
                         fixable: fixable(d.rule),
-                        file: d.file.as_ref().map(|f| display_path(f.path())),
-                        notes: &d.notes,
+                        file: d
+                            .file
+                            .as_ref()
+                            .map(|f| paths.shown(&display_path(f.path()))),
+                        notes: d
+                            .notes
+                            .iter()
+                            .map(|n| {
+                                let mut n = n.clone();
+                                if let Some(at) = &mut n.at {
+                                    at.path = paths.shown(&at.path);
+                                }
+                                n
+                            })
+                            .collect(),
                     }
                 })
                 .collect();
             JsonFile {
-                path: display_path(&r.path),
+                path: paths.shown(&display_path(&r.path)),
                 robot: r.robot.as_deref(),
                 error: r.error.as_deref(),
                 diagnostics,
