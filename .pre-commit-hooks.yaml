@@ -7,9 +7,11 @@
   entry: urdf-tool validate --no-round-trip --format concise
   language: rust
   files: \.(urdf|xacro)$
+  exclude: \.srdf\.xacro$
 - id: urdf-tool-fix
   name: urdf-tool validate --fix
   description: Apply the safe fixes to staged robot files, then report what is left
   entry: urdf-tool validate --fix --no-round-trip --format concise
   language: rust
   files: \.(urdf|xacro)$
+  exclude: \.srdf\.xacro$

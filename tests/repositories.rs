@@ -483,3 +483,34 @@ fn json_paths_are_all_relative_to_the_working_folder_under_it() {
         assert_eq!(n["at"]["path"], "arm.urdf.xacro", "{n}");
     }
 }
+
+/// The pre-commit hooks hand validate the files its folder walk would take.
+#[test]
+fn the_pre_commit_pattern_matches_what_validate_walks() {
+    let hooks = std::fs::read_to_string(common::fixture("../.pre-commit-hooks.yaml")).unwrap();
+    let hooks: Vec<&str> = hooks.split("- id: ").skip(1).collect();
+    assert_eq!(hooks.len(), 2);
+    for hook in hooks {
+        assert!(hook.contains("\n  files: \\.(urdf|xacro)$\n"), "{hook}");
+        assert!(hook.contains("\n  exclude: \\.srdf\\.xacro$"), "{hook}");
+    }
+    // The same rule as the patterns, name by name.
+    let by_pattern =
+        |n: &str| (n.ends_with(".urdf") || n.ends_with(".xacro")) && !n.ends_with(".srdf.xacro");
+    for name in [
+        "arm.urdf",
+        "arm.urdf.xacro",
+        "kr10.xacro",
+        "arm_macro.xacro",
+        "arm.srdf.xacro",
+        "arm.srdf",
+        "robot.xml",
+        "arm.urdf.bak",
+    ] {
+        assert_eq!(
+            urdf_tool::validate::is_description_file(std::path::Path::new(name)),
+            by_pattern(name),
+            "{name}"
+        );
+    }
+}
