@@ -514,3 +514,39 @@ fn the_pre_commit_pattern_matches_what_validate_walks() {
         );
     }
 }
+
+#[test]
+fn an_item_of_a_yaml_list_is_located_in_the_yaml() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("seq.yaml"),
+        "masses: [1.0, -2.0]\nmore:\n  - 3.0\n  - -4.0\n",
+    )
+    .unwrap();
+    let inertia = "<inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/>";
+    std::fs::write(
+        dir.path().join("r.urdf.xacro"),
+        format!(
+            "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n\
+             <xacro:property name=\"p\" value=\"${{xacro.load_yaml('seq.yaml')}}\"/>\n\
+             <link name=\"a\"><inertial><mass value=\"${{p['masses'][1]}}\"/>{inertia}</inertial></link>\n\
+             <link name=\"b\"><inertial><mass value=\"${{p.more[-1]}}\"/>{inertia}</inertial></link>\n\
+             <joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>\n</robot>\n"
+        ),
+    )
+    .unwrap();
+    let out = tool()
+        .current_dir(dir.path())
+        .args([
+            "validate",
+            "r.urdf.xacro",
+            "--no-round-trip",
+            "--format",
+            "concise",
+        ])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("seq.yaml:1:15: U102 link 'a'"), "{text}");
+    assert!(text.contains("seq.yaml:4:5: U102 link 'b'"), "{text}");
+}

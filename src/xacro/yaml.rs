@@ -124,6 +124,7 @@ impl<'de> serde::Deserialize<'de> for Node {
 pub fn parse(
     text: &str,
     file: u32,
+    lists: &mut ListOrigins,
     eval: &mut dyn FnMut(&str) -> Result<f64, String>,
 ) -> Result<Value, YamlError> {
     let doc: Node = serde_norway::from_str(text).map_err(|e| YamlError {
@@ -132,20 +133,27 @@ pub fn parse(
     })?;
     let spans = locate(text);
     let place = spans.as_ref().map(|s| (file, s));
-    convert(doc, place, eval).map_err(|message| YamlError {
+    convert(doc, place, lists, eval).map_err(|message| YamlError {
         message,
         offset: None,
     })
 }
 
 /// Where a YAML node is written: a scalar's bytes (and whether it has a
-/// tag), or the keys and nodes of a mapping. Sequences and aliases are not
-/// located.
+/// tag), the keys and nodes of a mapping, the nodes of a sequence. Aliases
+/// are not located.
 enum Spans {
     Scalar(Range<u32>, bool),
     Map(Vec<(String, Spans)>),
+    Seq(Vec<Spans>),
     Other,
 }
+
+/// Where the scalar items of the YAML sequences of one document are
+/// written: each list (by the address of its items, which the loaded
+/// document keeps alive for the whole expansion) with, per index, the
+/// item's byte range and whether a unit tag converted it.
+pub type ListOrigins = Vec<(usize, Vec<Option<(Range<u32>, bool)>>)>;
 
 /// The spans of the first document of `text`, from saphyr's marked events
 /// (serde_norway keeps no positions); None when the two parsers disagree
@@ -209,14 +217,15 @@ fn node<'a>(
             Spans::Map(entries)
         }
         Event::SequenceStart(..) => {
+            let mut items = Vec::new();
             loop {
                 let (e, espan) = events.next()?.ok()?;
                 if matches!(e, Event::SequenceEnd) {
                     break;
                 }
-                node(e, espan, events, byte, text)?;
+                items.push(node(e, espan, events, byte, text)?);
             }
-            Spans::Other
+            Spans::Seq(items)
         }
         _ => Spans::Other,
     })
@@ -234,6 +243,7 @@ fn scalar_text(v: &Node) -> Option<String> {
 fn convert(
     v: Node,
     place: Option<(u32, &Spans)>,
+    lists: &mut ListOrigins,
     eval: &mut dyn FnMut(&str) -> Result<f64, String>,
 ) -> Result<Value, String> {
     Ok(match v {
@@ -242,12 +252,30 @@ fn convert(
         Node::Int(i) => Value::Int(i),
         Node::Float(f) => Value::Float(f),
         Node::Str(s) => Value::str(&s),
-        Node::Seq(items) => Value::list(
-            items
-                .into_iter()
-                .map(|i| convert(i, None, eval))
-                .collect::<Result<_, _>>()?,
-        ),
+        Node::Seq(items) => {
+            let spans = match place {
+                Some((_, Spans::Seq(spans))) if spans.len() == items.len() => Some(spans),
+                _ => None,
+            };
+            let file = place.map_or(0, |p| p.0);
+            let mut values = Vec::with_capacity(items.len());
+            for (k, item) in items.into_iter().enumerate() {
+                let at = spans.map(|s| (file, &s[k]));
+                values.push(convert(item, at, lists, eval)?);
+            }
+            let v = Value::list(values);
+            if let (Some(spans), Value::List(items)) = (spans, &v) {
+                let located = spans
+                    .iter()
+                    .map(|s| match s {
+                        Spans::Scalar(span, tagged) => Some((span.clone(), *tagged)),
+                        _ => None,
+                    })
+                    .collect();
+                lists.push((Rc::as_ptr(items) as usize, located));
+            }
+            v
+        }
         Node::Map(m) => {
             let entries = match place {
                 Some((_, Spans::Map(entries))) => Some(entries),
@@ -271,16 +299,13 @@ fn convert(
                 origin: None,
             };
             for (k, v) in m {
-                let k = convert(k, None, eval)?;
+                let k = convert(k, None, lists, eval)?;
                 let spans = spans_of(&k);
                 if let (Some(Spans::Scalar(span, tagged)), Value::Str(key)) = (spans, &k) {
                     origin.values.push((key.to_string(), span.clone(), *tagged));
                 }
-                let v = convert(
-                    v,
-                    place.and(spans).map(|s| (place.map_or(0, |p| p.0), s)),
-                    eval,
-                )?;
+                let at = place.and(spans).map(|s| (place.map_or(0, |p| p.0), s));
+                let v = convert(v, at, lists, eval)?;
                 d.insert(k, v);
             }
             if let Some((file, _)) = place {
@@ -314,7 +339,7 @@ mod tests {
     #[test]
     fn documents_become_dotted_dicts_with_units() {
         let text = "a:\n  b: 1\n  c: [1.5, x]\nd: !degrees 90\ne: !millimeters 5\nf: null\n";
-        let v = parse(text, 0, &mut |s| {
+        let v = parse(text, 0, &mut Vec::new(), &mut |s| {
             s.parse::<f64>().map_err(|e| e.to_string())
         })
         .unwrap();
@@ -327,9 +352,9 @@ mod tests {
         assert_eq!(d.get_str("d").unwrap().to_py_str(), "1.5707963267948966");
         assert_eq!(d.get_str("e").unwrap().to_py_str(), "0.005");
         assert_eq!(d.get_str("f").unwrap().to_py_str(), "None");
-        let dup = parse("a: 1\nb: 2\na: 3\n", 0, &mut |_| Ok(0.0)).unwrap();
+        let dup = parse("a: 1\nb: 2\na: 3\n", 0, &mut Vec::new(), &mut |_| Ok(0.0)).unwrap();
         assert_eq!(dup.to_py_str(), "{'a': 3, 'b': 2}");
-        let err = parse("a: [1,", 0, &mut |_| Ok(0.0)).unwrap_err();
+        let err = parse("a: [1,", 0, &mut Vec::new(), &mut |_| Ok(0.0)).unwrap_err();
         assert!(err.offset.is_some(), "{}", err.message);
     }
 }

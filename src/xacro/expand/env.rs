@@ -59,7 +59,12 @@ impl Expander<'_> {
                 Err(e) => Err(e.message),
             }
         };
-        match yaml::parse(&text, file, &mut unit) {
+        let mut lists = Vec::new();
+        let parsed = yaml::parse(&text, file, &mut lists, &mut unit);
+        for (address, items) in lists {
+            self.yaml_lists.insert(address, (file, items));
+        }
+        match parsed {
             Ok(v) => {
                 self.yaml.insert(path, v.clone());
                 Ok(v)

@@ -98,6 +98,9 @@ pub struct Expander<'o> {
     pub warnings: Vec<Warning>,
     exprs: HashMap<String, Rc<Expr>>,
     yaml: HashMap<PathBuf, Value>,
+    /// Where the items of the loaded YAML sequences are written, by the
+    /// address of their items (kept alive by `yaml`): (file, span, tagged).
+    yaml_lists: HashMap<usize, YamlList>,
     /// A located error raised below an expression (in a lazy property or a
     /// YAML file), carried past the evaluator.
     pending: Option<XErr>,
@@ -116,6 +119,10 @@ pub struct Expander<'o> {
     /// the marker only then).
     has_next: bool,
 }
+
+/// A YAML sequence's file and, per index, its item's span and whether a
+/// unit tag converted it.
+pub(super) type YamlList = (u32, Vec<Option<(Range<u32>, bool)>>);
 
 /// Python xacro's `get_boolean_value`.
 fn boolean(value: &Value, condition: &str) -> Result<bool, String> {
@@ -161,6 +168,7 @@ impl<'o> Expander<'o> {
             warnings: Vec::new(),
             exprs: HashMap::new(),
             yaml: HashMap::new(),
+            yaml_lists: HashMap::new(),
             pending: None,
             resolving: Vec::new(),
             deprecated: Vec::new(),

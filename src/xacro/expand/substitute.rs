@@ -368,9 +368,14 @@ impl Expander<'_> {
     /// written (or computed, where a unit tag converted it).
     fn yaml_literal(&mut self, e: &Expr, scope: &ScopeRef) -> Option<Literal> {
         let (base, key) = match e {
-            Expr::Attr(base, key) => (base, key.clone()),
+            Expr::Attr(base, key) => (base, Value::str(key)),
             Expr::Index(base, key) => match &**key {
-                Expr::Const(Value::Str(k)) => (base, k.to_string()),
+                Expr::Const(k @ (Value::Str(_) | Value::Int(_))) => (base, k.clone()),
+                // `[-1]` parses as a negation.
+                Expr::Unary(expr::UnaryOp::Neg, k) => match &**k {
+                    Expr::Const(Value::Int(i)) => (base, Value::Int(-i)),
+                    _ => return None,
+                },
                 _ => return None,
             },
             _ => return None,
@@ -379,17 +384,34 @@ impl Expander<'_> {
             ex: self,
             scope: scope.clone(),
         };
-        let Ok(Value::Dict(d)) = Evaluator::new(&mut env).eval(base) else {
-            self.pending = None;
-            return None;
+        let (file, span, tagged) = match (Evaluator::new(&mut env).eval(base), &key) {
+            (Ok(Value::Dict(d)), Value::Str(k)) => {
+                let origin = d.origin.as_ref()?;
+                let (span, tagged) = origin.value(k)?;
+                (origin.file, span, tagged)
+            }
+            (Ok(Value::List(items)), Value::Int(i)) => {
+                let (file, spans) = self.yaml_lists.get(&(Rc::as_ptr(&items) as usize))?;
+                // Python's negative indices count from the end.
+                let i = if *i < 0 { *i + spans.len() as i64 } else { *i };
+                let (span, tagged) = spans.get(usize::try_from(i).ok()?)?.clone()?;
+                (*file, span, tagged)
+            }
+            (Err(_), _) => {
+                self.pending = None;
+                return None;
+            }
+            _ => return None,
         };
-        let origin = d.origin.as_ref()?;
-        let (span, tagged) = origin.value(&key)?;
+        let fallback = match &key {
+            Value::Int(i) => format!("item {i} of a YAML list"),
+            k => format!("key '{}' of a YAML mapping", k.to_py_str()),
+        };
         Some(Literal {
-            file: origin.file,
+            file,
             span,
             frame: crate::xacro::NO_FRAME,
-            name: accessed_name(e).unwrap_or_else(|| format!("key '{key}' of a YAML mapping")),
+            name: accessed_name(e).unwrap_or(fallback),
             computed: tagged,
         })
     }
