@@ -454,11 +454,8 @@ pub fn fix_xacro(
     let top_path = top.path().to_path_buf();
     let expand = |texts: &HashMap<PathBuf, String>| {
         let options = XacroOptions {
-            args: run.open.xacro_args.clone(),
-            packages: run.open.build.packages.clone(),
-            max_file_size,
             overlay: Arc::new(texts.clone()),
-            ..XacroOptions::default()
+            ..run.open.xacro(max_file_size)
         };
         let text = texts
             .get(&top_path)

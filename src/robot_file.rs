@@ -23,6 +23,20 @@ pub struct OpenOptions {
     pub xacro_args: Vec<(String, String)>,
 }
 
+impl OpenOptions {
+    /// The expansion options of a xacro input: these arguments and
+    /// packages (whose sandbox bounds every file it opens), each file
+    /// within `max_file_size`.
+    pub fn xacro(&self, max_file_size: u64) -> XacroOptions {
+        XacroOptions {
+            args: self.xacro_args.clone(),
+            packages: self.build.packages.clone(),
+            max_file_size,
+            ..XacroOptions::default()
+        }
+    }
+}
+
 /// A robot file that parsed: the URDF document, and for a xacro input the
 /// expansion that made it.
 #[derive(Debug, Clone)]
@@ -50,14 +64,8 @@ impl RobotFile {
     pub fn open(path: &Path, max_file_size: u64, options: &OpenOptions) -> Result<Self, LoadError> {
         let source = Source::read(path, max_file_size)?;
         if xacro::is_xacro(path, source.text()) {
-            let xo = XacroOptions {
-                args: options.xacro_args.clone(),
-                packages: options.build.packages.clone(),
-                max_file_size,
-                ..XacroOptions::default()
-            };
-            let (expanded, expansion) =
-                expand_text(source, &xo).map_err(|u| LoadError::Invalid(Box::new(u)))?;
+            let (expanded, expansion) = expand_text(source, &options.xacro(max_file_size))
+                .map_err(|u| LoadError::Invalid(Box::new(u)))?;
             let not_a_robot = |why: String| LoadError::NotARobot {
                 path: path.to_path_buf(),
                 why,

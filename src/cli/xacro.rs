@@ -61,11 +61,8 @@ pub fn run(args: XacroArgs) -> Result<Exit, Failure> {
         args.sandbox.as_deref(),
     )?;
     let options = XacroOptions {
-        args: open.xacro_args,
-        packages: open.build.packages,
-        max_file_size: args.max_file_size,
         root_dir: args.root_dir.clone(),
-        ..XacroOptions::default()
+        ..open.xacro(args.max_file_size)
     };
     let (urdf, expansion) = xacro::expand(&top, &options)?;
     if !args.quiet {

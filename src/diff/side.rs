@@ -263,11 +263,12 @@ impl Side {
                     // relative includes and `$(find)` resolve, with every
                     // source file of the revision read in its place.
                     let top = repo.toplevel.join(&path_in_repo);
+                    let at_rev =
+                        snapshot(&repo, &commit, rev, max_file_size, &options.build.packages)?;
                     let xo = XacroOptions {
-                        args: options.xacro_args.clone(),
-                        packages: options.build.packages.clone(),
-                        max_file_size,
-                        ..snapshot(&repo, &commit, rev, max_file_size, &options.build.packages)?
+                        overlay: at_rev.overlay,
+                        snapshot: at_rev.snapshot,
+                        ..options.xacro(max_file_size)
                     };
                     RobotFile::expand(Source::new(&top, source.text().to_string()), &xo)
                         .map_err(unreadable)?

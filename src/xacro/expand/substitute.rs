@@ -367,6 +367,10 @@ impl Expander<'_> {
     /// reads a scalar of a YAML mapping: that value in the YAML file,
     /// written (or computed, where a unit tag converted it).
     fn yaml_literal(&mut self, e: &Expr, scope: &ScopeRef) -> Option<Literal> {
+        // No YAML loaded, nothing to locate: no second evaluation.
+        if self.yaml.is_empty() {
+            return None;
+        }
         let (base, key) = match e {
             Expr::Attr(base, key) => (base, Value::str(key)),
             Expr::Index(base, key) => match &**key {
