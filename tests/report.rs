@@ -120,6 +120,21 @@ fn constructed_plan(chain: &Chain) -> (Summary, Trajectory) {
             point_a_m: Some([0.3, 0.1, 0.4]),
             point_b_m: Some([0.3, 0.1, 0.3877]),
         }),
+        obstacle_clearance: Some(Closest {
+            distance_m: 0.0123,
+            t_s: 1.25,
+            a: "link4".into(),
+            b: "table".into(),
+            point_a_m: Some([0.3, 0.1, 0.4]),
+            point_b_m: Some([0.3, 0.1, 0.3877]),
+        }),
+        self_clearance: vec![urdf_tool::plan::PairClearance {
+            a: "link2".into(),
+            b: "link5".into(),
+            min_distance_m: 0.031,
+            structural_gap_m: Some(0.4),
+            by_construction: false,
+        }],
         excluded_pairs: vec![urdf_tool::plan::ExcludedPair {
             a: "link1".into(),
             b: "link2".into(),
@@ -441,11 +456,12 @@ fn ap_and_rp_match_a_hand_computed_example() {
         name: "P1".into(),
         position_m: [c.x, c.y, c.z],
         reached: true,
-        q: Vec::new(),
-        joint_change_from_p1: 0.0,
-        ik_position_error_m: 0.0,
-        ik_rotation_error_rad: 0.0,
-        min_singular_value: 1.0,
+        collision: None,
+        q: Some(Vec::new()),
+        joint_change_from_p1: Some(0.0),
+        ik_position_error_m: Some(0.0),
+        ik_rotation_error_rad: Some(0.0),
+        min_singular_value: Some(1.0),
         joint_limit_margin: None,
         joint_limit_joint: None,
         gravity_torque_ratio: None,
@@ -568,7 +584,7 @@ fn iso_poses_are_reachable_inside_the_workspace_above_the_mounting_plane_on_one_
             ..Options::default()
         };
         let ws = workspace::analyse(&chain, &options, &mut Silent).unwrap();
-        let cube = iso::cube(&model, &chain, &default_cube(&chain));
+        let cube = iso::cube(&model, &chain, &default_cube(&chain), None);
         let edge = cube
             .edge_m
             .unwrap_or_else(|| panic!("{robot}: no ISO cube ({})", cube.placement));
@@ -584,9 +600,10 @@ fn iso_poses_are_reachable_inside_the_workspace_above_the_mounting_plane_on_one_
         );
         let down = nalgebra::Rotation3::from_euler_angles(std::f64::consts::PI, 0.0, 0.0);
         let names = chain.coordinate_names(&model);
-        let p1 = &cube.poses[0].q;
+        let p1 = cube.poses[0].q.as_ref().expect("P1 reached");
         for p in &cube.poses {
             assert!(p.reached, "{robot} {}: not reached", p.name);
+            let q = p.q.as_ref().expect("a reached pose has its solution");
             let target = Vector3::from(p.position_m);
             assert!(target.z >= 0.0, "{robot} {}: below z = 0", p.name);
             assert!(
@@ -594,7 +611,7 @@ fn iso_poses_are_reachable_inside_the_workspace_above_the_mounting_plane_on_one_
                 "{robot} {}: outside the hull",
                 p.name
             );
-            let reached = chain.forward(&p.q);
+            let reached = chain.forward(q);
             assert!(
                 (reached.translation.vector - target).norm() < 1e-5,
                 "{robot} {}: FK of the IK solution is {:?}",
@@ -608,7 +625,7 @@ fn iso_poses_are_reachable_inside_the_workspace_above_the_mounting_plane_on_one_
                 "{robot} {}: orientation off by {angle} rad",
                 p.name
             );
-            for (k, v) in p.q.iter().enumerate() {
+            for (k, v) in q.iter().enumerate() {
                 assert!(
                     !chain.bounded[k]
                         || (chain.lower[k] - 1e-12..=chain.upper[k] + 1e-12).contains(v),
@@ -616,13 +633,13 @@ fn iso_poses_are_reachable_inside_the_workspace_above_the_mounting_plane_on_one_
                     p.name
                 );
             }
-            assert!(p.min_singular_value > 0.0, "{robot} {}", p.name);
+            assert!(p.min_singular_value.unwrap() > 0.0, "{robot} {}", p.name);
             // One branch: no joint turns by half a turn or more between P1
             // and another pose, and the joints whose sign picks the IK
             // branch (elbow and wrist of a UR arm, the elbow of the
             // 7-axis arms) keep it.
             // (A redundant arm's self-motion may drift along the way.)
-            for (k, (a, b)) in p.q.iter().zip(p1).enumerate().filter(|_| chain.dof() <= 6) {
+            for (k, (a, b)) in q.iter().zip(p1).enumerate().filter(|_| chain.dof() <= 6) {
                 assert!(
                     (a - b).abs() < std::f64::consts::FRAC_PI_2,
                     "{robot} {}: {} moves {:.3} rad from P1",
@@ -640,12 +657,12 @@ fn iso_poses_are_reachable_inside_the_workspace_above_the_mounting_plane_on_one_
             ] {
                 if let Some(k) = names.iter().position(|n| *n == joint) {
                     assert_eq!(
-                        p.q[k].sin().signum() * (p.q[k].abs() > 1e-6) as i32 as f64,
+                        q[k].sin().signum() * (q[k].abs() > 1e-6) as i32 as f64,
                         p1[k].sin().signum() * (p1[k].abs() > 1e-6) as i32 as f64,
                         "{robot} {}: {joint} changes branch ({} at P1, {} here)",
                         p.name,
                         p1[k],
-                        p.q[k]
+                        q[k]
                     );
                 }
             }
@@ -742,9 +759,15 @@ fn without_a_plan_the_report_is_incomplete_and_exits_1() {
 }
 
 #[test]
-fn ap_and_rp_are_judged_with_30_cycles_and_warn_with_3() {
+fn ap_and_rp_are_judged_as_measurements_of_30_cycles_by_a_fine_enough_instrument() {
     let dir = tempfile::tempdir().unwrap();
     let poses = report(dir.path(), &[]).json["iso_cube"]["poses"].clone();
+    let template = |name: &str, body: &str| {
+        let t = dir.path().join(name);
+        std::fs::write(&t, body).unwrap();
+        t.to_str().unwrap().to_string()
+    };
+    let fine = template("fine.toml", "[instrument]\nuncertainty_mm = 0.01\n");
     // 0.2 mm off in x, +-0.01 mm of spread: AP 0.2 mm, RP about 0.03 mm.
     let offset = |c: usize| {
         [
@@ -755,7 +778,8 @@ fn ap_and_rp_are_judged_with_30_cycles_and_warn_with_3() {
     };
     let iso = [0, 4, 3, 2, 1];
     let thirty = write_cycles(dir.path(), "30.csv", &poses, 30, &iso, offset);
-    let json = report(dir.path(), &["--measurements", thirty.to_str().unwrap()]).json;
+    let thirty = thirty.to_str().unwrap();
+    let json = report(dir.path(), &["--measurements", thirty, "--template", &fine]).json;
     let (ap, rp) = (
         criterion(&json, "pose_accuracy"),
         criterion(&json, "pose_repeatability"),
@@ -764,41 +788,150 @@ fn ap_and_rp_are_judged_with_30_cycles_and_warn_with_3() {
     assert_eq!(ap["unit"], "mm");
     assert_eq!(ap["status"], "pass", "{ap}");
     assert_eq!(rp["status"], "pass", "{rp}");
+    // 0.01 mm against the 0.1 mm RP limit: the ratio is on the row.
+    assert!(
+        rp["note"]
+            .as_str()
+            .unwrap()
+            .contains("0.10 x the 0.100 mm limit"),
+        "{rp}"
+    );
     // Without orientations those criteria do not run.
     assert_eq!(
         criterion(&json, "pose_accuracy_orientation")["status"],
         "not_run"
     );
-    // 3 cycles: the same numbers, WARN, with the count.
+    // An instrument whose uncertainty is not stated cannot back a PASS.
+    let json = report(dir.path(), &["--measurements", thirty]).json;
+    let rp = criterion(&json, "pose_repeatability");
+    assert_eq!(rp["status"], "warn", "{rp}");
+    assert!(rp["note"].as_str().unwrap().contains("not stated"), "{rp}");
+    // A 0.04 mm instrument is 0.4 of the 0.1 mm RP limit (more than a
+    // quarter): WARN; a 0.2 mm one cannot resolve a 0.05 mm limit: NOT RUN,
+    // and the acceptance is not PASS.
+    let coarse = template("coarse.toml", "[instrument]\nuncertainty_mm = 0.04\n");
+    let json = report(
+        dir.path(),
+        &["--measurements", thirty, "--template", &coarse],
+    )
+    .json;
+    let rp = criterion(&json, "pose_repeatability");
+    assert_eq!(rp["status"], "warn", "{rp}");
+    assert!(
+        rp["note"].as_str().unwrap().contains("more than 0.25"),
+        "{rp}"
+    );
+    assert_eq!(criterion(&json, "pose_accuracy")["status"], "pass");
+    let blunt = template(
+        "blunt.toml",
+        "[instrument]\nuncertainty_mm = 0.2\n[thresholds]\nrp_mm = { pass = 0.05, warn = 0.1 }\n",
+    );
+    let json = report(
+        dir.path(),
+        &["--measurements", thirty, "--template", &blunt],
+    )
+    .json;
+    let rp = criterion(&json, "pose_repeatability");
+    assert_eq!(rp["status"], "not_run", "{rp}");
+    assert!(
+        rp["note"]
+            .as_str()
+            .unwrap()
+            .contains("4.00 x the 0.050 mm limit"),
+        "{rp}"
+    );
+    assert_ne!(json["overall"], "pass");
+    // 3 cycles are non-conforming (ISO 9283:1998, 6.9): NOT RUN with the
+    // numbers for information, and an acceptance of AP and RP that passes
+    // with 30 cycles exits 1 with 3.
+    let narrow = template(
+        "narrow.toml",
+        "[instrument]\nuncertainty_mm = 0.01\n\
+         [acceptance]\ncriteria = [\"pose_accuracy\", \"pose_repeatability\"]\n",
+    );
     let three = write_cycles(dir.path(), "3.csv", &poses, 3, &iso, offset);
-    let json = report(dir.path(), &["--measurements", three.to_str().unwrap()]).json;
+    let acceptance = |csv: &Path| {
+        let out = tool()
+            .arg("report")
+            .arg(common::fixture("arm_6r.urdf"))
+            .arg("-o")
+            .arg(dir.path().join("n.pdf"))
+            .arg("--json")
+            .arg(dir.path().join("n.json"))
+            .args(["--samples", "20000", "--quiet", "--template", &narrow])
+            .arg("--measurements")
+            .arg(csv)
+            .output()
+            .unwrap();
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.path().join("n.json")).unwrap())
+                .unwrap();
+        (out.status.code(), json)
+    };
+    let (code, json) = acceptance(Path::new(thirty));
+    assert_eq!((code, json["overall"].as_str()), (Some(0), Some("pass")));
+    let (code, json) = acceptance(&three);
+    assert_eq!(code, Some(1));
+    assert_eq!(json["overall"], "incomplete");
     for key in ["pose_accuracy", "pose_repeatability"] {
         let c = criterion(&json, key);
-        assert_eq!(c["status"], "warn", "{c}");
-        assert!(
-            c["note"].as_str().unwrap().contains("3 cycles of the 30"),
-            "{c}"
-        );
+        assert_eq!(c["status"], "not_run", "{c}");
+        let note = c["note"].as_str().unwrap();
+        assert!(note.contains("non-conforming"), "{c}");
+        assert!(note.contains("3 cycles of the 30"), "{c}");
+        assert!(c["value"].as_f64().is_some(), "the value is shown: {c}");
     }
-    // Another order and a missing pose are counted; one cycle has no RP.
+    // Another order is a warning; a missing pose is non-conforming.
     let shuffled = write_cycles(dir.path(), "o.csv", &poses, 30, &[0, 1, 2, 3], offset);
-    let json = report(dir.path(), &["--measurements", shuffled.to_str().unwrap()]).json;
-    let note = criterion(&json, "pose_accuracy")["note"]
-        .as_str()
-        .unwrap()
-        .to_string();
+    let args = [
+        "--measurements",
+        shuffled.to_str().unwrap(),
+        "--template",
+        &fine,
+    ];
+    let json = report(dir.path(), &args).json;
+    let ap = criterion(&json, "pose_accuracy");
+    let note = ap["note"].as_str().unwrap();
+    assert_eq!(ap["status"], "not_run", "{ap}");
     assert!(note.contains("1 pose missing (P5)"), "{note}");
+    let reordered = write_cycles(dir.path(), "r.csv", &poses, 30, &[0, 1, 2, 3, 4], offset);
+    let args = [
+        "--measurements",
+        reordered.to_str().unwrap(),
+        "--template",
+        &fine,
+    ];
+    let ap = criterion(&report(dir.path(), &args).json, "pose_accuracy").clone();
+    assert_eq!(ap["status"], "warn", "{ap}");
     assert!(
-        note.contains("30 of 30 cycles not in the order P1, P5, P4, P3, P2"),
-        "{note}"
+        ap["note"]
+            .as_str()
+            .unwrap()
+            .contains("30 of 30 cycles not in the order P1, P5, P4, P3, P2"),
+        "{ap}"
     );
-    let one = write_cycles(dir.path(), "1.csv", &poses, 1, &iso, offset);
-    let json = report(dir.path(), &["--measurements", one.to_str().unwrap()]).json;
-    assert_eq!(criterion(&json, "pose_repeatability")["status"], "not_run");
-    assert_eq!(criterion(&json, "pose_accuracy")["status"], "warn");
-    // Too far off: FAIL, however many cycles.
+    // The file's leading comments are its provenance, on the page; one that
+    // says it is simulated is flagged.
+    let simulated = dir.path().join("sim.csv");
+    let text = std::fs::read_to_string(thirty).unwrap();
+    std::fs::write(&simulated, format!("# Simulated tracker run 7\n{text}")).unwrap();
+    let args = [
+        "--measurements",
+        simulated.to_str().unwrap(),
+        "--template",
+        &fine,
+    ];
+    let run = report(dir.path(), &args);
+    assert_eq!(run.json["measured"]["synthetic"], true);
+    let pages = page_texts(&run.pdf).join("\n");
+    assert!(pages.contains("Simulated tracker run 7"), "{pages}");
+    assert!(pages.contains("says it is synthetic"), "{pages}");
+    let pages = page_texts(&report(dir.path(), &["--measurements", thirty]).pdf).join("\n");
+    assert!(!pages.contains("says it is synthetic"), "{pages}");
+    // Too far off with 30 cycles: FAIL.
     let far = write_cycles(dir.path(), "f.csv", &poses, 30, &iso, |_| [3e-3, 0.0, 0.0]);
-    let json = report(dir.path(), &["--measurements", far.to_str().unwrap()]).json;
+    let args = ["--measurements", far.to_str().unwrap(), "--template", &fine];
+    let json = report(dir.path(), &args).json;
     assert_eq!(criterion(&json, "pose_accuracy")["status"], "fail");
 }
 
@@ -818,7 +951,8 @@ fn the_template_payload_reaches_the_plan_torques() {
     let t = dir.path().join("t.toml");
     std::fs::write(
         &t,
-        "[cube]\npayload_kg = 4.0\npayload_com_m = [0.0, 0.0, 0.05]\n[conditions]\nload_percent = 50.0\n",
+        "[robot]\nrated_payload_kg = 4.0\nrated_payload_com_m = [0.0, 0.0, 0.05]\n\
+         [conditions]\nload_percent = 50.0\n",
     )
     .unwrap();
     let loaded = report(
@@ -872,6 +1006,130 @@ fn the_template_payload_reaches_the_plan_torques() {
         loaded["iso_cube"]["payload_kg"], 2.0,
         "the gravity check at P1..P5 too"
     );
+}
+
+#[test]
+fn the_old_cube_payload_key_is_an_error_naming_the_new_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = dir.path().join("t.toml");
+    std::fs::write(&t, "title = \"x\"\n[cube]\npayload_kg = 4.0\n").unwrap();
+    let out = tool()
+        .arg("report")
+        .arg(common::fixture("arm_6r.urdf"))
+        .arg("--template")
+        .arg(&t)
+        .arg("-o")
+        .arg(dir.path().join("r.pdf"))
+        .args(["--samples", "2000", "--quiet"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("t.toml:3:"), "{stderr}");
+    assert!(stderr.contains("robot.rated_payload_kg"), "{stderr}");
+    assert!(stderr.contains("tool.mass_kg"), "{stderr}");
+    assert!(!dir.path().join("r.pdf").exists());
+}
+
+#[test]
+fn a_torque_over_the_urdf_effort_is_a_violation() {
+    let dir = tempfile::tempdir().unwrap();
+    let waypoints = common::fixture("plan/arm_6r_ptp.json");
+    let t = dir.path().join("t.toml");
+    // 30 kg 0.2 m out on the flange: far over joint 5's 20 N·m.
+    std::fs::write(
+        &t,
+        "[robot]\nrated_payload_kg = 30.0\nrated_payload_com_m = [0.2, 0.0, 0.0]\n",
+    )
+    .unwrap();
+    let args = [
+        "--waypoints",
+        waypoints.to_str().unwrap(),
+        "--template",
+        t.to_str().unwrap(),
+    ];
+    let run = report(dir.path(), &args);
+    assert_eq!(criterion(&run.json, "torque")["status"], "fail");
+    let violations = run.json["trajectory"]["violations"].as_array().unwrap();
+    let torque: Vec<_> = violations
+        .iter()
+        .filter(|v| v["kind"] == "torque")
+        .collect();
+    assert!(
+        torque
+            .iter()
+            .any(|v| v["what"].as_str().unwrap().contains("joint5")),
+        "{violations:?}"
+    );
+    let pages = page_texts(&run.pdf).join("\n");
+    assert!(!pages.contains("Violations 0"), "{pages}");
+}
+
+#[test]
+fn clearance_to_obstacles_needs_a_scene_and_the_robots_own_links_are_judged_apart() {
+    let dir = tempfile::tempdir().unwrap();
+    let waypoints = common::fixture("plan/arm_6r_ptp.json");
+    let waypoints = waypoints.to_str().unwrap();
+    let alone = report(dir.path(), &["--waypoints", waypoints]).json;
+    for key in ["min_distance", "cri"] {
+        let c = criterion(&alone, key);
+        assert_eq!(c["status"], "not_run", "{c}");
+        assert!(c["note"].as_str().unwrap().contains("no obstacles"), "{c}");
+    }
+    assert_eq!(alone["overall"], "incomplete");
+    let own = criterion(&alone, "self_clearance");
+    assert_ne!(own["status"], "not_run", "{own}");
+    let scene = common::fixture("scenes/arm_6r_cell.yaml");
+    let args = ["--waypoints", waypoints, "--scene", scene.to_str().unwrap()];
+    let cell = report(dir.path(), &args);
+    let distance = criterion(&cell.json, "min_distance");
+    assert_eq!(distance["status"], "pass", "{distance}");
+    let closest = &cell.json["trajectory"]["obstacle_clearance"];
+    assert_eq!(
+        distance["value"].as_f64().unwrap(),
+        closest["distance_m"].as_f64().unwrap(),
+        "{closest}"
+    );
+    let obstacles = ["floor", "conveyor", "column"];
+    assert!(
+        obstacles.contains(&closest["b"].as_str().unwrap()),
+        "the closest is to an obstacle: {closest}"
+    );
+    assert_eq!(criterion(&cell.json, "cri")["status"], "pass");
+    // The robot's own closest pair is the same with and without the scene.
+    assert_eq!(own, criterion(&cell.json, "self_clearance"));
+}
+
+#[test]
+fn unreached_cube_poses_carry_no_numbers_and_stop_the_criteria_at_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = dir.path().join("t.toml");
+    // P1 within reach, the corners 0.9 m out: beyond the 0.8 m arm.
+    std::fs::write(&t, "[cube]\ncentre_m = [0.6, 0.0, 0.4]\nedge_m = 0.6\n").unwrap();
+    let run = report(dir.path(), &["--template", t.to_str().unwrap()]);
+    let poses = run.json["iso_cube"]["poses"].as_array().unwrap();
+    assert_eq!(poses[0]["reached"], true, "{:?}", poses[0]);
+    let unreached: Vec<_> = poses.iter().filter(|p| p["reached"] == false).collect();
+    assert!(!unreached.is_empty(), "{poses:?}");
+    for p in &unreached {
+        for key in [
+            "q",
+            "joint_change_from_p1",
+            "ik_position_error_m",
+            "min_singular_value",
+        ] {
+            assert!(p[key].is_null(), "{key}: {p}");
+        }
+    }
+    let gravity = criterion(&run.json, "gravity_torque");
+    assert_eq!(gravity["status"], "not_run", "{gravity}");
+    assert!(
+        gravity["note"].as_str().unwrap().contains("not reached"),
+        "{gravity}"
+    );
+    assert_eq!(run.json["overall"], "incomplete");
+    let pages = page_texts(&run.pdf).join("\n");
+    assert!(!pages.contains("1141654"), "{pages}");
 }
 
 #[test]
@@ -1069,9 +1327,31 @@ fn the_ur5e_acceptance_runs_every_criterion_on_its_tcp() {
     );
     let j: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-    // Template, plan and measurements together leave no criterion unrun.
+    // Template, plan and measurements together leave no criterion unrun
+    // but the two that need obstacles: with none, there is no obstacle
+    // clearance to judge (the robot's own links are judged apart).
     for c in j["summary"].as_array().unwrap() {
-        assert_ne!(c["status"], "not_run", "{c}");
+        if c["key"] == "min_distance" || c["key"] == "cri" {
+            assert_eq!(c["status"], "not_run", "{c}");
+            assert!(c["note"].as_str().unwrap().contains("no obstacles"), "{c}");
+        } else {
+            assert_ne!(c["status"], "not_run", "{c}");
+        }
+    }
+    // base_link_inertia and upper_arm_link are 17.1 mm apart at every pose
+    // of a UR5e: a gap it is built with, not a risk.
+    let self_clearance = criterion(&j, "self_clearance");
+    assert_eq!(self_clearance["status"], "pass", "{self_clearance}");
+    let pairs = j["trajectory"]["self_clearance"].as_array().unwrap();
+    let built = pairs
+        .iter()
+        .find(|p| p["a"] == "base_link_inertia" && p["b"] == "upper_arm_link")
+        .unwrap_or_else(|| panic!("{pairs:?}"));
+    assert_eq!(built["by_construction"], true, "{built}");
+    let gap = built["min_distance_m"].as_f64().unwrap();
+    assert!((gap - 0.0171).abs() < 5e-4, "{built}");
+    for p in pairs.iter().filter(|p| p["by_construction"] == false) {
+        assert!(p["min_distance_m"].as_f64().unwrap() >= 0.01, "{p}");
     }
     // The cube is the template's, of the TCP 0.15 m below tool0: P1 at the
     // given centre, and the measured P1 (biased 0.04, -0.02, 0.03 mm) gives
@@ -1087,12 +1367,16 @@ fn the_ur5e_acceptance_runs_every_criterion_on_its_tcp() {
     assert!((apa - 0.1).abs() < 0.03, "{p1}");
     let c = criterion(&j, "pose_accuracy_orientation");
     assert_eq!(c["status"], "pass", "{c}");
-    // The 2 kg test load is in the plan's torques and at the poses.
+    // The test load, 100 % of the rated 5 kg (the 2 kg gripper included),
+    // is in the plan's torques and at the poses.
+    let gravity = criterion(&j, "gravity_torque");
     assert!(
-        criterion(&j, "gravity_torque")["note"]
+        gravity["note"]
             .as_str()
             .unwrap()
-            .contains("2.000 kg test load")
+            .contains("5.000 kg test load"),
+        "{gravity}"
     );
-    assert_eq!(j["conditions"]["test_load_kg"], 2.0);
+    assert_eq!(j["conditions"]["test_load_kg"], 5.0);
+    assert_eq!(j["conditions"]["tool_mass_kg"], 2.0);
 }

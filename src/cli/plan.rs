@@ -221,9 +221,38 @@ fn render_text(summary: &Summary) -> String {
             let _ = writeln!(s, "minimum distance: no collision pairs to check");
         }
     }
+    match &summary.obstacle_clearance {
+        Some(c) => {
+            let _ = writeln!(
+                s,
+                "obstacle clearance {:.4} m ({} - {}) at t = {:.3} s",
+                c.distance_m, c.a, c.b, c.t_s
+            );
+        }
+        None => {
+            let _ = writeln!(s, "obstacle clearance: no obstacles in the scene");
+        }
+    }
+    if let Some(p) = summary.self_clearance.first() {
+        let gap = p
+            .structural_gap_m
+            .map_or(String::new(), |g| format!("; structural gap {g:.4} m"));
+        let _ = writeln!(
+            s,
+            "closest own links {} - {}: {:.4} m{gap}{}",
+            p.a,
+            p.b,
+            p.min_distance_m,
+            if p.by_construction {
+                " (that close by construction)"
+            } else {
+                ""
+            }
+        );
+    }
     let _ = writeln!(
         s,
-        "collision risk index {:.4} s/mm (samples closer than {} m); {} high-risk span{}",
+        "collision risk index {:.4} s/mm (samples closer than {} m to an obstacle); {} high-risk span{}",
         summary.cri_s_per_mm,
         summary.cri_distance_m,
         summary.high_risk_spans.len(),

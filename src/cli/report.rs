@@ -258,13 +258,17 @@ fn report_with(args: &ReportArgs) -> Result<Exit, Failure> {
     };
     if let Some(spec) = &args.payload {
         let p = super::dynamics::parse_payload(spec, None, chain.tip_link)?;
-        template.cube.payload_kg = p.mass;
-        template.cube.payload_com_m = [p.com.x, p.com.y, p.com.z];
+        template.robot.rated_payload_kg = p.mass;
+        template.robot.rated_payload_com_m = [p.com.x, p.com.y, p.com.z];
     }
     let measurements = match &args.measurements {
         Some(path) => {
             let source = input_file(path, "measurements", &mut files)?;
-            Some((path.display().to_string(), report::measure::parse(&source)?))
+            Some((
+                path.display().to_string(),
+                report::measure::parse(&source)?,
+                report::measure::provenance(&source),
+            ))
         }
         None => None,
     };

@@ -167,6 +167,61 @@ pub fn compute(model: &Model, cm: &CollisionModel, samples: usize, seed: u64) ->
     }
 }
 
+/// Each wanted link pair's structural gap (in [`CollisionModel::link_pairs`]
+/// order; None where not `wanted`): the largest of its signed distances over
+/// `samples` random configurations drawn as [`compute`] draws them, m. Two
+/// links can never be farther apart than this: a pair whose closest approach
+/// in a motion is its structural gap is that close by construction (a
+/// shoulder's housing beside the base it turns on), not brought close by the
+/// motion.
+pub fn structural_gaps(
+    model: &Model,
+    cm: &CollisionModel,
+    wanted: &[bool],
+    samples: usize,
+    seed: u64,
+) -> Vec<Option<f64>> {
+    let pairs = wanted.len();
+    let widest = |mut a: Vec<f64>, b: Vec<f64>| {
+        for (x, y) in a.iter_mut().zip(b) {
+            *x = x.max(y);
+        }
+        a
+    };
+    let gaps = (0..samples)
+        .into_par_iter()
+        .fold(
+            || {
+                (
+                    CollisionData::new(model, cm),
+                    vec![f64::INFINITY; pairs],
+                    vec![f64::NEG_INFINITY; pairs],
+                    vec![0.0; model.nq()],
+                )
+            },
+            |(mut data, mut here, mut gaps, mut q), i| {
+                let mut rng = Rng::stream(seed, i as u64);
+                for (k, &j) in model.coordinates.iter().enumerate() {
+                    let (lo, hi) = model.joints[j].sampling_range();
+                    q[k] = rng.uniform(lo, hi);
+                }
+                cm.update(model, &mut data, &q);
+                here.fill(f64::INFINITY);
+                cm.lower_link_pair_distances(&data, wanted, &mut here);
+                for (g, h) in gaps.iter_mut().zip(&here) {
+                    *g = g.max(*h);
+                }
+                (data, here, gaps, q)
+            },
+        )
+        .map(|(_, _, gaps, _)| gaps)
+        .reduce(|| vec![f64::NEG_INFINITY; pairs], widest);
+    gaps.into_iter()
+        .zip(wanted)
+        .map(|(g, &w)| (w && g.is_finite()).then_some(g))
+        .collect()
+}
+
 impl Acm {
     /// The disabled pairs as link indices (names were checked on load).
     pub fn link_pairs(&self, model: &Model) -> Vec<(usize, usize)> {

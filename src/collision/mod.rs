@@ -807,6 +807,51 @@ impl CollisionModel {
         found
     }
 
+    /// Lowers `closest[k]` to the signed distance of link pair `k` (in
+    /// [`link_pairs`] order) after [`update`] where that is smaller, for
+    /// every link pair with `wanted[k]`, checked or not: a running minimum
+    /// per pair. An object pair is measured only where its bounds allow it
+    /// to be closer than its entry, so a minimum kept over many
+    /// configurations costs little more than the first.
+    ///
+    /// [`link_pairs`]: CollisionModel::link_pairs
+    /// [`update`]: CollisionModel::update
+    pub fn lower_link_pair_distances(
+        &self,
+        data: &CollisionData,
+        wanted: &[bool],
+        closest: &mut [f64],
+    ) {
+        for &p in &self.self_pairs {
+            let k = p.link_pair as usize;
+            let limit = closest[k];
+            if !wanted[k]
+                || self.lower_bound(data, p) >= limit
+                || (limit.is_finite() && self.proxies_apart(data, p, limit))
+            {
+                continue;
+            }
+            if let Some(m) = self.measure(data, p, limit)
+                && m.distance < limit
+            {
+                closest[k] = m.distance;
+            }
+        }
+    }
+
+    /// For each link pair (in [`link_pairs`] order), whether some of its
+    /// object pairs is checked.
+    ///
+    /// [`link_pairs`]: CollisionModel::link_pairs
+    pub fn checked_link_pairs(&self) -> Vec<bool> {
+        let n = self.links_with_geometry.len();
+        let mut out = vec![false; n * n.saturating_sub(1) / 2];
+        for (p, &e) in self.self_pairs.iter().zip(&self.self_enabled) {
+            out[p.link_pair as usize] |= e;
+        }
+        out
+    }
+
     /// For each enabled-or-not self pair of links (in [`link_pairs`] order),
     /// whether it touches or overlaps after [`update`]; bounds prune first.
     ///

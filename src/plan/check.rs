@@ -1,19 +1,26 @@
 //! Checks of a resampled trajectory: clearance (self and scene), the
 //! workspace region, the collision risk index, takt; and the summary.
 //!
-//! Collision risk index (CRI), in s/mm: the sum over samples whose minimum
-//! distance d is below `cri_distance_m` of Δt / d_mm, with Δt the time to
-//! the next sample and d_mm = max(d, 0.01 mm) in mm (a contact counts as
-//! 0.01 mm). A second spent 10 mm from an obstacle adds 0.1; one spent
-//! 1 mm away adds 1. High-risk spans: runs of samples with d < 5 mm
-//! lasting more than 0.1 s.
+//! Collision risk index (CRI), in s/mm: the sum over samples whose distance
+//! d from the robot (tool and links) to the closest scene obstacle is below
+//! `cri_distance_m` of Δt / d_mm, with Δt the time to the next sample and
+//! d_mm = max(d, 0.01 mm) in mm (a contact counts as 0.01 mm). A second
+//! spent 10 mm from an obstacle adds 0.1; one spent 1 mm away adds 1.
+//! High-risk spans: runs of samples with d < 5 mm lasting more than 0.1 s.
+//! The robot's own links are not part of the index: each checked link pair
+//! is reported apart, beside its structural gap
+//! ([`crate::collision::acm::structural_gaps`]), and a pair whose closest
+//! approach is within [`STRUCTURAL_TOLERANCE_M`] of that gap is as close as
+//! it is built, not brought close by the motion.
 
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
 use super::FEASIBILITY_TOLERANCE;
 use super::feasibility::Timing;
-use super::output::{Binding, Closest, JointMargin, RiskSpan, Summary, Trajectory, Violation};
+use super::output::{
+    Binding, Closest, JointMargin, PairClearance, RiskSpan, Summary, Trajectory, Violation,
+};
 use super::topp::Limits;
 use crate::collision::{CollisionData, CollisionModel, Pairs, Proximity};
 use crate::kinematics::Chain;
@@ -88,32 +95,108 @@ impl Region {
     }
 }
 
-/// The closest pair at each sample (None without pairs to check).
+/// How far below its structural gap a link pair's closest approach may be
+/// and still count as close by construction, m: the motion changed it by
+/// less than half a millimetre.
+pub const STRUCTURAL_TOLERANCE_M: f64 = 0.5e-3;
+
+/// The clearance of a trajectory, sample by sample.
+#[derive(Debug, Clone, Default)]
+pub struct Clearance {
+    /// The closest checked pair at each sample, links and obstacles (None
+    /// without pairs to check): the safety margin's check and the repair.
+    pub closest: Vec<Option<Proximity>>,
+    /// The closest link-obstacle pair at each sample (None without
+    /// obstacles): the collision risk index.
+    pub obstacle: Vec<Option<Proximity>>,
+    /// Each link pair's smallest distance over the samples, in
+    /// [`CollisionModel::link_pairs`] order (infinite: not checked).
+    pub link_pairs: Vec<f64>,
+}
+
+impl Clearance {
+    /// No pairs to check over `samples` samples.
+    pub fn unchecked(samples: usize) -> Self {
+        Self {
+            closest: vec![None; samples],
+            obstacle: vec![None; samples],
+            link_pairs: Vec::new(),
+        }
+    }
+
+    /// Whether some sample comes closer than `margin`, m.
+    pub fn closer_than(&self, margin: f64) -> bool {
+        self.closest.iter().flatten().any(|p| p.distance < margin)
+    }
+}
+
+/// The clearance at each sample; every sample's `min_distance_m` is set to
+/// its closest pair.
 pub fn clearance(
     model: &Model,
     chain: &Chain,
     cm: &CollisionModel,
+    wanted: &[bool],
     q_rest: &[f64],
     trajectory: &mut Trajectory,
-) -> Vec<Option<Proximity>> {
-    let found: Vec<Option<Proximity>> = trajectory
+) -> Clearance {
+    let pairs = wanted.len();
+    type Row = (usize, Option<Proximity>, Option<Proximity>);
+    let lower = |mut a: Vec<f64>, b: Vec<f64>| {
+        for (x, y) in a.iter_mut().zip(b) {
+            *x = x.min(y);
+        }
+        a
+    };
+    let (mut rows, link_pairs): (Vec<Row>, Vec<f64>) = trajectory
         .samples
         .par_iter()
-        .map_init(
-            || (CollisionData::new(model, cm), q_rest.to_vec()),
-            |(data, q), sample| {
+        .enumerate()
+        .fold(
+            || {
+                (
+                    CollisionData::new(model, cm),
+                    q_rest.to_vec(),
+                    Vec::new(),
+                    vec![f64::INFINITY; pairs],
+                )
+            },
+            |(mut data, mut q, mut rows, mut closest), (n, sample)| {
                 for (k, &c) in chain.coordinates.iter().enumerate() {
                     q[c] = sample.q[k];
                 }
-                cm.update(model, data, q);
-                cm.min_distance(data, Pairs::All)
+                cm.update(model, &mut data, &q);
+                let own = cm.min_distance(&mut data, Pairs::SelfOnly);
+                let scene = cm.min_distance(&mut data, Pairs::SceneOnly);
+                cm.lower_link_pair_distances(&data, wanted, &mut closest);
+                rows.push((n, own, scene));
+                (data, q, rows, closest)
             },
         )
+        .map(|(_, _, rows, closest)| (rows, closest))
+        .reduce(
+            || (Vec::new(), vec![f64::INFINITY; pairs]),
+            |(mut ra, pa), (rb, pb)| {
+                ra.extend(rb);
+                (ra, lower(pa, pb))
+            },
+        );
+    rows.sort_unstable_by_key(|r| r.0);
+    let closest: Vec<Option<Proximity>> = rows
+        .iter()
+        .map(|&(_, own, scene)| match (own, scene) {
+            (Some(a), Some(b)) => Some(if b.distance < a.distance { b } else { a }),
+            (a, b) => a.or(b),
+        })
         .collect();
-    for (s, p) in trajectory.samples.iter_mut().zip(&found) {
+    for (s, p) in trajectory.samples.iter_mut().zip(&closest) {
         s.min_distance_m = p.map(|p| p.distance);
     }
-    found
+    Clearance {
+        closest,
+        obstacle: rows.into_iter().map(|r| r.2).collect(),
+        link_pairs,
+    }
 }
 
 /// What the summary says about the inputs.
@@ -170,8 +253,12 @@ pub struct SummaryInputs<'a> {
     pub cm: Option<&'a CollisionModel>,
     /// The resampled trajectory.
     pub trajectory: &'a Trajectory,
-    /// The closest pair at each sample ([`clearance`]).
-    pub proximity: &'a [Option<Proximity>],
+    /// The clearance at each sample ([`clearance`]).
+    pub clearance: &'a Clearance,
+    /// Each link pair's structural gap, m, in [`CollisionModel::link_pairs`]
+    /// order ([`crate::collision::acm::structural_gaps`]; empty without
+    /// collision geometry).
+    pub structural: &'a [Option<f64>],
     /// The time parameterisation.
     pub timing: &'a Timing,
     /// The limits the plan was made under.
@@ -232,6 +319,8 @@ pub fn summarize(inputs: &SummaryInputs<'_>) -> Summary {
         workspace_region: region.map(|r| r.name().to_string()),
         safety_margin_m: provenance.safety_margin_m,
         min_distance: clearance.min_distance,
+        obstacle_clearance: clearance.obstacle_clearance,
+        self_clearance: clearance.self_clearance,
         repaired: false,
         cri_distance_m: provenance.cri_distance_m,
         cri_s_per_mm: clearance.cri_s_per_mm,
@@ -409,12 +498,62 @@ fn workspace_region(
 /// What the clearance check found.
 struct ClearanceNumbers {
     min_distance: Option<Closest>,
+    obstacle_clearance: Option<Closest>,
+    self_clearance: Vec<PairClearance>,
     cri_s_per_mm: f64,
     spans: Vec<RiskSpan>,
 }
 
-/// The closest approach, the collision risk index, the high-risk spans, and
-/// a violation for each run of samples closer than the safety margin.
+/// Runs of consecutive samples whose distance is below `limit`, as
+/// (first, last) sample indices.
+fn runs_below(proximity: &[Option<Proximity>], limit: f64) -> Vec<(usize, usize)> {
+    let mut runs = Vec::new();
+    let mut run: Option<(usize, usize)> = None;
+    for (k, p) in proximity.iter().enumerate() {
+        if p.is_some_and(|p| p.distance < limit) {
+            run = Some(run.map_or((k, k), |(a, _)| (a, k)));
+        } else if let Some(r) = run.take() {
+            runs.push(r);
+        }
+    }
+    runs.extend(run);
+    runs
+}
+
+/// The closest approach over the samples.
+fn closest_of(
+    proximity: &[Option<Proximity>],
+    inputs: &SummaryInputs<'_>,
+    name: &dyn Fn(&Proximity) -> (String, String),
+) -> Option<Closest> {
+    let k = (0..proximity.len())
+        .filter(|&k| proximity[k].is_some())
+        .min_by(|&x, &y| {
+            let d = |i: usize| proximity[i].map_or(f64::INFINITY, |p| p.distance);
+            d(x).total_cmp(&d(y))
+        })?;
+    let p = proximity[k]?;
+    let in_base = |v: &Vector3<f64>| {
+        let b = inputs
+            .world_from_base
+            .inverse_transform_point(&nalgebra::Point3::from(*v));
+        Some([b.x, b.y, b.z])
+    };
+    let (a, b) = name(&p);
+    Some(Closest {
+        distance_m: p.distance,
+        t_s: inputs.trajectory.samples[k].t_s,
+        a,
+        b,
+        point_a_m: in_base(&p.point_a),
+        point_b_m: in_base(&p.point_b),
+    })
+}
+
+/// The closest approach (all pairs) and to an obstacle, each link pair's
+/// clearance against its structural minimum, the collision risk index and
+/// the high-risk spans (obstacles), and a violation for each run of
+/// samples closer than the safety margin (all pairs).
 fn clearance_summary(
     inputs: &SummaryInputs<'_>,
     violations: &mut Vec<Violation>,
@@ -423,15 +562,11 @@ fn clearance_summary(
         model,
         cm,
         trajectory,
-        proximity,
+        clearance,
+        structural,
         provenance,
-        world_from_base,
         ..
     } = *inputs;
-    let in_base = |p: &Vector3<f64>| {
-        let b = world_from_base.inverse_transform_point(&nalgebra::Point3::from(*p));
-        Some([b.x, b.y, b.z])
-    };
     let samples = &trajectory.samples;
     let name = |p: &Proximity| {
         cm.map_or((String::new(), String::new()), |cm| {
@@ -442,65 +577,36 @@ fn clearance_summary(
         })
     };
     let dts = intervals(trajectory);
-    let mut min_distance: Option<Closest> = None;
-    let mut cri = 0.0;
-    let mut spans = Vec::new();
-    let mut span: Option<(usize, usize)> = None;
-    let mut below: Option<(usize, usize)> = None;
-    let close_span = |span: (usize, usize), spans: &mut Vec<RiskSpan>| {
-        let (a, b) = span;
-        if samples[b].t_s - samples[a].t_s > HIGH_RISK_DURATION_S {
-            let k = closest_in(proximity, a, b);
-            let p = proximity[k].expect("span samples have a distance");
+    let cri = clearance
+        .obstacle
+        .iter()
+        .zip(&dts)
+        .filter_map(|(p, dt)| {
+            let d = p.as_ref()?.distance;
+            (d < provenance.cri_distance_m).then(|| dt / (d * 1e3).max(0.01))
+        })
+        // Not `sum()`: a float sum of nothing is -0.0.
+        .fold(0.0, |total, term| total + term);
+    let spans = runs_below(&clearance.obstacle, HIGH_RISK_DISTANCE_M)
+        .into_iter()
+        .filter(|&(a, b)| samples[b].t_s - samples[a].t_s > HIGH_RISK_DURATION_S)
+        .map(|(a, b)| {
+            let k = closest_in(&clearance.obstacle, a, b);
+            let p = clearance.obstacle[k].expect("span samples have a distance");
             let (na, nb) = name(&p);
-            spans.push(RiskSpan {
+            RiskSpan {
                 start_s: samples[a].t_s,
                 end_s: samples[b].t_s,
                 min_distance_m: p.distance,
                 a: na,
                 b: nb,
                 q: samples[k].q.clone(),
-            });
-        }
-    };
-    let mut clearance_spans: Vec<(usize, usize)> = Vec::new();
-    for (k, p) in proximity.iter().enumerate() {
-        let Some(p) = p else { continue };
-        let d = p.distance;
-        if min_distance.as_ref().is_none_or(|m| d < m.distance_m) {
-            let (a, b) = name(p);
-            min_distance = Some(Closest {
-                distance_m: d,
-                t_s: samples[k].t_s,
-                a,
-                b,
-                point_a_m: in_base(&p.point_a),
-                point_b_m: in_base(&p.point_b),
-            });
-        }
-        if d < provenance.cri_distance_m {
-            cri += dts[k] / (d * 1e3).max(0.01);
-        }
-        if d < HIGH_RISK_DISTANCE_M {
-            span = Some(span.map_or((k, k), |(a, _)| (a, k)));
-        } else if let Some(s) = span.take() {
-            close_span(s, &mut spans);
-        }
-        if d < provenance.safety_margin_m {
-            below = Some(below.map_or((k, k), |(a, _)| (a, k)));
-        } else if let Some(b) = below.take() {
-            clearance_spans.push(b);
-        }
-    }
-    if let Some(s) = span {
-        close_span(s, &mut spans);
-    }
-    if let Some(b) = below {
-        clearance_spans.push(b);
-    }
-    for (a, b) in clearance_spans {
-        let k = closest_in(proximity, a, b);
-        let p = proximity[k].expect("span samples have a distance");
+            }
+        })
+        .collect();
+    for (a, b) in runs_below(&clearance.closest, provenance.safety_margin_m) {
+        let k = closest_in(&clearance.closest, a, b);
+        let p = clearance.closest[k].expect("span samples have a distance");
         let (na, nb) = name(&p);
         violations.push(Violation {
             kind: "clearance".into(),
@@ -511,8 +617,35 @@ fn clearance_summary(
             ),
         });
     }
+    let mut self_clearance: Vec<PairClearance> = match cm {
+        Some(cm) => cm
+            .link_pairs()
+            .iter()
+            .zip(&clearance.link_pairs)
+            .enumerate()
+            .filter(|(_, (_, d))| d.is_finite())
+            .map(|(k, (&(a, b), &d))| {
+                let gap = structural.get(k).copied().flatten();
+                PairClearance {
+                    a: model.links[a].name.clone(),
+                    b: model.links[b].name.clone(),
+                    min_distance_m: d,
+                    structural_gap_m: gap,
+                    by_construction: gap.is_some_and(|g| d >= g - STRUCTURAL_TOLERANCE_M),
+                }
+            })
+            .collect(),
+        None => Vec::new(),
+    };
+    self_clearance.sort_by(|x, y| {
+        x.min_distance_m
+            .total_cmp(&y.min_distance_m)
+            .then_with(|| (&x.a, &x.b).cmp(&(&y.a, &y.b)))
+    });
     ClearanceNumbers {
-        min_distance,
+        min_distance: closest_of(&clearance.closest, inputs, &name),
+        obstacle_clearance: closest_of(&clearance.obstacle, inputs, &name),
+        self_clearance,
         cri_s_per_mm: cri,
         spans,
     }

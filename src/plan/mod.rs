@@ -28,8 +28,8 @@ use crate::diagnostic::LocatedError;
 use crate::dynamics::{DynamicsError, Payload};
 pub use input::{Motion, MoveitLimits, Waypoints};
 pub use output::{
-    Binding, Closest, ExcludedPair, JointMargin, LinSegment, RiskSpan, Sample, StepTimes, Summary,
-    Trajectory, Violation,
+    Binding, Closest, ExcludedPair, JointMargin, LinSegment, PairClearance, RiskSpan, Sample,
+    StepTimes, Summary, Trajectory, Violation,
 };
 pub use pipeline::{Checks, Outcome, PairSpec, Plan, RegionSpec, plan, rest_configuration, run};
 

@@ -118,6 +118,25 @@ pub struct Closest {
     pub point_b_m: Option<[f64; 3]>,
 }
 
+/// How close two of the robot's own links come during the trajectory, and
+/// how close they can come at all.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PairClearance {
+    /// The first link's name.
+    pub a: String,
+    /// The second link's name.
+    pub b: String,
+    /// Smallest signed distance over the trajectory, m.
+    pub min_distance_m: f64,
+    /// The pair's structural gap: the largest of its signed distances over
+    /// random configurations in the joint ranges, m (they are never farther
+    /// apart); None where not sampled.
+    pub structural_gap_m: Option<f64>,
+    /// Whether the closest approach is within 0.5 mm of the structural gap:
+    /// the pair is that close by construction, not by the motion.
+    pub by_construction: bool,
+}
+
 /// A pair the clearance check leaves out, and why.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ExcludedPair {
@@ -238,8 +257,17 @@ pub struct Summary {
     pub workspace_region: Option<String>,
     /// Smallest allowed distance to obstacles and between links, m.
     pub safety_margin_m: f64,
-    /// The closest approach; None without pairs to check.
+    /// The closest approach of any checked pair (links and obstacles: the
+    /// safety margin's check); None without pairs to check.
     pub min_distance: Option<Closest>,
+    /// The closest approach between the robot and a scene obstacle (what the
+    /// collision risk index is made of); None without obstacles.
+    #[serde(default)]
+    pub obstacle_clearance: Option<Closest>,
+    /// Each checked pair of the robot's own links, closest over the
+    /// trajectory first, with the pair's structural gap.
+    #[serde(default)]
+    pub self_clearance: Vec<PairClearance>,
     /// Pairs the clearance check leaves out (adjacent links, pairs always
     /// or never in contact over the sampled configurations, pairs touching
     /// at the first waypoint, links a scene obstacle ignores).
@@ -250,12 +278,13 @@ pub struct Summary {
     pub lin_segments: Vec<LinSegment>,
     /// Whether the path was moved in the null space to keep the margin.
     pub repaired: bool,
-    /// Distance below which samples count towards the collision risk index, m.
+    /// Distance to an obstacle below which samples count towards the
+    /// collision risk index, m.
     pub cri_distance_m: f64,
-    /// Collision risk index, s/mm: sum of dt / d_mm over samples with d
-    /// below `cri_distance_m`.
+    /// Collision risk index, s/mm: sum of dt / d_mm over samples whose
+    /// distance d to the closest obstacle is below `cri_distance_m`.
     pub cri_s_per_mm: f64,
-    /// Spans closer than 5 mm for longer than 0.1 s.
+    /// Spans closer than 5 mm to an obstacle for longer than 0.1 s.
     pub high_risk_spans: Vec<RiskSpan>,
     /// Target cycle time, s; None without one.
     pub takt_target_s: Option<f64>,

@@ -152,6 +152,10 @@ fn parameterise(
 }
 
 /// Why a pair is excluded, in words.
+/// Random configurations the structural gaps are sampled over at least
+/// (those of the disabled-pair matrix when it has more).
+const STRUCTURAL_SAMPLES: usize = 2000;
+
 fn reason_text(reason: crate::collision::acm::Reason, samples: usize) -> String {
     use crate::collision::acm::Reason;
     match reason {
@@ -244,6 +248,8 @@ pub fn run(
     let q_rest = rest_configuration(model);
     let mut excluded: Vec<super::ExcludedPair> = Vec::new();
     let link = |l: usize| model.links[l].name.clone();
+    let mut wanted: Vec<bool> = Vec::new();
+    let mut structural: Vec<Option<f64>> = Vec::new();
     let cm = match CollisionModel::new(model, checks.scene, &CollisionOptions::default()) {
         Ok(mut cm) => {
             let disabled = match &checks.pairs {
@@ -282,6 +288,37 @@ pub fn run(
             }
             cm.disable(&disabled);
             notes.extend(cm.notes.iter().cloned());
+            let (samples, seed) = match checks.pairs {
+                PairSpec::Sampled { samples, seed } => (samples.max(STRUCTURAL_SAMPLES), seed),
+                PairSpec::Given(_) => (STRUCTURAL_SAMPLES, 0),
+            };
+            wanted = cm.checked_link_pairs();
+            structural = acm::structural_gaps(model, &cm, &wanted, samples, seed);
+            // A pair never farther apart than the safety margin cannot keep
+            // it: it is judged against its structural gap alone.
+            let margin = waypoints.file.safety_margin_m;
+            let tight: Vec<(usize, usize)> = cm
+                .link_pairs()
+                .into_iter()
+                .zip(&structural)
+                .filter_map(|(pair, g)| g.filter(|&g| g < margin).map(|g| (pair, g)))
+                .map(|((a, b), g)| {
+                    excluded.push(super::ExcludedPair {
+                        a: link(a),
+                        b: link(b),
+                        reason: format!(
+                            "at most {:.1} mm apart anywhere in the joint ranges, closer than the safety margin by construction: judged against that gap",
+                            g * 1e3
+                        ),
+                    });
+                    (a, b)
+                })
+                .collect();
+            let mut disabled = disabled;
+            if !tight.is_empty() {
+                disabled.extend(tight);
+                cm.disable(&disabled);
+            }
             // Link pairs already overlapping at the start (where the robot
             // stands) overlap because of their collision geometry, not the
             // motion: MoveIt's setup assistant disables them as "default".
@@ -328,15 +365,13 @@ pub fn run(
         }
     };
     let clearance_of = |plan: &mut Plan| match &cm {
-        Some(cm) => check::clearance(model, chain, cm, &q_rest, &mut plan.trajectory),
-        None => vec![None; plan.trajectory.samples.len()],
+        Some(cm) => check::clearance(model, chain, cm, &wanted, &q_rest, &mut plan.trajectory),
+        None => check::Clearance::unchecked(plan.trajectory.samples.len()),
     };
     let mut proximity = clearance_of(&mut plan);
     let margin = waypoints.file.safety_margin_m;
-    let too_close =
-        |p: &[Option<crate::collision::Proximity>]| p.iter().flatten().any(|p| p.distance < margin);
     let mut repaired = false;
-    if let Some(cm_ref) = cm.as_ref().filter(|_| too_close(&proximity)) {
+    if let Some(cm_ref) = cm.as_ref().filter(|_| proximity.closer_than(margin)) {
         if chain.dof() > 6 {
             let outcome = match repair::repair(model, chain, cm_ref, &q_rest, &plan.path, margin) {
                 Some(path) => {
@@ -346,7 +381,7 @@ pub fn run(
                     fixed.step_times.path_ms = plan.step_times.path_ms;
                     fixed.lin_pieces = plan.lin_pieces.clone();
                     let p = clearance_of(&mut fixed);
-                    if too_close(&p) {
+                    if p.closer_than(margin) {
                         Err("the repaired path still comes too close")
                     } else {
                         Ok((fixed, p))
@@ -435,7 +470,8 @@ pub fn run(
         chain,
         cm: cm.as_ref(),
         trajectory: &plan.trajectory,
-        proximity: &proximity,
+        clearance: &proximity,
+        structural: &structural,
         timing: &plan.timing,
         limits: &plan.limits,
         region: region.as_ref(),

@@ -89,6 +89,7 @@ pub(super) fn criteria(c: &Context<'_>) -> Vec<Criterion> {
         constraint_satisfaction(c),
         mounting_plane(c),
         min_distance(c),
+        self_clearance(c),
         cri(c),
         takt(c),
     ];
@@ -157,8 +158,9 @@ fn round_trip(c: &Context<'_>) -> Criterion {
 }
 
 /// ISO 9283:1998, 6.9 deviations of the measurements, in words (empty when
-/// the file follows it).
-fn sequence_problems(m: &Measured) -> Vec<String> {
+/// the file follows it): those that make it non-conforming (cycles, missing
+/// poses), and the order.
+fn sequence_problems(m: &Measured) -> (Vec<String>, Vec<String>) {
     let mut problems = Vec::new();
     if m.fewest_cycles < ISO_CYCLES {
         problems.push(format!(
@@ -174,20 +176,37 @@ fn sequence_problems(m: &Measured) -> Vec<String> {
             m.missing_poses.join(", ")
         ));
     }
+    let mut order_problems = Vec::new();
     if m.cycles_out_of_sequence > 0 {
         let order: Vec<String> = ISO_SEQUENCE.iter().map(|k| format!("P{}", k + 1)).collect();
-        problems.push(format!(
+        order_problems.push(format!(
             "{} of {} cycles not in the order {}",
             m.cycles_out_of_sequence,
             m.cycles_total,
             order.join(", ")
         ));
     }
-    problems
+    (problems, order_problems)
 }
 
-/// A measured criterion: judged, then at most WARN when the measurements
-/// do not follow clause 6.9 (the count in the note).
+/// The instrument's uncertainty in a measured criterion's unit (mm or
+/// mrad); None: not stated.
+fn uncertainty(t: &Template, unit: &str) -> Option<f64> {
+    match unit {
+        "mm" => t.instrument.uncertainty_mm,
+        _ => t.instrument.uncertainty_mrad,
+    }
+}
+
+/// A measured criterion, judged as a measurement:
+/// - measurements that do not follow ISO 9283:1998, 6.9 (fewer than 30
+///   cycles, a pose never measured) are non-conforming: NOT RUN, the value
+///   shown for information;
+/// - the instrument's uncertainty over the pass limit must be at most
+///   `instrument.max_uncertainty_ratio`: above it (or not stated) a PASS is
+///   a WARN, above 1 the criterion does not run (the instrument cannot
+///   resolve the limit);
+/// - cycles measured out of the ISO order make a PASS a WARN.
 fn measured_criterion(
     c: &Context<'_>,
     key: &str,
@@ -198,20 +217,52 @@ fn measured_criterion(
     let Some(m) = c.measured else {
         return criterion(key, None, unit, Lower, limit, no_measurements());
     };
-    match value(m) {
-        Err(why) => criterion(key, None, unit, Lower, limit, why),
-        Ok((v, note)) => {
-            let mut row = criterion(key, Some(v), unit, Lower, limit, note);
-            let problems = sequence_problems(m);
-            if !problems.is_empty() {
-                if row.status == Status::Pass {
-                    row.status = Status::Warn;
-                }
-                row.note = format!("{}; WARN: {}", row.note, problems.join("; "));
-            }
-            row
-        }
+    let (v, note) = match value(m) {
+        Err(why) => return criterion(key, None, unit, Lower, limit, why),
+        Ok(found) => found,
+    };
+    let mut row = criterion(key, Some(v), unit, Lower, limit, note);
+    let (non_conforming, order) = sequence_problems(m);
+    if !non_conforming.is_empty() {
+        row.status = Status::NotRun;
+        row.note = format!(
+            "not run: non-conforming measurements (ISO 9283:1998, 6.9): {}; {}",
+            non_conforming.join("; "),
+            row.note
+        );
+        return row;
     }
+    let max_ratio = c.template.instrument.max_uncertainty_ratio;
+    let mut warnings = order;
+    match uncertainty(c.template, unit) {
+        Some(u) => {
+            let ratio = u / limit.pass;
+            let said = format!(
+                "instrument uncertainty {} {unit} = {} x the {} {unit} limit",
+                crate::units::fixed(u, 3),
+                crate::units::fixed(ratio, 2),
+                crate::units::fixed(limit.pass, 3)
+            );
+            if ratio.is_nan() || ratio > 1.0 {
+                row.status = Status::NotRun;
+                row.note = format!("not run: {said}, it cannot resolve the limit; {}", row.note);
+                return row;
+            }
+            if ratio > max_ratio {
+                warnings.push(format!("{said}, more than {max_ratio}"));
+            } else {
+                row.note = format!("{}; {said}", row.note);
+            }
+        }
+        None => warnings.push(format!("instrument uncertainty ({unit}) not stated")),
+    }
+    if !warnings.is_empty() {
+        if row.status == Status::Pass {
+            row.status = Status::Warn;
+        }
+        row.note = format!("{}; WARN: {}", row.note, warnings.join("; "));
+    }
+    row
 }
 
 fn pose_accuracy(c: &Context<'_>) -> Criterion {
@@ -291,6 +342,21 @@ fn gravity_torque(c: &Context<'_>) -> Criterion {
     } else {
         "no load (no rated payload)".into()
     };
+    let unreached: Vec<&str> = poses
+        .iter()
+        .filter(|p| !p.reached)
+        .map(|p| p.name.as_str())
+        .collect();
+    if !poses.is_empty() && !unreached.is_empty() {
+        return criterion(
+            "gravity_torque",
+            None,
+            "|tau|/effort",
+            Lower,
+            c.template.thresholds.gravity_torque_ratio,
+            format!("not run: {} not reached", unreached.join(", ")),
+        );
+    }
     let note = match worst {
         Some((_, p)) => format!(
             "largest at the poses ({}, {}), {load}",
@@ -414,43 +480,100 @@ fn mounting_plane(c: &Context<'_>) -> Criterion {
     )
 }
 
+/// Why a clearance criterion could not be judged: no plan, no collision
+/// geometry, or (for the obstacle criteria) no obstacle.
+fn no_clearance(t: Option<&TrajectoryNumbers>, obstacles: bool) -> Option<String> {
+    match t {
+        None => Some(no_plan()),
+        Some(t) if t.min_distance.is_none() => Some("not run: no collision geometry".into()),
+        Some(t) if obstacles && t.obstacle_clearance.is_none() => {
+            Some("not run: no obstacles in the scene (--scene)".into())
+        }
+        Some(_) => None,
+    }
+}
+
 fn min_distance(c: &Context<'_>) -> Criterion {
     let limit = c.template.thresholds.min_distance_m;
-    let t = c.trajectory;
-    let closest = t.and_then(|p| p.min_distance.as_ref());
+    let closest = c.trajectory.and_then(|p| p.obstacle_clearance.as_ref());
     criterion(
         "min_distance",
         closest.map(|c| c.distance_m),
         "m",
         Higher,
         limit,
-        match (t, closest) {
-            (None, _) => no_plan(),
-            (Some(_), None) => "not run: no collision geometry".into(),
-            (Some(_), Some(c)) => format!("{} - {} at {:.3} s", c.a, c.b, c.t_s),
-        },
+        no_clearance(c.trajectory, true).unwrap_or_else(|| {
+            closest.map_or_else(String::new, |c| {
+                format!("{} - {} at {:.3} s", c.a, c.b, c.t_s)
+            })
+        }),
     )
+}
+
+/// The closest pair of own links the motion brings closer than they are
+/// built; pairs that close by construction pass (a shoulder's housing beside
+/// the base it turns on is not a risk).
+fn self_clearance(c: &Context<'_>) -> Criterion {
+    let limit = c.template.thresholds.self_clearance_m;
+    let t = c.trajectory;
+    if let Some(why) = no_clearance(t, false) {
+        return criterion("self_clearance", None, "m", Higher, limit, why);
+    }
+    let pairs = t.map_or(&[][..], |t| &t.self_clearance[..]);
+    let built = pairs.iter().filter(|p| p.by_construction).count();
+    let as_built = match built {
+        0 => String::new(),
+        n => format!(
+            "; {n} pair{} as close as built, judged against their gap",
+            if n == 1 { "" } else { "s" }
+        ),
+    };
+    match pairs.iter().find(|p| !p.by_construction) {
+        Some(p) => criterion(
+            "self_clearance",
+            Some(p.min_distance_m),
+            "m",
+            Higher,
+            limit,
+            format!("{} - {}{as_built}", p.a, p.b),
+        ),
+        None => {
+            let mut row = criterion("self_clearance", None, "m", Higher, limit, String::new());
+            row.status = Status::Pass;
+            row.note = if pairs.is_empty() {
+                "no pair of own links checked".into()
+            } else {
+                format!("every checked pair stays as far apart as it is built{as_built}")
+            };
+            row
+        }
+    }
 }
 
 fn cri(c: &Context<'_>) -> Criterion {
     let limit = c.template.thresholds.cri_s_per_mm;
     let t = c.trajectory;
-    let closest = t.and_then(|p| p.min_distance.as_ref());
+    let why = no_clearance(t, true);
     criterion(
         "cri",
-        closest.and(t.map(|p| p.cri_s_per_mm)),
+        t.filter(|_| why.is_none()).map(|p| p.cri_s_per_mm),
         "s/mm",
         Lower,
         limit,
-        match (t, closest) {
-            (None, _) => no_plan(),
-            (Some(_), None) => "not run: no collision geometry".into(),
-            (Some(p), Some(_)) => format!(
-                "Σ dt/d below {} mm; {} high-risk spans",
-                crate::units::fixed(1e3 * p.cri_distance_m, 0),
-                p.high_risk_spans.len()
-            ),
-        },
+        why.unwrap_or_else(|| {
+            t.map_or_else(String::new, |p| {
+                format!(
+                    "Σ dt/d over samples closer than {} mm to an obstacle; {} high-risk span{}",
+                    crate::units::fixed(1e3 * p.cri_distance_m, 0),
+                    p.high_risk_spans.len(),
+                    if p.high_risk_spans.len() == 1 {
+                        ""
+                    } else {
+                        "s"
+                    }
+                )
+            })
+        }),
     )
 }
 

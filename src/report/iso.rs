@@ -29,6 +29,7 @@ use rayon::prelude::*;
 
 use super::model::{IsoCube, IsoPose};
 use super::template::Mounting;
+use crate::collision::{CollisionData, CollisionModel, Pairs};
 use crate::dynamics::{self, Dynamics, DynamicsData, DynamicsOptions, Payload};
 use crate::kinematics::ik::{IkOptions, IkSolver};
 use crate::kinematics::{Chain, ChainData};
@@ -393,7 +394,12 @@ struct Placement {
 }
 
 /// The ISO cube of `chain` (ending at the TCP), with P1..P5 evaluated.
-pub fn cube(model: &Model, chain: &Chain, options: &CubeOptions) -> IsoCube {
+pub fn cube(
+    model: &Model,
+    chain: &Chain,
+    options: &CubeOptions,
+    collision: Option<&CollisionModel>,
+) -> IsoCube {
     let [roll, pitch, yaw] = options.orientation_rpy_rad;
     let rotation = Rotation3::from_euler_angles(roll, pitch, yaw);
     let q = UnitQuaternion::from_rotation_matrix(&rotation);
@@ -538,7 +544,50 @@ pub fn cube(model: &Model, chain: &Chain, options: &CubeOptions) -> IsoCube {
         }
     };
     out.poses = poses(model, chain, &rotation, &centre, edge, &solutions, options);
+    if let Some(cm) = collision {
+        let mut data = CollisionData::new(model, cm);
+        for pose in out.poses.iter_mut() {
+            let Some(q) = pose.q.as_ref() else { continue };
+            cm.update(model, &mut data, &model_q(model, chain, q));
+            let hits = cm.within(&mut data, Pairs::All, 0.0);
+            if hits.is_empty() {
+                continue;
+            }
+            let pairs: Vec<String> = hits
+                .iter()
+                .map(|h| {
+                    format!(
+                        "{} - {} overlap {} mm",
+                        cm.owner_name(model, h.a),
+                        cm.owner_name(model, h.b),
+                        crate::units::fixed(-1e3 * h.distance, 1)
+                    )
+                })
+                .collect();
+            *pose = unreached(pose.name.clone(), pose.position_m, Some(pairs.join(", ")));
+        }
+    }
     out
+}
+
+/// A pose not reached (no IK solution on the branch, or one in collision):
+/// no numbers, they would describe a configuration the robot does not take.
+fn unreached(name: String, position_m: [f64; 3], collision: Option<String>) -> IsoPose {
+    IsoPose {
+        name,
+        position_m,
+        reached: false,
+        collision,
+        q: None,
+        joint_change_from_p1: None,
+        ik_position_error_m: None,
+        ik_rotation_error_rad: None,
+        min_singular_value: None,
+        joint_limit_margin: None,
+        joint_limit_joint: None,
+        gravity_torque_ratio: None,
+        gravity_torque_joint: None,
+    }
 }
 
 /// Searches the largest cube (template box, or above the mounting plane).
@@ -627,13 +676,16 @@ fn poses(
     let p1 = solutions[0].clone();
     let mut out = Vec::new();
     for (k, (p, q)) in iso_points(centre, edge).iter().zip(solutions).enumerate() {
-        let reached = q.is_some();
-        let q = q.clone().unwrap_or_else(|| options.reference_q.clone());
-        let pose = chain.forward(&q);
+        let name = format!("P{}", k + 1);
+        let Some(q) = q else {
+            out.push(unreached(name, [p.x, p.y, p.z], None));
+            continue;
+        };
+        let pose = chain.forward(q);
         let position_error_m = (pose.translation.vector - p).norm();
         let rotation_error_rad =
             crate::kinematics::rotation_angle((pose.rotation.inverse() * rotation).matrix());
-        chain.jacobian(&mut chain_data, &q, &mut jacobian);
+        chain.jacobian(&mut chain_data, q, &mut jacobian);
         let sigma = jacobian
             .clone()
             .svd(false, false)
@@ -650,22 +702,23 @@ fn poses(
             })
             .min_by(|a, b| a.1.total_cmp(&b.1));
         let gravity = match (&dynamics, dyn_data.as_mut()) {
-            (Some(d), Some(data)) if reached => {
-                let q_model = model_q(model, chain, &q);
+            (Some(d), Some(data)) => {
+                let q_model = model_q(model, chain, q);
                 let tau = d.gravity(data, &q_model).to_vec();
                 dynamics::margins(model, &tau).binding
             }
             _ => None,
         };
         out.push(IsoPose {
-            name: format!("P{}", k + 1),
+            name,
             position_m: [p.x, p.y, p.z],
-            reached,
-            joint_change_from_p1: p1.as_ref().map_or(0.0, |p1| largest_change(&q, p1).1),
-            q,
-            ik_position_error_m: position_error_m,
-            ik_rotation_error_rad: rotation_error_rad,
-            min_singular_value: sigma,
+            reached: true,
+            collision: None,
+            joint_change_from_p1: p1.as_ref().map(|p1| largest_change(q, p1).1),
+            q: Some(q.clone()),
+            ik_position_error_m: Some(position_error_m),
+            ik_rotation_error_rad: Some(rotation_error_rad),
+            min_singular_value: Some(sigma),
             joint_limit_margin: limit.map(|l| l.1),
             joint_limit_joint: limit.map(|l| names[l.0].to_string()),
             gravity_torque_ratio: gravity.map(|g| g.1),

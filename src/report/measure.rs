@@ -77,6 +77,37 @@ pub struct Measurement {
     pub orientation: Option<UnitQuaternion<f64>>,
 }
 
+/// Where measurements come from, as their file says.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Provenance {
+    /// The `#` comment lines before the header, without the `#` (at most
+    /// 20 lines of 200 characters).
+    pub lines: Vec<String>,
+    /// Whether they call the data synthetic, simulated or generated.
+    pub synthetic: bool,
+}
+
+/// The provenance `source` states.
+pub fn provenance(source: &Source) -> Provenance {
+    let lines: Vec<String> = source
+        .text()
+        .lines()
+        .map(str::trim)
+        .take_while(|l| l.is_empty() || l.starts_with('#'))
+        .filter_map(|l| l.strip_prefix('#'))
+        .map(|l| l.trim().chars().take(200).collect::<String>())
+        .filter(|l| !l.is_empty())
+        .take(20)
+        .collect();
+    let synthetic = lines.iter().any(|l| {
+        let l = l.to_lowercase();
+        ["synthetic", "simulated", "generated"]
+            .iter()
+            .any(|w| l.contains(w))
+    });
+    Provenance { lines, synthetic }
+}
+
 /// Parses measurements (CSV); errors are located in `source`.
 pub fn parse(source: &Source) -> Result<Vec<Measurement>, LocatedError> {
     let text = source.text();

@@ -104,7 +104,7 @@ pub struct Inputs<'a> {
     /// is a work region).
     pub scene: Option<&'a crate::collision::scene::Scene>,
     /// Measurement file name and its measurements.
-    pub measurements: Option<(String, Vec<measure::Measurement>)>,
+    pub measurements: Option<(String, Vec<measure::Measurement>, measure::Provenance)>,
     /// Input files besides the URDF and its meshes (template, plan, ...).
     pub files: Vec<HashedFile>,
     /// The command line as given (for the reproducibility block).
@@ -327,6 +327,25 @@ fn mesh_files(model: &Model) -> Vec<HashedFile> {
         .collect()
 }
 
+/// Random configurations of the disabled-pair matrix the cube's poses are
+/// checked with (seed 0: the cube does not depend on `--seed`).
+const CUBE_ACM_SAMPLES: usize = 2000;
+
+/// What the cube's poses are checked against for collision: the scene's
+/// obstacles and the robot's own links, less the pairs MoveIt's setup
+/// assistant disables (adjacent, always or never in contact). None without
+/// collision geometry.
+fn cube_collision(
+    model: &Model,
+    scene: Option<&crate::collision::scene::Scene>,
+) -> Option<crate::collision::CollisionModel> {
+    use crate::collision::{CollisionModel, CollisionOptions, acm};
+    let mut cm = CollisionModel::new(model, scene, &CollisionOptions::default()).ok()?;
+    let matrix = acm::compute(model, &cm, CUBE_ACM_SAMPLES, 0);
+    cm.disable(&matrix.link_pairs(model));
+    Some(cm)
+}
+
 /// Builds the report and its PDF.
 pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
     let mut times = StepTimes::default();
@@ -362,11 +381,17 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
     times.workspace_ms = ms(started);
 
     let started = Instant::now();
-    let cube = iso::cube(model, &tool, &cube_options(model, chain, template)?);
+    let collision = cube_collision(model, inputs.scene);
+    let cube = iso::cube(
+        model,
+        &tool,
+        &cube_options(model, chain, template)?,
+        collision.as_ref(),
+    );
     times.iso_cube_ms = ms(started);
 
     let measured = match &inputs.measurements {
-        Some((source, ms)) => {
+        Some((source, ms, provenance)) => {
             if cube.poses.is_empty() {
                 return Err(ReportError::Input(format!(
                     "{source}: measurements given, but no ISO cube was found at the tool orientation, so there are no commanded poses to compare with"
@@ -387,6 +412,8 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
                     .collect(),
                 cycles_out_of_sequence: sequence.out_of_sequence,
                 cycles_total: sequence.cycles,
+                provenance: provenance.lines.clone(),
+                synthetic: provenance.synthetic,
             })
         }
         None => None,
@@ -411,8 +438,10 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
     let conditions = TestConditions {
         speed_percent: c.speed_percent,
         load_percent: c.load_percent,
-        rated_payload_kg: template.cube.payload_kg,
+        rated_payload_kg: template.robot.rated_payload_kg,
+        tool_mass_kg: template.tool.mass_kg,
         test_load_kg: template.test_load().map_or(0.0, |l| l.0),
+        test_load_com_m: template.test_load().map_or([0.0; 3], |l| l.1),
         ambient_temperature_c: c.ambient_temperature_c,
         warm_up: c.warm_up.clone(),
         sequence: measure::ISO_SEQUENCE
@@ -420,6 +449,7 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
             .map(|k| format!("P{}", k + 1))
             .collect(),
         cycles: measure::ISO_CYCLES,
+        measured_cycles: measured.as_ref().map(|m| m.fewest_cycles),
     };
     let o = &template.organisation;
     let urdf = inputs.urdf.display().to_string();

@@ -7,7 +7,7 @@
 
 use serde::Serialize;
 
-use crate::plan::{Closest, ExcludedPair, JointMargin, RiskSpan, Violation};
+use crate::plan::{Closest, ExcludedPair, JointMargin, PairClearance, RiskSpan, Violation};
 use crate::workspace::Checkpoint;
 use crate::workspace::dexterity::Stats;
 
@@ -247,19 +247,23 @@ pub struct IsoPose {
     pub name: String,
     /// Commanded TCP position, base frame, m.
     pub position_m: [f64; 3],
-    /// Whether IK reached it on the cube's branch (tolerance 1e-6 m, rad).
+    /// Whether IK reached it on the cube's branch (tolerance 1e-6 m, rad)
+    /// clear of collisions. The numbers below are None where it is not.
     pub reached: bool,
+    /// Why an IK solution on the branch does not count: the pairs it
+    /// collides in (self or scene), as "a - b overlap 8.7 mm".
+    pub collision: Option<String>,
     /// IK solution, rad or m, in `TitleBlock::joints` order.
-    pub q: Vec<f64>,
+    pub q: Option<Vec<f64>>,
     /// Largest |q - q(P1)| over the joints, rad or m (0 for P1).
-    pub joint_change_from_p1: f64,
+    pub joint_change_from_p1: Option<f64>,
     /// IK position error at the pose, m.
-    pub ik_position_error_m: f64,
+    pub ik_position_error_m: Option<f64>,
     /// IK rotation error at the pose, rad.
-    pub ik_rotation_error_rad: f64,
+    pub ik_rotation_error_rad: Option<f64>,
     /// Smallest singular value of the 6 x n geometric Jacobian (linear rows
     /// m/rad, angular rows rad/rad).
-    pub min_singular_value: f64,
+    pub min_singular_value: Option<f64>,
     /// Smallest distance to a joint limit as a fraction of the joint's range
     /// (0 at a limit, 0.5 mid-range), and its joint (None: no bounded joint).
     pub joint_limit_margin: Option<f64>,
@@ -321,14 +325,19 @@ pub struct IsoCube {
 /// load they give and the ISO 9283 test sequence.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TestConditions {
-    /// Speed as recorded, % of rated.
-    pub speed_percent: f64,
+    /// Speed of the pose tests as recorded, % of rated (None: not recorded).
+    pub speed_percent: Option<f64>,
     /// Load as recorded, % of the rated payload.
     pub load_percent: f64,
-    /// Rated payload, kg.
+    /// Rated payload, kg (0: not given).
     pub rated_payload_kg: f64,
-    /// Rated payload times the load percent, kg.
+    /// The tool's mass, kg (0: not given).
+    pub tool_mass_kg: f64,
+    /// The test load, kg (0: tested unloaded): `load_percent` of the rated
+    /// payload, or the tool without one.
     pub test_load_kg: f64,
+    /// The test load's centre of mass in the tip link frame, m.
+    pub test_load_com_m: [f64; 3],
     /// Ambient temperature, °C; None when not recorded.
     pub ambient_temperature_c: Option<f64>,
     /// The warm-up as recorded, in words (may be empty).
@@ -337,6 +346,8 @@ pub struct TestConditions {
     pub sequence: Vec<String>,
     /// Cycles ISO 9283:1998, 6.9 asks for.
     pub cycles: usize,
+    /// Fewest cycles measured of a pose (None: no measurements).
+    pub measured_cycles: Option<usize>,
 }
 
 /// One joint's peak torque over the trajectory against its URDF effort.
@@ -376,6 +387,9 @@ pub struct TrajectoryNumbers {
     pub source: String,
     /// Number of waypoints.
     pub waypoints: usize,
+    /// The plan's velocity scale: the fraction of the URDF velocity limits
+    /// it was made under.
+    pub velocity_scale: f64,
     /// Trajectory duration, s.
     pub duration_s: f64,
     /// Resampling time step, s.
@@ -388,15 +402,22 @@ pub struct TrajectoryNumbers {
     pub constraint_satisfaction_rate: Option<f64>,
     /// The workspace region's name; None without one.
     pub workspace_region: Option<String>,
-    /// The closest approach; None without pairs to check.
+    /// The closest approach of any checked pair (links and obstacles);
+    /// None without pairs to check.
     pub min_distance: Option<Closest>,
+    /// The closest approach to a scene obstacle; None without obstacles.
+    pub obstacle_clearance: Option<Closest>,
+    /// Each checked pair of the robot's own links with its structural gap,
+    /// closest first.
+    pub self_clearance: Vec<PairClearance>,
     /// Smallest allowed distance to obstacles and between links, m.
     pub safety_margin_m: f64,
-    /// Distance below which samples count towards the collision risk index, m.
+    /// Distance to an obstacle below which samples count towards the
+    /// collision risk index, m.
     pub cri_distance_m: f64,
     /// Collision risk index, s/mm.
     pub cri_s_per_mm: f64,
-    /// Spans closer than 5 mm for longer than 0.1 s.
+    /// Spans closer than 5 mm to an obstacle for longer than 0.1 s.
     pub high_risk_spans: Vec<RiskSpan>,
     /// Limits and peaks of each chain coordinate.
     pub joint_margins: Vec<JointMargin>,
@@ -464,6 +485,10 @@ pub struct Measured {
     pub cycles_out_of_sequence: usize,
     /// Cycles in the file.
     pub cycles_total: usize,
+    /// What the file says of its origin (its leading `#` lines).
+    pub provenance: Vec<String>,
+    /// Whether it calls itself synthetic or simulated.
+    pub synthetic: bool,
 }
 
 /// A hashed input file.

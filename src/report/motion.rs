@@ -95,6 +95,50 @@ pub(super) fn lin_deviation(
         .collect()
 }
 
+/// The plan's violations and each joint whose peak torque is over its URDF
+/// effort (the plan limits torque only under an `effort_scale`), at the
+/// first sample over it, in time order.
+fn with_effort_violations(
+    plan: &[crate::plan::Violation],
+    torques: &[JointTorque],
+    trajectory: Option<&crate::plan::Trajectory>,
+) -> Vec<crate::plan::Violation> {
+    let mut out = plan.to_vec();
+    for (k, t) in torques.iter().enumerate() {
+        let Some(effort) = t.effort.filter(|_| t.ratio.is_some_and(|r| r > 1.0)) else {
+            continue;
+        };
+        let already = plan
+            .iter()
+            .any(|v| v.kind == "torque" && v.what.contains(&t.joint));
+        if already {
+            continue;
+        }
+        let first = trajectory.and_then(|tr| {
+            tr.samples
+                .iter()
+                .find(|x| x.tau.get(k).is_some_and(|v| v.abs() > effort))
+                .map(|x| x.t_s)
+        });
+        out.push(crate::plan::Violation {
+            kind: "torque".into(),
+            t_s: first.unwrap_or(0.0),
+            what: format!(
+                "{}: peak |tau| {:.2} over the URDF effort {effort:.2} (N·m or N){}",
+                t.joint,
+                t.max_abs_torque,
+                if first.is_none() {
+                    "; when: not in the plan summary"
+                } else {
+                    ""
+                }
+            ),
+        });
+    }
+    out.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
+    out
+}
+
 /// The report's trajectory numbers (None without a plan summary).
 pub(super) fn trajectory_numbers(i: &MotionInputs<'_>) -> Option<TrajectoryNumbers> {
     let (source, s) = i.plan.summary.as_ref()?;
@@ -170,10 +214,12 @@ pub(super) fn trajectory_numbers(i: &MotionInputs<'_>) -> Option<TrajectoryNumbe
                 ratio: effort.map(|e| m.max_abs_torque / e),
             }
         })
-        .collect();
+        .collect::<Vec<JointTorque>>();
+    let violations = with_effort_violations(&s.violations, &joint_torques, trajectory);
     Some(TrajectoryNumbers {
         source: source.clone(),
         waypoints: s.waypoints,
+        velocity_scale: s.velocity_scale,
         duration_s: s.duration_s,
         dt_s: s.dt_s,
         takt_target_s: s.takt_target_s,
@@ -181,13 +227,15 @@ pub(super) fn trajectory_numbers(i: &MotionInputs<'_>) -> Option<TrajectoryNumbe
         constraint_satisfaction_rate: rate,
         workspace_region: region,
         min_distance: s.min_distance.clone(),
+        obstacle_clearance: s.obstacle_clearance.clone(),
+        self_clearance: s.self_clearance.clone(),
         safety_margin_m: s.safety_margin_m,
         cri_distance_m: s.cri_distance_m,
         cri_s_per_mm: s.cri_s_per_mm,
         high_risk_spans: s.high_risk_spans.clone(),
         joint_margins: s.joint_margins.clone(),
         joint_torques,
-        violations: s.violations.clone(),
+        violations,
         excluded_pairs: s.excluded_pairs.clone(),
         tcp_min_height_m: heights
             .as_ref()

@@ -16,7 +16,7 @@ pub const DEFAULT: &str = include_str!("../../templates/report.toml");
 
 /// Every criterion of the summary: its key (in `acceptance.criteria`) and
 /// its name, in the summary's order.
-pub const CRITERIA: [(&str, &str); 14] = [
+pub const CRITERIA: [(&str, &str); 15] = [
     ("audit_errors", "Model audit errors"),
     ("round_trip", "FK/IK round trip"),
     ("pose_accuracy", "Pose accuracy AP"),
@@ -31,7 +31,8 @@ pub const CRITERIA: [(&str, &str); 14] = [
     ("velocity", "Velocity utilisation"),
     ("constraint_satisfaction", "Constraint satisfaction"),
     ("mounting_plane", "TCP above the mounting plane"),
-    ("min_distance", "Minimum distance"),
+    ("min_distance", "Obstacle clearance"),
+    ("self_clearance", "Self-clearance"),
     ("cri", "Collision risk index"),
     ("takt", "Takt margin"),
 ];
@@ -111,6 +112,11 @@ pub struct Robot {
     pub controller: String,
     /// Controller software version.
     pub controller_version: String,
+    /// The robot's rated payload, kg (0: not given): the test load is
+    /// `conditions.load_percent` of it, the tool included (ISO 9283:1998, 6.2).
+    pub rated_payload_kg: f64,
+    /// The rated payload's centre of mass in the tip link frame, m.
+    pub rated_payload_com_m: [f64; 3],
 }
 
 /// Names on the approval block; signatures and dates are left blank for ink.
@@ -129,9 +135,10 @@ pub struct Approval {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Conditions {
-    /// Speed of the pose tests, % of the rated speed.
-    pub speed_percent: f64,
-    /// Load of the tests, % of the rated payload (`cube.payload_kg`).
+    /// Speed of the pose tests, % of the rated speed (None: not recorded;
+    /// an in-process plan's speed is its velocity scale).
+    pub speed_percent: Option<f64>,
+    /// Load of the tests, % of the rated payload (`robot.rated_payload_kg`).
     pub load_percent: f64,
     /// Ambient temperature during the tests, °C (None: not recorded).
     pub ambient_temperature_c: Option<f64>,
@@ -142,7 +149,7 @@ pub struct Conditions {
 impl Default for Conditions {
     fn default() -> Self {
         Self {
-            speed_percent: 100.0,
+            speed_percent: None,
             load_percent: 100.0,
             ambient_temperature_c: None,
             warm_up: String::new(),
@@ -151,19 +158,39 @@ impl Default for Conditions {
 }
 
 /// The measuring instrument of the pose measurements.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Instrument {
     /// The instrument's name.
     pub name: String,
     /// Its serial number.
     pub serial_number: String,
-    /// Measurement uncertainty, mm (None: not stated).
+    /// Measurement uncertainty of positions, mm (None: not stated).
     pub uncertainty_mm: Option<f64>,
+    /// Measurement uncertainty of orientations, mrad (None: not stated).
+    pub uncertainty_mrad: Option<f64>,
+    /// The largest uncertainty / limit a measured criterion is judged
+    /// with: above it a PASS is a WARN (the instrument cannot tell a pass
+    /// from a fail near the limit); above 1 the criterion does not run.
+    pub max_uncertainty_ratio: f64,
     /// Its calibration, in words (e.g. certificate and date).
     pub calibration: String,
     /// How the instrument's frame was registered to the robot's base frame.
     pub registration: String,
+}
+
+impl Default for Instrument {
+    fn default() -> Self {
+        Self {
+            name: String::new(),
+            serial_number: String::new(),
+            uncertainty_mm: None,
+            uncertainty_mrad: None,
+            max_uncertainty_ratio: 0.25,
+            calibration: String::new(),
+            registration: String::new(),
+        }
+    }
 }
 
 /// The tool: its TCP in the tip link frame. With an offset, every ISO
@@ -177,6 +204,10 @@ pub struct Tool {
     pub tcp_xyz_m: [f64; 3],
     /// TCP orientation in the tip link frame, roll pitch yaw (fixed axes), rad.
     pub tcp_rpy_rad: [f64; 3],
+    /// The tool's mass, kg (part of the test load).
+    pub mass_kg: f64,
+    /// The tool's centre of mass in the tip link frame, m.
+    pub com_m: [f64; 3],
 }
 
 impl Tool {
@@ -283,10 +314,13 @@ pub struct Cube {
     pub orientation_rpy_rad: [f64; 3],
     /// Lattice cells along the longest side of the search box.
     pub lattice_cells: u32,
-    /// Rated payload, kg.
-    pub payload_kg: f64,
-    /// Its centre of mass in the tip link frame, m.
-    pub payload_com_m: [f64; 3],
+    /// Replaced by `robot.rated_payload_kg` and `tool.mass_kg`: read only
+    /// to say so.
+    #[serde(skip_serializing)]
+    pub payload_kg: Option<f64>,
+    /// Replaced by `robot.rated_payload_com_m` and `tool.com_m`.
+    #[serde(skip_serializing)]
+    pub payload_com_m: Option<[f64; 3]>,
     /// The cube's centre and edge, base frame, m (both or neither): the
     /// part of the workspace with the greatest anticipated use.
     pub centre_m: Option<[f64; 3]>,
@@ -306,8 +340,8 @@ impl Default for Cube {
         Self {
             orientation_rpy_rad: [std::f64::consts::PI, 0.0, 0.0],
             lattice_cells: 14,
-            payload_kg: 0.0,
-            payload_com_m: [0.0; 3],
+            payload_kg: None,
+            payload_com_m: None,
             centre_m: None,
             edge_m: None,
             search_min_m: None,
@@ -371,8 +405,11 @@ pub struct Thresholds {
     pub constraint_satisfaction: Limit,
     /// Lowest TCP height above the mounting plane, m.
     pub mounting_clearance_m: Limit,
-    /// Minimum distance over the trajectory, m.
+    /// Smallest distance to a scene obstacle over the trajectory, m.
     pub min_distance_m: Limit,
+    /// Smallest distance between two of the robot's own links that the
+    /// motion brings closer than they are built, m.
+    pub self_clearance_m: Limit,
     /// Collision risk index, s/mm.
     pub cri_s_per_mm: Limit,
     /// (target - duration) / target.
@@ -395,6 +432,7 @@ impl Default for Thresholds {
             constraint_satisfaction: l(1.0, 0.99),
             mounting_clearance_m: l(0.0, 0.0),
             min_distance_m: l(0.02, 0.005),
+            self_clearance_m: l(0.01, 0.005),
             cri_s_per_mm: l(0.01, 0.1),
             takt_margin: l(0.1, 0.0),
         }
@@ -403,7 +441,7 @@ impl Default for Thresholds {
 
 impl Thresholds {
     /// Every threshold with its key.
-    fn all(&self) -> [(&'static str, Limit); 14] {
+    fn all(&self) -> [(&'static str, Limit); 15] {
         [
             ("audit_errors", self.audit_errors),
             ("round_trip_success", self.round_trip_success),
@@ -417,6 +455,7 @@ impl Thresholds {
             ("constraint_satisfaction", self.constraint_satisfaction),
             ("mounting_clearance_m", self.mounting_clearance_m),
             ("min_distance_m", self.min_distance_m),
+            ("self_clearance_m", self.self_clearance_m),
             ("cri_s_per_mm", self.cri_s_per_mm),
             ("takt_margin", self.takt_margin),
         ]
@@ -469,11 +508,18 @@ impl Template {
         Ok(template)
     }
 
-    /// The load of the tests: the rated payload times `load_percent`, kg,
-    /// with its centre of mass in the tip frame (None: no payload).
+    /// The load of the tests, kg, with its centre of mass in the tip frame:
+    /// `load_percent` of the rated payload at the rated centre of mass (the
+    /// tool is part of it); without a rated payload the tool alone; None:
+    /// tested unloaded.
     pub fn test_load(&self) -> Option<(f64, [f64; 3])> {
-        let kg = self.cube.payload_kg * self.conditions.load_percent / 100.0;
-        (kg > 0.0).then_some((kg, self.cube.payload_com_m))
+        let r = &self.robot;
+        let rated = r.rated_payload_kg * self.conditions.load_percent / 100.0;
+        if r.rated_payload_kg > 0.0 {
+            (rated > 0.0).then_some((rated, r.rated_payload_com_m))
+        } else {
+            (self.tool.mass_kg > 0.0).then_some((self.tool.mass_kg, self.tool.com_m))
+        }
     }
 
     /// Whether criterion `key` is one this acceptance covers.
@@ -500,19 +546,59 @@ impl Template {
                 ),
             ));
         }
-        if !(c.payload_kg.is_finite() && c.payload_kg >= 0.0) {
+        if c.payload_kg.is_some() || c.payload_com_m.is_some() {
             return Err((
-                Some("payload_kg"),
-                format!(
-                    "cube.payload_kg must be a mass >= 0 kg, got {}",
-                    c.payload_kg
-                ),
+                Some(if c.payload_kg.is_some() {
+                    "payload_kg"
+                } else {
+                    "payload_com_m"
+                }),
+                "cube.payload_kg and cube.payload_com_m are replaced: the robot's rating is \
+                 robot.rated_payload_kg (at robot.rated_payload_com_m), the mounted tool is \
+                 tool.mass_kg (at tool.com_m)"
+                    .into(),
             ));
         }
-        if !finite(&c.payload_com_m) {
+        let r = &self.robot;
+        for (key, kg, com) in [
+            (
+                "rated_payload_kg",
+                r.rated_payload_kg,
+                r.rated_payload_com_m,
+            ),
+            ("mass_kg", self.tool.mass_kg, self.tool.com_m),
+        ] {
+            if !(kg.is_finite() && kg >= 0.0 && finite(&com)) {
+                return Err((
+                    Some(key),
+                    format!(
+                        "{key} must be a mass >= 0 kg (got {kg}) and its centre of mass three finite lengths in m"
+                    ),
+                ));
+            }
+        }
+        let i = &self.instrument;
+        for (key, u) in [
+            ("uncertainty_mm", i.uncertainty_mm),
+            ("uncertainty_mrad", i.uncertainty_mrad),
+        ] {
+            if u.is_some_and(|u| !(u.is_finite() && u >= 0.0)) {
+                return Err((
+                    Some(key),
+                    format!(
+                        "instrument.{key} must be a finite number >= 0, got {}",
+                        u.unwrap_or_default()
+                    ),
+                ));
+            }
+        }
+        if !(i.max_uncertainty_ratio.is_finite() && i.max_uncertainty_ratio > 0.0) {
             return Err((
-                Some("payload_com_m"),
-                "cube.payload_com_m must be three finite lengths in m".into(),
+                Some("max_uncertainty_ratio"),
+                format!(
+                    "instrument.max_uncertainty_ratio must be > 0, got {}",
+                    i.max_uncertainty_ratio
+                ),
             ));
         }
         match (c.centre_m, c.edge_m) {
@@ -586,10 +672,11 @@ impl Template {
         }
         let k = &self.conditions;
         for (key, v) in [
-            ("speed_percent", Some(k.speed_percent)),
+            ("speed_percent", k.speed_percent),
             ("load_percent", Some(k.load_percent)),
             ("ambient_temperature_c", k.ambient_temperature_c),
             ("uncertainty_mm", self.instrument.uncertainty_mm),
+            ("uncertainty_mrad", self.instrument.uncertainty_mrad),
         ] {
             if let Some(v) = v
                 && !v.is_finite()
@@ -597,7 +684,7 @@ impl Template {
                 return Err((Some(key), format!("{key} must be a finite number, got {v}")));
             }
         }
-        if !(k.speed_percent > 0.0 && k.load_percent >= 0.0) {
+        if !(k.speed_percent.is_none_or(|s| s > 0.0) && k.load_percent >= 0.0) {
             return Err((
                 Some("speed_percent"),
                 "conditions.speed_percent must be > 0 and conditions.load_percent >= 0 (%)".into(),

@@ -41,7 +41,10 @@ pub(super) fn cell_views(
         .iter()
         .map(|x| spans.iter().any(|&(a, b)| x.t_s >= a && x.t_s <= b))
         .collect();
-    let closest = r.trajectory.as_ref().and_then(|t| t.min_distance.as_ref());
+    let closest = r
+        .trajectory
+        .as_ref()
+        .and_then(|t| t.obstacle_clearance.as_ref());
     let mut skipped = Vec::new();
     let mut views = Vec::new();
     for (plane, axes) in [("xy", [0usize, 1usize]), ("xz", [0, 2])] {
@@ -121,7 +124,7 @@ pub(super) fn cell_views(
     let mut caption = String::from(
         "TCP path (blue; green dot start, black dot end; red: high-risk spans) over the workspace \
          hull (dark blue outline), the scene's obstacles (grey) and the mounting plane (brown, \
-         dashed, where seen edge-on); orange: the closest approach between its witness points",
+         dashed, where seen edge-on); orange: the closest approach to an obstacle, between its witness points",
     );
     if let Some(c) = closest {
         caption.push_str(&format!(

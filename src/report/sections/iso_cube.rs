@@ -107,26 +107,28 @@ pub(super) fn iso_cube(w: &mut Writer, r: &Report) {
             vec![
                 p.name.as_str().into(),
                 xyz_mm(&p.position_m).into(),
-                if p.reached {
-                    Cell::from("yes")
-                } else {
-                    coloured("no", pdf::FAIL)
+                match (p.reached, &p.collision) {
+                    (true, _) => Cell::from("yes"),
+                    (false, Some(_)) => coloured("no: collides", pdf::FAIL),
+                    (false, None) => coloured("no", pdf::FAIL),
                 },
-                format!(
-                    "{} / {}",
-                    fixed(1e6 * p.ik_position_error_m, 3),
-                    fixed(1e6 * p.ik_rotation_error_rad, 3)
-                )
+                match (p.ik_position_error_m, p.ik_rotation_error_rad) {
+                    (Some(e), Some(r)) => format!("{} / {}", fixed(1e6 * e, 3), fixed(1e6 * r, 3)),
+                    _ => "-".into(),
+                }
                 .into(),
-                fixed(p.min_singular_value, 4).into(),
+                p.min_singular_value
+                    .map_or("-".into(), |s| fixed(s, 4))
+                    .into(),
                 match (&p.joint_limit_margin, &p.joint_limit_joint) {
                     (Some(m), Some(j)) => format!("{m:.3} ({j})"),
+                    _ if !p.reached => "-".into(),
                     _ => "n/a".into(),
                 }
                 .into(),
                 match (&p.gravity_torque_ratio, &p.gravity_torque_joint) {
                     (Some(m), Some(j)) => format!("{m:.3} ({j})"),
-                    _ if !p.reached => "n/a (not reached)".into(),
+                    _ if !p.reached => "-".into(),
                     _ => "n/a (no effort limits)".into(),
                 }
                 .into(),
@@ -134,6 +136,18 @@ pub(super) fn iso_cube(w: &mut Writer, r: &Report) {
         })
         .collect();
     w.table(&columns, &rows, 8.0);
+    for p in c.poses.iter().filter(|p| p.collision.is_some()) {
+        w.paragraph(
+            Face::Regular,
+            8.5,
+            pdf::FAIL,
+            &format!(
+                "{}: its IK solution on the branch is in collision ({}), so the pose is not reached.",
+                p.name,
+                p.collision.as_deref().unwrap_or_default()
+            ),
+        );
+    }
     w.subheading("IK solutions (one branch: P2..P5 followed from P1)");
     let mut columns = vec![
         col("Joint", 150.0, Align::Left),
@@ -148,7 +162,11 @@ pub(super) fn iso_cube(w: &mut Writer, r: &Report) {
         .enumerate()
         .map(|(k, j)| {
             let mut row: Vec<Cell> = vec![j.as_str().into(), unit_of(r, k).into()];
-            row.extend(c.poses.iter().map(|p| Cell::from(fixed(p.q[k], 4))));
+            row.extend(
+                c.poses
+                    .iter()
+                    .map(|p| Cell::from(p.q.as_ref().map_or("-".into(), |q| fixed(q[k], 4)))),
+            );
             row
         })
         .collect();
@@ -157,7 +175,10 @@ pub(super) fn iso_cube(w: &mut Writer, r: &Report) {
         .poses
         .iter()
         .skip(1)
-        .map(|p| format!("{} {}", p.name, fixed(p.joint_change_from_p1, 3)))
+        .map(|p| {
+            let change = p.joint_change_from_p1.map_or("-".into(), |c| fixed(c, 3));
+            format!("{} {change}", p.name)
+        })
         .collect();
     w.paragraph(
         Face::Regular,

@@ -21,7 +21,7 @@ pub(super) fn measured(w: &mut Writer, r: &Report) {
         &format!(
             "Pose accuracy AP (ISO 9283:1998, 7.2.1) and pose repeatability RP (7.2.2) of P1..P5 \
              from {}, measured with {} (uncertainty {}), TCP positions in the base frame, against \
-             the commanded poses of the test cube (6.8). The formulas:",
+             the commanded poses of the test cube (6.8).",
             m.source,
             if i.name.is_empty() {
                 "an instrument not recorded"
@@ -32,6 +32,28 @@ pub(super) fn measured(w: &mut Writer, r: &Report) {
                 .map_or("not stated".into(), |u| format!("{} mm", fixed(u, 3)))
         ),
     );
+    if m.synthetic {
+        w.paragraph(
+            Face::Bold,
+            9.0,
+            crate::report::pdf::FAIL,
+            "The measurement file says it is synthetic: these numbers are not a measurement of a physical robot.",
+        );
+    }
+    w.paragraph(
+        Face::Regular,
+        8.5,
+        BLACK,
+        &if m.provenance.is_empty() {
+            "Provenance: not stated in the file (no leading # lines).".to_string()
+        } else {
+            format!(
+                "Provenance, as the file states it: {}",
+                m.provenance.join(" ")
+            )
+        },
+    );
+    w.paragraph(Face::Regular, 9.0, BLACK, "The formulas:");
     w.y += 2.0;
     for f in [
         "AP = sqrt((xm - xc)² + (ym - yc)² + (zm - zc)²), xm = (1/n) Σ xj (the same for y, z)",
@@ -46,10 +68,18 @@ pub(super) fn measured(w: &mut Writer, r: &Report) {
         &[
             (
                 "Cycles".into(),
-                format!(
-                    "{} in the file, fewest per pose {} (ISO 9283 6.9 asks for {})",
-                    m.cycles_total, m.fewest_cycles, ISO_CYCLES
-                ),
+                if m.fewest_cycles >= ISO_CYCLES {
+                    format!(
+                        "{} in the file, at least {} per pose, as ISO 9283:1998, 6.9 asks",
+                        m.cycles_total, m.fewest_cycles
+                    )
+                } else {
+                    format!(
+                        "{} in the file, fewest per pose {}: non-conforming, ISO 9283:1998, 6.9 \
+                         asks for {ISO_CYCLES}",
+                        m.cycles_total, m.fewest_cycles
+                    )
+                },
             ),
             (
                 "Sequence".into(),

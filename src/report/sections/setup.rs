@@ -24,27 +24,55 @@ pub(super) fn setup(w: &mut Writer, r: &Report, scene: Option<&Obstacles>) {
         ),
         (None, None) => "none given: constraint satisfaction is not judged".into(),
     };
-    let load = if c.rated_payload_kg > 0.0 {
+    let com = || {
         format!(
-            "{} kg = {} % of the rated payload of {} kg, centre of mass at {} mm in the {} frame",
+            "centre of mass at {} mm in the {} frame",
+            xyz_mm(&c.test_load_com_m),
+            r.title.tip_link
+        )
+    };
+    let load = if c.rated_payload_kg > 0.0 && c.test_load_kg > 0.0 {
+        let tool = if c.tool_mass_kg > c.test_load_kg {
+            format!(
+                "; the tool alone ({} kg) is heavier than this load",
+                fixed(c.tool_mass_kg, 3)
+            )
+        } else if c.tool_mass_kg > 0.0 {
+            format!(", the {} kg tool included", fixed(c.tool_mass_kg, 3))
+        } else {
+            String::new()
+        };
+        format!(
+            "{} kg = {} % of the rated payload of {} kg{tool}, {}",
             fixed(c.test_load_kg, 3),
             fixed(c.load_percent, 1),
             fixed(c.rated_payload_kg, 3),
-            xyz_mm(&tm.cube.payload_com_m),
-            r.title.tip_link
+            com()
+        )
+    } else if c.test_load_kg > 0.0 {
+        format!(
+            "{} kg: the tool alone (no rated payload given, robot.rated_payload_kg), {}",
+            fixed(c.test_load_kg, 3),
+            com()
         )
     } else {
-        format!(
-            "no rated payload given (cube.payload_kg = 0): tested unloaded ({} % of nothing)",
-            fixed(c.load_percent, 1)
-        )
+        "tested unloaded (no rated payload or tool mass given)".into()
     };
-    let speed = match &r.trajectory {
-        Some(_) => format!(
-            "{} % of the rated speed (recorded; the plan's own scale is in its waypoint file)",
-            fixed(c.speed_percent, 1)
+    let plan_speed = r.trajectory.as_ref().map(|t| {
+        format!(
+            "the plan ran at {} % of the URDF velocity limits (its velocity_scale {})",
+            fixed(100.0 * t.velocity_scale, 1),
+            t.velocity_scale
+        )
+    });
+    let speed = match (c.speed_percent, plan_speed) {
+        (Some(s), Some(p)) => format!(
+            "pose tests at {} % of the rated speed (recorded); {p}",
+            fixed(s, 1)
         ),
-        None => format!("{} % of the rated speed", fixed(c.speed_percent, 1)),
+        (Some(s), None) => format!("pose tests at {} % of the rated speed", fixed(s, 1)),
+        (None, Some(p)) => format!("pose test speed not recorded; {p}"),
+        (None, None) => "not recorded".into(),
     };
     let m = &tm.mounting;
     w.pairs(
@@ -69,11 +97,19 @@ pub(super) fn setup(w: &mut Writer, r: &Report, scene: Option<&Obstacles>) {
             ("Warm-up".into(), or_unrecorded(&c.warm_up)),
             (
                 "Test sequence".into(),
-                format!(
-                    "{} per cycle, {} cycles (ISO 9283:1998, 6.9 and 7.2.1)",
-                    c.sequence.join(", "),
-                    c.cycles
-                ),
+                match c.measured_cycles {
+                    Some(n) => format!(
+                        "{} per cycle, {n} cycles measured (ISO 9283:1998, 6.9 asks for {}; \
+                         7.2.1)",
+                        c.sequence.join(", "),
+                        c.cycles
+                    ),
+                    None => format!(
+                        "{} per cycle, {} cycles as ISO 9283:1998, 6.9 asks (not measured here)",
+                        c.sequence.join(", "),
+                        c.cycles
+                    ),
+                },
             ),
         ],
         110.0,
@@ -96,8 +132,15 @@ pub(super) fn setup(w: &mut Writer, r: &Report, scene: Option<&Obstacles>) {
             ),
             (
                 "Uncertainty".into(),
-                i.uncertainty_mm
-                    .map_or("not stated".into(), |u| format!("{} mm", fixed(u, 3))),
+                format!(
+                    "position {}, orientation {}; a measured criterion needs at most {} of \
+                     its pass limit (else WARN; above 1 it does not run)",
+                    i.uncertainty_mm
+                        .map_or("not stated".into(), |u| format!("{} mm", fixed(u, 3))),
+                    i.uncertainty_mrad
+                        .map_or("not stated".into(), |u| format!("{} mrad", fixed(u, 3))),
+                    i.max_uncertainty_ratio
+                ),
             ),
             ("Calibration".into(), or_unrecorded(&i.calibration)),
             ("Registration".into(), or_unrecorded(&i.registration)),

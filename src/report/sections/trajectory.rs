@@ -143,7 +143,7 @@ pub(super) fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportErro
                     }
                     .into(),
                 );
-                row.push(format!("{:?}", m.binding).to_lowercase().into());
+                row.push(binding(m).into());
                 row
             })
             .collect();
@@ -175,7 +175,8 @@ pub(super) fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportErro
                 .collect();
             w.table(&columns, &rows, 8.0);
         }
-        w.subheading("High-risk spans (closer than 5 mm for more than 0.1 s)");
+        self_clearance_table(w, t);
+        w.subheading("High-risk spans (closer than 5 mm to an obstacle for more than 0.1 s)");
         if t.high_risk_spans.is_empty() {
             w.paragraph(Face::Regular, 9.0, BLACK, "None.");
         } else {
@@ -240,6 +241,58 @@ pub(super) fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportErro
     Ok(())
 }
 
+/// The pairs of own links closer than the collision risk distance: each
+/// with its closest approach and its structural gap (the farthest apart the
+/// two ever are), and whether the motion brought them closer than that.
+fn self_clearance_table(w: &mut Writer, t: &crate::report::model::TrajectoryNumbers) {
+    let near: Vec<&crate::plan::PairClearance> = t
+        .self_clearance
+        .iter()
+        .filter(|p| p.min_distance_m < t.cri_distance_m)
+        .collect();
+    w.subheading(&format!(
+        "Self-clearance (pairs of own links closer than {} mm)",
+        fixed(1e3 * t.cri_distance_m, 0)
+    ));
+    if near.is_empty() {
+        w.paragraph(Face::Regular, 9.0, BLACK, "None.");
+        return;
+    }
+    let columns = [
+        col("Link", 130.0, Align::Left),
+        col("Link", 130.0, Align::Left),
+        col("Closest (mm)", 60.0, Align::Right),
+        col("Structural gap (mm)", 80.0, Align::Right),
+        col("Judged", WIDTH - 400.0, Align::Left),
+    ];
+    let rows: Vec<Vec<Cell>> = near
+        .iter()
+        .map(|p| {
+            vec![
+                p.a.as_str().into(),
+                p.b.as_str().into(),
+                fixed(1e3 * p.min_distance_m, 2).into(),
+                p.structural_gap_m
+                    .map_or("-".into(), |g| fixed(1e3 * g, 2))
+                    .into(),
+                if p.by_construction {
+                    "as built: never farther apart"
+                } else {
+                    "brought closer by the motion"
+                }
+                .into(),
+            ]
+        })
+        .collect();
+    w.table(&columns, &rows, 8.0);
+    w.paragraph(
+        Face::Regular,
+        8.0,
+        BLACK,
+        "Structural gap: the largest distance of the pair over random configurations in the joint ranges. A pair within 0.5 mm of it is as close as it is built and passes; the others are judged against the self-clearance limit.",
+    );
+}
+
 fn joint_limits(
     model: &Model,
     names: &[String],
@@ -252,24 +305,53 @@ fn joint_limits(
         .collect()
 }
 
+/// The limit that binds a joint (its peak within 0.1 % of it), or "-":
+/// a joint whose largest ratio is well under 1 is bound by nothing.
+fn binding(m: &crate::plan::JointMargin) -> String {
+    use crate::plan::Binding;
+    let ratio = match m.binding {
+        Binding::Velocity => Some(m.velocity_ratio),
+        Binding::Acceleration => Some(m.acceleration_ratio),
+        Binding::Torque => m.torque_ratio,
+        Binding::Jerk => m.jerk_ratio,
+        Binding::None => None,
+    };
+    match ratio {
+        Some(r) if r >= 0.999 => format!("{:?}", m.binding).to_lowercase(),
+        _ => "-".into(),
+    }
+}
+
 /// The plan's numbers: duration, takt, region, mounting plane, clearance
 /// (none without the plan's summary).
 fn plan_numbers(r: &Report) -> Vec<(String, String)> {
     let Some(t) = &r.trajectory else {
         return Vec::new();
     };
-    let closest = t
-        .min_distance
-        .as_ref()
-        .map_or("n/a (no collision geometry)".to_string(), |c| {
-            format!(
-                "{} mm between {} and {} at t = {:.3} s",
-                fixed(1e3 * c.distance_m, 1),
-                c.a,
-                c.b,
-                c.t_s
-            )
-        });
+    let closest = |c: &crate::plan::Closest| {
+        format!(
+            "{} mm between {} and {} at t = {:.3} s",
+            fixed(1e3 * c.distance_m, 1),
+            c.a,
+            c.b,
+            c.t_s
+        )
+    };
+    let obstacle = match (&t.min_distance, &t.obstacle_clearance) {
+        (None, _) => "n/a (no collision geometry)".to_string(),
+        (Some(_), None) => "n/a (no obstacles in the scene)".to_string(),
+        (Some(_), Some(c)) => closest(c),
+    };
+    let own = match t.self_clearance.iter().find(|p| !p.by_construction) {
+        _ if t.self_clearance.is_empty() => "n/a (no pair of own links checked)".to_string(),
+        Some(p) => format!(
+            "{} mm between {} and {}, closest of the pairs the motion brings together",
+            fixed(1e3 * p.min_distance_m, 1),
+            p.a,
+            p.b
+        ),
+        None => "every pair stays as far apart as it is built (see the table below)".into(),
+    };
     vec![
         (
             "Plan".into(),
@@ -309,11 +391,12 @@ fn plan_numbers(r: &Report) -> Vec<(String, String)> {
                 None => "n/a (no trajectory samples)".into(),
             },
         ),
-        ("Minimum distance".into(), closest),
+        ("Obstacle clearance".into(), obstacle),
+        ("Self-clearance".into(), own),
         (
             "Collision risk index".into(),
             format!(
-                "{:.4} s/mm (sum of dt/d over samples closer than {} mm); safety margin {} mm",
+                "{:.4} s/mm (sum of dt/d over samples closer than {} mm to an obstacle); safety margin {} mm",
                 t.cri_s_per_mm,
                 fixed(1e3 * t.cri_distance_m, 1),
                 fixed(1e3 * t.safety_margin_m, 1)
