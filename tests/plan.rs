@@ -771,6 +771,32 @@ fn assert_second_order_bytes(run: SecondOrderRun<'_>) {
     for key in ["excluded_pairs", "lin_segments"] {
         got.as_object_mut().unwrap().remove(key);
     }
+    // Clearance apart from the robot's own links (issue 24): the CRI and
+    // its high-risk spans count obstacles only, so without a scene they are
+    // 0 and none, and the own closest pair is the summary's min_distance.
+    assert!(
+        got["scene_sha256"].is_null(),
+        "{name}: these plans have no scene"
+    );
+    assert!(got["obstacle_clearance"].is_null(), "{name}");
+    assert_eq!(got["cri_s_per_mm"], 0.0, "{name}");
+    assert_eq!(got["high_risk_spans"], serde_json::json!([]), "{name}");
+    if let Some(own) = got["self_clearance"].as_array().and_then(|a| a.first()) {
+        assert_eq!(
+            own["min_distance_m"], got["min_distance"]["distance_m"],
+            "{name}: the closest pair is one of the robot's own"
+        );
+    }
+    for v in [&mut got, &mut want] {
+        for key in [
+            "obstacle_clearance",
+            "self_clearance",
+            "cri_s_per_mm",
+            "high_risk_spans",
+        ] {
+            v.as_object_mut().unwrap().remove(key);
+        }
+    }
     if let Some(closest) = got["min_distance"].as_object_mut() {
         for key in ["point_a_m", "point_b_m"] {
             assert!(closest.remove(key).is_some(), "{name}: witness points");

@@ -1104,8 +1104,9 @@ fn clearance_to_obstacles_needs_a_scene_and_the_robots_own_links_are_judged_apar
 fn unreached_cube_poses_carry_no_numbers_and_stop_the_criteria_at_them() {
     let dir = tempfile::tempdir().unwrap();
     let t = dir.path().join("t.toml");
-    // P1 within reach, the corners 0.9 m out: beyond the 0.8 m arm.
-    std::fs::write(&t, "[cube]\ncentre_m = [0.6, 0.0, 0.4]\nedge_m = 0.6\n").unwrap();
+    // P1 within reach, the far corners beyond the 0.75 m from shoulder to
+    // wrist.
+    std::fs::write(&t, "[cube]\ncentre_m = [0.0, 0.6, 0.4]\nedge_m = 0.6\n").unwrap();
     let run = report(dir.path(), &["--template", t.to_str().unwrap()]);
     let poses = run.json["iso_cube"]["poses"].as_array().unwrap();
     assert_eq!(poses[0]["reached"], true, "{:?}", poses[0]);

@@ -469,11 +469,23 @@ pub fn cube(
             .par_iter()
             .map(|p| follow(&mut IkSolver::new(chain), &rotation, &centre, p, p1))
             .collect();
+        let branch: Option<[Vec<f64>; 4]> = followed
+            .into_iter()
+            .collect::<Option<Vec<_>>>()
+            .and_then(|v| v.try_into().ok());
+        // A searched cube is one whose poses the robot can take: none in
+        // collision (a given cube keeps its place; its colliding poses are
+        // reported unreached).
+        let free = |rest: &[Vec<f64>; 4]| {
+            collision.is_none_or(|cm| {
+                let mut data = CollisionData::new(model, cm);
+                std::iter::once(p1)
+                    .chain(rest)
+                    .all(|q| overlaps(model, chain, cm, &mut data, q).is_none())
+            })
+        };
         Check {
-            branch: followed
-                .into_iter()
-                .collect::<Option<Vec<_>>>()
-                .and_then(|v| v.try_into().ok()),
+            branch: branch.filter(|rest| placement.lattice.is_none() || free(rest)),
         }
     };
     let edge = if placement.lattice.is_some() {
@@ -548,26 +560,40 @@ pub fn cube(
         let mut data = CollisionData::new(model, cm);
         for pose in out.poses.iter_mut() {
             let Some(q) = pose.q.as_ref() else { continue };
-            cm.update(model, &mut data, &model_q(model, chain, q));
-            let hits = cm.within(&mut data, Pairs::All, 0.0);
-            if hits.is_empty() {
-                continue;
+            if let Some(hits) = overlaps(model, chain, cm, &mut data, q) {
+                *pose = unreached(pose.name.clone(), pose.position_m, Some(hits));
             }
-            let pairs: Vec<String> = hits
-                .iter()
-                .map(|h| {
-                    format!(
-                        "{} - {} overlap {} mm",
-                        cm.owner_name(model, h.a),
-                        cm.owner_name(model, h.b),
-                        crate::units::fixed(-1e3 * h.distance, 1)
-                    )
-                })
-                .collect();
-            *pose = unreached(pose.name.clone(), pose.position_m, Some(pairs.join(", ")));
         }
     }
     out
+}
+
+/// The overlaps (self and scene) of the chain at `q`, in words; None when
+/// nothing touches.
+fn overlaps(
+    model: &Model,
+    chain: &Chain,
+    cm: &CollisionModel,
+    data: &mut CollisionData,
+    q: &[f64],
+) -> Option<String> {
+    cm.update(model, data, &model_q(model, chain, q));
+    let hits = cm.within(data, Pairs::All, 0.0);
+    if hits.is_empty() {
+        return None;
+    }
+    let pairs: Vec<String> = hits
+        .iter()
+        .map(|h| {
+            format!(
+                "{} - {} overlap {} mm",
+                cm.owner_name(model, h.a),
+                cm.owner_name(model, h.b),
+                crate::units::fixed(-1e3 * h.distance, 1)
+            )
+        })
+        .collect();
+    Some(pairs.join(", "))
 }
 
 /// A pose not reached (no IK solution on the branch, or one in collision):

@@ -66,12 +66,16 @@ pub(super) fn iso_cube(w: &mut Writer, r: &Report) {
     }
     rows.push((
         "Test load".into(),
-        format!(
-            "{} kg at {} mm in the {} frame",
-            fixed(c.payload_kg, 3),
-            xyz_mm(&c.payload_com_m),
-            r.title.tip_link
-        ),
+        if c.payload_kg > 0.0 {
+            format!(
+                "{} kg at {} mm in the {} frame",
+                fixed(c.payload_kg, 3),
+                xyz_mm(&c.payload_com_m),
+                r.title.tip_link
+            )
+        } else {
+            "none (tested unloaded)".into()
+        },
     ));
     rows.push((
         "Reference".into(),
