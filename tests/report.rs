@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 
 use assert_cmd::Command;
 use nalgebra::{UnitQuaternion, Vector3};
+use urdf_tool::collision::{CollisionModel, CollisionOptions, acm};
 use urdf_tool::kinematics::Chain;
 use urdf_tool::plan::{
     Binding, Closest, JointMargin, RiskSpan, Sample, StepTimes, Summary, Trajectory,
@@ -584,7 +585,12 @@ fn iso_poses_are_reachable_inside_the_workspace_above_the_mounting_plane_on_one_
             ..Options::default()
         };
         let ws = workspace::analyse(&chain, &options, &mut Silent).unwrap();
-        let cube = iso::cube(&model, &chain, &default_cube(&chain), None);
+        // Checked for collision as the report checks it: a searched cube
+        // has no pose in collision (and two closed gripper fingers, which
+        // no chain joint moves, do not count).
+        let mut cm = CollisionModel::new(&model, None, &CollisionOptions::default()).unwrap();
+        cm.disable(&acm::compute(&model, &cm, 2000, 0).link_pairs(&model));
+        let cube = iso::cube(&model, &chain, &default_cube(&chain), Some(&cm));
         let edge = cube
             .edge_m
             .unwrap_or_else(|| panic!("{robot}: no ISO cube ({})", cube.placement));

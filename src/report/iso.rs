@@ -29,11 +29,11 @@ use rayon::prelude::*;
 
 use super::model::{IsoCube, IsoPose};
 use super::template::Mounting;
-use crate::collision::{CollisionData, CollisionModel, Pairs};
+use crate::collision::{CollisionData, CollisionModel, Owner, Pairs};
 use crate::dynamics::{self, Dynamics, DynamicsData, DynamicsOptions, Payload};
 use crate::kinematics::ik::{IkOptions, IkSolver};
 use crate::kinematics::{Chain, ChainData};
-use crate::model::{Model, Transform};
+use crate::model::{Coordinate, Model, Transform};
 use crate::rng::Rng;
 use crate::workspace::{self, Hull, Point};
 
@@ -578,7 +578,14 @@ fn overlaps(
     q: &[f64],
 ) -> Option<String> {
     cm.update(model, data, &model_q(model, chain, q));
-    let hits = cm.within(data, Pairs::All, 0.0);
+    let mut hits = cm.within(data, Pairs::All, 0.0);
+    hits.retain(|h| {
+        let link = |o: Owner| match o {
+            Owner::Link(l) => l,
+            Owner::Obstacle(_) => model.root_link,
+        };
+        moved_by_chain(model, chain, link(h.a), link(h.b))
+    });
     if hits.is_empty() {
         return None;
     }
@@ -594,6 +601,33 @@ fn overlaps(
         })
         .collect();
     Some(pairs.join(", "))
+}
+
+/// Whether the chain's joints move link `a` relative to link `b` (an
+/// obstacle counts as the root link). Two links whose relative pose only
+/// joints outside the chain set (two gripper fingers, closed at rest; a
+/// base on the floor) touch or not whatever the pose: that is the model's
+/// rest state, not the pose's.
+fn moved_by_chain(model: &Model, chain: &Chain, a: usize, b: usize) -> bool {
+    let to_root = |mut link: usize| {
+        let mut joints = Vec::new();
+        while let Some(j) = model.parent_joint[link] {
+            joints.push(j);
+            link = model.joints[j].parent_link;
+        }
+        joints
+    };
+    let (pa, pb) = (to_root(a), to_root(b));
+    let in_chain = |j: usize| match model.joints[j].coordinate {
+        Coordinate::Independent(c) | Coordinate::Mimic { leader: c, .. } => {
+            chain.coordinates.contains(&c)
+        }
+        Coordinate::None => false,
+    };
+    let between = pa.iter().filter(|j| !pb.contains(j));
+    between
+        .chain(pb.iter().filter(|j| !pa.contains(j)))
+        .any(|&j| in_chain(j))
 }
 
 /// A pose not reached (no IK solution on the branch, or one in collision):
