@@ -141,6 +141,56 @@ fn the_sandbox_keeps_meshes_outside_unread() {
     );
 }
 
+/// Every command that prints to stdout exits 2 naming the cause when the
+/// output cannot be written (a full disk), and 0 when a reader closes the
+/// pipe early.
+#[test]
+#[cfg(target_os = "linux")]
+fn a_write_error_on_stdout_exits_2() {
+    let arm = common::fixture("arm_6r.urdf");
+    let xacro = common::fixture("repository/src/arm_description/urdf/arm.urdf.xacro");
+    let arm = arm.to_str().unwrap();
+    let runs: [&[&str]; 5] = [
+        &["validate", arm],
+        &["info", arm],
+        &["fk", arm, "--q", "0,0,0,0,0,0"],
+        &["xacro", xacro.to_str().unwrap()],
+        &["completions", "bash"],
+    ];
+    for args in runs {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let out = std::process::Command::new(assert_cmd::cargo::cargo_bin("urdf-tool"))
+            .args(args)
+            .stdout(full)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("cannot write standard output: No space left on device"),
+            "{args:?}: {stderr}"
+        );
+    }
+    // A closed pipe (`| head`) is the reader's choice, not a failure: a
+    // pipe whose reading end is closed before the run starts.
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let out = std::process::Command::new(assert_cmd::cargo::cargo_bin("urdf-tool"))
+        .args(["info", arm])
+        .stdout(writer)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 #[test]
 fn inputs_that_once_crashed_stay_fixed() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/regressions");

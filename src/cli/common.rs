@@ -245,13 +245,42 @@ pub fn describe_chain(model: &Model, chain: &Chain, args: &ChainArgs) -> String 
     )
 }
 
+/// The first error writing standard output, other than a closed pipe.
+static STDOUT_ERROR: std::sync::Mutex<Option<std::io::Error>> = std::sync::Mutex::new(None);
+
+/// Keeps a write error on stdout for the exit code (a closed pipe, `|
+/// head`, is not an error worth a message).
+pub fn keep_stdout_error(result: std::io::Result<()>) {
+    if let Err(e) = result
+        && e.kind() != std::io::ErrorKind::BrokenPipe
+    {
+        let mut kept = STDOUT_ERROR.lock().unwrap_or_else(|p| p.into_inner());
+        kept.get_or_insert(e);
+    }
+}
+
+/// Writes `bytes` to stdout; an error is kept for [`stdout_failure`].
+pub fn write_stdout(bytes: &[u8]) {
+    use std::io::Write;
+    keep_stdout_error(std::io::stdout().lock().write_all(bytes));
+}
+
 /// Writes `text` to stdout, ending with a newline.
 pub fn print(text: &str) {
-    use std::io::Write;
-    let mut out = std::io::stdout().lock();
-    // A closed pipe (`| head`) is not an error worth a message.
-    let _ = out.write_all(text.as_bytes());
+    write_stdout(text.as_bytes());
     if !text.ends_with('\n') {
-        let _ = out.write_all(b"\n");
+        write_stdout(b"\n");
     }
+}
+
+/// Flushes stdout and returns the first error writing it, if any: the
+/// output is incomplete (a full disk, `> /dev/full`), so the run could not
+/// do its job.
+pub fn stdout_failure() -> Option<std::io::Error> {
+    use std::io::Write;
+    keep_stdout_error(std::io::stdout().lock().flush());
+    STDOUT_ERROR
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .take()
 }

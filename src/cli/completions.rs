@@ -8,7 +8,7 @@ use clap::{Args, CommandFactory};
 use clap_complete::Shell;
 
 use super::Cli;
-use super::common::{Exit, Failure};
+use super::common::{Exit, Failure, write_stdout};
 
 #[derive(Debug, Args)]
 pub struct CompletionsArgs {
@@ -58,10 +58,4 @@ pub fn man(args: ManArgs) -> Result<Exit, Failure> {
             .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
     }
     Ok(Exit::Clean)
-}
-
-/// Writes `bytes` to stdout; a closed pipe is not an error worth a message.
-fn write_stdout(bytes: &[u8]) {
-    use std::io::Write;
-    let _ = std::io::stdout().lock().write_all(bytes);
 }

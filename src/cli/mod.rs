@@ -101,6 +101,15 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Completions(args) => completions::completions(args),
         Command::Man(args) => completions::man(args),
     };
+    // Whatever the verdict, an output cut short (a full disk, `> /dev/full`)
+    // means the run did not do its job.
+    if let Some(e) = common::stdout_failure() {
+        if let Err(failure) = &result {
+            eprintln!("error: {failure:#}");
+        }
+        eprintln!("error: cannot write standard output: {e}");
+        return ExitCode::from(2);
+    }
     match result {
         Ok(exit) => exit.into(),
         Err(failure) => {

@@ -3,7 +3,6 @@
 //! the workspace (exit 1 when a constraint is violated).
 
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::PathBuf;
 
 use anyhow::Context;
@@ -425,8 +424,7 @@ pub fn run(args: PlanArgs) -> Result<Exit, Failure> {
         write(p, json.as_bytes())?;
     }
     if json_out {
-        let mut out = std::io::stdout().lock();
-        let _ = out.write_all(json.as_bytes());
+        super::common::write_stdout(json.as_bytes());
     } else if stdout_taken {
         if !args.quiet {
             eprint!("{}", render_text(summary));

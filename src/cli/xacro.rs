@@ -80,10 +80,7 @@ pub fn run(args: XacroArgs) -> Result<Exit, Failure> {
             urdf_tool::atomic::write(out, urdf.text().as_bytes())
                 .map_err(|e| anyhow!("cannot write {}: {e}", out.display()))?
         }
-        _ => {
-            use std::io::Write;
-            let _ = std::io::stdout().lock().write_all(urdf.text().as_bytes());
-        }
+        _ => super::common::write_stdout(urdf.text().as_bytes()),
     }
     if let Some(map) = &args.source_map {
         let json = serde_json::to_string_pretty(&expansion.to_json(&urdf))?;
