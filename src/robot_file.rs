@@ -21,6 +21,9 @@ pub struct OpenOptions {
     pub build: BuildOptions,
     /// `NAME:=VALUE` arguments for a xacro input.
     pub xacro_args: Vec<(String, String)>,
+    /// `--no-env`: a xacro input may not read environment variables (also
+    /// refused whenever the packages have a sandbox).
+    pub no_env: bool,
 }
 
 impl OpenOptions {
@@ -32,6 +35,7 @@ impl OpenOptions {
             args: self.xacro_args.clone(),
             packages: self.build.packages.clone(),
             max_file_size,
+            no_env: self.no_env || self.build.packages.sandbox().is_some(),
             ..XacroOptions::default()
         }
     }

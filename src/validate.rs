@@ -342,6 +342,8 @@ pub struct RunOptions {
     pub tip: Option<String>,
     /// Round trip on the chain to every leaf below the base.
     pub all_chains: bool,
+    /// `--no-env`: xacro inputs may not read environment variables.
+    pub no_env: bool,
 }
 
 /// One file to check, with the options that apply to it.
@@ -414,6 +416,7 @@ pub fn collect_jobs(paths: &[PathBuf], run: &RunOptions) -> Result<Jobs, Collect
             open: OpenOptions {
                 build: BuildOptions { packages },
                 xacro_args: settings.xacro_args(),
+                no_env: run.no_env,
             },
             max_file_size: run.max_file_size,
             round_trip: settings.round_trip_options(),

@@ -191,6 +191,71 @@ fn a_write_error_on_stdout_exits_2() {
     );
 }
 
+/// Under --sandbox (or with --no-env) a xacro input cannot copy an
+/// environment variable, a CI token say, into the output or a message.
+#[test]
+fn environment_variables_are_refused_under_the_sandbox_and_no_env() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = dir.path().join("r.urdf.xacro");
+    std::fs::write(
+        &robot,
+        "<?xml version=\"1.0\"?>\n\
+         <robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n\
+         \x20 <link name=\"$(optenv URDF_TOOL_TEST_SECRET base)\"/>\n\
+         \x20 <link name=\"$(env URDF_TOOL_TEST_SECRET)\"/>\n\
+         </robot>\n",
+    )
+    .unwrap();
+    let robot = robot.to_str().unwrap();
+    let sandbox = dir.path().to_str().unwrap();
+    let run = |args: &[&str]| {
+        let out = Command::cargo_bin("urdf-tool")
+            .unwrap()
+            .args(args)
+            .env("URDF_TOOL_TEST_SECRET", "hunter2")
+            .output()
+            .unwrap();
+        let all = format!(
+            "{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        (out.status.code(), all)
+    };
+    // Without either, xacro reads the environment, as Python xacro does.
+    let (code, all) = run(&["xacro", robot]);
+    assert_eq!(code, Some(0), "{all}");
+    assert!(all.contains("hunter2"), "{all}");
+    for args in [
+        &["xacro", robot, "--no-env"][..],
+        &["xacro", robot, "--sandbox", sandbox],
+        &[
+            "validate",
+            robot,
+            "--sandbox",
+            sandbox,
+            "--format",
+            "github",
+        ],
+        &["validate", robot, "--no-env", "--format", "sarif"],
+        &["info", robot, "--sandbox", sandbox],
+        &["dynamics", robot, "--no-env"],
+    ] {
+        let (code, all) = run(args);
+        assert_eq!(code, Some(2), "{args:?}: {all}");
+        assert!(!all.contains("hunter2"), "{args:?}: {all}");
+        let located = ["r.urdf.xacro:3:", "line=3,", "\"startLine\": 3"];
+        assert!(
+            located.iter().any(|l| all.contains(l)),
+            "{args:?}: located: {all}"
+        );
+        assert!(
+            all.contains("environment variables are not read"),
+            "{args:?}: {all}"
+        );
+    }
+}
+
 #[test]
 fn inputs_that_once_crashed_stay_fixed() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/regressions");

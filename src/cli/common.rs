@@ -83,6 +83,11 @@ pub struct RobotArgs {
     /// this folder (for CI on untrusted files).
     #[arg(long, value_name = "DIR")]
     pub sandbox: Option<PathBuf>,
+    /// Refuse `$(env NAME)` and `$(optenv NAME)` in xacro inputs (implied
+    /// by --sandbox): an untrusted file cannot copy the environment into the
+    /// output or its messages.
+    #[arg(long)]
+    pub no_env: bool,
     /// An argument of a xacro input (`<xacro:arg>`), as NAME:=VALUE.
     /// Repeatable.
     #[arg(long = "arg", value_name = "NAME:=VALUE", value_parser = parse_mapping)]
@@ -152,6 +157,7 @@ pub fn open_options(
             packages: PackageResolver::new(&package_paths, true).with_sandbox(sandbox),
         },
         xacro_args,
+        no_env: sandbox.is_some(),
     })
 }
 
@@ -187,12 +193,14 @@ impl RobotArgs {
     /// The packages and xacro arguments of the robot file: the command
     /// line's over those of the `urdf-tool.toml` that governs it.
     pub fn open_options(&self) -> Result<OpenOptions, Failure> {
-        open_options(
+        let mut options = open_options(
             &self.robot,
             &self.package_path,
             given_args(&self.mappings, &self.args),
             self.sandbox.as_deref(),
-        )
+        )?;
+        options.no_env |= self.no_env;
+        Ok(options)
     }
 
     /// Reads and builds the model; notes (joints treated as fixed, extra

@@ -170,6 +170,11 @@ pub struct ValidateArgs {
     /// this folder (for CI on untrusted files).
     #[arg(long, value_name = "DIR")]
     sandbox: Option<PathBuf>,
+    /// Refuse `$(env NAME)` and `$(optenv NAME)` in xacro inputs (implied
+    /// by --sandbox): an untrusted file cannot copy the environment into the
+    /// output or its messages.
+    #[arg(long)]
+    no_env: bool,
     /// Apply the safe fixes to the files (atomically), then report what is
     /// left.
     #[arg(long)]
@@ -238,6 +243,7 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
         base: args.base.clone(),
         tip: args.tip.clone(),
         all_chains: args.all_chains,
+        no_env: args.no_env || args.sandbox.is_some(),
     };
     let jobs = collect_jobs(&paths, &run).map_err(|e| match e {
         // Printed as located diagnostics, without an `error:` prefix.

@@ -29,6 +29,11 @@ pub struct XacroArgs {
     /// Open no included or loaded file outside this folder.
     #[arg(long, value_name = "DIR")]
     sandbox: Option<PathBuf>,
+    /// Refuse `$(env NAME)` and `$(optenv NAME)` (implied by --sandbox): an
+    /// untrusted file cannot copy the environment into the output or its
+    /// messages.
+    #[arg(long)]
+    no_env: bool,
     /// Resolve TOP, when relative, and `$(cwd)` against this folder, as
     /// xacro's --root-dir does (the output path stays relative to the
     /// current folder).
@@ -62,6 +67,7 @@ pub fn run(args: XacroArgs) -> Result<Exit, Failure> {
     )?;
     let options = XacroOptions {
         root_dir: args.root_dir.clone(),
+        no_env: args.no_env || args.sandbox.is_some(),
         ..open.xacro(args.max_file_size)
     };
     let (urdf, expansion) = xacro::expand(&top, &options)?;

@@ -80,6 +80,10 @@ pub struct XacroOptions {
     /// xacro's `--root-dir`: what `$(cwd)` names (None: the current
     /// folder). The caller resolves the top file against it.
     pub root_dir: Option<PathBuf>,
+    /// Refuse `$(env NAME)` and `$(optenv NAME ...)` (`--no-env`, implied
+    /// by `--sandbox`): an untrusted file must not copy the environment,
+    /// CI secrets included, into the output or its messages.
+    pub no_env: bool,
 }
 
 /// The files under a folder as they are somewhere else than on disk (a
@@ -108,9 +112,13 @@ impl Default for XacroOptions {
             overlay: Arc::default(),
             snapshot: None,
             root_dir: None,
+            no_env: false,
         }
     }
 }
+
+/// Why `$(env)` and `$(optenv)` fail under `--no-env` or `--sandbox`.
+pub const NO_ENV: &str = "environment variables are not read (--no-env, implied by --sandbox)";
 
 /// No enclosing frame (the top file).
 pub const NO_FRAME: u32 = u32::MAX;

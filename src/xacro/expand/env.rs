@@ -217,6 +217,9 @@ impl Env for ExtensionEnv<'_, '_> {
                 let dir = file.source.path().parent().unwrap_or(Path::new(""));
                 Ok(Value::str(&absolute(dir).display().to_string()))
             }
+            Builtin::ExtEnv | Builtin::ExtOptenv if self.ex.options.no_env => Err(EvalError::new(
+                format!("{}(): {}", f.name(), crate::xacro::NO_ENV),
+            )),
             Builtin::ExtEnv => {
                 let name = text(0)?;
                 std::env::var(&name)

@@ -332,6 +332,9 @@ impl Expander<'_> {
                     .map(|p| (p, None))
                     .map_err(|m| fail(self, m))
             }
+            "env" | "optenv" if self.options.no_env => {
+                Err(fail(self, format!("$({text}): {}", crate::xacro::NO_ENV)))
+            }
             "env" => {
                 exactly_one(self)?;
                 std::env::var(args[0])
