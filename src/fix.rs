@@ -150,8 +150,30 @@ fn strip_edits(
         .collect())
 }
 
-/// Repairs `source`; fails only when the file cannot be read as a URDF.
+/// Why `source` is not fixed when it is ISO-8859-1: fixes are written as
+/// UTF-8, which would change the encoding its declaration names.
+fn latin1_refusal(source: &Source) -> Option<Box<Unreadable>> {
+    source.is_latin1().then(|| {
+        let d = Diagnostic::new(
+            Rule::XmlSyntax,
+            0..0,
+            "the file is ISO-8859-1, as its XML declaration says: fix writes UTF-8 only and leaves it as it is",
+        )
+        .with_help("convert it (iconv -f ISO-8859-1 -t UTF-8) and declare encoding=\"UTF-8\", then fix it");
+        Box::new(Unreadable {
+            source: source.clone(),
+            diagnostics: vec![d],
+        })
+    })
+}
+
+/// Repairs `source`; fails only when the file cannot be read as a URDF,
+/// or is ISO-8859-1 (fixes are written as UTF-8, which would change the
+/// encoding its declaration names).
 pub fn fix(source: &Source, run: &FixRun) -> Result<Outcome, Box<Unreadable>> {
+    if let Some(refusal) = latin1_refusal(source) {
+        return Err(refusal);
+    }
     let path = source.path().to_path_buf();
     let original = source.text().to_string();
     let mut text = original.clone();
@@ -446,6 +468,9 @@ pub fn fix_xacro(
 
     use crate::xacro::XacroOptions;
 
+    if let Some(refusal) = latin1_refusal(top) {
+        return Err(refusal);
+    }
     let mut texts: HashMap<PathBuf, String> = HashMap::new();
     let mut originals: Vec<(PathBuf, String)> = Vec::new();
     let mut applied = Vec::new();

@@ -1,7 +1,8 @@
 //! The text of one input file and the mapping from byte offsets to
 //! `line:column` positions.
 //!
-//! Owns reading the file (once), UTF-8 decoding with a located error, and
+//! Owns reading the file (once), UTF-8 decoding with a located error (and
+//! ISO-8859-1 decoding where the XML declaration names it), and
 //! the byte-offset arithmetic every diagnostic uses. It knows nothing about
 //! XML or URDF.
 
@@ -62,6 +63,34 @@ pub enum SourceError {
     },
 }
 
+/// Whether `bytes` open with an XML declaration whose `encoding` names
+/// ISO-8859-1 (any case, and its aliases `latin1`, `latin-1`, `l1`).
+fn declares_latin1(bytes: &[u8]) -> bool {
+    let Some(rest) = bytes.strip_prefix(b"<?xml") else {
+        return false;
+    };
+    let end = rest
+        .windows(2)
+        .position(|w| w == b"?>")
+        .unwrap_or(rest.len());
+    let declaration = String::from_utf8_lossy(&rest[..end]).to_ascii_lowercase();
+    let Some((_, after)) = declaration.split_once("encoding") else {
+        return false;
+    };
+    let value = after
+        .trim_start()
+        .trim_start_matches('=')
+        .trim_start()
+        .trim_start_matches(['"', '\''])
+        .split(['"', '\''])
+        .next()
+        .unwrap_or_default();
+    matches!(
+        value,
+        "iso-8859-1" | "iso8859-1" | "iso_8859-1" | "latin1" | "latin-1" | "l1"
+    )
+}
+
 /// What standard input (the file name `-`) is called in messages.
 pub const STDIN_NAME: &str = "<stdin>";
 
@@ -70,6 +99,10 @@ pub const STDIN_NAME: &str = "<stdin>";
 pub struct Source {
     path: PathBuf,
     text: String,
+    /// The file's bytes were ISO-8859-1, as its XML declaration says, and
+    /// `text` is their decoding: byte offsets into `text` are not offsets
+    /// into the file, and writing `text` back would change its encoding.
+    latin1: bool,
     /// Byte offset of the first character of each line, built when a
     /// position is first asked for (a clean file never needs it).
     line_starts: OnceLock<Vec<usize>>,
@@ -125,13 +158,22 @@ impl Source {
         Self::from_bytes(path, bytes)
     }
 
-    /// Builds a source from raw bytes, checking that they are UTF-8.
+    /// Builds a source from raw bytes, checking that they are UTF-8; bytes
+    /// that are not, under an XML declaration naming ISO-8859-1 (Latin-1),
+    /// are decoded as that (as TinyXML2 reads any bytes, urdfdom loads
+    /// such files).
     pub fn from_bytes(path: &Path, bytes: Vec<u8>) -> Result<Self, SourceError> {
         match String::from_utf8(bytes) {
             Ok(text) => Ok(Self::new(path, text)),
             Err(err) => {
                 let valid = err.utf8_error().valid_up_to();
                 let bytes = err.into_bytes();
+                if declares_latin1(&bytes) {
+                    return Ok(Self {
+                        latin1: true,
+                        ..Self::new(path, bytes.iter().map(|&b| char::from(b)).collect())
+                    });
+                }
                 // The prefix up to `valid` is UTF-8 by definition.
                 let prefix = String::from_utf8_lossy(&bytes[..valid]).into_owned();
                 let at = Self::new(path, prefix).line_column(valid);
@@ -148,8 +190,15 @@ impl Source {
         Self {
             path: path.to_path_buf(),
             text,
+            latin1: false,
             line_starts: OnceLock::new(),
         }
+    }
+
+    /// Whether the file was ISO-8859-1 and [`Source::text`] its decoding
+    /// (see [`Source::from_bytes`]): nothing may write the text back.
+    pub fn is_latin1(&self) -> bool {
+        self.latin1
     }
 
     fn line_starts(&self) -> &[usize] {
@@ -273,6 +322,31 @@ mod tests {
         match err {
             SourceError::NotUtf8 { at, .. } => assert_eq!(at, LineColumn { line: 2, column: 5 }),
             other => panic!("unexpected {other}"),
+        }
+    }
+
+    #[test]
+    fn latin1_bytes_under_a_latin1_declaration_are_decoded_as_latin1() {
+        let bytes = b"<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n<robot name=\"r\xe9\"/>";
+        let s = Source::from_bytes(Path::new("x.urdf"), bytes.to_vec()).unwrap();
+        assert!(s.is_latin1());
+        assert!(
+            s.text().ends_with("<robot name=\"r\u{e9}\"/>"),
+            "{}",
+            s.text()
+        );
+        // Valid UTF-8 stays UTF-8 whatever the declaration says, as TinyXML2
+        // passes the bytes through.
+        let utf8 = "<?xml version='1.0' encoding='latin1'?><robot name=\"r\u{e9}\"/>";
+        let s = Source::from_bytes(Path::new("x.urdf"), utf8.as_bytes().to_vec()).unwrap();
+        assert!(!s.is_latin1());
+        assert_eq!(s.text(), utf8);
+        // Another declared encoding, or none, is still checked as UTF-8.
+        for bytes in [
+            &b"<?xml version=\"1.0\" encoding=\"windows-1252\"?><robot name=\"r\xe9\"/>"[..],
+            &b"<robot name=\"r\xe9\"/>"[..],
+        ] {
+            assert!(Source::from_bytes(Path::new("x.urdf"), bytes.to_vec()).is_err());
         }
     }
 }

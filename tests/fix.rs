@@ -394,3 +394,24 @@ fn an_interrupted_in_place_fix_leaves_a_whole_file() {
         outcomes.0, outcomes.1
     );
 }
+
+#[test]
+fn a_latin1_file_is_validated_but_never_rewritten_as_utf8() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("r.urdf");
+    // A fixable finding (a trailing space in `effort`) in a Latin-1 file.
+    let bytes = b"<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n\
+        <robot name=\"r\"><!-- Gel\xe9nk -->\
+        <link name=\"a\"/><link name=\"b\"/>\
+        <joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/>\
+        <limit lower=\"-1\" upper=\"1\" effort=\"1 \" velocity=\"1\"/></joint></robot>";
+    std::fs::write(&path, bytes).unwrap();
+    let validate = tool()
+        .args(["validate", "--no-round-trip"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert_eq!(validate.status.code(), Some(1), "{validate:?}");
+    tool().arg("fix").arg(&path).assert().code(2);
+    assert_eq!(std::fs::read(&path).unwrap(), bytes.to_vec());
+}
