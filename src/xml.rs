@@ -42,6 +42,10 @@ pub struct XmlLimits {
     pub max_nodes: u32,
     /// Deepest element nesting accepted.
     pub max_depth: usize,
+    /// Accept the `xacro:` prefix undeclared (an element or attribute of
+    /// no namespace, its name as written), as TinyXML2, which knows no
+    /// namespaces, reads a `.urdf` that still holds xacro markup.
+    pub undeclared_xacro_prefix: bool,
 }
 
 impl Default for XmlLimits {
@@ -49,6 +53,7 @@ impl Default for XmlLimits {
         Self {
             max_nodes: 4_000_000,
             max_depth: 256,
+            undeclared_xacro_prefix: false,
         }
     }
 }
@@ -633,6 +638,7 @@ impl<'t> Builder<'t> {
         match self.scope.iter().rev().find(|(p, _)| *p == prefix) {
             Some((_, i)) => Ok(*i),
             None if prefix.is_empty() => Ok(NONE),
+            None if prefix == "xacro" && self.limits.undeclared_xacro_prefix => Ok(NONE),
             None => Err(Refusal::at(
                 at,
                 format!("an unknown namespace prefix '{prefix}'"),

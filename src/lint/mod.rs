@@ -176,13 +176,15 @@ pub fn finish(
 }
 
 /// Runs every document and model rule; `build_errors` are the model
-/// builder's findings when it failed. Sorted by position, then code.
+/// builder's findings when it failed, reported with what reading the
+/// document found ([`Document::findings`]). Sorted by position, then code.
 pub fn check(
     ctx: &Context<'_>,
     build_errors: &[Diagnostic],
     options: &LintOptions,
 ) -> Vec<Diagnostic> {
-    let mut out: Vec<Diagnostic> = build_errors.to_vec();
+    let mut out: Vec<Diagnostic> = ctx.doc.findings.clone();
+    out.extend_from_slice(build_errors);
     for spec in REGISTRY {
         match spec.check {
             Check::Document(f) => f(ctx, &mut out),

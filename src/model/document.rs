@@ -2,10 +2,15 @@
 //! robot read from that tree (see `typed`).
 //!
 //! Owns the checks that decide whether a file can be read at all (XML
-//! syntax, the `<robot>` root, required elements, numbers that do not parse,
-//! unknown joint types, unexpanded xacro). Those are fatal: they come back as
-//! located diagnostics and the caller exits 2. Everything a usable file can
-//! still get wrong is left to the model builder and the lint rules.
+//! syntax, the `<robot>` root, a joint's required elements, numbers that do
+//! not parse, unknown joint types). Those are fatal, as they are for
+//! urdfdom: they come back as located diagnostics and the caller exits 2.
+//! What urdfdom reads past (a link's broken inertial, visual or collision,
+//! a nameless link or material, a misread colour) is read as urdfdom reads
+//! it and reported in [`Document::findings`], as are joint values urdfdom
+//! refuses but which leave a model (an empty `<dynamics/>`, a `<limit>`
+//! without `effort`). Everything else a usable file can still get wrong is
+//! left to the model builder and the lint rules.
 
 use crate::diagnostic::{Diagnostic, Rule};
 use crate::source::{Source, SourceError};
@@ -22,6 +27,10 @@ pub struct Document {
     /// urdf-rs's typed view, built from the tree; `robot.links[i]` is
     /// `self.link(i)`.
     pub robot: urdf_rs::Robot,
+    /// What reading found in a file it could read: parts urdfdom reads
+    /// past and what it then does, values it refuses. Errors, reported by
+    /// every lint run (`lint::check`).
+    pub findings: Vec<Diagnostic>,
     /// Tree indices of the `<link>` and `<joint>` children of `<robot>`.
     link_children: Vec<u32>,
     joint_children: Vec<u32>,
@@ -85,22 +94,13 @@ impl Document {
             source,
             diagnostics,
         };
-        let tree = match xml::parse(&source, XmlLimits::default()) {
-            Ok(tree) => tree,
+        let (tree, read_past) = match parse_tolerant(&source) {
+            Ok(read) => read,
             Err(e) => {
                 let offset = offset_of(&source, e.at.line, e.at.column);
-                let d = if e.unknown_prefix.as_deref() == Some("xacro") {
-                    Diagnostic::new(
-                        Rule::XacroNotExpanded,
-                        offset..offset,
-                        "this is a xacro file: the `xacro:` prefix is used but not declared",
-                    )
-                    .with_help(XACRO_HELP)
-                } else {
-                    Diagnostic::new(Rule::XmlSyntax, offset..offset, e.message).with_help(
-                        "the file must be well-formed XML with a <robot name=\"...\"> root element",
-                    )
-                };
+                let d = Diagnostic::new(Rule::XmlSyntax, offset..offset, e.message).with_help(
+                    "the file must be well-formed XML with a <robot name=\"...\"> root element",
+                );
                 return Err(fail(source, vec![d]));
             }
         };
@@ -115,20 +115,23 @@ impl Document {
             return Err(fail(source, vec![d]));
         }
         let mut diagnostics = Vec::new();
-        check_robot(root, &mut diagnostics);
+        let mut findings = read_past;
+        check_robot(root, &mut diagnostics, &mut findings);
         if !diagnostics.is_empty() {
             return Err(fail(source, diagnostics));
         }
-        let robot = match super::typed::robot(root) {
+        let robot = match super::typed::robot(root, &mut findings) {
             Ok(robot) => robot,
             Err(d) => return Err(fail(source, vec![d])),
         };
+        findings.sort_by_key(|d| d.span.start);
         let link_children = child_indices(root, "link");
         let joint_children = child_indices(root, "joint");
         Ok(Self {
             source,
             tree,
             robot,
+            findings,
             link_children,
             joint_children,
         })
@@ -158,6 +161,101 @@ impl Document {
     pub fn joint_count(&self) -> usize {
         self.joint_children.len()
     }
+}
+
+/// The XML tree of `source`, reading past what urdfdom's TinyXML2 reads
+/// past and our parser refuses: a malformed XML declaration (TinyXML2 does
+/// not check it), a bare `<!DOCTYPE robot>` (no internal subset, no
+/// external identifier: it declares nothing, so nothing is expanded or
+/// read), and the `xacro:` prefix used undeclared (TinyXML2 knows no
+/// namespaces; `xacro-not-expanded` reports each such element). The first
+/// two are read with their text blanked (offsets unchanged) and reported
+/// as warnings; anything else is refused as before.
+fn parse_tolerant(source: &Source) -> Result<(Tree, Vec<Diagnostic>), xml::XmlError> {
+    let mut limits = XmlLimits::default();
+    let mut text: Option<String> = None;
+    let mut read_past = Vec::new();
+    loop {
+        let attempt = match &text {
+            None => xml::parse(source, limits),
+            Some(t) => xml::parse(&Source::new(source.path(), t.clone()), limits),
+        };
+        let e = match attempt {
+            Ok(tree) => return Ok((tree, read_past)),
+            Err(e) => e,
+        };
+        let current = text.as_deref().unwrap_or(source.text());
+        let offset = offset_of(source, e.at.line, e.at.column);
+        if e.unknown_prefix.as_deref() == Some("xacro") && !limits.undeclared_xacro_prefix {
+            limits.undeclared_xacro_prefix = true;
+            continue;
+        }
+        let skip = if let Some(end) = declaration_span(current).filter(|d| offset < d.end) {
+            Some((
+                end,
+                format!(
+                    "malformed XML declaration ({}); urdfdom's XML parser reads past it, and so does urdf-tool",
+                    e.message
+                ),
+                "write <?xml version=\"1.0\"?> (version first, then encoding, then standalone)",
+            ))
+        } else {
+            bare_doctype(current).filter(|d| d.start == offset).map(|d| {
+                (
+                    d,
+                    "a <!DOCTYPE> that declares nothing; urdfdom reads past it, and so does urdf-tool"
+                        .to_string(),
+                    "remove the <!DOCTYPE ...> line: URDF has no DTD",
+                )
+            })
+        };
+        let Some((span, message, help)) = skip else {
+            return Err(e);
+        };
+        let mut blanked = current.to_string();
+        let spaces: String = current[span.clone()]
+            .chars()
+            .map(|c| {
+                if c == '\n' {
+                    "\n".to_string()
+                } else {
+                    " ".repeat(c.len_utf8())
+                }
+            })
+            .collect();
+        blanked.replace_range(span.clone(), &spaces);
+        let mut d = Diagnostic::new(Rule::XmlSyntax, span, message).with_help(help);
+        d.severity = crate::diagnostic::Severity::Warning;
+        read_past.push(d);
+        text = Some(blanked);
+    }
+}
+
+/// The span of the XML declaration `<?xml ...?>` at the start of `text`
+/// (after a byte-order mark), if there is one.
+fn declaration_span(text: &str) -> Option<std::ops::Range<usize>> {
+    let start = if text.starts_with('\u{feff}') { 3 } else { 0 };
+    let rest = &text[start..];
+    if !rest.starts_with("<?xml") || !rest[5..].starts_with(|c: char| c.is_ascii_whitespace()) {
+        return None;
+    }
+    let end = rest.find("?>")?;
+    Some(start..start + end + 2)
+}
+
+/// The span of a `<!DOCTYPE name>` with no internal subset and no external
+/// identifier, if the text has one.
+fn bare_doctype(text: &str) -> Option<std::ops::Range<usize>> {
+    let start = text.find("<!DOCTYPE")?;
+    let rest = &text[start + 9..];
+    let end = rest.find('>')?;
+    let inside = &rest[..end];
+    let mut words = inside.split_ascii_whitespace();
+    let bare = inside.starts_with(|c: char| c.is_ascii_whitespace())
+        && words.next().is_some()
+        && words.next().is_none()
+        && !inside.contains(['[', '"', '\'']);
+    bare.then(|| start..start + 9 + end + 1)
 }
 
 /// The help line of diagnostics about unexpanded xacro.
@@ -303,77 +401,77 @@ fn check_origin(parent: Element<'_>, out: &mut Vec<Diagnostic>) {
     }
 }
 
-fn check_geometry(owner: Element<'_>, out: &mut Vec<Diagnostic>) {
-    let Some(g) = require_child(owner, "geometry", out) else {
-        return;
-    };
-    let Some(shape) = g.children().next() else {
-        out.push(Diagnostic::new(
-            Rule::MissingElement,
-            g.name_range(),
-            "<geometry> has no shape (box, cylinder, sphere or mesh)",
-        ));
-        return;
-    };
-    match shape.name() {
-        "box" => check_numbers(shape, "size", 3, true, out),
-        "cylinder" | "capsule" => {
-            check_numbers(shape, "radius", 1, true, out);
-            check_numbers(shape, "length", 1, true, out);
-        }
-        "sphere" => check_numbers(shape, "radius", 1, true, out),
-        "mesh" => {
-            require_attr(shape, "filename", out);
-            check_numbers(shape, "scale", 3, false, out);
-        }
-        other => out.push(Diagnostic::new(
-            Rule::MalformedValue,
-            shape.name_range(),
-            format!("<{other}> is not a URDF geometry (box, cylinder, sphere or mesh)"),
-        )),
+/// The fatal checks: what urdfdom refuses to read (into `fatal`), and
+/// joint values urdfdom refuses that still leave a model (into `findings`).
+/// Links and global materials are read as urdfdom reads them, in `typed`.
+fn check_robot(root: Element<'_>, fatal: &mut Vec<Diagnostic>, findings: &mut Vec<Diagnostic>) {
+    require_attr(root, "name", fatal);
+    let version_1_2 = root
+        .attr_value("version")
+        .is_some_and(|v| v.trim() == "1.2");
+    for e in root.children_named("joint") {
+        check_joint(e, fatal);
+        check_joint_values(e, version_1_2, findings);
     }
 }
 
-/// The fatal checks: what urdfdom and urdf-rs would refuse to read.
-fn check_robot(root: Element<'_>, out: &mut Vec<Diagnostic>) {
-    require_attr(root, "name", out);
-    for e in root.children() {
-        match e.name() {
-            "link" => check_link(e, out),
-            "joint" => check_joint(e, out),
-            "material" => {
-                require_attr(e, "name", out);
-                if let Some(c) = e.child("color") {
-                    check_numbers(c, "rgba", 4, true, out);
-                }
-            }
-            _ => {}
-        }
-    }
-}
-
-fn check_link(e: Element<'_>, out: &mut Vec<Diagnostic>) {
-    require_attr(e, "name", out);
-    if let Some(inertial) = e.child("inertial") {
-        check_origin(inertial, out);
-        if let Some(mass) = require_child(inertial, "mass", out) {
-            check_numbers(mass, "value", 1, true, out);
-        }
-        if let Some(inertia) = require_child(inertial, "inertia", out) {
-            for a in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"] {
-                check_numbers(inertia, a, 1, true, out);
-            }
-        }
-    }
-    for v in e
-        .children()
-        .filter(|c| c.name() == "visual" || c.name() == "collision")
+/// Joint values urdfdom refuses (and with them the file) that leave a
+/// model: a `<dynamics>` with neither `damping` nor `friction`, a
+/// `<limit>` of a fixed, continuous, floating or planar joint without
+/// `effort` or `velocity` (urdfdom asks for both on every joint before
+/// URDF 1.2), and from 1.2 a revolute or prismatic `<limit>` with only one
+/// of `lower` and `upper`.
+fn check_joint_values(e: Element<'_>, version_1_2: bool, out: &mut Vec<Diagnostic>) {
+    let name = e.attr_value("name").unwrap_or("?");
+    if let Some(d) = e.child("dynamics")
+        && d.attr("damping").is_none()
+        && d.attr("friction").is_none()
     {
-        check_origin(v, out);
-        check_geometry(v, out);
-        if let Some(c) = v.child("material").and_then(|m| m.child("color")) {
-            check_numbers(c, "rgba", 4, true, out);
+        out.push(
+            Diagnostic::new(
+                Rule::MissingElement,
+                d.name_range(),
+                format!(
+                    "joint '{name}': <dynamics> has neither `damping` nor `friction`, and urdfdom refuses the file"
+                ),
+            )
+            .with_help("write damping=\"...\" or friction=\"...\", or remove the <dynamics/> element"),
+        );
+    }
+    let Some(limit) = e.child("limit") else {
+        return;
+    };
+    let bounded = matches!(e.attr_value("type"), Some("revolute" | "prismatic"));
+    if !bounded && !version_1_2 {
+        for attr in ["effort", "velocity"] {
+            if limit.attr(attr).is_none() {
+                out.push(
+                    Diagnostic::new(
+                        Rule::MissingElement,
+                        limit.name_range(),
+                        format!(
+                            "joint '{name}': <limit> has no `{attr}`, which urdfdom requires on every joint's <limit> and refuses the file without"
+                        ),
+                    )
+                    .with_help(format!(
+                        "add {attr}=\"...\", or remove the <limit> (a {} joint needs none)",
+                        e.attr_value("type").unwrap_or("fixed")
+                    )),
+                );
+            }
         }
+    }
+    if bounded && version_1_2 && (limit.attr("lower").is_none() != limit.attr("upper").is_none()) {
+        out.push(
+            Diagnostic::new(
+                Rule::MissingElement,
+                limit.name_range(),
+                format!(
+                    "joint '{name}': <limit> gives only one of `lower` and `upper`, which urdfdom refuses in a URDF 1.2 file"
+                ),
+            )
+            .with_help("give both lower=\"...\" and upper=\"...\", or neither (unbounded)"),
+        );
     }
 }
 
@@ -489,10 +587,121 @@ mod tests {
         );
     }
 
+    /// The findings of a file that loads, as `(rule, line:column, message)`.
+    fn findings(text: &str) -> (Document, Vec<(Rule, String, String)>) {
+        let doc = parse(text).unwrap_or_else(|u| panic!("{:?}", u.diagnostics));
+        let found = doc
+            .findings
+            .iter()
+            .map(|d| {
+                (
+                    d.rule,
+                    doc.source.line_column(d.span.start).to_string(),
+                    d.message.clone(),
+                )
+            })
+            .collect();
+        (doc, found)
+    }
+
     #[test]
-    fn undeclared_xacro_prefix_says_how_to_expand() {
-        let (rule, _, _) = first_error("<robot name=\"r\"><xacro:include filename=\"a\"/></robot>");
-        assert_eq!(rule, Rule::XacroNotExpanded);
+    fn an_inertial_without_inertia_keeps_its_mass_and_ends_the_link_as_urdfdom_reads_it() {
+        let text = "<robot name=\"r\"><link name=\"a\">\n<inertial><mass value=\"2\"/></inertial>\n<visual><geometry><sphere radius=\"1\"/></geometry></visual></link></robot>";
+        let (doc, found) = findings(text);
+        let link = &doc.robot.links[0];
+        assert_eq!(link.inertial.mass.value, 2.0);
+        assert_eq!(link.inertial.inertia.ixx, 0.0);
+        assert!(link.visual.is_empty());
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert_eq!(
+            (found[0].0, found[0].1.as_str()),
+            (Rule::MissingElement, "2:2")
+        );
+        assert!(
+            found[0].2.contains("mass 2 kg with a zero inertia tensor"),
+            "{}",
+            found[0].2
+        );
+    }
+
+    #[test]
+    fn a_broken_visual_is_dropped_with_the_rest_of_the_link_and_what_came_before_is_kept() {
+        let text = "<robot name=\"r\"><link name=\"a\">\
+            <visual><geometry><sphere radius=\"1\"/></geometry></visual>\
+            <visual><geometry><box/></geometry></visual>\
+            <visual><geometry><sphere radius=\"1\"/></geometry></visual>\
+            <collision><geometry><sphere radius=\"1\"/></geometry></collision>\
+            </link><link name=\"b\"><visual><geometry><torus/></geometry></visual></link></robot>";
+        let (doc, found) = findings(text);
+        assert_eq!(doc.robot.links[0].visual.len(), 1);
+        assert!(doc.robot.links[0].collision.is_empty());
+        assert!(doc.robot.links[1].visual.is_empty());
+        let messages: Vec<&str> = found.iter().map(|f| f.2.as_str()).collect();
+        assert_eq!(messages.len(), 2, "{messages:?}");
+        assert!(
+            messages[0].contains("<box> has no `size`"),
+            "{}",
+            messages[0]
+        );
+        assert!(
+            messages[0].contains("drops this <visual>"),
+            "{}",
+            messages[0]
+        );
+        assert!(
+            messages[1].contains("<torus> is not a URDF geometry"),
+            "{}",
+            messages[1]
+        );
+    }
+
+    #[test]
+    fn a_nameless_link_and_a_three_number_colour_load_as_urdfdom_reads_them() {
+        let text = "<robot name=\"r\"><material name=\"m\"><color rgba=\"1 0 0\"/></material><link/></robot>";
+        let (doc, found) = findings(text);
+        assert_eq!(doc.robot.links[0].name, "");
+        assert_eq!(
+            doc.robot.materials[0].color.as_ref().map(|c| c.rgba.0),
+            Some([0.0, 0.0, 0.0, 1.0])
+        );
+        assert_eq!(found.len(), 2, "{found:?}");
+    }
+
+    #[test]
+    fn what_tinyxml2_reads_past_is_read_past_with_a_warning() {
+        for text in [
+            "<?xml verison=\"1.0\"?>\n<robot name=\"r\"><link name=\"a\"/></robot>",
+            "<?xml standalone=\"yes\" version=\"1.0\"?><robot name=\"r\"><link name=\"a\"/></robot>",
+            "<!DOCTYPE robot>\n<robot name=\"r\"><link name=\"a\"/></robot>",
+        ] {
+            let (doc, found) = findings(text);
+            assert_eq!(doc.link_count(), 1);
+            assert_eq!(found.len(), 1, "{text}: {found:?}");
+            assert_eq!(
+                doc.findings[0].severity,
+                crate::diagnostic::Severity::Warning
+            );
+        }
+        let (doc, found) =
+            findings("<robot name=\"r\"><link name=\"a\"/><xacro:arm prefix=\"l\"/></robot>");
+        assert_eq!((doc.link_count(), found.len()), (1, 0));
+        // A DTD that declares something stays refused.
+        let (rule, _, _) = first_error(
+            "<!DOCTYPE robot [<!ENTITY x \"y\">]><robot name=\"r\"><link name=\"a\"/></robot>",
+        );
+        assert_eq!(rule, Rule::XmlSyntax);
+    }
+
+    #[test]
+    fn joint_values_urdfdom_refuses_are_errors_that_leave_a_model() {
+        let text = "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/>\
+            <joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/>\
+            <dynamics/><limit velocity=\"1\"/></joint></robot>";
+        let (_, found) = findings(text);
+        let messages: Vec<&str> = found.iter().map(|f| f.2.as_str()).collect();
+        assert_eq!(messages.len(), 2, "{messages:?}");
+        assert!(messages[0].contains("neither `damping` nor `friction`"));
+        assert!(messages[1].contains("no `effort`"));
     }
 
     #[test]

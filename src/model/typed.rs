@@ -18,8 +18,8 @@
 
 use urdf_rs::{
     Axis, Calibration, Collision, Color, Dynamics, Geometry, Inertia, Inertial, Joint, JointLimit,
-    JointType, Link, LinkName, Mass, Material, Mimic, Pose, Robot, SafetyController, Texture, Vec3,
-    Vec4, Visual,
+    JointType, Link, LinkName, Material, Mimic, Pose, Robot, SafetyController, Texture, Vec3, Vec4,
+    Visual,
 };
 
 use crate::diagnostic::{Diagnostic, Rule};
@@ -51,8 +51,11 @@ impl Version {
 type Result<T> = std::result::Result<T, Diagnostic>;
 
 /// Builds urdf-rs's typed robot from the `<robot>` element, or the first
-/// reason urdf-rs would refuse the file.
-pub(crate) fn robot(root: Element<'_>) -> Result<Robot> {
+/// reason the file cannot be read at all. A link or global material urdfdom
+/// reads past (it ignores `parseLink`'s and `parseMaterial`'s verdict and
+/// keeps what it read before the failure) is read the same way, and what
+/// was left out is reported in `findings`.
+pub(crate) fn robot(root: Element<'_>, findings: &mut Vec<Diagnostic>) -> Result<Robot> {
     let version = Version::of(root);
     let mut robot = Robot {
         name: root.attr_value("name").unwrap_or_default().to_string(),
@@ -63,9 +66,9 @@ pub(crate) fn robot(root: Element<'_>) -> Result<Robot> {
     };
     for e in root.children() {
         match e.name() {
-            "link" => robot.links.push(link(e, version)?),
+            "link" => robot.links.push(link(e, version, findings)?),
             "joint" => robot.joints.push(joint(e, version)?),
-            "material" => robot.materials.push(material(e)?),
+            "material" => robot.materials.push(global_material(e, findings)?),
             _ => {}
         }
     }
@@ -230,90 +233,199 @@ fn quaternion_to_rpy([x, y, z, w]: [f64; 4]) -> [f64; 3] {
     }
 }
 
-fn link(e: Element<'_>, version: Version) -> Result<Link> {
-    let inertial = match single(e, "inertial")? {
-        None => Inertial::default(),
-        Some(i) => {
-            let mass = single(i, "mass")?.ok_or_else(|| missing(i, "<mass>"))?;
-            let inertia = single(i, "inertia")?.ok_or_else(|| missing(i, "<inertia>"))?;
-            Inertial {
-                origin: origin(i, version)?,
-                mass: Mass {
-                    value: f64_required(mass, "value")?,
-                },
-                inertia: Inertia {
-                    ixx: f64_required(inertia, "ixx")?,
-                    ixy: f64_required(inertia, "ixy")?,
-                    ixz: f64_required(inertia, "ixz")?,
-                    iyy: f64_required(inertia, "iyy")?,
-                    iyz: f64_required(inertia, "iyz")?,
-                    izz: f64_required(inertia, "izz")?,
-                },
-            }
-        }
-    };
-    let visual = e
-        .children_named("visual")
-        .map(|v| {
-            Ok(Visual {
-                name: v.attr_value("name").map(str::to_string),
-                origin: origin(v, version)?,
-                geometry: geometry(v, version)?,
-                material: single(v, "material")?.map(material).transpose()?,
-            })
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let collision = e
-        .children_named("collision")
-        .map(|c| {
-            Ok(Collision {
-                name: c.attr_value("name").map(str::to_string),
-                origin: origin(c, version)?,
-                geometry: geometry(c, version)?,
-            })
-        })
-        .collect::<Result<Vec<_>>>()?;
-    Ok(Link {
-        name: string(e, "name")?,
-        inertial,
-        visual: exact(visual),
-        collision: exact(collision),
-    })
+/// `d`, the reason urdfdom stops reading a link, with what it then does.
+fn read_past(mut d: Diagnostic, what: &str) -> Diagnostic {
+    d.message = format!("{}; urdfdom {what}, and so does urdf-tool", d.message);
+    d.with_help("urdfdom reads no further in the link than this: fix the element, or remove it")
 }
 
-/// The shape of `<geometry>`: its one element. From URDF 1.2 on, shape
-/// dimensions must be positive and finite.
-fn geometry(owner: Element<'_>, version: Version) -> Result<Geometry> {
-    let g = single(owner, "geometry")?.ok_or_else(|| missing(owner, "<geometry>"))?;
-    if version >= Version::V1_2 {
-        for shape in g.children() {
-            let attrs: &[&str] = match shape.name() {
-                "sphere" => &["radius"],
-                "box" => &["size"],
-                "cylinder" | "capsule" => &["radius", "length"],
-                _ => &[],
-            };
-            for &attr in attrs {
-                let Some(value) = shape.attr_value(attr) else {
-                    continue;
-                };
-                if !value
-                    .split_whitespace()
-                    .filter_map(|v| v.parse::<f64>().ok())
-                    .all(|v| v.is_finite() && v > 0.0)
-                {
-                    return Err(invalid(
-                        shape,
-                        attr,
-                        format!("`{attr}` must be positive and finite from URDF 1.2 on"),
-                    ));
-                }
+/// A `<link>` as urdfdom's `parseLink` reads it: name, `<inertial>`, each
+/// `<visual>`, each `<collision>`, in that order. urdfdom ignores the
+/// verdict of `parseLink`: the first part it cannot read ends the link
+/// there, and the link keeps what came before (a link without a name is
+/// a link named "" with nothing in it). Each such stop is one finding.
+fn link(e: Element<'_>, version: Version, findings: &mut Vec<Diagnostic>) -> Result<Link> {
+    let mut link = Link {
+        name: String::new(),
+        inertial: Inertial::default(),
+        visual: Vec::new(),
+        collision: Vec::new(),
+    };
+    let Some(name) = e.attr_value("name") else {
+        findings.push(read_past(
+            missing_attr(e, "name"),
+            "reads it as a link named \"\" with no inertial, visual or collision",
+        ));
+        return Ok(link);
+    };
+    link.name = name.to_string();
+    if name.trim().is_empty() {
+        findings.push(
+            Diagnostic::new(
+                Rule::MissingElement,
+                e.attr("name").map_or_else(|| e.name_range(), |a| a.value_range.clone()),
+                "<link name=\"\">: the link's name is empty, which robot_state_publisher and TF cannot use as a frame",
+            )
+            .with_help("name the link"),
+        );
+    }
+    if let Some(i) = single(e, "inertial")? {
+        let (read, stop) = inertial(i, version)?;
+        link.inertial = read;
+        if let Some(d) = stop {
+            findings.push(read_past(
+                d,
+                &format!(
+                    "keeps an <inertial> of mass {} kg with a zero inertia tensor and drops the link's visuals and collisions",
+                    crate::units::brief(link.inertial.mass.value)
+                ),
+            ));
+            return Ok(link);
+        }
+    }
+    for v in e.children_named("visual") {
+        match visual(v, version, findings)? {
+            Ok(visual) => link.visual.push(visual),
+            Err(d) => {
+                findings.push(read_past(
+                    d,
+                    "drops this <visual>, the link's later visuals and all its collisions",
+                ));
+                link.visual.shrink_to_fit();
+                return Ok(link);
             }
         }
     }
+    for c in e.children_named("collision") {
+        let read = (|| -> Result<std::result::Result<Collision, Diagnostic>> {
+            let origin = match origin(c, version) {
+                Ok(o) => o,
+                Err(d) => return Ok(Err(d)),
+            };
+            Ok(shape(c, version)?.map(|geometry| Collision {
+                name: c.attr_value("name").map(str::to_string),
+                origin,
+                geometry,
+            }))
+        })()?;
+        match read {
+            Ok(collision) => link.collision.push(collision),
+            Err(d) => {
+                findings.push(read_past(
+                    d,
+                    "drops this <collision> and the link's later collisions",
+                ));
+                break;
+            }
+        }
+    }
+    link.visual = exact(link.visual);
+    link.collision = exact(link.collision);
+    Ok(link)
+}
+
+fn missing_attr(e: Element<'_>, attr: &str) -> Diagnostic {
+    Diagnostic::new(
+        Rule::MissingElement,
+        e.name_range(),
+        format!("<{}> has no `{attr}` attribute", e.name()),
+    )
+}
+
+/// `<inertial>` as urdfdom's `parseInertial` reads it, and the reason it
+/// stopped if it did: the origin, then the mass (0 until read), then the
+/// six inertia entries (all 0 unless every one is read). Outer `Err`: a
+/// reason the file cannot be read at all.
+fn inertial(i: Element<'_>, version: Version) -> Result<(Inertial, Option<Diagnostic>)> {
+    let mut read = Inertial::default();
+    read.mass.value = 0.0;
+    read.inertia = Inertia {
+        ixx: 0.0,
+        ixy: 0.0,
+        ixz: 0.0,
+        iyy: 0.0,
+        iyz: 0.0,
+        izz: 0.0,
+    };
+    match origin(i, version) {
+        Ok(o) => read.origin = o,
+        Err(d) => return Ok((read, Some(d))),
+    }
+    let Some(mass) = single(i, "mass")? else {
+        return Ok((read, Some(missing(i, "<mass>"))));
+    };
+    match f64_required(mass, "value") {
+        Ok(m) => read.mass.value = m,
+        Err(d) => return Ok((read, Some(d))),
+    }
+    let Some(inertia) = single(i, "inertia")? else {
+        return Ok((read, Some(missing(i, "<inertia>"))));
+    };
+    let mut entries = [0.0; 6];
+    for (value, attr) in entries
+        .iter_mut()
+        .zip(["ixx", "ixy", "ixz", "iyy", "iyz", "izz"])
+    {
+        match f64_required(inertia, attr) {
+            Ok(v) => *value = v,
+            Err(d) => return Ok((read, Some(d))),
+        }
+    }
+    let [ixx, ixy, ixz, iyy, iyz, izz] = entries;
+    read.inertia = Inertia {
+        ixx,
+        ixy,
+        ixz,
+        iyy,
+        iyz,
+        izz,
+    };
+    Ok((read, None))
+}
+
+/// One `<visual>` as urdfdom's `parseVisual` reads it, or the reason it
+/// drops it (inner `Err`). A `<material>` in it must have a name; one
+/// urdfdom cannot read otherwise (no colour, no texture) is kept by name.
+fn visual(
+    v: Element<'_>,
+    version: Version,
+    findings: &mut Vec<Diagnostic>,
+) -> Result<std::result::Result<Visual, Diagnostic>> {
+    let origin = match origin(v, version) {
+        Ok(o) => o,
+        Err(d) => return Ok(Err(d)),
+    };
+    let geometry = match shape(v, version)? {
+        Ok(g) => g,
+        Err(d) => return Ok(Err(d)),
+    };
+    let material = match single(v, "material")? {
+        None => None,
+        Some(m) if m.attr("name").is_none() => return Ok(Err(missing_attr(m, "name"))),
+        Some(m) => Some(material(m, findings)?),
+    };
+    Ok(Ok(Visual {
+        name: v.attr_value("name").map(str::to_string),
+        origin,
+        geometry,
+        material,
+    }))
+}
+
+/// The shape of the `<geometry>` of `owner`, or why urdfdom cannot read it
+/// (inner `Err`: it then drops `owner`). From URDF 1.1 on a `<capsule>` is
+/// a shape (before, urdfdom reads none); from 1.2 on, shape dimensions must
+/// be positive and finite. Outer `Err`: two shapes, which urdf-rs refuses.
+fn shape(
+    owner: Element<'_>,
+    version: Version,
+) -> Result<std::result::Result<Geometry, Diagnostic>> {
+    let Some(g) = single(owner, "geometry")? else {
+        return Ok(Err(missing(owner, "<geometry>")));
+    };
     let mut shapes = g.children();
     let shape = match (shapes.next(), shapes.next()) {
-        (None, _) => return Err(missing(g, "shape")),
+        (None, _) => return Ok(Err(missing(g, "shape"))),
         (Some(shape), None) => shape,
         (Some(_), Some(second)) => {
             return Err(Diagnostic::new(
@@ -326,6 +438,34 @@ fn geometry(owner: Element<'_>, version: Version) -> Result<Geometry> {
             ));
         }
     };
+    Ok(read_shape(shape, version))
+}
+
+fn read_shape(shape: Element<'_>, version: Version) -> Result<Geometry> {
+    if version >= Version::V1_2 {
+        let attrs: &[&str] = match shape.name() {
+            "sphere" => &["radius"],
+            "box" => &["size"],
+            "cylinder" | "capsule" => &["radius", "length"],
+            _ => &[],
+        };
+        for &attr in attrs {
+            let Some(value) = shape.attr_value(attr) else {
+                continue;
+            };
+            if !value
+                .split_whitespace()
+                .filter_map(|v| v.parse::<f64>().ok())
+                .all(|v| v.is_finite() && v > 0.0)
+            {
+                return Err(invalid(
+                    shape,
+                    attr,
+                    format!("`{attr}` must be positive and finite from URDF 1.2 on"),
+                ));
+            }
+        }
+    }
     Ok(match shape.name() {
         "box" => Geometry::Box {
             size: vec3_required(shape, "size")?,
@@ -334,10 +474,17 @@ fn geometry(owner: Element<'_>, version: Version) -> Result<Geometry> {
             radius: f64_required(shape, "radius")?,
             length: f64_required(shape, "length")?,
         },
-        "capsule" => Geometry::Capsule {
+        "capsule" if version >= Version::V1_1 => Geometry::Capsule {
             radius: f64_required(shape, "radius")?,
             length: f64_required(shape, "length")?,
         },
+        "capsule" => {
+            return Err(Diagnostic::new(
+                Rule::MalformedValue,
+                shape.name_range(),
+                "<capsule> is a URDF geometry from version 1.1 on, and this file is 1.0",
+            ));
+        }
         "sphere" => Geometry::Sphere {
             radius: f64_required(shape, "radius")?,
         },
@@ -349,23 +496,82 @@ fn geometry(owner: Element<'_>, version: Version) -> Result<Geometry> {
             return Err(Diagnostic::new(
                 Rule::MalformedValue,
                 shape.name_range(),
-                format!("<{other}> is not a URDF geometry"),
+                format!("<{other}> is not a URDF geometry (box, cylinder, sphere or mesh)"),
             ));
         }
     })
 }
 
-fn material(e: Element<'_>) -> Result<Material> {
+/// A global `<material>` as urdfdom reads it: one without a name is the
+/// material named "" (urdfdom ignores `parseMaterial`'s verdict there).
+fn global_material(e: Element<'_>, findings: &mut Vec<Diagnostic>) -> Result<Material> {
+    if e.attr("name").is_none() {
+        let mut d = missing_attr(e, "name");
+        d.message = format!(
+            "{}; urdfdom reads it as the material named \"\", which no visual can name",
+            d.message
+        );
+        findings.push(d.with_help("name the material, or remove it"));
+    }
+    material(e, findings)
+}
+
+/// A `<material>`: its colour as urdfdom reads `rgba` (four numbers, each
+/// in 0..1; another count is read as opaque black, a part that is not a
+/// number or is out of range as no colour), its texture when it names a
+/// file. Each colour urdfdom misreads is one finding.
+fn material(e: Element<'_>, findings: &mut Vec<Diagnostic>) -> Result<Material> {
+    let color = match single(e, "color")? {
+        None => None,
+        Some(c) => match c.attr("rgba") {
+            None => None,
+            Some(a) => {
+                let parts: Vec<&str> = a.value.split_whitespace().collect();
+                let numbers: Vec<Option<f64>> = parts
+                    .iter()
+                    .map(|p| p.parse::<f64>().ok().filter(|v| (0.0..=1.0).contains(v)))
+                    .collect();
+                let span = a.value_range.clone();
+                if numbers.iter().any(Option::is_none) {
+                    findings.push(
+                        Diagnostic::new(
+                            Rule::MalformedValue,
+                            span,
+                            format!(
+                                "<color rgba=\"{}\">: each part must be a number from 0 to 1; urdfdom reads no colour, and so does urdf-tool",
+                                a.value
+                            ),
+                        )
+                        .with_help("write four numbers from 0 to 1, e.g. rgba=\"0.5 0.5 0.5 1\""),
+                    );
+                    None
+                } else if let Ok(rgba) =
+                    <[f64; 4]>::try_from(numbers.iter().flatten().copied().collect::<Vec<f64>>())
+                {
+                    Some(Color { rgba: Vec4(rgba) })
+                } else {
+                    findings.push(
+                        Diagnostic::new(
+                            Rule::MalformedValue,
+                            span,
+                            format!(
+                                "<color rgba=\"{}\">: needs 4 numbers, found {}; urdfdom reads opaque black (0 0 0 1), and so does urdf-tool",
+                                a.value,
+                                parts.len()
+                            ),
+                        )
+                        .with_help("write red, green, blue and alpha, e.g. rgba=\"0.5 0.5 0.5 1\""),
+                    );
+                    Some(Color {
+                        rgba: Vec4([0.0, 0.0, 0.0, 1.0]),
+                    })
+                }
+            }
+        },
+    };
     Ok(Material {
-        name: string(e, "name")?,
-        color: single(e, "color")?
-            .map(|c| {
-                let rgba = c.attr_value("rgba").ok_or_else(|| missing(c, "`rgba`"))?;
-                Ok(Color {
-                    rgba: Vec4(numbers(c, "rgba", rgba)?),
-                })
-            })
-            .transpose()?,
+        name: e.attr_value("name").unwrap_or_default().to_string(),
+        color,
         // urdfdom reads a <texture> without `filename` as no texture (and
         // so does Pinocchio); urdf-rs refuses the file. Read as urdfdom
         // does: the `texture-without-filename` rule reports it.

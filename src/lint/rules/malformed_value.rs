@@ -15,7 +15,10 @@ pub(crate) const SPEC: RuleSpec = RuleSpec {
 separator (`1,5`), a hex literal or a unit suffix is silently misread by some parsers (urdf-rs
 drops unparsable components) and refused by others.
 
-The file cannot be read reliably, so the exit code is 2."#,
+In a joint the file cannot be read reliably, so the exit code is 2. In a link urdfdom drops
+the part the value is in (an `<inertial>` keeps a zero tensor, a `<visual>` or `<collision>`
+is dropped with the link's later ones), and a malformed `rgba` is read as opaque black or no
+colour: urdf-tool reads it the same way, says so, and checks the rest."#,
     example: r#"<origin xyz="0 0 0.1" rpy="1 0"/>   <!-- rpy needs three numbers -->"#,
     check: Check::Loader,
     fix: None,

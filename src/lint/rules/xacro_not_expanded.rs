@@ -17,7 +17,8 @@ file read as plain URDF (no xacro namespace) that still holds `<xacro:...>` elem
 `${expr}`/`$(...)` was never expanded.
 
 A mere `xmlns:xacro` declaration is not a finding: xacro output keeps it. Where an expression
-sits in a numeric attribute the file cannot be read and the exit code is 2."#,
+sits in a joint's numeric attribute the file cannot be read and the exit code is 2; in a
+link's, urdfdom drops the part it sits in (a `malformed-value` error says which)."#,
     example: r#"<robot name="r">   <!-- robot.urdf: no xacro namespace, so read as URDF -->
   <link name="a"><visual><geometry><box size="0.1 0.1 ${len}"/></geometry></visual></link>
 </robot>"#,
