@@ -64,8 +64,11 @@ impl RobotFile {
     pub fn open(path: &Path, max_file_size: u64, options: &OpenOptions) -> Result<Self, LoadError> {
         let source = Source::read(path, max_file_size)?;
         if xacro::is_xacro(path, source.text()) {
-            let (expanded, expansion) = expand_text(source, &options.xacro(max_file_size))
-                .map_err(|u| LoadError::Invalid(Box::new(u)))?;
+            let (expanded, expansion) =
+                match expand_text(source.clone(), &options.xacro(max_file_size)) {
+                    Ok(expanded) => expanded,
+                    Err(u) => return read_unexpanded(path, source, u).map(Self::from),
+                };
             let not_a_robot = |why: String| LoadError::NotARobot {
                 path: path.to_path_buf(),
                 why,
@@ -105,6 +108,29 @@ impl RobotFile {
     pub fn render_short(&self, d: &Diagnostic) -> String {
         self.relocate(d.clone()).render_short(&self.doc.source)
     }
+}
+
+/// A file xacro could not expand, read as the URDF it is when it is not
+/// named `.xacro` and parses as one: urdfdom reads such a file, ignoring its
+/// `<xacro:...>` elements (`xacro-not-expanded` reports each), so it loads
+/// with why the expansion failed as a warning. Otherwise that failure.
+fn read_unexpanded(path: &Path, source: Source, failed: Unreadable) -> Result<Document, LoadError> {
+    let named_xacro = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("xacro"));
+    let mut doc = match Document::parse(source) {
+        Ok(doc) if !named_xacro => doc,
+        _ => return Err(LoadError::Invalid(Box::new(failed))),
+    };
+    for mut d in failed.diagnostics {
+        d.severity = crate::diagnostic::Severity::Warning;
+        d.message = format!(
+            "{}; read as plain URDF instead, as urdfdom reads it (it ignores xacro elements)",
+            d.message
+        );
+        doc.findings.push(d);
+    }
+    Ok(doc)
 }
 
 /// The xacro step: the expanded text and its source map, or why the
@@ -191,6 +217,28 @@ pub fn load(
     }
 }
 
+/// Opens `path` and builds what can be built of its model, as `validate`
+/// does ([`Model::build_lenient`]): the model, with what reading the file
+/// found and the builder's errors, located in the document (print them
+/// with [`RobotFile::render_short`]). Refused only where no model can be
+/// built at all (no link, no root).
+pub fn load_lenient(
+    path: &Path,
+    max_file_size: u64,
+    options: &OpenOptions,
+) -> Result<(RobotFile, Model, Vec<crate::diagnostic::Diagnostic>), ModelError> {
+    let file = RobotFile::open(path, max_file_size, options)?;
+    let (model, errors) = Model::build_lenient(&file.doc, &options.build);
+    let findings: Vec<_> = file.doc.findings.iter().cloned().chain(errors).collect();
+    match model {
+        Some(model) => Ok((file, model, findings)),
+        None => Err(ModelError::Build {
+            diagnostics: findings.into_iter().map(|d| file.relocate(d)).collect(),
+            text: file.doc.source,
+        }),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -248,5 +296,31 @@ mod tests {
             .as_ref()
             .expect("located in the .xacro file");
         assert_eq!(file.path(), path);
+    }
+
+    #[test]
+    fn a_urdf_whose_xacro_calls_cannot_expand_is_read_as_urdfdom_reads_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let text = "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n\
+                    <link name=\"a\"/>\n<xacro:gazebo_bits name=\"a\"/>\n</robot>";
+        let urdf = write(dir.path(), "r.urdf", text);
+        let file = RobotFile::open(&urdf, 1 << 20, &OpenOptions::default()).unwrap();
+        assert!(file.xacro.is_none());
+        assert_eq!(file.doc.link_count(), 1);
+        let [warning] = &file.doc.findings[..] else {
+            panic!("one finding: {:?}", file.doc.findings);
+        };
+        assert_eq!(warning.severity, crate::diagnostic::Severity::Warning);
+        assert!(
+            warning.message.contains("gazebo_bits"),
+            "{}",
+            warning.message
+        );
+        // Named .xacro, the file is meant to be expanded: the failure stands.
+        let xacro = write(dir.path(), "r.urdf.xacro", text);
+        assert!(matches!(
+            RobotFile::open(&xacro, 1 << 20, &OpenOptions::default()),
+            Err(LoadError::Invalid(_))
+        ));
     }
 }

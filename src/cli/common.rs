@@ -201,16 +201,39 @@ impl RobotArgs {
         let (file, model) =
             robot_file::load(&self.robot, self.max_file_size, &self.open_options()?)?;
         if !quiet {
-            if let Some(x) = &file.xacro {
-                for w in x.warning_lines() {
-                    eprintln!("{w}");
-                }
-            }
-            for note in &model.notes {
-                eprintln!("{}", file.render_short(note));
-            }
+            print_notes(&file, &model);
         }
         Ok((file, model))
+    }
+
+    /// Reads the file and builds what can be built of its model, as
+    /// `validate` does: what reading found and the builder's errors are
+    /// printed on stderr (errors even with `quiet`), and returned.
+    pub fn load_lenient(
+        &self,
+        quiet: bool,
+    ) -> Result<(RobotFile, Model, Vec<urdf_tool::diagnostic::Diagnostic>), Failure> {
+        let (file, model, findings) =
+            robot_file::load_lenient(&self.robot, self.max_file_size, &self.open_options()?)?;
+        if !quiet {
+            print_notes(&file, &model);
+        }
+        for d in &findings {
+            eprintln!("{}", file.render_short(d));
+        }
+        Ok((file, model, findings))
+    }
+}
+
+/// The xacro expansion's warnings and the model's notes, on stderr.
+fn print_notes(file: &RobotFile, model: &Model) {
+    if let Some(x) = &file.xacro {
+        for w in x.warning_lines() {
+            eprintln!("{w}");
+        }
+    }
+    for note in &model.notes {
+        eprintln!("{}", file.render_short(note));
     }
 }
 

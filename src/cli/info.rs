@@ -269,8 +269,10 @@ fn table<const N: usize>(header: &[String; N], rows: &[[String; N]]) -> String {
     s
 }
 
+/// Shows whatever `validate` can build a model of; exits 1 when reading or
+/// building it found errors (printed on stderr), as `validate` would.
 pub fn run(args: InfoArgs) -> Result<Exit, Failure> {
-    let (_, model) = args.robot.load(args.quiet)?;
+    let (_, model, findings) = args.robot.load_lenient(args.quiet)?;
     let chain = Chain::select(
         &model,
         args.chain.base.as_deref(),
@@ -281,5 +283,8 @@ pub fn run(args: InfoArgs) -> Result<Exit, Failure> {
         InfoFormat::Json => print(&serde_json::to_string_pretty(&info)?),
         InfoFormat::Text => print(&render_text(&info, &model, &chain, &args.chain)),
     }
-    Ok(Exit::Clean)
+    let errors = findings
+        .iter()
+        .any(|d| d.severity == urdf_tool::diagnostic::Severity::Error);
+    Ok(if errors { Exit::Findings } else { Exit::Clean })
 }
