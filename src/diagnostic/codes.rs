@@ -86,6 +86,9 @@ rules! {
     XacroNotExpanded = "U010", "xacro-not-expanded", Error;
     MissingElement = "U011", "missing-element", Error;
     TextureWithoutFilename = "U012", "texture-without-filename", Info;
+    InvalidUrdfVersion = "U013", "invalid-urdf-version", Error;
+    DuplicateMaterial = "U014", "duplicate-material", Error;
+    WhitespaceInNumber = "U015", "whitespace-in-number", Error;
     MissingInertial = "U101", "missing-inertial", Error;
     NonPositiveMass = "U102", "non-positive-mass", Error;
     InertiaNotPositiveDefinite = "U103", "inertia-not-positive-definite", Error;
