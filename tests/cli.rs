@@ -8,28 +8,31 @@ fn tool() -> Command {
     Command::cargo_bin("urdf-tool").unwrap()
 }
 
-/// Every loader error: exit 2, `file:line:col`, the rule name and a hint.
+/// Every loader error is located, names its rule and carries a hint; `info`
+/// exits 2 where no model can be read or built (as urdfdom refuses the file
+/// or there is no root), and 1 where it loads what `validate` loads.
 #[test]
-fn loader_errors_are_located_with_exit_code_2() {
+fn loader_errors_are_located_with_exit_code_2_where_nothing_loads() {
     let cases = [
-        ("not_xml.urdf", "1:1", "xml-syntax"),
-        ("not_robot.urdf", "2:2", "xml-syntax"),
-        ("unclosed_tag.urdf", "3:1", "xml-syntax"),
-        ("malformed_rpy.urdf", "5:32", "malformed-value"),
-        ("non_numeric_mass.urdf", "4:20", "malformed-value"),
-        ("unknown_joint_type.urdf", "4:25", "unknown-joint-type"),
-        ("undefined_link.urdf", "5:18", "undefined-link"),
-        ("duplicate_name.urdf", "4:15", "duplicate-name"),
-        ("cycle.urdf", "4:3", "multiple-parents"),
-        ("missing_parent.urdf", "4:4", "missing-element"),
-        ("mimic_unknown.urdf", "8:19", "mimic-unknown-joint"),
-        ("xacro.urdf.xacro", "7:22", "xacro-not-expanded"),
+        ("not_xml.urdf", "1:1", "xml-syntax", 2),
+        ("not_robot.urdf", "2:2", "xml-syntax", 2),
+        ("unclosed_tag.urdf", "3:1", "xml-syntax", 2),
+        ("malformed_rpy.urdf", "5:32", "malformed-value", 2),
+        // urdfdom keeps the link with mass 0 and drops its visuals.
+        ("non_numeric_mass.urdf", "4:20", "malformed-value", 1),
+        ("unknown_joint_type.urdf", "4:25", "unknown-joint-type", 2),
+        ("undefined_link.urdf", "5:18", "undefined-link", 1),
+        ("duplicate_name.urdf", "4:15", "duplicate-name", 1),
+        ("cycle.urdf", "4:3", "multiple-parents", 2),
+        ("missing_parent.urdf", "4:4", "missing-element", 2),
+        ("mimic_unknown.urdf", "8:19", "mimic-unknown-joint", 1),
+        ("xacro.urdf.xacro", "7:22", "xacro-not-expanded", 2),
     ];
-    for (file, at, rule) in cases {
+    for (file, at, rule, code) in cases {
         let path = common::fixture(&format!("load_errors/{file}"));
         let out = tool().arg("info").arg(&path).output().unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{file}: {stderr}");
+        assert_eq!(out.status.code(), Some(code), "{file}: {stderr}");
         let location = format!("{}:{at}:", path.display());
         assert!(
             stderr.contains(&location),

@@ -64,11 +64,13 @@ fn hostile_files_are_located_errors() {
             "bom_crlf_tabs.urdf:6:39",
             "non-positive-effort",
         ),
+        // In a link's <mass>: urdfdom reads mass 0 and drops the rest of
+        // the link, so the file loads with the error.
         (
             "hex_number.urdf",
-            2,
+            1,
             "hex_number.urdf:1:55",
-            "`0x10` is not a number",
+            "is not a number: `0x10`",
         ),
         (
             "locale_number.urdf",

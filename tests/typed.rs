@@ -71,7 +71,11 @@ fn typed_robot_matches_urdf_rs_on_every_fixture_that_loads() {
         if path.ends_with("rules/texture-without-filename.urdf") {
             continue;
         }
-        if ours(&text).is_ok() {
+        // A file read with findings holds a part urdfdom reads past and
+        // urdf-rs refuses (typed_robot_reads_past_what_urdfdom_reads_past).
+        let clean = Document::parse(Source::new(path, text.clone()))
+            .is_ok_and(|doc| doc.findings.is_empty());
+        if clean {
             assert_same(&path.display().to_string(), &text);
             compared += 1;
         }
@@ -112,7 +116,7 @@ fn joint(kind: &str, body: &str) -> String {
 fn typed_robot_matches_urdf_rs_on_defaults_and_versions() {
     let geometry = r#"<link name="g"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
         <visual name="v"><origin xyz="1 2 3"/><geometry><mesh filename="package://p/m.stl"/></geometry><material name="red"/></visual>
-        <visual><origin rpy="0.1 0.2 0.3"/><geometry><capsule radius="0.1" length="0.5"/></geometry>
+        <visual><origin rpy="0.1 0.2 0.3"/><geometry><cylinder radius="0.1" length="0.5"/></geometry>
             <material name="tex"><color rgba="0.1 0.2 0.3 1"/><texture filename="t.png"/></material></visual>
         <collision name="c"><geometry><mesh filename="m.dae" scale="1 -0 2e-3"/></geometry></collision>
         <collision><geometry><sphere radius="0.2"/></geometry></collision>
@@ -165,6 +169,12 @@ fn typed_robot_matches_urdf_rs_on_defaults_and_versions() {
     ] {
         assert_same(version, &robot(version, &format!("{geometry}{joints}")));
     }
+    // A capsule is a shape from 1.1 on (in 1.0 urdfdom drops the visual:
+    // typed_robot_reads_past_what_urdfdom_reads_past).
+    for version in [r#" version="1.1""#, r#" version="1.2""#] {
+        let capsule = r#"<link name="c"><visual><geometry><capsule radius="0.1" length="0.5"/></geometry></visual></link>"#;
+        assert_same(version, &robot(version, capsule));
+    }
     // Version 1.0 reads positions and effort as 0 when absent, 1.2 as unbounded.
     for version in ["", r#" version="1.2""#] {
         assert_same(
@@ -187,7 +197,6 @@ fn typed_robot_refuses_what_urdf_rs_refuses() {
         ("two limits", robot("", &joint("revolute", r#"<limit effort="1" velocity="1"/><limit effort="1" velocity="1"/>"#))),
         ("two inertials", r#"<robot name="r"><link name="a"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link></robot>"#.to_string()),
         ("two shapes", r#"<robot name="r"><link name="a"><visual><geometry><box size="1 1 1"/><sphere radius="1"/></geometry></visual></link></robot>"#.to_string()),
-        ("visual material without a name", r#"<robot name="r"><link name="a"><visual><geometry><box size="1 1 1"/></geometry><material/></visual></link></robot>"#.to_string()),
         ("calibration not a number", robot("", &joint("continuous", r#"<calibration rising="x"/>"#))),
         ("rpy and quat_xyzw from 1.1", robot(r#" version="1.1""#, &joint("fixed", r#"<origin rpy="0 0 0" quat_xyzw="0 0 0 1"/>"#))),
         ("quat_xyzw not four numbers", robot(r#" version="1.1""#, &joint("fixed", r#"<origin quat_xyzw="0 0 1"/>"#))),
@@ -195,7 +204,6 @@ fn typed_robot_refuses_what_urdf_rs_refuses() {
         ("negative jerk from 1.2", robot(r#" version="1.2""#, &joint("revolute", r#"<limit effort="1" velocity="1" jerk="-1"/>"#))),
         ("NaN acceleration from 1.2", robot(r#" version="1.2""#, &joint("revolute", r#"<limit effort="1" velocity="1" acceleration="nan"/>"#))),
         ("upper below lower from 1.2", robot(r#" version="1.2""#, &joint("revolute", r#"<limit lower="1" upper="-1" effort="1" velocity="1"/>"#))),
-        ("zero radius from 1.2", r#"<robot name="r" version="1.2"><link name="a"><collision><geometry><sphere radius="0"/></geometry></collision></link></robot>"#.to_string()),
     ];
     for (what, text) in cases {
         assert!(
@@ -213,6 +221,59 @@ fn typed_robot_refuses_what_urdf_rs_refuses() {
         ),
     );
     assert_same("inverted limits and negative effort in 1.0", &text);
+}
+
+/// A part of a link urdfdom cannot read ends its reading of the link (the
+/// link keeps what came before); urdf-rs refuses the file or reads the part.
+/// We read what urdfdom reads, each stop a finding.
+#[test]
+fn typed_robot_reads_past_what_urdfdom_reads_past() {
+    let box_visual = r#"<visual><geometry><box size="1 1 1"/></geometry></visual>"#;
+    let cases = [
+        (
+            "visual material without a name",
+            format!(
+                r#"<robot name="r"><link name="a">{box_visual}<visual><geometry><box size="1 1 1"/></geometry><material/></visual></link></robot>"#
+            ),
+            true,
+        ),
+        (
+            "mass in hex",
+            format!(
+                r#"<robot name="r"><link name="a"><inertial><mass value="0x10"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>{box_visual}</link></robot>"#
+            ),
+            true,
+        ),
+        (
+            "zero radius from 1.2",
+            format!(
+                r#"<robot name="r" version="1.2"><link name="a">{box_visual}<collision><geometry><sphere radius="0"/></geometry></collision></link></robot>"#
+            ),
+            true,
+        ),
+        (
+            "capsule in 1.0",
+            format!(
+                r#"<robot name="r"><link name="a">{box_visual}<visual><geometry><capsule radius="0.1" length="0.5"/></geometry></visual></link></robot>"#
+            ),
+            false,
+        ),
+    ];
+    for (what, text, urdf_rs_refuses) in cases {
+        assert_eq!(
+            urdf_rs::read_from_string(&text).is_err(),
+            urdf_rs_refuses,
+            "{what}: urdf-rs"
+        );
+        let doc = Document::parse(Source::new(Path::new("t.urdf"), text))
+            .unwrap_or_else(|u| panic!("{what}: we refuse it: {:?}", u.diagnostics));
+        assert_eq!(doc.findings.len(), 1, "{what}: {:?}", doc.findings);
+        let link = &doc.robot.links[0];
+        // The hex mass stops the link before its visual; the others after
+        // the first, good visual.
+        let visuals = usize::from(what != "mass in hex");
+        assert_eq!(link.visual.len(), visuals, "{what}");
+    }
 }
 
 /// Where urdf-rs departs from urdfdom (ROS's parser) through how it is
