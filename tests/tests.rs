@@ -12,6 +12,7 @@ mod fix;
 mod kinematics_oracle;
 mod kinematics_synthetic;
 mod lint;
+mod peer_cases;
 mod pipelines;
 mod plan;
 #[cfg(feature = "report")]
