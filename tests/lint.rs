@@ -304,3 +304,32 @@ fn rules_command_lists_and_explains() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn quat_xyzw_in_a_1_0_file_is_a_warning_and_is_read_from_1_1_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = |version: &str| {
+        format!(
+            "<robot name=\"r\"{version}><link name=\"a\"/><link name=\"b\"/>\n\
+             <joint name=\"j\" type=\"fixed\"><origin quat_xyzw=\"0 0 0 1\"/>\
+             <parent link=\"a\"/><child link=\"b\"/></joint></robot>"
+        )
+    };
+    for (version, warned) in [
+        ("", true),
+        (" version=\"1.0\"", true),
+        (" version=\"1.1\"", false),
+    ] {
+        let path = dir.path().join("r.urdf");
+        std::fs::write(&path, robot(version)).unwrap();
+        let (_, stdout, _) = validate(&[path.to_str().unwrap(), "--no-round-trip"]);
+        assert_eq!(
+            stdout.contains("warning[U013/invalid-urdf-version]: `quat_xyzw` is URDF 1.1"),
+            warned,
+            "{version}: {stdout}"
+        );
+        if warned {
+            assert!(stdout.contains("r.urdf:2:"), "{stdout}");
+        }
+    }
+}

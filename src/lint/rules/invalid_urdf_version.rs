@@ -12,10 +12,14 @@ decimal, and refuses the whole file otherwise: `1` or `1.0.0` ("should be in the
 version but 1.0, 1.1 and 1.2 (`0.9`, `1.3`, `2.0`). Without the attribute the file is 1.0.
 urdfdom 4.x (ROS 2 Humble) reads only 1.0 and refuses even `1.1`.
 
-urdf-tool reads such a file as URDF 1.0 and reports it here, since robot_state_publisher,
-MoveIt and everything else built on urdfdom will not load it. Write the version the file
-uses (`1.0` unless it needs `quat_xyzw` (1.1) or unbounded limits (1.2)), or leave the
-attribute out."#,
+urdf-tool reads such a file as urdf-rs does (`major.minor` where both parse, else 1.0)
+and reports it here, since robot_state_publisher, MoveIt and everything else built on
+urdfdom will not load it. Write the version the file uses (`1.0` unless it needs
+`quat_xyzw` (1.1) or unbounded limits (1.2)), or leave the attribute out.
+
+A `quat_xyzw` orientation in a 1.0 file is a warning: urdfdom ignores it (with a warning of
+its own) and reads the `rpy`, and so does urdf-tool, so the frame is not the one the
+quaternion says."#,
     example: r#"<robot name="r" version="1">   <!-- write 1.0 -->"#,
     check: Check::Document(check),
     fix: None,
@@ -65,8 +69,18 @@ fn integer(field: &str) -> Result<i64, &'static str> {
     Ok(value)
 }
 
+/// Whether urdfdom reads the file as URDF 1.0: no `version`, or one it
+/// accepts with minor version 0.
+fn reads_as_1_0(version: Option<&str>) -> bool {
+    version.is_none_or(|v| refusal(v).is_none() && v.split('.').nth(1).map(integer) == Some(Ok(0)))
+}
+
 fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
-    let Some(a) = ctx.doc.root().attr("version") else {
+    let root = ctx.doc.root();
+    if reads_as_1_0(root.attr_value("version")) {
+        quat_in_1_0(root, out);
+    }
+    let Some(a) = root.attr("version") else {
         return;
     };
     let Some(why) = refusal(a.value) else {
@@ -77,7 +91,7 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
             Rule::InvalidUrdfVersion,
             a.value_range.clone(),
             format!(
-                "version=\"{}\": urdfdom refuses the file ({why}); urdf-tool reads it as URDF 1.0",
+                "version=\"{}\": urdfdom refuses the file ({why})",
                 a.value
             ),
         )
@@ -85,9 +99,42 @@ fn check(ctx: &Context<'_>, out: &mut Vec<Diagnostic>) {
     );
 }
 
+/// A warning at each `quat_xyzw` of a link's or joint's `<origin>`, which a
+/// 1.0 file ignores.
+fn quat_in_1_0(root: crate::xml::Element<'_>, out: &mut Vec<Diagnostic>) {
+    for top in root
+        .children()
+        .filter(|e| matches!(e.name(), "link" | "joint"))
+    {
+        top.walk(&mut |e| {
+            let Some(q) = e.attr("quat_xyzw").filter(|_| e.name() == "origin") else {
+                return;
+            };
+            let mut d = Diagnostic::new(
+                Rule::InvalidUrdfVersion,
+                q.range.clone(),
+                "`quat_xyzw` is URDF 1.1 and this file is 1.0: urdfdom ignores it and reads `rpy`, and so does urdf-tool",
+            )
+            .with_help("declare <robot version=\"1.1\"> to use the quaternion, or write the orientation as rpy");
+            d.severity = crate::diagnostic::Severity::Warning;
+            out.push(d);
+        });
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::refusal;
+    use super::{reads_as_1_0, refusal};
+
+    #[test]
+    fn a_file_is_1_0_without_a_version_or_with_an_accepted_minor_0() {
+        for v in [None, Some("1.0"), Some("01.00"), Some(" 1.0")] {
+            assert!(reads_as_1_0(v), "{v:?}");
+        }
+        for v in [Some("1.1"), Some("1.2"), Some("1"), Some("2.0")] {
+            assert!(!reads_as_1_0(v), "{v:?}");
+        }
+    }
 
     #[test]
     fn urdfdom_reads_only_1_0_to_1_2_written_x_y() {
