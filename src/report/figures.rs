@@ -8,6 +8,7 @@ use plotters::coord::Shift;
 use plotters::coord::ranged1d::{BoldPoints, Ranged};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
+use plotters::style::text_anchor;
 
 use nalgebra::Vector2;
 
@@ -203,6 +204,137 @@ fn equal_ranges(lo: (f64, f64), hi: (f64, f64), w: f64, h: f64) -> ((f64, f64), 
     let per_px = (sx / w).max(sy / h) * 1.1;
     let (hw, hh) = (0.5 * per_px * w, 0.5 * per_px * h);
     ((cx - hw, cx + hw), (cy - hh, cy + hh))
+}
+
+/// How a legend entry is drawn.
+#[derive(Debug, Clone, Copy)]
+enum Glyph {
+    /// A line of this colour and width.
+    Line(RGBColor, u32),
+    /// A dashed line.
+    Dashed(RGBColor),
+    /// A filled circle.
+    Dot(RGBColor),
+    /// A filled square.
+    Square(RGBColor),
+    /// A filled area with an outline.
+    Area(RGBColor, RGBColor),
+    /// A filled triangle.
+    Triangle(RGBColor),
+}
+
+/// Legend rows, px apart, when there is room.
+const LEGEND_ROW: i32 = 12;
+
+/// A legend in `area` (pixel coordinates from its top-left corner):
+/// `entries` in `columns` columns, filled row by row, rows 12 px apart or
+/// closer (down to 8 px, the text smaller) to fit the area's height.
+fn legend(
+    area: &Area<'_>,
+    entries: &[(Glyph, String)],
+    columns: usize,
+    figure: &str,
+) -> Result<(), FigureError> {
+    let (w, h) = area.dim_in_pixel();
+    let column_w = (w as usize / columns.max(1)) as i32;
+    let rows = entries.len().div_ceil(columns.max(1)).max(1) as i32;
+    let row = ((h as i32 - 2) / rows).clamp(8, LEGEND_ROW);
+    let font = (FONT, (row - 3).clamp(7, 9) as u32).into_font();
+    let style = font.color(&BLACK).pos(text_anchor::Pos::new(
+        text_anchor::HPos::Left,
+        text_anchor::VPos::Center,
+    ));
+    for (k, (glyph, label)) in entries.iter().enumerate() {
+        let x = 4 + (k % columns.max(1)) as i32 * column_w;
+        let y = row / 2 + (k / columns.max(1)) as i32 * row;
+        match *glyph {
+            Glyph::Line(c, width) => area
+                .draw(&PathElement::new(
+                    vec![(x, y), (x + 16, y)],
+                    c.stroke_width(width),
+                ))
+                .drawn(figure)?,
+            Glyph::Dashed(c) => {
+                for x0 in [x, x + 7, x + 14] {
+                    area.draw(&PathElement::new(
+                        vec![(x0, y), ((x0 + 4).min(x + 16), y)],
+                        c.stroke_width(1),
+                    ))
+                    .drawn(figure)?;
+                }
+            }
+            Glyph::Dot(c) => area
+                .draw(&Circle::new((x + 8, y), 4, c.filled()))
+                .drawn(figure)?,
+            Glyph::Square(c) => area
+                .draw(&Rectangle::new(
+                    [(x + 4, y - 4), (x + 12, y + 4)],
+                    c.filled(),
+                ))
+                .drawn(figure)?,
+            Glyph::Area(fill, line) => {
+                area.draw(&Rectangle::new(
+                    [(x + 1, y - 4), (x + 15, y + 4)],
+                    fill.filled(),
+                ))
+                .drawn(figure)?;
+                area.draw(&Rectangle::new([(x + 1, y - 4), (x + 15, y + 4)], line))
+                    .drawn(figure)?;
+            }
+            Glyph::Triangle(c) => area
+                .draw(&TriangleMarker::new((x + 8, y), 5, c.filled()))
+                .drawn(figure)?,
+        }
+        area.draw(&Text::new(label.clone(), (x + 21, y), style.clone()))
+            .drawn(figure)?;
+    }
+    Ok(())
+}
+
+/// The parts of the segment `a`-`b` inside the rectangle `x`, `y`
+/// (Liang-Barsky); None when it misses it.
+fn clip_segment(
+    a: (f64, f64),
+    b: (f64, f64),
+    x: (f64, f64),
+    y: (f64, f64),
+) -> Option<[(f64, f64); 2]> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-dx, a.0 - x.0),
+        (dx, x.1 - a.0),
+        (-dy, a.1 - y.0),
+        (dy, y.1 - a.1),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    (t0 <= t1).then_some([
+        (a.0 + t0 * dx, a.1 + t0 * dy),
+        (a.0 + t1 * dx, a.1 + t1 * dy),
+    ])
+}
+
+/// Line segments, each from one end to the other.
+type Edges = Vec<[(f64, f64); 2]>;
+
+/// The edges of the closed polygon `points` that are inside the rectangle
+/// `x`, `y`, clipped to it: its outline without the rectangle's sides.
+fn clipped_edges(points: &[(f64, f64)], x: (f64, f64), y: (f64, f64)) -> Edges {
+    (0..points.len())
+        .filter_map(|i| clip_segment(points[i], points[(i + 1) % points.len()], x, y))
+        .collect()
 }
 
 /// What a workspace projection shows besides the voxels.
@@ -431,7 +563,49 @@ impl Quantity {
 /// Per joint: (lower, upper) limit drawn dashed in the joint's colour.
 pub(super) type JointLimits = Vec<Option<(f64, f64)>>;
 
-/// One quantity of every joint against time, limits dashed.
+/// Width of the joint legend right of a time plot, px.
+const TIME_LEGEND: u32 = 120;
+
+/// A limit is drawn when the axis holding it and the motion spans at most
+/// this many times the motion's own range; farther limits would flatten
+/// the motion to a line, so they are named as off the scale instead.
+pub(super) const LIMIT_SCALE: f64 = 1.5;
+
+/// Which limits fit the axis of a motion over `lo`..`hi`: per joint,
+/// lower and upper, each kept when the axis spanning the motion and it is
+/// at most [`LIMIT_SCALE`] times the motion's range.
+fn limits_in_scale(limits: &JointLimits, lo: f64, hi: f64) -> Vec<[Option<f64>; 2]> {
+    let range = (hi - lo).max(1e-3 * lo.abs().max(hi.abs()).max(1.0));
+    let fits = |v: f64| v.max(hi) - v.min(lo) <= LIMIT_SCALE * range;
+    limits
+        .iter()
+        .map(|l| match l {
+            Some((a, b)) => [Some(*a).filter(|v| fits(*v)), Some(*b).filter(|v| fits(*v))],
+            None => [None, None],
+        })
+        .collect()
+}
+
+/// Joint numbers (1-based) as a short list: "1, 2, 4" or "1-6".
+fn joint_numbers(joints: &[usize]) -> String {
+    let contiguous = joints.windows(2).all(|w| w[1] == w[0] + 1);
+    match joints {
+        [] => String::new(),
+        [a] => (a + 1).to_string(),
+        [a, .., b] if contiguous && joints.len() > 2 => format!("{}-{}", a + 1, b + 1),
+        _ => joints
+            .iter()
+            .map(|k| (k + 1).to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
+    }
+}
+
+/// One quantity of every joint against time, with the joints' limits
+/// that fit the motion's scale dashed in each joint's colour and labelled
+/// with its number at the right end (a limit shared by several joints
+/// alternates their colours); the joint legend inside the figure, right of
+/// the plot; limits off the scale named in the caption.
 pub(super) fn time_plot(
     trajectory: &Trajectory,
     quantity: Quantity,
@@ -454,47 +628,130 @@ pub(super) fn time_plot(
             hi = hi.max(*v);
         }
     }
-    for (l, u) in limits.iter().flatten() {
-        lo = lo.min(*l);
-        hi = hi.max(*u);
-    }
     if !(lo.is_finite() && hi.is_finite()) {
         (lo, hi) = (-1.0, 1.0);
     }
+    let drawn = limits_in_scale(limits, lo, hi);
+    let off_scale: Vec<usize> = limits
+        .iter()
+        .zip(&drawn)
+        .enumerate()
+        .filter(|(_, (l, d))| l.is_some() && d.iter().any(Option::is_none))
+        .map(|(k, _)| k)
+        .collect();
+    for v in drawn.iter().flatten().flatten() {
+        lo = lo.min(*v);
+        hi = hi.max(*v);
+    }
     let pad = 0.05 * (hi - lo).max(1e-6);
+    // The limit labels need a little room above the highest line.
+    let (y0, y1) = (lo - 2.0 * pad, hi + 2.0 * pad);
+    let caption = if off_scale.is_empty() {
+        format!("{} against time", quantity.title())
+    } else {
+        format!(
+            "{} (limits of {} off the scale)",
+            quantity.title(),
+            joint_numbers(&off_scale)
+        )
+    };
     let frame = Frame {
-        caption: format!("{} against time (dashed: limits)", quantity.title()),
-        caption_size: 13,
+        caption,
+        caption_size: 12,
         label_areas: (36, 62),
-        margin_right: 12,
+        margin_right: 8,
         x: (t0, t1),
-        y: (lo - pad, hi + pad),
+        y: (y0, y1),
         x_desc: "t (s)".into(),
         y_desc: quantity.axis(any_prismatic).into(),
         labels: (8, 6),
-        decimals: (
-            tick_decimals(t0, t1, 8),
-            tick_decimals(lo - pad, hi + pad, 6),
-        ),
+        decimals: (tick_decimals(t0, t1, 8), tick_decimals(y0, y1, 6)),
         grid: true,
     };
-    svg(figure, size, |root| {
-        let mut chart = chart(root, &frame, figure)?;
-        for (k, limit) in limits.iter().enumerate() {
-            if let Some((l, u)) = limit {
-                for v in [*l, *u] {
-                    chart
-                        .draw_series(DashedLineSeries::new(
-                            [(t0, v), (t1, v)],
-                            6,
-                            4,
-                            joint_colour(k).stroke_width(1),
-                        ))
-                        .drawn(figure)?;
-                }
+    // Limits by value, each with the joints that share it.
+    let mut groups: Vec<(f64, bool, Vec<usize>)> = Vec::new();
+    for (k, d) in drawn.iter().enumerate() {
+        for (side, v) in d.iter().enumerate() {
+            let Some(v) = *v else { continue };
+            let upper = side == 1;
+            match groups
+                .iter_mut()
+                .find(|g| g.1 == upper && (g.0 - v).abs() <= 1e-9 * v.abs().max(1.0))
+            {
+                Some(g) => g.2.push(k),
+                None => groups.push((v, upper, vec![k])),
             }
         }
-        // The plot area is about 440 px wide: per half pixel of time, the
+    }
+    groups.sort_by(|a, b| b.0.total_cmp(&a.0));
+    svg(figure, size, |root| {
+        let (plot, key) = root.split_horizontally(size.0 - TIME_LEGEND);
+        let mut chart = chart(&plot, &frame, figure)?;
+        let coords = chart.as_coord_spec().clone();
+        let px = |t: f64, v: f64| coords.translate(&(t, v));
+        let s_per_px = (t1 - t0) / f64::from((px(t1, 0.0).0 - px(t0, 0.0).0).max(1));
+        let v_per_px = (y1 - y0) / f64::from((px(t0, y0).1 - px(t0, y1).1).max(1));
+        // Label tops already used, px, to move a label that would overlap.
+        let mut labels: Vec<(i32, i32)> = Vec::new();
+        for (v, upper, joints) in &groups {
+            // Dashes of 6 px every 10 px, each joint's colour in turn.
+            let n = joints.len() as u32;
+            for (i, &k) in joints.iter().enumerate() {
+                let start = t0 + 10.0 * i as f64 * s_per_px;
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        [(start, *v), (t1, *v)],
+                        6,
+                        10 * n - 6,
+                        joint_colour(k).stroke_width(1),
+                    ))
+                    .drawn(figure)?;
+            }
+            // The joint numbers at the right end, above an upper limit and
+            // below a lower one, each in its joint's colour.
+            let font = (FONT, 9).into_font();
+            let measured: TextStyle<'_> = font.clone().into();
+            let parts: Vec<(String, RGBColor)> = joints
+                .iter()
+                .map(|&k| ((k + 1).to_string(), joint_colour(k)))
+                .collect();
+            let widths: Vec<i32> = parts
+                .iter()
+                .map(|(t, _)| {
+                    chart
+                        .plotting_area()
+                        .estimate_text_size(t, &measured)
+                        .map(|(w, _)| w as i32)
+                })
+                .collect::<Result<_, _>>()
+                .drawn(figure)?;
+            let total: i32 = widths.iter().sum::<i32>() + 3 * (widths.len() as i32 - 1);
+            let (x_end, y_line) = px(t1, *v);
+            let y_top = if *upper { y_line - 11 } else { y_line + 2 };
+            let mut x = x_end - 3 - total;
+            while labels
+                .iter()
+                .any(|&(lx, ly)| (ly - y_top).abs() < 10 && x < lx + 4 && x + total + 4 > lx)
+            {
+                x -= total + 8;
+            }
+            labels.push((x, y_top));
+            for ((text, colour), w) in parts.iter().zip(&widths) {
+                let at = (
+                    t0 + f64::from(x - px(t0, 0.0).0) * s_per_px,
+                    y1 - f64::from(y_top - px(t0, y1).1) * v_per_px,
+                );
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        text.clone(),
+                        at,
+                        font.color(colour),
+                    )))
+                    .drawn(figure)?;
+                x += w + 3;
+            }
+        }
+        // The plot area is about 330 px wide: per half pixel of time, the
         // lowest and highest value in time order draw the same line as every
         // sample (plotters rounds to whole pixels) with far fewer points.
         let columns = 2 * size.0 as usize;
@@ -511,7 +768,16 @@ pub(super) fn time_plot(
                 ))
                 .drawn(figure)?;
         }
-        Ok(())
+        let mut entries: Vec<(Glyph, String)> = trajectory
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(k, name)| (Glyph::Line(joint_colour(k), 2), format!("{} {name}", k + 1)))
+            .collect();
+        if !groups.is_empty() {
+            entries.push((Glyph::Dashed(GREY_TEXT), "limit (joint nos.)".into()));
+        }
+        legend(&key.margin(14, 0, 0, 0), &entries, 1, figure)
     })
 }
 
@@ -567,6 +833,8 @@ const OBSTACLE: RGBColor = RGBColor(150, 150, 150);
 const OBSTACLE_FILL: RGBColor = RGBColor(222, 222, 222);
 const MOUNTING: RGBColor = RGBColor(140, 90, 30);
 const CLOSEST: RGBColor = RGBColor(230, 120, 0);
+const START: RGBColor = RGBColor(0, 150, 60);
+const GREY_TEXT: RGBColor = RGBColor(100, 100, 100);
 
 /// Sutherland-Hodgman: `polygon` clipped to the rectangle `x`, `y`.
 fn clip(polygon: &[(f64, f64)], x: (f64, f64), y: (f64, f64)) -> Vec<(f64, f64)> {
@@ -612,53 +880,62 @@ fn boundary_segment(b: &Boundary, x: (f64, f64), y: (f64, f64)) -> Option<[(f64,
     (inside.len() >= 2).then(|| [inside[0], inside[inside.len() - 1]])
 }
 
-/// The TCP path over the workspace hull, the scene's obstacles and the
-/// mounting plane, high-risk spans in red and the closest approach marked.
+/// The axes of a cell view of a `w` x `h` px plot: the TCP path and the
+/// closest approach's witness points (the hull when there is no path),
+/// with a margin of 15 % of their extent and at least 30 mm, at equal
+/// scale on both axes.
+fn cell_view_ranges(view: &CellView<'_>, w: f64, h: f64) -> ((f64, f64), (f64, f64)) {
+    let mut shown: Vec<(f64, f64)> = view.path.clone();
+    if let Some(c) = &view.closest {
+        shown.extend([c.a, c.b]);
+    }
+    if shown.is_empty() {
+        shown.clone_from(&view.hull_outline);
+    }
+    let (mut lo, mut hi) = (
+        (f64::INFINITY, f64::INFINITY),
+        (f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    for &(a, b) in &shown {
+        lo = (lo.0.min(a), lo.1.min(b));
+        hi = (hi.0.max(a), hi.1.max(b));
+    }
+    if !(lo.0.is_finite() && hi.0.is_finite()) {
+        (lo, hi) = ((-0.5, -0.5), (0.5, 0.5));
+    }
+    let margin = (0.15 * (hi.0 - lo.0).max(hi.1 - lo.1)).max(0.03);
+    equal_ranges(
+        (lo.0 - margin, lo.1 - margin),
+        (hi.0 + margin, hi.1 + margin),
+        w,
+        h,
+    )
+}
+
+/// Height of the legend below a cell view, px.
+pub(super) const CELL_VIEW_LEGEND: u32 = 66;
+
+/// The TCP path, zoomed to its extent (and the closest approach's) with a
+/// margin at equal scale on both axes, over what of the workspace hull,
+/// the scene's obstacles and the mounting plane falls in that view;
+/// high-risk spans in red, the closest approach marked, start and end
+/// marked apart, and a legend below the plot. `size`: SVG px, legend
+/// ([`CELL_VIEW_LEGEND`]) included.
 pub(super) fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String, FigureError> {
     let name = format!("cell view {}", view.plane.to_uppercase());
     let figure = name.as_str();
     let axes: [usize; 2] = if view.plane == "xy" { [0, 1] } else { [0, 2] };
-    let bounds = |points: &mut dyn Iterator<Item = &(f64, f64)>,
-                  lo: &mut (f64, f64),
-                  hi: &mut (f64, f64)| {
-        for &(a, b) in points {
-            *lo = (lo.0.min(a), lo.1.min(b));
-            *hi = (hi.0.max(a), hi.1.max(b));
-        }
-    };
-    let (mut lo, mut hi) = ((0.0f64, 0.0f64), (0.0f64, 0.0f64));
-    bounds(
-        &mut view.hull_outline.iter().chain(&view.path),
-        &mut lo,
-        &mut hi,
-    );
-    // Obstacles and boundaries near the workspace widen the view (a fence
-    // just outside the reach shows), up to a quarter of its size.
-    let grow = (0.25 * (hi.0 - lo.0), 0.25 * (hi.1 - lo.1));
-    let near_x = (lo.0 - grow.0, hi.0 + grow.0);
-    let near_y = (lo.1 - grow.1, hi.1 + grow.1);
-    let mut nearby: Vec<(f64, f64)> = view
-        .obstacles
-        .iter()
-        .flat_map(|o| clip(&o.points, near_x, near_y))
-        .collect();
-    for b in &view.boundaries {
-        nearby.extend(boundary_segment(b, near_x, near_y).into_iter().flatten());
-    }
-    bounds(&mut nearby.iter(), &mut lo, &mut hi);
     let (left, bottom, top, right) = (52u32, 40u32, 24u32, 10u32);
-    let (xr, yr) = equal_ranges(
-        lo,
-        hi,
+    let chart_h = size.1 - CELL_VIEW_LEGEND;
+    let (xr, yr) = cell_view_ranges(
+        view,
         f64::from(size.0 - left - right),
-        f64::from(size.1 - bottom - top),
+        f64::from(chart_h - bottom - top),
     );
+    let inside = |p: &(f64, f64)| p.0 >= xr.0 && p.0 <= xr.1 && p.1 >= yr.0 && p.1 <= yr.1;
     let rect = [(xr.0, yr.0), (xr.1, yr.0), (xr.1, yr.1), (xr.0, yr.1)];
     let frame = Frame {
-        caption: format!(
-            "TCP path and cell {}, base frame",
-            view.plane.to_uppercase()
-        ),
+        caption: format!("TCP path {}, base frame", view.plane.to_uppercase()),
         caption_size: 13,
         label_areas: (bottom, left),
         margin_right: right,
@@ -670,16 +947,30 @@ pub(super) fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String,
         decimals: (tick_decimals(xr.0, xr.1, 6), tick_decimals(yr.0, yr.1, 6)),
         grid: false,
     };
+    let hull_edges = clipped_edges(&view.hull_outline, xr, yr);
+    let obstacle_polygons: Vec<(Vec<(f64, f64)>, Edges)> = view
+        .obstacles
+        .iter()
+        .map(|o| (clip(&o.points, xr, yr), clipped_edges(&o.points, xr, yr)))
+        .filter(|(poly, _)| poly.len() >= 3)
+        .collect();
+    let boundary_lines: Vec<(bool, [(f64, f64); 2])> = view
+        .boundaries
+        .iter()
+        .filter_map(|b| boundary_segment(b, xr, yr).map(|ends| (b.solid, ends)))
+        .collect();
+    let risky = view.risky.iter().any(|&r| r);
+    let base_seen = inside(&(0.0, 0.0));
     svg(figure, size, |root| {
-        let mut chart = chart(root, &frame, figure)?;
+        let (upper, lower) = root.split_vertically(chart_h);
+        let mut chart = chart(&upper, &frame, figure)?;
         // Solid sides of half-spaces seen edge-on, then obstacle outlines.
         for b in view.boundaries.iter().filter(|b| b.solid) {
             let (n, d) = (b.normal, b.offset);
-            let solid: Vec<(f64, f64)> = clip(&rect, xr, yr).into_iter().collect::<Vec<_>>();
-            // The rectangle clipped to n . p <= d.
+            // The view's rectangle clipped to n . p <= d.
             let mut poly = Vec::new();
-            for (i, a) in solid.iter().enumerate() {
-                let c = &solid[(i + 1) % solid.len()];
+            for (i, a) in rect.iter().enumerate() {
+                let c = &rect[(i + 1) % rect.len()];
                 let (da, dc) = (d - n.0 * a.0 - n.1 * a.1, d - n.0 * c.0 - n.1 * c.1);
                 if da >= 0.0 {
                     poly.push(*a);
@@ -695,43 +986,42 @@ pub(super) fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String,
                     .drawn(figure)?;
             }
         }
-        for o in &view.obstacles {
-            let poly = clip(&o.points, xr, yr);
-            if poly.len() >= 3 {
-                let outline = closed(&poly);
-                chart
-                    .draw_series(std::iter::once(Polygon::new(poly, OBSTACLE_FILL.filled())))
-                    .drawn(figure)?;
-                chart
-                    .draw_series(std::iter::once(PathElement::new(
-                        outline,
-                        OBSTACLE.stroke_width(1),
-                    )))
-                    .drawn(figure)?;
-            }
+        for (poly, edges) in &obstacle_polygons {
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    poly.clone(),
+                    OBSTACLE_FILL.filled(),
+                )))
+                .drawn(figure)?;
+            chart
+                .draw_series(
+                    edges
+                        .iter()
+                        .map(|e| PathElement::new(e.to_vec(), OBSTACLE.stroke_width(1))),
+                )
+                .drawn(figure)?;
         }
         // Boundary lines: obstacles solid grey, the mounting plane dashed.
-        for b in &view.boundaries {
-            if let Some(ends) = boundary_segment(b, xr, yr) {
-                if b.solid {
-                    chart
-                        .draw_series(std::iter::once(PathElement::new(
-                            ends.to_vec(),
-                            OBSTACLE.stroke_width(2),
-                        )))
-                        .drawn(figure)?;
-                } else {
-                    chart
-                        .draw_series(DashedLineSeries::new(ends, 6, 4, MOUNTING.stroke_width(2)))
-                        .drawn(figure)?;
-                }
+        for (solid, ends) in &boundary_lines {
+            if *solid {
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        ends.to_vec(),
+                        OBSTACLE.stroke_width(2),
+                    )))
+                    .drawn(figure)?;
+            } else {
+                chart
+                    .draw_series(DashedLineSeries::new(*ends, 6, 4, MOUNTING.stroke_width(2)))
+                    .drawn(figure)?;
             }
         }
         chart
-            .draw_series(std::iter::once(PathElement::new(
-                closed(&view.hull_outline),
-                HULL.stroke_width(1),
-            )))
+            .draw_series(
+                hull_edges
+                    .iter()
+                    .map(|e| PathElement::new(e.to_vec(), HULL.stroke_width(1))),
+            )
             .drawn(figure)?;
         chart
             .draw_series(LineSeries::new(
@@ -757,12 +1047,16 @@ pub(super) fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String,
                 k += 1;
             }
         }
+        // The end as a square under the start's circle: a closed cycle
+        // shows both.
         if let (Some(&first), Some(&last)) = (view.path.first(), view.path.last()) {
             chart
-                .draw_series([
-                    Circle::new(first, 4, GREEN.filled()),
-                    Circle::new(last, 4, BLACK.filled()),
-                ])
+                .draw_series(std::iter::once(
+                    EmptyElement::at(last) + Rectangle::new([(-5, -5), (5, 5)], BLACK.filled()),
+                ))
+                .drawn(figure)?;
+            chart
+                .draw_series(std::iter::once(Circle::new(first, 4, START.filled())))
                 .drawn(figure)?;
         }
         if let Some(ClosestMark { a, b, label }) = &view.closest {
@@ -800,14 +1094,44 @@ pub(super) fn cell_view(view: &CellView<'_>, size: (u32, u32)) -> Result<String,
                 ))
                 .drawn(figure)?;
         }
-        chart
-            .draw_series(std::iter::once(TriangleMarker::new(
-                (0.0, 0.0),
-                5,
-                BLACK.filled(),
-            )))
-            .drawn(figure)?;
-        Ok(())
+        if base_seen {
+            chart
+                .draw_series(std::iter::once(TriangleMarker::new(
+                    (0.0, 0.0),
+                    5,
+                    BLACK.filled(),
+                )))
+                .drawn(figure)?;
+        }
+        let mut entries = vec![
+            (Glyph::Line(TCP_PATH, 2), "TCP path".to_string()),
+            (Glyph::Dot(START), "start".into()),
+            (Glyph::Square(BLACK), "end".into()),
+        ];
+        if risky {
+            entries.push((Glyph::Line(CUBE, 3), "high-risk span".into()));
+        }
+        if view.closest.is_some() {
+            entries.push((Glyph::Line(CLOSEST, 2), "closest approach".into()));
+        }
+        if !hull_edges.is_empty() {
+            entries.push((Glyph::Line(HULL, 1), "workspace hull".into()));
+        }
+        if !obstacle_polygons.is_empty() || boundary_lines.iter().any(|(solid, _)| *solid) {
+            entries.push((Glyph::Area(OBSTACLE_FILL, OBSTACLE), "obstacle".into()));
+        }
+        if boundary_lines.iter().any(|(solid, _)| !solid) {
+            entries.push((Glyph::Dashed(MOUNTING), "mounting plane".into()));
+        }
+        if base_seen {
+            entries.push((Glyph::Triangle(BLACK), "base origin".into()));
+        }
+        legend(
+            &lower.margin(4, 0, left as i32 - 20, 0),
+            &entries,
+            2,
+            figure,
+        )
     })
 }
 
@@ -929,6 +1253,87 @@ mod tests {
                 .iter()
                 .zip(&printed)
                 .all(|(v, p)| p.parse::<f64>().unwrap() == (v * 1e6).round() / 1e6)
+        );
+    }
+
+    /// A cell view of `path` over a hull 2.5 m across.
+    fn view(path: Vec<(f64, f64)>) -> CellView<'static> {
+        CellView {
+            plane: "xy",
+            hull_outline: vec![(-1.25, -1.25), (1.25, -1.25), (1.25, 1.25), (-1.25, 1.25)],
+            obstacles: Vec::new(),
+            boundaries: Vec::new(),
+            risky: vec![false; path.len()],
+            path,
+            closest: None,
+        }
+    }
+
+    #[test]
+    fn the_cell_view_zooms_to_the_path_at_equal_scale() {
+        // A path 100 mm x 40 mm inside a hull 2.5 m across.
+        let v = view(vec![(0.40, 0.20), (0.50, 0.22), (0.45, 0.24)]);
+        let (w, h) = (188.0, 105.0);
+        let (x, y) = cell_view_ranges(&v, w, h);
+        assert!(
+            x.0 < 0.40 && x.1 > 0.50 && y.0 < 0.20 && y.1 > 0.24,
+            "{x:?} {y:?}"
+        );
+        // The path fills about half of the x axis (0.1 m of under 0.2 m:
+        // the 30 mm margins, then widened to the plot's aspect), not 4 %
+        // of the hull's 2.5 m.
+        assert!(0.1 / (x.1 - x.0) > 0.45, "{x:?}");
+        assert!((((x.1 - x.0) / w) / ((y.1 - y.0) / h) - 1.0).abs() < 1e-9);
+        // A path that does not move still gets a view of at least 60 mm.
+        let (x, _) = cell_view_ranges(&view(vec![(0.4, 0.2)]), w, h);
+        assert!(x.1 - x.0 >= 0.06, "{x:?}");
+        let svg = cell_view(&v, (250, 235 + CELL_VIEW_LEGEND)).unwrap();
+        // plotters writes each text on a line of its own.
+        let has_text = |t: &str| svg.lines().any(|l| l == t);
+        for entry in ["TCP path", "start", "end"] {
+            assert!(has_text(entry), "legend {entry}");
+        }
+        // The hull's edges and the base are outside the view: neither is
+        // drawn nor in the legend.
+        assert!(!has_text("workspace hull"));
+        assert!(!has_text("base origin"));
+        // With the hull in view, it is in the legend.
+        let mut wide = view(vec![(-1.0, -1.0), (1.0, 1.0)]);
+        wide.plane = "xz";
+        let svg = cell_view(&wide, (250, 235 + CELL_VIEW_LEGEND)).unwrap();
+        assert!(svg.lines().any(|l| l == "workspace hull"));
+        assert!(svg.lines().any(|l| l == "base origin"));
+    }
+
+    #[test]
+    fn limits_far_outside_the_motion_are_left_out() {
+        // A motion of +-0.3 rad: +-6 rad limits would flatten it; +-0.5 fit.
+        let limits = vec![Some((-6.0, 6.0)), Some((-0.5, 0.5)), None];
+        let kept = limits_in_scale(&limits, -0.3, 0.3);
+        assert_eq!(
+            kept,
+            vec![[None, None], [Some(-0.5), Some(0.5)], [None, None]]
+        );
+        // A velocity at its limit keeps it.
+        let kept = limits_in_scale(&vec![Some((-2.0, 2.0))], -2.0, 1.9);
+        assert_eq!(kept, vec![[Some(-2.0), Some(2.0)]]);
+        assert_eq!(joint_numbers(&[0, 1, 2, 3, 4, 5]), "1-6");
+        assert_eq!(joint_numbers(&[0, 2]), "1, 3");
+        assert_eq!(joint_numbers(&[0, 1]), "1, 2");
+    }
+
+    #[test]
+    fn segments_are_clipped_to_the_view() {
+        let x = (0.0, 1.0);
+        assert_eq!(
+            clip_segment((-1.0, 0.5), (2.0, 0.5), x, x),
+            Some([(0.0, 0.5), (1.0, 0.5)])
+        );
+        assert_eq!(clip_segment((-1.0, 2.0), (2.0, 2.0), x, x), None);
+        let square = [(-2.0, -2.0), (2.0, -2.0), (2.0, 2.0), (-2.0, 2.0)];
+        assert!(
+            clipped_edges(&square, x, x).is_empty(),
+            "a hull around the view"
         );
     }
 

@@ -34,6 +34,9 @@ const TOP: f32 = 60.0;
 const PAIRS_SIZE: f32 = 9.5;
 /// Lowest baseline of body text, from the top.
 const BOTTOM: f32 = PAGE_H - 56.0;
+/// Where a word too long for its line may break: after a path separator,
+/// an underscore (identifiers) or a comma.
+const BREAK_AFTER: &str = "/\\_,";
 
 /// The three embedded faces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -166,7 +169,22 @@ pub(super) struct Writer {
     svg_fonts: BTreeMap<String, Vec<u8>>,
     warnings: Vec<String>,
     bookmarks: Vec<(String, usize)>,
+    /// The subheading drawn last, while nothing has been drawn below it.
+    heading_mark: Option<HeadingMark>,
 }
+
+/// Where the last subheading's drawing operations are, so a table that
+/// moves to the next page can take its heading along.
+struct HeadingMark {
+    page: usize,
+    ops_start: usize,
+    ops_end: usize,
+    text: String,
+}
+
+/// The largest share of a page's body a table may take and still be kept
+/// on one page (moved to the next when it does not fit where it starts).
+pub(super) const KEEP_TOGETHER: f32 = 0.4;
 
 /// Resource names of the three faces while the pages are laid out
 /// (renamed to their subset tags when the PDF is written).
@@ -206,6 +224,7 @@ impl Writer {
             svg_fonts,
             warnings: Vec::new(),
             bookmarks: Vec::new(),
+            heading_mark: None,
         })
     }
 
@@ -282,8 +301,12 @@ impl Writer {
     }
 
     /// Splits `text` into lines no wider than `width` pt: at spaces, then
-    /// inside a word longer than a line after its last `_`, `/`, `-`, `.`
-    /// or `,` that fits, and only then between two characters.
+    /// inside a word longer than a line after its last path separator
+    /// (`/`, `\`), `_` or `,` that fits, and only then (a piece still wider
+    /// than the line) between two characters. A `.` or `-` is never a break:
+    /// "ur5e.urdf" and "2026-12-31" stay whole. Tables shrink a cell's
+    /// text instead ([`Writer::fit_size`]), so only paragraphs can reach
+    /// the last resort.
     pub fn wrap(&self, face: Face, size: f32, width: f32, text: &str) -> Vec<String> {
         let mut lines = Vec::new();
         for paragraph in text.split('\n') {
@@ -332,10 +355,31 @@ impl Writer {
                     && word[..end]
                         .chars()
                         .next_back()
-                        .is_some_and(|c| "_/-.,".contains(c))
+                        .is_some_and(|c| BREAK_AFTER.contains(c))
             })
             .copied()
             .unwrap_or(last)
+    }
+
+    /// The widest piece of `text` that [`Writer::wrap`] keeps on one line
+    /// (a word, or a part of one between separators), pt.
+    fn widest_piece(&self, face: Face, size: f32, text: &str) -> f32 {
+        text.split([' ', '\n'])
+            .flat_map(|word| word.split_inclusive(|c| BREAK_AFTER.contains(c)))
+            .map(|piece| self.width(face, size, piece))
+            .fold(0.0, f32::max)
+    }
+
+    /// `size`, or smaller (down to 60 % of it) when a piece of `text` that
+    /// cannot be broken is wider than `width`: a table cell shrinks its text
+    /// rather than break a word.
+    pub fn fit_size(&self, face: Face, size: f32, width: f32, text: &str) -> f32 {
+        let widest = self.widest_piece(face, size, text);
+        if widest <= width {
+            size
+        } else {
+            (size * width / widest).max(0.6 * size)
+        }
     }
 
     /// A section title (bookmarked), starting a new page when asked.
@@ -356,10 +400,17 @@ impl Writer {
     pub fn subheading(&mut self, text: &str) {
         // Never the last line of a page: room for what follows too.
         self.room(70.0);
+        let ops_start = self.ops().len();
         self.y += 8.0;
         let y = self.y;
         self.text_at(LEFT, y, Face::Bold, 11.0, BLACK, text);
         self.y += 15.0;
+        self.heading_mark = Some(HeadingMark {
+            page: self.pages.len() - 1,
+            ops_start,
+            ops_end: self.ops().len(),
+            text: text.to_string(),
+        });
     }
 
     /// A wrapped paragraph.
@@ -461,63 +512,113 @@ impl Writer {
         });
     }
 
-    /// A coloured square and a label, for figure legends; returns the x
-    /// after it.
-    pub fn swatch(&mut self, x: f32, c: Rgb8, label: &str) -> f32 {
-        let y = self.y;
-        self.rect(x, y - 7.0, 9.0, 9.0, c);
-        self.text_at(x + 12.0, y, Face::Regular, 9.0, BLACK, label);
-        x + 12.0 + self.width(Face::Regular, 9.0, label) + 12.0
-    }
-
-    /// A table; cells wrap inside their column, rows that do not fit go to
-    /// the next page under a repeated header.
+    /// A table; cells wrap inside their column (a word too wide for its
+    /// column shrinks its cell's text rather than break), rows that do not
+    /// fit go to the next page under a repeated header. A table of at most
+    /// [`KEEP_TOGETHER`] of a page that does not fit starts on the next page
+    /// whole, with the subheading just above it; a longer one breaks so that
+    /// no page holds a single row of it.
     pub fn table(&mut self, columns: &[Column], rows: &[Vec<Cell>], size: f32) {
         let pad = 3.0;
         let line_h = size * 1.3;
-        let header = |w: &mut Writer| {
-            let lines: Vec<Vec<String>> = columns
+        // Each cell's lines and text size.
+        let layout = |w: &Writer, face: Face, width: f32, text: &str| {
+            let s = w.fit_size(face, size, width - 2.0 * pad, text);
+            (w.wrap(face, s, width - 2.0 * pad, text), s)
+        };
+        let header: Vec<(Vec<String>, f32)> = columns
+            .iter()
+            .map(|c| layout(self, Face::Bold, c.width, &c.title))
+            .collect();
+        let header_n = header.iter().map(|l| l.0.len()).max().unwrap_or(1) as f32;
+        let header_h = header_n * line_h + 2.0 * pad;
+        let cells: Vec<Vec<(Vec<String>, f32)>> = rows
+            .iter()
+            .map(|row| {
+                columns
+                    .iter()
+                    .zip(row)
+                    .map(|(c, cell)| layout(self, cell.face, c.width, &cell.text))
+                    .collect()
+            })
+            .collect();
+        let heights: Vec<f32> = cells
+            .iter()
+            .map(|row| {
+                let n = row.iter().map(|l| l.0.len()).max().unwrap_or(1) as f32;
+                n * line_h + 2.0 * pad - (line_h - size)
+            })
+            .collect();
+        // Room for rows below the header on a page whose table starts at y.
+        let room_below = |y: f32| BOTTOM + size - y - header_h;
+        let rows_fitting = |from: usize, room: f32| {
+            let mut used = 0.0;
+            heights[from..]
                 .iter()
-                .map(|c| w.wrap(Face::Bold, size, c.width - 2.0 * pad, &c.title))
-                .collect();
-            let n = lines.iter().map(Vec::len).max().unwrap_or(1) as f32;
-            let h = n * line_h + 2.0 * pad;
-            w.room(h + line_h + 2.0 * pad);
+                .take_while(|&&h| {
+                    used += h;
+                    used <= room
+                })
+                .count()
+        };
+        let all: f32 = heights.iter().sum();
+        let fresh = room_below(TOP);
+        let here = rows_fitting(0, room_below(self.y));
+        let small = header_h + all <= KEEP_TOGETHER * (BOTTOM - TOP);
+        let starts_fresh = self.pages.is_empty()
+            || (here < rows.len()
+                && rows_fitting(0, fresh) > here
+                && ((small && all <= fresh) || here < rows.len().min(2)));
+        if starts_fresh {
+            self.new_page_keeping_heading();
+        }
+        // Page breaks: before these rows.
+        let mut breaks = Vec::new();
+        let mut from = 0;
+        let mut room = room_below(self.y);
+        while from < rows.len() {
+            let n = rows_fitting(from, room).max(1);
+            let mut next = from + n;
+            // One row left for the next page: take one more with it.
+            if next + 1 == rows.len() && n >= 3 {
+                next -= 1;
+            }
+            if next < rows.len() {
+                breaks.push(next);
+            }
+            from = next;
+            room = fresh;
+        }
+        let draw_header = |w: &mut Writer| {
             let top = w.y - size;
             w.rect(
                 LEFT,
                 top,
                 columns.iter().map(|c| c.width).sum(),
-                h,
+                header_h,
                 (225, 230, 236),
             );
             let mut x = LEFT;
-            for (c, ls) in columns.iter().zip(&lines) {
+            for (c, (ls, s)) in columns.iter().zip(&header) {
                 for (k, l) in ls.iter().enumerate() {
                     let tx = match c.align {
                         Align::Left => x + pad,
-                        Align::Right => x + c.width - pad - w.width(Face::Bold, size, l),
+                        Align::Right => x + c.width - pad - w.width(Face::Bold, *s, l),
                     };
                     let ty = top + pad + size + k as f32 * line_h;
-                    w.text_at(tx, ty, Face::Bold, size, BLACK, l);
+                    w.text_at(tx, ty, Face::Bold, *s, BLACK, l);
                 }
                 x += c.width;
             }
-            w.y += h;
+            w.y += header_h;
         };
-        header(self);
+        draw_header(self);
         for (r, row) in rows.iter().enumerate() {
-            let lines: Vec<Vec<String>> = columns
-                .iter()
-                .zip(row)
-                .map(|(c, cell)| self.wrap(cell.face, size, c.width - 2.0 * pad, &cell.text))
-                .collect();
-            let n = lines.iter().map(Vec::len).max().unwrap_or(1) as f32;
-            let h = n * line_h + 2.0 * pad - (line_h - size);
-            if self.y + h > BOTTOM + size {
+            if breaks.contains(&r) {
                 self.new_page();
-                header(self);
+                draw_header(self);
             }
+            let h = heights[r];
             let top = self.y - size;
             if r % 2 == 1 {
                 self.rect(
@@ -529,20 +630,42 @@ impl Writer {
                 );
             }
             let mut x = LEFT;
-            for ((c, cell), ls) in columns.iter().zip(row).zip(&lines) {
+            for ((c, cell), (ls, s)) in columns.iter().zip(row).zip(&cells[r]) {
                 for (k, l) in ls.iter().enumerate() {
                     let tx = match c.align {
                         Align::Left => x + pad,
-                        Align::Right => x + c.width - pad - self.width(cell.face, size, l),
+                        Align::Right => x + c.width - pad - self.width(cell.face, *s, l),
                     };
                     let ty = top + pad + size + k as f32 * line_h - 1.0;
-                    self.text_at(tx, ty, cell.face, size, cell.colour, l);
+                    self.text_at(tx, ty, cell.face, *s, cell.colour, l);
                 }
                 x += c.width;
             }
             self.y += h;
         }
         self.y += 8.0;
+        self.heading_mark = None;
+    }
+
+    /// A new page; a subheading drawn last (nothing below it yet) moves
+    /// with it, so a heading never ends a page apart from what it heads.
+    fn new_page_keeping_heading(&mut self) {
+        let page = self.pages.len().saturating_sub(1);
+        let moved = self.heading_mark.take().filter(|m| {
+            m.page == page
+                && self
+                    .pages
+                    .get(page)
+                    .is_some_and(|ops| ops.len() == m.ops_end)
+        });
+        match moved {
+            Some(m) => {
+                self.pages[page].truncate(m.ops_start);
+                self.new_page();
+                self.subheading(&m.text);
+            }
+            None => self.new_page(),
+        }
     }
 
     /// Places an SVG figure of `svg_w` x `svg_h` px with its top-left corner
@@ -699,4 +822,96 @@ pub(super) struct DocumentInfo {
     pub creator: String,
     /// SOURCE_DATE_EPOCH, s; None: the PDF dates stay at the Unix epoch.
     pub date_epoch_s: Option<i64>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The text shown on each page, one string per text operation.
+    fn page_texts(w: &Writer) -> Vec<Vec<String>> {
+        w.pages
+            .iter()
+            .map(|ops| {
+                ops.iter()
+                    .filter_map(|op| match op {
+                        Op::ShowText { items } => Some(
+                            items
+                                .iter()
+                                .map(|i| match i {
+                                    TextItem::Text(t) => t.clone(),
+                                    _ => String::new(),
+                                })
+                                .collect(),
+                        ),
+                        _ => None,
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn words_break_at_spaces_and_path_separators_never_inside() {
+        let w = Writer::new().unwrap();
+        let text = "the measurements of ../shared/robots/ur5e/ur5e.urdf on 2026-12-31";
+        for width in [70.0, 90.0, 140.0] {
+            let lines = w.wrap(Face::Regular, 9.0, width, text);
+            assert!(lines.len() > 1, "{width} pt: {lines:?}");
+            // Each break is a space of the text or follows a '/'.
+            let mut at = 0;
+            for (k, l) in lines.iter().enumerate() {
+                assert_eq!(&text[at..at + l.len()], l, "{width} pt: {lines:?}");
+                at += l.len();
+                if k + 1 < lines.len() {
+                    if text[at..].starts_with(' ') {
+                        at += 1;
+                    } else {
+                        assert!(l.ends_with('/'), "{width} pt: a word broken: {lines:?}");
+                    }
+                }
+            }
+            assert_eq!(at, text.len());
+        }
+        // A cell shrinks a word that does not fit its column.
+        let size = w.fit_size(Face::Regular, 8.0, 40.0, "measurements");
+        assert!(size < 8.0 && w.width(Face::Regular, size, "measurements") <= 40.0 + 1e-3);
+        assert_eq!(w.fit_size(Face::Regular, 8.0, 200.0, "measurements"), 8.0);
+    }
+
+    fn rows(n: usize) -> Vec<Vec<Cell>> {
+        (0..n)
+            .map(|k| vec![Cell::from(format!("row {k}"))])
+            .collect()
+    }
+
+    #[test]
+    fn no_table_leaves_a_single_row_on_a_page() {
+        let columns = [col("Row", 100.0, Align::Left)];
+        // A long table that would break with one row left over.
+        for n in 60..90 {
+            let mut w = Writer::new().unwrap();
+            w.new_page();
+            w.table(&columns, &rows(n), 8.0);
+            for (p, texts) in page_texts(&w).iter().enumerate() {
+                let on_page = texts.iter().filter(|t| t.starts_with("row ")).count();
+                assert!(on_page != 1, "{n} rows: one on page {}", p + 1);
+            }
+        }
+    }
+
+    #[test]
+    fn a_small_table_moves_whole_with_its_subheading() {
+        let columns = [col("Row", 100.0, Align::Left)];
+        let mut w = Writer::new().unwrap();
+        w.new_page();
+        w.y = BOTTOM - 90.0;
+        w.subheading("Small table");
+        w.table(&columns, &rows(8), 8.0);
+        let pages = page_texts(&w);
+        assert_eq!(pages.len(), 2);
+        assert!(pages[0].is_empty(), "{:?}", pages[0]);
+        assert_eq!(pages[1][0], "Small table");
+        assert_eq!(pages[1].iter().filter(|t| t.starts_with("row ")).count(), 8);
+    }
 }

@@ -1,6 +1,6 @@
-//! The TCP path over the cell, in XY and XZ: the workspace hull, the
-//! scene's obstacles and the mounting plane around it, high-risk spans and
-//! the closest approach marked. Obstacle outlines come from
+//! The TCP path over the cell, in XY and XZ, zoomed to the path: the
+//! workspace hull, the scene's obstacles and the mounting plane around it,
+//! high-risk spans and the closest approach marked. Obstacle outlines come from
 //! `report/surface.rs`, the drawing from `report/figures.rs`.
 
 use nalgebra::Vector3;
@@ -106,25 +106,27 @@ pub(super) fn cell_views(
             closest,
         });
     }
-    w.room(250.0 + 40.0);
+    let height = 235 + figures::CELL_VIEW_LEGEND;
+    w.room(height as f32 + 40.0);
     let top = w.y;
     w.figure(
-        &figures::cell_view(&views[0], (250, 235))?,
+        &figures::cell_view(&views[0], (250, height))?,
         LEFT,
         250.0,
         250.0,
     )?;
     w.figure(
-        &figures::cell_view(&views[1], (250, 235))?,
+        &figures::cell_view(&views[1], (250, height))?,
         LEFT + WIDTH - 250.0,
         250.0,
         250.0,
     )?;
-    w.y = top + 248.0;
+    w.y = top + height as f32 + 13.0;
     let mut caption = String::from(
-        "TCP path (blue; green dot start, black dot end; red: high-risk spans) over the workspace \
-         hull (dark blue outline), the scene's obstacles (grey) and the mounting plane (brown, \
-         dashed, where seen edge-on); orange: the closest approach to an obstacle, between its witness points",
+        "The TCP path in the base frame, zoomed to its extent (equal scale on both axes), over \
+         the part of the workspace hull, the scene's obstacles and the mounting plane (where \
+         seen edge-on) in that view; the closest approach to an obstacle is drawn between its \
+         witness points",
     );
     if let Some(c) = closest {
         caption.push_str(&format!(

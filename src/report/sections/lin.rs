@@ -47,14 +47,15 @@ pub(super) fn lin_segments(
         })
         .collect();
     // The figure and its table together.
-    w.room(146.0 + 30.0 + 12.0 * t.lin_segments.len().min(12) as f32);
+    w.room(156.0 + 30.0 + 12.0 * t.lin_segments.len().min(12) as f32);
     w.figure(
         &figures::lin_deviation(&drawn, (510, 140))?,
         LEFT,
         510.0,
         WIDTH,
     )?;
-    w.y += 146.0;
+    // Below the figure's axis labels, clear of the table's header.
+    w.y += 140.0 + 16.0;
     let columns = [
         col("", 14.0, Align::Left),
         col("Segment", 110.0, Align::Left),

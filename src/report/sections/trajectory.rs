@@ -3,7 +3,7 @@
 //! over the cell and the lin segments, then joint utilisation,
 //! violations, high-risk spans and the pairs not checked.
 
-use super::text::{mm, rgb};
+use super::text::mm;
 use super::{Scene, cell_view, lin};
 use crate::model::Model;
 use crate::report::ReportError;
@@ -14,6 +14,9 @@ use crate::report::pdf::{
     self, Align, BLACK, Cell, Face, GREY, LEFT, WIDTH, Writer, col, coloured,
 };
 use crate::units::fixed;
+
+/// Between the last plot's axis labels and the text below them, pt.
+const GAP: f32 = 8.0;
 
 pub(super) fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportError> {
     let (r, model, chain, plan) = (s.report, s.model, s.chain, s.plan);
@@ -54,16 +57,16 @@ pub(super) fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportErro
             8.5,
             GREY,
             &format!(
-                "{} samples from {source}; solid: the joint's value, dashed: its limits (torque: the URDF effort). Joints:",
-                traj.samples.len()
+                "{} samples from {source}; solid: the joint's value, dashed: its limits in its colour, numbered by joint (torque: the URDF effort). A limit that would stretch the axis beyond {} times the motion's range is left out and named as off the scale, so the motion is not flattened to a line.",
+                traj.samples.len(),
+                figures::LIMIT_SCALE
             ),
         );
-        legend(w, &traj.joints);
         // Every plot on the page of the legend, the plan's numbers below
         // them: the plots as tall as that leaves room for, 146 pt at most.
         let numbers = plan_numbers(r);
         let plots = if has_jerk { 5.0 } else { 4.0 };
-        let left = w.remaining() - w.pairs_height(&numbers, 110.0);
+        let left = w.remaining() - w.pairs_height(&numbers, 110.0) - GAP;
         let step = (left / plots).clamp(96.0, 146.0).floor();
         let size = (510u32, (step - 6.0) as u32);
         for (q, limits) in [
@@ -85,6 +88,7 @@ pub(super) fn trajectory(w: &mut Writer, s: &Scene<'_>) -> Result<(), ReportErro
             )?;
             w.y += step;
         }
+        w.y += GAP;
         w.pairs(&numbers, 110.0);
         cell_view::cell_views(w, s, traj)?;
         lin::lin_segments(w, s, traj)?;
@@ -376,7 +380,7 @@ fn plan_numbers(r: &Report) -> Vec<(String, String)> {
                 (Some(v), Some(region)) => {
                     format!("{:.2} % of samples with the TCP inside {region}", 100.0 * v)
                 }
-                _ => "not judged: no work region given (template [region] or a scene cell)".into(),
+                _ => "not judged: no work region given (neither a region nor a scene cell)".into(),
             },
         ),
         (
@@ -410,18 +414,4 @@ fn plan_numbers(r: &Report) -> Vec<(String, String)> {
             ),
         ),
     ]
-}
-
-fn legend(w: &mut Writer, joints: &[String]) {
-    w.room(14.0);
-    let mut x = LEFT;
-    for (k, j) in joints.iter().enumerate() {
-        let width = w.width(Face::Regular, 9.0, j) + 36.0;
-        if x + width > LEFT + WIDTH {
-            w.y += 13.0;
-            x = LEFT;
-        }
-        x = w.swatch(x, rgb(figures::joint_colour(k)), j);
-    }
-    w.y += 8.0;
 }

@@ -44,7 +44,7 @@ pub(super) fn workspace(w: &mut Writer, r: &Report, ws: &Workspace) -> Result<()
     let size = (250u32, 235u32);
     let fig_w = 250.0;
     let [xy, xz, yz] = &ws.voxels.projections;
-    w.room(2.0 * 235.0 + 10.0);
+    w.room(2.0 * 240.0 + 12.0);
     let top = w.y;
     w.figure(
         &figures::projection(xy, &overlay, size)?,
@@ -100,7 +100,8 @@ pub(super) fn workspace(w: &mut Writer, r: &Report, ws: &Workspace) -> Result<()
         GREY,
         "a sampling result, not a property of the robot.",
     );
-    w.y = top + 2.0 * 240.0 + 6.0;
+    // Clear of the YZ figure's axis labels.
+    w.y = top + 2.0 * 240.0 + 12.0;
     let d = |s: Option<crate::workspace::dexterity::Stats>| {
         s.map_or("n/a".into(), |s| {
             format!("min {:.4}, median {:.4}, max {:.4}", s.min, s.median, s.max)
