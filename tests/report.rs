@@ -273,6 +273,8 @@ fn pdf_has_every_section_and_the_json_numbers() {
     std::fs::write(
         &template,
         "[document]\nid = \"DOC-1\"\nrevision = \"C\"\n[robot]\nserial_number = \"SN-77\"\n\
+         [test]\ndate = \"2026-12-16\"\nplace = \"Hall 4, Leeds\"\n\
+         [acceptance]\ncontract = \"Order 4711, specification TS-9 clause 5\"\n\
          [region]\nmin_m = [-2.0, -2.0, -2.0]\nmax_m = [2.0, 2.0, 2.0]\n",
     )
     .unwrap();
@@ -291,7 +293,8 @@ fn pdf_has_every_section_and_the_json_numbers() {
     );
     let pages = page_texts(&run.pdf);
     // Each section starts a page, in this order; the title page carries
-    // the summary and the approval block.
+    // the summary, and the approval block follows it (on the next page
+    // when the summary fills the first).
     let titles = [
         "Robot acceptance report",
         "Test setup and conditions",
@@ -310,9 +313,36 @@ fn pdf_has_every_section_and_the_json_numbers() {
             .unwrap_or_else(|| panic!("no page from {} on with {title}: {pages:#?}", from + 1));
         from += 1;
     }
-    for s in ["Summary", "Approval", "Prepared by", "Approved by"] {
-        assert!(pages[0].contains(s), "{s} on the title page");
+    for s in [
+        "Summary",
+        "2026-12-16 at Hall 4, Leeds",
+        "Order 4711, specification TS-9 clause 5",
+    ] {
+        assert!(pages[0].contains(s), "{s} on the title page: {}", pages[0]);
     }
+    // The signatures and the decision together, before the setup.
+    let approval = pages
+        .iter()
+        .position(|p| p.contains("Approval"))
+        .expect("an approval block");
+    assert!(approval <= 1 && !pages[approval].contains("Test setup"));
+    for s in [
+        "Prepared by",
+        "Approved by",
+        "Acceptance decision",
+        "Accepted with reservations",
+        "Rejected",
+        "For the customer",
+    ] {
+        let p = &pages[approval];
+        assert!(p.contains(s), "{s} with the approval: {p}");
+    }
+    // The model checks apart from, and after, the robot's criteria.
+    let robot = pages[0].find("Acceptance criteria of the robot").unwrap();
+    let checks = pages[0].find("Model checks of the description").unwrap();
+    let audit_row = pages[0].find("Model audit errors").unwrap();
+    assert!(robot < checks && checks < audit_row, "{}", pages[0]);
+    assert!(!pages[0].contains("DRAFT"), "a dated report is no draft");
     let all = pages.join(" ");
     for (i, p) in pages.iter().enumerate() {
         assert!(
@@ -332,6 +362,18 @@ fn pdf_has_every_section_and_the_json_numbers() {
     let sha = j["title"]["urdf_sha256"].as_str().unwrap();
     assert!(all.contains(sha), "URDF SHA-256 in the title block");
     assert!(all.contains("2026-12-31"), "date from SOURCE_DATE_EPOCH");
+    // Nothing a customer cannot follow: no repository paths, variables or
+    // options outside the command line as given.
+    let command_at = all.find("Run in ").expect("the command line");
+    let command_end = command_at + all[command_at..].find("Thresholds").unwrap();
+    let prose = format!("{}{}", &all[..command_at], &all[command_end..]);
+    assert!(all[command_at..command_end].contains("--json"));
+    for s in ["docs/", "SOURCE_DATE_EPOCH", "--json", "--seed", "--"] {
+        assert!(!prose.contains(s), "{s} in the PDF");
+    }
+    // The relative command line with the directory it ran in.
+    let cwd = std::env::current_dir().unwrap().display().to_string();
+    assert!(all.contains(&format!("Run in {cwd}")), "working directory");
     let w = &j["workspace"];
     for (key, digits) in [
         ("hull_volume_m3", 4),
@@ -380,6 +422,93 @@ fn pdf_has_every_section_and_the_json_numbers() {
         "{torque}"
     );
     assert!(j["step_times_ms"]["workspace_ms"].as_f64().unwrap() > 0.0);
+}
+
+/// The PDF's document information dictionary.
+fn info(pdf: &[u8]) -> lopdf::Dictionary {
+    let doc = lopdf::Document::load_mem(pdf).unwrap();
+    let id = doc.trailer.get(b"Info").unwrap().as_reference().unwrap();
+    doc.get_dictionary(id).unwrap().clone()
+}
+
+#[test]
+fn an_undated_report_is_a_draft_and_no_pdf_claims_a_standard() {
+    let dir = tempfile::tempdir().unwrap();
+    let pdf = dir.path().join("r.pdf");
+    let run = |date: Option<&str>, template: Option<&Path>| {
+        let mut c = Command::cargo_bin("urdf-tool").unwrap();
+        c.env_remove("SOURCE_DATE_EPOCH");
+        if let Some(d) = date {
+            c.env("SOURCE_DATE_EPOCH", d);
+        }
+        c.arg("report")
+            .arg(common::fixture("arm_6r.urdf"))
+            .arg("-o")
+            .arg(&pdf)
+            .args(["--samples", "5000", "--quiet"]);
+        if let Some(t) = template {
+            c.arg("--template").arg(t);
+        }
+        let out = c.output().unwrap();
+        assert!(
+            matches!(out.status.code(), Some(0 | 1)),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        std::fs::read(&pdf).unwrap()
+    };
+    let undated = run(None, None);
+    let pages = page_texts(&undated);
+    assert!(pages[0].contains("not for signature"), "{}", pages[0]);
+    for (k, p) in pages.iter().enumerate() {
+        assert!(p.contains("DRAFT"), "page {}: {p}", k + 1);
+    }
+    let d = info(&undated);
+    assert!(
+        d.get(b"CreationDate").is_err() && d.get(b"ModDate").is_err(),
+        "{d:?}"
+    );
+    for (pdf, expected) in [
+        (undated.clone(), None),
+        (run(Some("1798675200"), None), Some("D:20261231000000Z")),
+    ] {
+        let d = info(&pdf);
+        // No standard claimed: readers took an empty GTS_PDFXVersion for
+        // PDF/X; nor an output intent or XMP packet that would make one.
+        for key in [
+            &b"GTS_PDFXVersion"[..],
+            b"Trapped",
+            b"Identifier",
+            b"Keywords",
+        ] {
+            assert!(
+                d.get(key).is_err(),
+                "{}: {d:?}",
+                String::from_utf8_lossy(key)
+            );
+        }
+        let doc = lopdf::Document::load_mem(&pdf).unwrap();
+        let catalog = doc.catalog().unwrap();
+        assert!(catalog.get(b"OutputIntents").is_err() && catalog.get(b"Metadata").is_err());
+        assert!(!pdf.windows(8).any(|w| w == b"GTS_PDFX"));
+        let created = d
+            .get(b"CreationDate")
+            .ok()
+            .map(|o| String::from_utf8_lossy(o.as_str().unwrap()).to_string());
+        assert_eq!(created.as_deref(), expected);
+        assert!(!pdf.windows(6).any(|w| w == b"D:1970"), "no 1970 date");
+    }
+    // A template date dates the report without SOURCE_DATE_EPOCH.
+    let t = dir.path().join("t.toml");
+    std::fs::write(&t, "date = \"2026-12-18\"\n").unwrap();
+    let dated = run(None, Some(&t));
+    let pages = page_texts(&dated);
+    assert!(!pages.iter().any(|p| p.contains("DRAFT")), "{}", pages[0]);
+    assert!(pages[0].contains("2026-12-18"));
+    assert_eq!(
+        info(&dated).get(b"CreationDate").unwrap().as_str().unwrap(),
+        b"D:20261218000000Z"
+    );
 }
 
 #[test]

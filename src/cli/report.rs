@@ -332,6 +332,8 @@ fn report_with(args: &ReportArgs) -> Result<Exit, Failure> {
         measurements,
         files,
         command_line: std::env::args().collect(),
+        working_directory: std::env::current_dir()
+            .map_or_else(|e| format!("unknown ({e})"), |d| d.display().to_string()),
         source_date_epoch: source_date_epoch()?,
     })?;
     urdf_tool::atomic::write(&args.output, &rendered.pdf)

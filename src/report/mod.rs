@@ -109,6 +109,9 @@ pub struct Inputs<'a> {
     pub files: Vec<HashedFile>,
     /// The command line as given (for the reproducibility block).
     pub command_line: Vec<String>,
+    /// The directory the command was run in (its relative paths start
+    /// there).
+    pub working_directory: String,
     /// SOURCE_DATE_EPOCH, s since 1970 UTC; None when unset.
     pub source_date_epoch: Option<i64>,
 }
@@ -136,6 +139,43 @@ pub fn civil_date(epoch_s: i64) -> String {
     let m = if mp < 10 { mp + 3 } else { mp - 9 };
     let y = yoe + era * 400 + i64::from(m <= 2);
     format!("{y:04}-{m:02}-{d:02}")
+}
+
+/// The Unix time of 00:00 UTC on `date`, a `YYYY-MM-DD` date of the
+/// Gregorian calendar; None for any other text.
+pub fn epoch_of_date(date: &str) -> Option<i64> {
+    let b = date.as_bytes();
+    let digits = |r: std::ops::Range<usize>| -> Option<i64> {
+        let part = date.get(r)?;
+        if part.bytes().all(|c| c.is_ascii_digit()) {
+            part.parse().ok()
+        } else {
+            None
+        }
+    };
+    if b.len() != 10 || b[4] != b'-' || b[7] != b'-' {
+        return None;
+    }
+    let (y, m, d) = (digits(0..4)?, digits(5..7)?, digits(8..10)?);
+    let leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+    let days_in_month = match m {
+        1 | 3 | 5 | 7 | 8 | 10 | 12 => 31,
+        4 | 6 | 9 | 11 => 30,
+        2 if leap => 29,
+        2 => 28,
+        _ => return None,
+    };
+    if !(1..=days_in_month).contains(&d) {
+        return None;
+    }
+    // Howard Hinnant's days-from-civil algorithm.
+    let y = if m <= 2 { y - 1 } else { y };
+    let era = y.div_euclid(400);
+    let yoe = y - era * 400;
+    let mp = (m + 9) % 12;
+    let doy = (153 * mp + 2) / 5 + d - 1;
+    let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+    Some((era * 146_097 + doe - 719_468) * 86_400)
 }
 
 fn audit(file: &FileReport, rt_options: &RoundTripOptions) -> Audit {
@@ -458,10 +498,10 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
     let xacro_sources = files.len() - 1;
     files.extend(mesh_files(model));
     files.extend(inputs.files.iter().cloned());
-    let date = if !template.date.is_empty() {
-        Some(template.date.clone())
-    } else {
-        inputs.source_date_epoch.map(civil_date)
+    // Template::parse checked that a template date is a date.
+    let date_epoch_s = match epoch_of_date(&template.date) {
+        Some(t) => Some(t),
+        None => inputs.source_date_epoch,
     };
     let mut report = Report {
         tool: format!("{} {}", env!("CARGO_PKG_NAME"), env!("CARGO_PKG_VERSION")),
@@ -476,7 +516,8 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
             project: o.project.clone(),
             author: o.author.clone(),
             organisation: o.organisation.clone(),
-            date,
+            date: date_epoch_s.map(civil_date),
+            date_epoch_s,
             base_link: model.links[chain.base_link].name.clone(),
             tip_link: model.links[chain.tip_link].name.clone(),
             joints: chain
@@ -502,6 +543,7 @@ pub fn run(inputs: Inputs<'_>) -> Result<Rendered, ReportError> {
             git_commit: env!("URDF_TOOL_GIT_COMMIT").into(),
             platform: format!("{}-{}", std::env::consts::ARCH, std::env::consts::OS),
             command_line: inputs.command_line.clone(),
+            working_directory: inputs.working_directory.clone(),
             files,
             workspace_seed: inputs.workspace.seed,
             workspace_samples: inputs.workspace.samples,
@@ -541,5 +583,23 @@ mod tests {
         assert_eq!(civil_date(0), "1970-01-01");
         assert_eq!(civil_date(951_782_400), "2000-02-29");
         assert_eq!(civil_date(1_798_675_200), "2026-12-31");
+    }
+
+    #[test]
+    fn dates_read_back_as_the_unix_times_they_print() {
+        for t in [0, 951_782_400, 1_798_675_200, -86_400] {
+            assert_eq!(epoch_of_date(&civil_date(t)), Some(t));
+        }
+        for bad in [
+            "2026-02-29",
+            "2026-13-01",
+            "2026-1-01",
+            "31.12.2026",
+            "",
+            "2026-12-3x",
+        ] {
+            assert_eq!(epoch_of_date(bad), None, "{bad}");
+        }
+        assert_eq!(epoch_of_date("2024-02-29"), Some(1_709_164_800));
     }
 }

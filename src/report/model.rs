@@ -99,8 +99,11 @@ pub struct TitleBlock {
     pub author: String,
     /// Organisation (template; may be empty).
     pub organisation: String,
-    /// The template's date, else SOURCE_DATE_EPOCH as YYYY-MM-DD (UTC).
+    /// The report's date, YYYY-MM-DD: the template's `date`, else the
+    /// day of SOURCE_DATE_EPOCH (UTC); None: undated, a draft.
     pub date: Option<String>,
+    /// That date as a Unix time, s (the PDF's creation date).
+    pub date_epoch_s: Option<i64>,
     /// The chain's base link (its frame is the base frame).
     pub base_link: String,
     /// The chain's tip link.
@@ -513,6 +516,8 @@ pub struct Reproducibility {
     pub platform: String,
     /// The command line as given.
     pub command_line: Vec<String>,
+    /// The directory it was run in (its relative paths start there).
+    pub working_directory: String,
     /// Every input file, hashed.
     pub files: Vec<HashedFile>,
     /// Seed of the workspace sampling.

@@ -487,6 +487,32 @@ impl Writer {
         });
     }
 
+    /// The outline of a `w` x `h` pt box with its top-left corner at `x`,
+    /// `y_top` pt from the page top (a box to tick).
+    pub fn outline(&mut self, x: f32, y_top: f32, w: f32, h: f32, c: Rgb8) {
+        let p = |x: f32, y: f32| LinePoint {
+            p: Point {
+                x: Pt(x),
+                y: Pt(PAGE_H - y),
+            },
+            bezier: false,
+        };
+        let ops = self.ops();
+        ops.push(Op::SetOutlineColor { col: colour(c) });
+        ops.push(Op::SetOutlineThickness { pt: Pt(0.8) });
+        ops.push(Op::DrawLine {
+            line: Line {
+                points: vec![
+                    p(x, y_top),
+                    p(x + w, y_top),
+                    p(x + w, y_top + h),
+                    p(x, y_top + h),
+                ],
+                is_closed: true,
+            },
+        });
+    }
+
     /// A horizontal rule at `y` pt from the page top.
     pub fn rule(&mut self, y: f32, c: Rgb8) {
         self.hline(LEFT, RIGHT, y, c);
@@ -703,7 +729,7 @@ impl Writer {
     /// (e.g. a hash of the report's numbers) becomes the trailer /ID.
     pub fn finish(
         mut self,
-        header: (&str, &str),
+        header: &Header,
         footer: &str,
         info: DocumentInfo,
         id_seed: &str,
@@ -713,9 +739,13 @@ impl Writer {
             // Drawn on a scratch page, then moved to page i.
             self.pages.push(Vec::new());
             let y = 30.0;
-            self.text_at(LEFT, y, Face::Bold, 8.0, GREY, header.0);
-            let w = self.width(Face::Regular, 8.0, header.1);
-            self.text_at(RIGHT - w, y, Face::Regular, 8.0, GREY, header.1);
+            self.text_at(LEFT, y, Face::Bold, 8.0, GREY, &header.left);
+            let w = self.width(Face::Regular, 8.0, &header.right);
+            self.text_at(RIGHT - w, y, Face::Regular, 8.0, GREY, &header.right);
+            if header.draft {
+                let w = self.width(Face::Bold, 10.0, DRAFT);
+                self.text_at(0.5 * (PAGE_W - w), y + 1.0, Face::Bold, 10.0, FAIL, DRAFT);
+            }
             self.rule(y + 6.0, (180, 180, 180));
             let y = PAGE_H - 30.0;
             self.rule(y - 11.0, (180, 180, 180));
@@ -727,17 +757,6 @@ impl Writer {
             self.pages[i].extend(footer_ops);
         }
         let mut doc = PdfDocument::new(&info.title);
-        doc.metadata.info.author = info.author;
-        doc.metadata.info.creator = info.creator.clone();
-        doc.metadata.info.producer = info.creator;
-        doc.metadata.info.subject = info.subject;
-        if let Some(t) = info.date_epoch_s {
-            let date = printpdf::OffsetDateTime::from_unix_timestamp(t)
-                .map_err(|e| PdfError::Printpdf(format!("SOURCE_DATE_EPOCH: {e:?}")))?;
-            doc.metadata.info.creation_date = date;
-            doc.metadata.info.modification_date = date;
-            doc.metadata.info.metadata_date = date;
-        }
         // printpdf subsets each font and takes the first six characters of
         // its resource name as the subset tag (`ABCDEF+DejaVuSans`): the
         // names become six capital letters from the document's hash, so
@@ -797,6 +816,7 @@ impl Writer {
         if !self.warnings.is_empty() {
             return Err(PdfError::Printpdf(self.warnings.join("; ")));
         }
+        info_dictionary(&mut lo, &info)?;
         let id = crate::located::sha256_hex(id_seed.as_bytes());
         let id = lopdf::Object::String(id.as_bytes()[..32].to_vec(), lopdf::StringFormat::Literal);
         lo.trailer
@@ -809,6 +829,71 @@ impl Writer {
     }
 }
 
+/// Replaces printpdf's document information dictionary with one that says
+/// only what is known: printpdf writes an empty `GTS_PDFXVersion` (which
+/// makes readers report a PDF/X file), `Trapped`, empty `Identifier` and
+/// `Keywords`, and dates at the Unix epoch when none is given. Here the
+/// dates are the report's date, or absent when it is undated.
+fn info_dictionary(lo: &mut lopdf::Document, info: &DocumentInfo) -> Result<(), PdfError> {
+    let text = |s: &str| {
+        // A PDF text string: PDFDocEncoding for ASCII, else UTF-16BE with
+        // its byte order mark (ISO 32000-1, 7.9.2.2).
+        let bytes = if s.is_ascii() {
+            s.as_bytes().to_vec()
+        } else {
+            let mut b = vec![0xFE, 0xFF];
+            b.extend(s.encode_utf16().flat_map(u16::to_be_bytes));
+            b
+        };
+        lopdf::Object::String(bytes, lopdf::StringFormat::Literal)
+    };
+    let mut dict = lopdf::Dictionary::new();
+    for (key, value) in [
+        ("Title", &info.title),
+        ("Author", &info.author),
+        ("Subject", &info.subject),
+        ("Creator", &info.creator),
+        ("Producer", &info.creator),
+    ] {
+        if !value.is_empty() {
+            dict.set(key, text(value));
+        }
+    }
+    if let Some(t) = info.date_epoch_s {
+        let date = pdf_date(t);
+        dict.set("CreationDate", text(&date));
+        dict.set("ModDate", text(&date));
+    }
+    let id = lo
+        .trailer
+        .get(b"Info")
+        .and_then(lopdf::Object::as_reference)
+        .map_err(|e| PdfError::Printpdf(format!("no document information dictionary: {e}")))?;
+    lo.objects.insert(id, lopdf::Object::Dictionary(dict));
+    Ok(())
+}
+
+/// A Unix time as a PDF date (ISO 32000-1, 7.9.4), UTC.
+fn pdf_date(epoch_s: i64) -> String {
+    let day = super::civil_date(epoch_s).replace('-', "");
+    let s = epoch_s.rem_euclid(86_400);
+    format!("D:{day}{:02}{:02}{:02}Z", s / 3600, s % 3600 / 60, s % 60)
+}
+
+/// What the header of every page says.
+#[derive(Debug, Clone)]
+pub(super) struct Header {
+    /// Left: the document id and revision.
+    pub left: String,
+    /// Right: the robot, its serial number and the date.
+    pub right: String,
+    /// An undated report: "DRAFT" in the middle, in red.
+    pub draft: bool,
+}
+
+/// The word an undated report carries in its header and title block.
+pub(super) const DRAFT: &str = "DRAFT";
+
 /// The document information dictionary.
 #[derive(Debug, Clone)]
 pub(super) struct DocumentInfo {
@@ -820,7 +905,8 @@ pub(super) struct DocumentInfo {
     pub subject: String,
     /// Creating application.
     pub creator: String,
-    /// SOURCE_DATE_EPOCH, s; None: the PDF dates stay at the Unix epoch.
+    /// The report's date, s since 1970 UTC; None: undated, the PDF has no
+    /// dates.
     pub date_epoch_s: Option<i64>,
 }
 
@@ -913,5 +999,11 @@ mod tests {
         assert!(pages[0].is_empty(), "{:?}", pages[0]);
         assert_eq!(pages[1][0], "Small table");
         assert_eq!(pages[1].iter().filter(|t| t.starts_with("row ")).count(), 8);
+    }
+
+    #[test]
+    fn pdf_dates_are_utc() {
+        assert_eq!(pdf_date(1_798_675_200), "D:20261231000000Z");
+        assert_eq!(pdf_date(1_798_675_200 + 3_723), "D:20261231010203Z");
     }
 }

@@ -37,14 +37,22 @@ pub const CRITERIA: [(&str, &str); 15] = [
     ("takt", "Takt margin"),
 ];
 
+/// The criteria that judge the robot's description (the URDF) rather than
+/// the robot: the summary shows them apart; they count toward the verdict
+/// as the others do.
+pub const MODEL_CHECKS: [&str; 2] = ["audit_errors", "round_trip"];
+
 /// A report template: every table of the TOML file (each key optional).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Template {
     /// The report's title.
     pub title: String,
-    /// Fixed date text; empty: from SOURCE_DATE_EPOCH.
+    /// The report's date, YYYY-MM-DD; empty: the day of SOURCE_DATE_EPOCH
+    /// when that is set, else the report is undated (a draft).
     pub date: String,
+    /// When and where the tests were run.
+    pub test: Test,
     /// Document id and revision.
     pub document: Document,
     /// Customer, project, author, organisation.
@@ -82,6 +90,16 @@ pub struct Document {
     pub id: String,
     /// Document revision (may be empty).
     pub revision: String,
+}
+
+/// When and where the tests were run (each may be empty).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Test {
+    /// The day the tests were run, YYYY-MM-DD.
+    pub date: String,
+    /// Where: the site, the cell.
+    pub place: String,
 }
 
 /// Who the report is for and by (each may be empty).
@@ -356,6 +374,9 @@ impl Default for Cube {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Acceptance {
+    /// The contract or specification the criteria and thresholds come
+    /// from (e.g. an order and the clause of its technical specification).
+    pub contract: String,
     /// Keys of the required criteria (see [`CRITERIA`]).
     pub criteria: Vec<String>,
 }
@@ -363,6 +384,7 @@ pub struct Acceptance {
 impl Default for Acceptance {
     fn default() -> Self {
         Self {
+            contract: String::new(),
             criteria: CRITERIA.iter().map(|(k, _)| k.to_string()).collect(),
         }
     }
@@ -467,6 +489,7 @@ impl Default for Template {
         Self {
             title: "Robot acceptance report".into(),
             date: String::new(),
+            test: Test::default(),
             document: Document::default(),
             organisation: Organisation::default(),
             robot: Robot::default(),
@@ -491,11 +514,25 @@ impl Template {
         template.check().map_err(|(key, message)| {
             // The key the message is about, where it is written.
             let text = source.text();
+            // `table.key`: the key below the `[table]` header.
             let at = key.and_then(|k| {
+                let (mut table, k) = match k.split_once('.') {
+                    Some((t, k)) => (Some(format!("[{t}]")), k),
+                    None => (None, k),
+                };
                 let mut offset = 0;
                 text.split_inclusive('\n').find_map(|l| {
                     let indent = l.len() - l.trim_start().len();
-                    let found = l.trim_start().starts_with(k).then_some(offset + indent);
+                    let line = l.trim();
+                    let found = match &table {
+                        Some(header) => {
+                            if line == header {
+                                table = None;
+                            }
+                            None
+                        }
+                        None => line.starts_with(k).then_some(offset + indent),
+                    };
                     offset += l.len();
                     found
                 })
@@ -530,6 +567,14 @@ impl Template {
     /// The first problem, with the key it is about (to locate it).
     fn check(&self) -> Result<(), (Option<&'static str>, String)> {
         let finite = |v: &[f64]| v.iter().all(|a| a.is_finite());
+        for (key, date) in [("date", &self.date), ("test.date", &self.test.date)] {
+            if !date.is_empty() && super::epoch_of_date(date).is_none() {
+                return Err((
+                    Some(key),
+                    format!("{key} must be a date written YYYY-MM-DD, got '{date}'"),
+                ));
+            }
+        }
         let c = &self.cube;
         if !finite(&c.orientation_rpy_rad) {
             return Err((
@@ -753,5 +798,29 @@ mod tests {
         let e = Template::parse(&source("t.toml", "[cube]\n  edge_m = 0.3\n")).unwrap_err();
         assert_eq!(e.place(), "t.toml:2:3", "{e}");
         assert!(e.message.contains("give both"), "{e}");
+    }
+
+    #[test]
+    fn dates_that_are_not_dates_are_located() {
+        let e = Template::parse(&source("t.toml", "title = \"x\"\ndate = \"31.12.2026\"\n"))
+            .unwrap_err();
+        assert_eq!(e.place(), "t.toml:2:1", "{e}");
+        assert!(e.message.contains("YYYY-MM-DD"), "{e}");
+        // The test's date, below its table, not the report's above it.
+        let e = Template::parse(&source(
+            "t.toml",
+            "date = \"2026-12-31\"\n[test]\nplace = \"Leeds\"\n  date = \"2026-02-30\"\n",
+        ))
+        .unwrap_err();
+        assert_eq!(e.place(), "t.toml:4:3", "{e}");
+        assert!(e.message.contains("test.date"), "{e}");
+        let t = Template::parse(&source(
+            "t.toml",
+            "date = \"2026-12-31\"\n[test]\ndate = \"2026-12-10\"\nplace = \"Leeds\"\n\
+             [acceptance]\ncontract = \"PO 4711, TS-3 section 5\"\n",
+        ))
+        .unwrap();
+        assert_eq!(t.test.place, "Leeds");
+        assert_eq!(t.acceptance.contract, "PO 4711, TS-3 section 5");
     }
 }

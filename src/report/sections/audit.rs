@@ -56,7 +56,7 @@ pub(super) fn audit(w: &mut Writer, r: &Report) {
                 8.5,
                 GREY,
                 &format!(
-                    "{} more findings are in --json (audit.findings).",
+                    "{} more findings are in the JSON report (audit.findings).",
                     a.findings.len() - MAX_FINDINGS
                 ),
             );

@@ -39,7 +39,7 @@ pub(super) fn iso_cube(w: &mut Writer, r: &Report) {
         rows.push((
             "Search".into(),
             format!(
-                "{} workspace samples at seed {} (fixed: the cube does not move with --seed); lattice step {} mm, {} points inside the hull and above the mounting plane tested, {} reached",
+                "{} workspace samples at seed {} (fixed: the cube does not move with the workspace seed); lattice step {} mm, {} points inside the hull and above the mounting plane tested, {} reached",
                 c.search_samples,
                 c.search_seed,
                 fixed(1e3 * c.lattice_step_m, 1),

@@ -77,7 +77,7 @@ pub(super) fn render(s: &Scene<'_>) -> Result<(Vec<u8>, usize), ReportError> {
         author: r.title.author.clone(),
         subject: format!("ISO 9283 style acceptance report of {}", r.title.urdf),
         creator: r.tool.clone(),
-        date_epoch_s: r.reproducibility.source_date_epoch,
+        date_epoch_s: r.title.date_epoch_s,
     };
     let d = &r.template.document;
     let header_left = match (d.id.is_empty(), d.revision.is_empty()) {
@@ -96,10 +96,12 @@ pub(super) fn render(s: &Scene<'_>) -> Result<(Vec<u8>, usize), ReportError> {
         },
         r.title.date.as_deref().unwrap_or("undated")
     );
+    let header = pdf::Header {
+        left: header_left,
+        right: header_right,
+        draft: r.title.date.is_none(),
+    };
     let footer = format!("{} · {} · {}", r.title.title, r.title.robot, r.tool);
     let pages = w.page_count();
-    Ok((
-        w.finish((&header_left, &header_right), &footer, info, &json)?,
-        pages,
-    ))
+    Ok((w.finish(&header, &footer, info, &json)?, pages))
 }

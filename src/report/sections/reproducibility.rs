@@ -39,13 +39,21 @@ pub(super) fn reproducibility(w: &mut Writer, r: &Report) {
                 ),
             ),
             (
-                "SOURCE_DATE_EPOCH".into(),
-                p.source_date_epoch.map_or("unset".into(), |s| format!("{s} s")),
+                "Report date".into(),
+                match (&r.title.date, r.template.date.is_empty(), p.source_date_epoch) {
+                    (None, _, _) => "none: undated (a draft)".into(),
+                    (Some(d), false, _) => format!("{d}, as the template gives it"),
+                    (Some(d), true, Some(t)) => format!(
+                        "{d}, fixed for this run by the environment (Unix time {t} s): the same date gives the same bytes"
+                    ),
+                    (Some(d), true, None) => d.clone(),
+                },
             ),
         ],
         110.0,
     );
     w.subheading("Command line");
+    w.pairs(&[("Run in".into(), p.working_directory.clone())], 110.0);
     w.paragraph(Face::Mono, 7.5, BLACK, &p.command_line.join(" "));
     w.subheading("Thresholds");
     let columns = [
@@ -105,7 +113,7 @@ pub(super) fn reproducibility(w: &mut Writer, r: &Report) {
             9.0,
             BLACK,
             &format!(
-                "validate {:.1} ms, workspace {:.1} ms, ISO cube {:.1} ms (rendering is in --json only)",
+                "validate {:.1} ms, workspace {:.1} ms, ISO cube {:.1} ms (the rendering time is in the JSON report only)",
                 t.validate_ms, t.workspace_ms, t.iso_cube_ms
             ),
         );

@@ -1,10 +1,12 @@
 //! The summary: the overall verdict and one row per criterion with its
-//! value, thresholds and status. The verdicts themselves are judged in
+//! value, thresholds and status, the robot's criteria apart from the
+//! checks of its description. The verdicts themselves are judged in
 //! `report/criteria.rs`.
 
 use super::text::{status_cell, status_colour, threshold_text, value_text};
 use crate::report::model::{Criterion, Direction, Report, Status};
 use crate::report::pdf::{Align, BLACK, Cell, Face, GREY, LEFT, WIDTH, Writer, col};
+use crate::report::template::MODEL_CHECKS;
 
 /// The verdict and the criteria table, below the title block.
 pub(super) fn summary(w: &mut Writer, r: &Report) {
@@ -31,6 +33,25 @@ pub(super) fn summary(w: &mut Writer, r: &Report) {
         ),
     );
     w.y += 4.0;
+    let (model_checks, robot): (Vec<&Criterion>, Vec<&Criterion>) = r
+        .summary
+        .iter()
+        .partition(|c| MODEL_CHECKS.contains(&c.key.as_str()));
+    w.subheading("Acceptance criteria of the robot");
+    criteria_table(w, &robot);
+    w.subheading("Model checks of the description (URDF) the numbers are computed from");
+    criteria_table(w, &model_checks);
+    w.paragraph(
+        Face::Regular,
+        7.5,
+        GREY,
+        "Overall: FAIL if a covered criterion failed (model checks included), else INCOMPLETE if \
+         one did not run, else WARN if one warned, else PASS. \"info\": shown, not covered by \
+         this acceptance. Clauses: ISO 9283:1998.",
+    );
+}
+
+fn criteria_table(w: &mut Writer, criteria: &[&Criterion]) {
     let columns = [
         col("Criterion", 92.0, Align::Left),
         col("Covered", 44.0, Align::Left),
@@ -41,8 +62,7 @@ pub(super) fn summary(w: &mut Writer, r: &Report) {
         col("Status", 50.0, Align::Left),
         col("Note", WIDTH - 368.0, Align::Left),
     ];
-    let rows: Vec<Vec<Cell>> = r
-        .summary
+    let rows: Vec<Vec<Cell>> = criteria
         .iter()
         .map(|c| {
             let bound = |v: f64| {
@@ -65,12 +85,4 @@ pub(super) fn summary(w: &mut Writer, r: &Report) {
         })
         .collect();
     w.table(&columns, &rows, 7.5);
-    w.paragraph(
-        Face::Regular,
-        7.5,
-        GREY,
-        "Overall: FAIL if a covered criterion failed, else INCOMPLETE if one did not run, else \
-         WARN if one warned, else PASS. \"info\": not covered by this acceptance (template \
-         acceptance.criteria). Clauses: ISO 9283:1998. docs/report.md defines every criterion.",
-    );
 }

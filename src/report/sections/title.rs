@@ -1,10 +1,11 @@
-//! The title block on the first page: the document, the robot, the URDF
-//! and its hash, the chain, the tool and the customer. The summary that
-//! follows it is `summary.rs`.
+//! The title block on the first page: the document (DRAFT when undated),
+//! the robot, the URDF and its hash, the chain, the tool, when and where
+//! it was tested, the contract the thresholds come from and the customer.
+//! The summary that follows it is `summary.rs`.
 
 use super::text::{dash, or_unrecorded, tcp_text};
 use crate::report::model::Report;
-use crate::report::pdf::{BLACK, Face, GREY, LEFT, Writer};
+use crate::report::pdf::{self, BLACK, Face, GREY, LEFT, Writer};
 
 /// Opens the first page with the report's identity.
 pub(super) fn title(w: &mut Writer, r: &Report) {
@@ -14,6 +15,10 @@ pub(super) fn title(w: &mut Writer, r: &Report) {
     w.y += 6.0;
     let y = w.y;
     w.text_at(LEFT, y, Face::Bold, 20.0, BLACK, &t.title);
+    if t.date.is_none() {
+        let x = pdf::RIGHT - w.width(Face::Bold, 20.0, pdf::DRAFT);
+        w.text_at(x, y, Face::Bold, 20.0, pdf::FAIL, pdf::DRAFT);
+    }
     w.y += 18.0;
     let y = w.y;
     w.text_at(
@@ -42,7 +47,15 @@ pub(super) fn title(w: &mut Writer, r: &Report) {
     let date = t
         .date
         .clone()
-        .unwrap_or_else(|| "undated (SOURCE_DATE_EPOCH unset, no template date)".into());
+        .unwrap_or_else(|| "undated: a DRAFT, not for signature (a dated report is signed)".into());
+    let test = &tm.test;
+    let tested = match (test.date.is_empty(), test.place.is_empty()) {
+        (false, false) => format!("{} at {}", test.date, test.place),
+        (false, true) => format!("{}, place not recorded", test.date),
+        (true, false) => format!("at {}, date not recorded", test.place),
+        (true, true) => "date and place not recorded".into(),
+    };
+    let contract = &tm.acceptance.contract;
     w.pairs(
         &[
             (
@@ -101,6 +114,16 @@ pub(super) fn title(w: &mut Writer, r: &Report) {
                 ),
             ),
             ("Tool".into(), tcp_text(r)),
+            ("Tested".into(), tested),
+            (
+                "Contract".into(),
+                if contract.is_empty() {
+                    "not stated: the thresholds below are not tied to a contract or specification"
+                        .into()
+                } else {
+                    format!("{contract} (the criteria and thresholds below)")
+                },
+            ),
             (
                 "Customer".into(),
                 format!(
