@@ -125,12 +125,12 @@ pub(super) fn cell_views(
     let mut caption = String::from(
         "The TCP path in the base frame, zoomed to its extent (equal scale on both axes), over \
          the part of the workspace hull, the scene's obstacles and the mounting plane (where \
-         seen edge-on) in that view; the closest approach to an obstacle is drawn between its \
-         witness points",
+         seen edge-on) in that view",
     );
     if let Some(c) = closest {
         caption.push_str(&format!(
-            " ({} - {}, {} mm at t = {:.3} s)",
+            "; the closest approach to an obstacle is drawn between its witness points ({} - {}, \
+             {} mm at t = {:.3} s)",
             c.a,
             c.b,
             fixed(1e3 * c.distance_m, 1),
