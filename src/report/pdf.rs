@@ -34,6 +34,9 @@ const TOP: f32 = 60.0;
 const PAIRS_SIZE: f32 = 9.5;
 /// Lowest baseline of body text, from the top.
 const BOTTOM: f32 = PAGE_H - 56.0;
+/// Where a word too long for its line may break: after a path separator,
+/// an underscore (identifiers) or a comma.
+const BREAK_AFTER: &str = "/\\_,";
 
 /// The three embedded faces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -166,7 +169,22 @@ pub(super) struct Writer {
     svg_fonts: BTreeMap<String, Vec<u8>>,
     warnings: Vec<String>,
     bookmarks: Vec<(String, usize)>,
+    /// The subheading drawn last, while nothing has been drawn below it.
+    heading_mark: Option<HeadingMark>,
 }
+
+/// Where the last subheading's drawing operations are, so a table that
+/// moves to the next page can take its heading along.
+struct HeadingMark {
+    page: usize,
+    ops_start: usize,
+    ops_end: usize,
+    text: String,
+}
+
+/// The largest share of a page's body a table may take and still be kept
+/// on one page (moved to the next when it does not fit where it starts).
+pub(super) const KEEP_TOGETHER: f32 = 0.4;
 
 /// Resource names of the three faces while the pages are laid out
 /// (renamed to their subset tags when the PDF is written).
@@ -206,6 +224,7 @@ impl Writer {
             svg_fonts,
             warnings: Vec::new(),
             bookmarks: Vec::new(),
+            heading_mark: None,
         })
     }
 
@@ -282,8 +301,12 @@ impl Writer {
     }
 
     /// Splits `text` into lines no wider than `width` pt: at spaces, then
-    /// inside a word longer than a line after its last `_`, `/`, `-`, `.`
-    /// or `,` that fits, and only then between two characters.
+    /// inside a word longer than a line after its last path separator
+    /// (`/`, `\`), `_` or `,` that fits, and only then (a piece still wider
+    /// than the line) between two characters. A `.` or `-` is never a break:
+    /// "ur5e.urdf" and "2026-12-31" stay whole. Tables shrink a cell's
+    /// text instead ([`Writer::fit_size`]), so only paragraphs can reach
+    /// the last resort.
     pub fn wrap(&self, face: Face, size: f32, width: f32, text: &str) -> Vec<String> {
         let mut lines = Vec::new();
         for paragraph in text.split('\n') {
@@ -332,10 +355,31 @@ impl Writer {
                     && word[..end]
                         .chars()
                         .next_back()
-                        .is_some_and(|c| "_/-.,".contains(c))
+                        .is_some_and(|c| BREAK_AFTER.contains(c))
             })
             .copied()
             .unwrap_or(last)
+    }
+
+    /// The widest piece of `text` that [`Writer::wrap`] keeps on one line
+    /// (a word, or a part of one between separators), pt.
+    fn widest_piece(&self, face: Face, size: f32, text: &str) -> f32 {
+        text.split([' ', '\n'])
+            .flat_map(|word| word.split_inclusive(|c| BREAK_AFTER.contains(c)))
+            .map(|piece| self.width(face, size, piece))
+            .fold(0.0, f32::max)
+    }
+
+    /// `size`, or smaller (down to 60 % of it) when a piece of `text` that
+    /// cannot be broken is wider than `width`: a table cell shrinks its text
+    /// rather than break a word.
+    pub fn fit_size(&self, face: Face, size: f32, width: f32, text: &str) -> f32 {
+        let widest = self.widest_piece(face, size, text);
+        if widest <= width {
+            size
+        } else {
+            (size * width / widest).max(0.6 * size)
+        }
     }
 
     /// A section title (bookmarked), starting a new page when asked.
@@ -356,10 +400,17 @@ impl Writer {
     pub fn subheading(&mut self, text: &str) {
         // Never the last line of a page: room for what follows too.
         self.room(70.0);
+        let ops_start = self.ops().len();
         self.y += 8.0;
         let y = self.y;
         self.text_at(LEFT, y, Face::Bold, 11.0, BLACK, text);
         self.y += 15.0;
+        self.heading_mark = Some(HeadingMark {
+            page: self.pages.len() - 1,
+            ops_start,
+            ops_end: self.ops().len(),
+            text: text.to_string(),
+        });
     }
 
     /// A wrapped paragraph.
@@ -436,6 +487,32 @@ impl Writer {
         });
     }
 
+    /// The outline of a `w` x `h` pt box with its top-left corner at `x`,
+    /// `y_top` pt from the page top (a box to tick).
+    pub fn outline(&mut self, x: f32, y_top: f32, w: f32, h: f32, c: Rgb8) {
+        let p = |x: f32, y: f32| LinePoint {
+            p: Point {
+                x: Pt(x),
+                y: Pt(PAGE_H - y),
+            },
+            bezier: false,
+        };
+        let ops = self.ops();
+        ops.push(Op::SetOutlineColor { col: colour(c) });
+        ops.push(Op::SetOutlineThickness { pt: Pt(0.8) });
+        ops.push(Op::DrawLine {
+            line: Line {
+                points: vec![
+                    p(x, y_top),
+                    p(x + w, y_top),
+                    p(x + w, y_top + h),
+                    p(x, y_top + h),
+                ],
+                is_closed: true,
+            },
+        });
+    }
+
     /// A horizontal rule at `y` pt from the page top.
     pub fn rule(&mut self, y: f32, c: Rgb8) {
         self.hline(LEFT, RIGHT, y, c);
@@ -461,63 +538,113 @@ impl Writer {
         });
     }
 
-    /// A coloured square and a label, for figure legends; returns the x
-    /// after it.
-    pub fn swatch(&mut self, x: f32, c: Rgb8, label: &str) -> f32 {
-        let y = self.y;
-        self.rect(x, y - 7.0, 9.0, 9.0, c);
-        self.text_at(x + 12.0, y, Face::Regular, 9.0, BLACK, label);
-        x + 12.0 + self.width(Face::Regular, 9.0, label) + 12.0
-    }
-
-    /// A table; cells wrap inside their column, rows that do not fit go to
-    /// the next page under a repeated header.
+    /// A table; cells wrap inside their column (a word too wide for its
+    /// column shrinks its cell's text rather than break), rows that do not
+    /// fit go to the next page under a repeated header. A table of at most
+    /// [`KEEP_TOGETHER`] of a page that does not fit starts on the next page
+    /// whole, with the subheading just above it; a longer one breaks so that
+    /// no page holds a single row of it.
     pub fn table(&mut self, columns: &[Column], rows: &[Vec<Cell>], size: f32) {
         let pad = 3.0;
         let line_h = size * 1.3;
-        let header = |w: &mut Writer| {
-            let lines: Vec<Vec<String>> = columns
+        // Each cell's lines and text size.
+        let layout = |w: &Writer, face: Face, width: f32, text: &str| {
+            let s = w.fit_size(face, size, width - 2.0 * pad, text);
+            (w.wrap(face, s, width - 2.0 * pad, text), s)
+        };
+        let header: Vec<(Vec<String>, f32)> = columns
+            .iter()
+            .map(|c| layout(self, Face::Bold, c.width, &c.title))
+            .collect();
+        let header_n = header.iter().map(|l| l.0.len()).max().unwrap_or(1) as f32;
+        let header_h = header_n * line_h + 2.0 * pad;
+        let cells: Vec<Vec<(Vec<String>, f32)>> = rows
+            .iter()
+            .map(|row| {
+                columns
+                    .iter()
+                    .zip(row)
+                    .map(|(c, cell)| layout(self, cell.face, c.width, &cell.text))
+                    .collect()
+            })
+            .collect();
+        let heights: Vec<f32> = cells
+            .iter()
+            .map(|row| {
+                let n = row.iter().map(|l| l.0.len()).max().unwrap_or(1) as f32;
+                n * line_h + 2.0 * pad - (line_h - size)
+            })
+            .collect();
+        // Room for rows below the header on a page whose table starts at y.
+        let room_below = |y: f32| BOTTOM + size - y - header_h;
+        let rows_fitting = |from: usize, room: f32| {
+            let mut used = 0.0;
+            heights[from..]
                 .iter()
-                .map(|c| w.wrap(Face::Bold, size, c.width - 2.0 * pad, &c.title))
-                .collect();
-            let n = lines.iter().map(Vec::len).max().unwrap_or(1) as f32;
-            let h = n * line_h + 2.0 * pad;
-            w.room(h + line_h + 2.0 * pad);
+                .take_while(|&&h| {
+                    used += h;
+                    used <= room
+                })
+                .count()
+        };
+        let all: f32 = heights.iter().sum();
+        let fresh = room_below(TOP);
+        let here = rows_fitting(0, room_below(self.y));
+        let small = header_h + all <= KEEP_TOGETHER * (BOTTOM - TOP);
+        let starts_fresh = self.pages.is_empty()
+            || (here < rows.len()
+                && rows_fitting(0, fresh) > here
+                && ((small && all <= fresh) || here < rows.len().min(2)));
+        if starts_fresh {
+            self.new_page_keeping_heading();
+        }
+        // Page breaks: before these rows.
+        let mut breaks = Vec::new();
+        let mut from = 0;
+        let mut room = room_below(self.y);
+        while from < rows.len() {
+            let n = rows_fitting(from, room).max(1);
+            let mut next = from + n;
+            // One row left for the next page: take one more with it.
+            if next + 1 == rows.len() && n >= 3 {
+                next -= 1;
+            }
+            if next < rows.len() {
+                breaks.push(next);
+            }
+            from = next;
+            room = fresh;
+        }
+        let draw_header = |w: &mut Writer| {
             let top = w.y - size;
             w.rect(
                 LEFT,
                 top,
                 columns.iter().map(|c| c.width).sum(),
-                h,
+                header_h,
                 (225, 230, 236),
             );
             let mut x = LEFT;
-            for (c, ls) in columns.iter().zip(&lines) {
+            for (c, (ls, s)) in columns.iter().zip(&header) {
                 for (k, l) in ls.iter().enumerate() {
                     let tx = match c.align {
                         Align::Left => x + pad,
-                        Align::Right => x + c.width - pad - w.width(Face::Bold, size, l),
+                        Align::Right => x + c.width - pad - w.width(Face::Bold, *s, l),
                     };
                     let ty = top + pad + size + k as f32 * line_h;
-                    w.text_at(tx, ty, Face::Bold, size, BLACK, l);
+                    w.text_at(tx, ty, Face::Bold, *s, BLACK, l);
                 }
                 x += c.width;
             }
-            w.y += h;
+            w.y += header_h;
         };
-        header(self);
+        draw_header(self);
         for (r, row) in rows.iter().enumerate() {
-            let lines: Vec<Vec<String>> = columns
-                .iter()
-                .zip(row)
-                .map(|(c, cell)| self.wrap(cell.face, size, c.width - 2.0 * pad, &cell.text))
-                .collect();
-            let n = lines.iter().map(Vec::len).max().unwrap_or(1) as f32;
-            let h = n * line_h + 2.0 * pad - (line_h - size);
-            if self.y + h > BOTTOM + size {
+            if breaks.contains(&r) {
                 self.new_page();
-                header(self);
+                draw_header(self);
             }
+            let h = heights[r];
             let top = self.y - size;
             if r % 2 == 1 {
                 self.rect(
@@ -529,20 +656,42 @@ impl Writer {
                 );
             }
             let mut x = LEFT;
-            for ((c, cell), ls) in columns.iter().zip(row).zip(&lines) {
+            for ((c, cell), (ls, s)) in columns.iter().zip(row).zip(&cells[r]) {
                 for (k, l) in ls.iter().enumerate() {
                     let tx = match c.align {
                         Align::Left => x + pad,
-                        Align::Right => x + c.width - pad - self.width(cell.face, size, l),
+                        Align::Right => x + c.width - pad - self.width(cell.face, *s, l),
                     };
                     let ty = top + pad + size + k as f32 * line_h - 1.0;
-                    self.text_at(tx, ty, cell.face, size, cell.colour, l);
+                    self.text_at(tx, ty, cell.face, *s, cell.colour, l);
                 }
                 x += c.width;
             }
             self.y += h;
         }
         self.y += 8.0;
+        self.heading_mark = None;
+    }
+
+    /// A new page; a subheading drawn last (nothing below it yet) moves
+    /// with it, so a heading never ends a page apart from what it heads.
+    fn new_page_keeping_heading(&mut self) {
+        let page = self.pages.len().saturating_sub(1);
+        let moved = self.heading_mark.take().filter(|m| {
+            m.page == page
+                && self
+                    .pages
+                    .get(page)
+                    .is_some_and(|ops| ops.len() == m.ops_end)
+        });
+        match moved {
+            Some(m) => {
+                self.pages[page].truncate(m.ops_start);
+                self.new_page();
+                self.subheading(&m.text);
+            }
+            None => self.new_page(),
+        }
     }
 
     /// Places an SVG figure of `svg_w` x `svg_h` px with its top-left corner
@@ -580,7 +729,7 @@ impl Writer {
     /// (e.g. a hash of the report's numbers) becomes the trailer /ID.
     pub fn finish(
         mut self,
-        header: (&str, &str),
+        header: &Header,
         footer: &str,
         info: DocumentInfo,
         id_seed: &str,
@@ -590,9 +739,13 @@ impl Writer {
             // Drawn on a scratch page, then moved to page i.
             self.pages.push(Vec::new());
             let y = 30.0;
-            self.text_at(LEFT, y, Face::Bold, 8.0, GREY, header.0);
-            let w = self.width(Face::Regular, 8.0, header.1);
-            self.text_at(RIGHT - w, y, Face::Regular, 8.0, GREY, header.1);
+            self.text_at(LEFT, y, Face::Bold, 8.0, GREY, &header.left);
+            let w = self.width(Face::Regular, 8.0, &header.right);
+            self.text_at(RIGHT - w, y, Face::Regular, 8.0, GREY, &header.right);
+            if header.draft {
+                let w = self.width(Face::Bold, 10.0, DRAFT);
+                self.text_at(0.5 * (PAGE_W - w), y + 1.0, Face::Bold, 10.0, FAIL, DRAFT);
+            }
             self.rule(y + 6.0, (180, 180, 180));
             let y = PAGE_H - 30.0;
             self.rule(y - 11.0, (180, 180, 180));
@@ -604,17 +757,6 @@ impl Writer {
             self.pages[i].extend(footer_ops);
         }
         let mut doc = PdfDocument::new(&info.title);
-        doc.metadata.info.author = info.author;
-        doc.metadata.info.creator = info.creator.clone();
-        doc.metadata.info.producer = info.creator;
-        doc.metadata.info.subject = info.subject;
-        if let Some(t) = info.date_epoch_s {
-            let date = printpdf::OffsetDateTime::from_unix_timestamp(t)
-                .map_err(|e| PdfError::Printpdf(format!("SOURCE_DATE_EPOCH: {e:?}")))?;
-            doc.metadata.info.creation_date = date;
-            doc.metadata.info.modification_date = date;
-            doc.metadata.info.metadata_date = date;
-        }
         // printpdf subsets each font and takes the first six characters of
         // its resource name as the subset tag (`ABCDEF+DejaVuSans`): the
         // names become six capital letters from the document's hash, so
@@ -674,6 +816,7 @@ impl Writer {
         if !self.warnings.is_empty() {
             return Err(PdfError::Printpdf(self.warnings.join("; ")));
         }
+        info_dictionary(&mut lo, &info)?;
         let id = crate::located::sha256_hex(id_seed.as_bytes());
         let id = lopdf::Object::String(id.as_bytes()[..32].to_vec(), lopdf::StringFormat::Literal);
         lo.trailer
@@ -686,6 +829,71 @@ impl Writer {
     }
 }
 
+/// Replaces printpdf's document information dictionary with one that says
+/// only what is known: printpdf writes an empty `GTS_PDFXVersion` (which
+/// makes readers report a PDF/X file), `Trapped`, empty `Identifier` and
+/// `Keywords`, and dates at the Unix epoch when none is given. Here the
+/// dates are the report's date, or absent when it is undated.
+fn info_dictionary(lo: &mut lopdf::Document, info: &DocumentInfo) -> Result<(), PdfError> {
+    let text = |s: &str| {
+        // A PDF text string: PDFDocEncoding for ASCII, else UTF-16BE with
+        // its byte order mark (ISO 32000-1, 7.9.2.2).
+        let bytes = if s.is_ascii() {
+            s.as_bytes().to_vec()
+        } else {
+            let mut b = vec![0xFE, 0xFF];
+            b.extend(s.encode_utf16().flat_map(u16::to_be_bytes));
+            b
+        };
+        lopdf::Object::String(bytes, lopdf::StringFormat::Literal)
+    };
+    let mut dict = lopdf::Dictionary::new();
+    for (key, value) in [
+        ("Title", &info.title),
+        ("Author", &info.author),
+        ("Subject", &info.subject),
+        ("Creator", &info.creator),
+        ("Producer", &info.creator),
+    ] {
+        if !value.is_empty() {
+            dict.set(key, text(value));
+        }
+    }
+    if let Some(t) = info.date_epoch_s {
+        let date = pdf_date(t);
+        dict.set("CreationDate", text(&date));
+        dict.set("ModDate", text(&date));
+    }
+    let id = lo
+        .trailer
+        .get(b"Info")
+        .and_then(lopdf::Object::as_reference)
+        .map_err(|e| PdfError::Printpdf(format!("no document information dictionary: {e}")))?;
+    lo.objects.insert(id, lopdf::Object::Dictionary(dict));
+    Ok(())
+}
+
+/// A Unix time as a PDF date (ISO 32000-1, 7.9.4), UTC.
+fn pdf_date(epoch_s: i64) -> String {
+    let day = super::civil_date(epoch_s).replace('-', "");
+    let s = epoch_s.rem_euclid(86_400);
+    format!("D:{day}{:02}{:02}{:02}Z", s / 3600, s % 3600 / 60, s % 60)
+}
+
+/// What the header of every page says.
+#[derive(Debug, Clone)]
+pub(super) struct Header {
+    /// Left: the document id and revision.
+    pub left: String,
+    /// Right: the robot, its serial number and the date.
+    pub right: String,
+    /// An undated report: "DRAFT" in the middle, in red.
+    pub draft: bool,
+}
+
+/// The word an undated report carries in its header and title block.
+pub(super) const DRAFT: &str = "DRAFT";
+
 /// The document information dictionary.
 #[derive(Debug, Clone)]
 pub(super) struct DocumentInfo {
@@ -697,6 +905,105 @@ pub(super) struct DocumentInfo {
     pub subject: String,
     /// Creating application.
     pub creator: String,
-    /// SOURCE_DATE_EPOCH, s; None: the PDF dates stay at the Unix epoch.
+    /// The report's date, s since 1970 UTC; None: undated, the PDF has no
+    /// dates.
     pub date_epoch_s: Option<i64>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The text shown on each page, one string per text operation.
+    fn page_texts(w: &Writer) -> Vec<Vec<String>> {
+        w.pages
+            .iter()
+            .map(|ops| {
+                ops.iter()
+                    .filter_map(|op| match op {
+                        Op::ShowText { items } => Some(
+                            items
+                                .iter()
+                                .map(|i| match i {
+                                    TextItem::Text(t) => t.clone(),
+                                    _ => String::new(),
+                                })
+                                .collect(),
+                        ),
+                        _ => None,
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn words_break_at_spaces_and_path_separators_never_inside() {
+        let w = Writer::new().unwrap();
+        let text = "the measurements of ../shared/robots/ur5e/ur5e.urdf on 2026-12-31";
+        for width in [70.0, 90.0, 140.0] {
+            let lines = w.wrap(Face::Regular, 9.0, width, text);
+            assert!(lines.len() > 1, "{width} pt: {lines:?}");
+            // Each break is a space of the text or follows a '/'.
+            let mut at = 0;
+            for (k, l) in lines.iter().enumerate() {
+                assert_eq!(&text[at..at + l.len()], l, "{width} pt: {lines:?}");
+                at += l.len();
+                if k + 1 < lines.len() {
+                    if text[at..].starts_with(' ') {
+                        at += 1;
+                    } else {
+                        assert!(l.ends_with('/'), "{width} pt: a word broken: {lines:?}");
+                    }
+                }
+            }
+            assert_eq!(at, text.len());
+        }
+        // A cell shrinks a word that does not fit its column.
+        let size = w.fit_size(Face::Regular, 8.0, 40.0, "measurements");
+        assert!(size < 8.0 && w.width(Face::Regular, size, "measurements") <= 40.0 + 1e-3);
+        assert_eq!(w.fit_size(Face::Regular, 8.0, 200.0, "measurements"), 8.0);
+    }
+
+    fn rows(n: usize) -> Vec<Vec<Cell>> {
+        (0..n)
+            .map(|k| vec![Cell::from(format!("row {k}"))])
+            .collect()
+    }
+
+    #[test]
+    fn no_table_leaves_a_single_row_on_a_page() {
+        let columns = [col("Row", 100.0, Align::Left)];
+        // A long table that would break with one row left over.
+        for n in 60..90 {
+            let mut w = Writer::new().unwrap();
+            w.new_page();
+            w.table(&columns, &rows(n), 8.0);
+            for (p, texts) in page_texts(&w).iter().enumerate() {
+                let on_page = texts.iter().filter(|t| t.starts_with("row ")).count();
+                assert!(on_page != 1, "{n} rows: one on page {}", p + 1);
+            }
+        }
+    }
+
+    #[test]
+    fn a_small_table_moves_whole_with_its_subheading() {
+        let columns = [col("Row", 100.0, Align::Left)];
+        let mut w = Writer::new().unwrap();
+        w.new_page();
+        w.y = BOTTOM - 90.0;
+        w.subheading("Small table");
+        w.table(&columns, &rows(8), 8.0);
+        let pages = page_texts(&w);
+        assert_eq!(pages.len(), 2);
+        assert!(pages[0].is_empty(), "{:?}", pages[0]);
+        assert_eq!(pages[1][0], "Small table");
+        assert_eq!(pages[1].iter().filter(|t| t.starts_with("row ")).count(), 8);
+    }
+
+    #[test]
+    fn pdf_dates_are_utc() {
+        assert_eq!(pdf_date(1_798_675_200), "D:20261231000000Z");
+        assert_eq!(pdf_date(1_798_675_200 + 3_723), "D:20261231010203Z");
+    }
 }
