@@ -358,3 +358,43 @@ fn the_library_validate_defaults_are_the_command_defaults() {
     assert!(report.error.is_none(), "{:?}", report.error);
     assert_eq!(report.round_trips.len(), 1);
 }
+
+#[test]
+fn validate_counts_per_rule_checks_the_current_folder_and_can_exit_zero() {
+    let dir = tempfile::tempdir().unwrap();
+    let fixture = common::fixture("rules/duplicate-material.urdf");
+    std::fs::copy(&fixture, dir.path().join("a.urdf")).unwrap();
+    std::fs::copy(&fixture, dir.path().join("b.urdf")).unwrap();
+    let run = |args: &[&str]| {
+        let out = tool()
+            .current_dir(dir.path())
+            .arg("validate")
+            .args(["--no-round-trip", "--quiet"])
+            .args(args)
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).to_string(),
+        )
+    };
+    // No path: the current folder, both files.
+    let (code, stdout) = run(&["--statistics"]);
+    assert_eq!(code, Some(1), "{stdout}");
+    assert_eq!(stdout, "2  U014  duplicate-material [fixable]\n");
+    let (_, stdout) = run(&["--statistics", "--format", "json"]);
+    let json: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(
+        json,
+        serde_json::json!([{"code": "U014", "name": "duplicate-material", "count": 2, "fixable": true}])
+    );
+    let (code, stdout) = run(&["--exit-zero"]);
+    assert_eq!(code, Some(0));
+    assert!(
+        stdout.contains("U014"),
+        "the findings still print: {stdout}"
+    );
+    // A file that cannot be read still exits 2.
+    std::fs::write(dir.path().join("c.urdf"), "<robot").unwrap();
+    assert_eq!(run(&["--exit-zero"]).0, Some(2));
+}

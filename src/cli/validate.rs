@@ -160,9 +160,9 @@ impl SettingsArgs {
 #[derive(Debug, Args)]
 pub struct ValidateArgs {
     /// URDF or xacro files, or folders searched recursively for *.urdf and
-    /// *.xacro; arguments of xacro inputs may follow, as xacro and ROS write
-    /// them: NAME:=VALUE (the same as --arg).
-    #[arg(value_name = "PATH", required = true)]
+    /// *.xacro [default: .]; arguments of xacro inputs may follow, as xacro
+    /// and ROS write them: NAME:=VALUE (the same as --arg).
+    #[arg(value_name = "PATH")]
     paths: Vec<PathBuf>,
     #[command(flatten)]
     settings: SettingsArgs,
@@ -213,18 +213,28 @@ pub struct ValidateArgs {
     /// differ from run to run, so by default the output does not carry them.
     #[arg(long)]
     timings: bool,
-    /// Colour in text output.
+    /// Colour in text output (auto: on a terminal, unless NO_COLOR is set
+    /// and not empty or TERM is dumb).
     #[arg(long, value_enum, default_value = "auto")]
     color: Color,
+    /// Print a count of findings per rule instead of the findings (text,
+    /// or JSON with --format json).
+    #[arg(long)]
+    statistics: bool,
+    /// Exit 0 even when there are findings (2 still means a file could not
+    /// be checked).
+    #[arg(long)]
+    exit_zero: bool,
 }
 
 pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
     if args.timeout_ms.is_some() {
         eprintln!("{TIMEOUT_IGNORED}");
     }
-    let (paths, mappings) = split_mappings(&args.paths)?;
+    let (mut paths, mappings) = split_mappings(&args.paths)?;
     if paths.is_empty() {
-        bail!("give a file or folder to check (NAME:=VALUE words are xacro arguments)");
+        // As ruff does: no path checks the current folder.
+        paths.push(PathBuf::from("."));
     }
     if args.fix && paths.iter().any(|p| p.as_os_str() == "-") {
         bail!(
@@ -281,13 +291,12 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
     }
     let fixable = |rule: Rule| urdf_tool::lint::spec(rule).fix.is_some();
     let text = match args.format {
+        _ if args.statistics => statistics(&reports, args.format),
         OutputFormat::Text => {
             let color = match args.color {
                 Color::Always => true,
                 Color::Never => false,
-                Color::Auto => {
-                    std::io::stdout().is_terminal() && std::env::var_os("NO_COLOR").is_none()
-                }
+                Color::Auto => std::io::stdout().is_terminal() && colour_allowed(),
             };
             render::text::render(
                 &reports,
@@ -316,6 +325,8 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
     }
     Ok(if reports.iter().any(|r| r.fatal) {
         Exit::Failure
+    } else if args.exit_zero {
+        Exit::Clean
     } else if reports
         .iter()
         .zip(&jobs.jobs)
@@ -325,6 +336,64 @@ pub fn run(args: ValidateArgs) -> Result<Exit, Failure> {
     } else {
         Exit::Clean
     })
+}
+
+/// Whether the environment lets colour through: NO_COLOR counts when set
+/// and not empty (no-color.org), and a dumb terminal gets none.
+fn colour_allowed() -> bool {
+    colour_allowed_by(
+        std::env::var_os("NO_COLOR").as_deref(),
+        std::env::var_os("TERM").as_deref(),
+    )
+}
+
+fn colour_allowed_by(no_color: Option<&std::ffi::OsStr>, term: Option<&std::ffi::OsStr>) -> bool {
+    let no_color = no_color.is_some_and(|v| !v.is_empty());
+    let dumb = term.is_some_and(|t| t == "dumb");
+    !no_color && !dumb
+}
+
+/// `--statistics`: findings per rule, most first (then by code), with
+/// whether the rule has a safe fix; JSON objects `{code, name, count,
+/// fixable}` with `--format json`, else aligned text lines.
+fn statistics(reports: &[urdf_tool::validate::FileReport], format: OutputFormat) -> String {
+    let mut counts: std::collections::BTreeMap<&'static str, (Rule, usize)> = Default::default();
+    for d in reports.iter().flat_map(|r| &r.diagnostics) {
+        counts.entry(d.rule.code()).or_insert((d.rule, 0)).1 += 1;
+    }
+    let mut rows: Vec<(Rule, usize)> = counts.into_values().collect();
+    rows.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.code().cmp(b.0.code())));
+    let fixable = |rule: Rule| urdf_tool::lint::spec(rule).fix.is_some();
+    if format == OutputFormat::Json {
+        let rows: Vec<serde_json::Value> = rows
+            .iter()
+            .map(|&(rule, count)| {
+                serde_json::json!({
+                    "code": rule.code(),
+                    "name": rule.name(),
+                    "count": count,
+                    "fixable": fixable(rule),
+                })
+            })
+            .collect();
+        return serde_json::to_string_pretty(&rows).unwrap_or_default();
+    }
+    let width = rows
+        .iter()
+        .map(|r| r.1.to_string().len())
+        .max()
+        .unwrap_or(1);
+    rows.iter()
+        .map(|&(rule, count)| {
+            format!(
+                "{count:>width$}  {}  {}{}",
+                rule.code(),
+                rule.name(),
+                if fixable(rule) { " [fixable]" } else { "" }
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 /// `fixed 3 findings in 2 files (a.urdf, b.urdf)`, or that none was.
@@ -377,4 +446,19 @@ fn skipped_note(skipped: &[urdf_tool::validate::Skipped]) -> String {
         note.push_str(&format!(" and {} more", skipped.len() - SHOWN));
     }
     note
+}
+
+#[cfg(test)]
+mod tests {
+    use super::colour_allowed_by;
+    use std::ffi::OsStr;
+
+    #[test]
+    fn no_color_counts_when_not_empty_and_a_dumb_terminal_gets_none() {
+        let os = |s| Some(OsStr::new(s));
+        assert!(colour_allowed_by(None, os("xterm-256color")));
+        assert!(colour_allowed_by(os(""), None));
+        assert!(!colour_allowed_by(os("1"), os("xterm")));
+        assert!(!colour_allowed_by(None, os("dumb")));
+    }
 }
