@@ -204,9 +204,65 @@ pub fn write_with(
     file.commit()
 }
 
+/// A [`write_set`] that failed: which path, why, and how many of the
+/// targets before it were already renamed (0 unless the failure came in
+/// the final renames).
+#[derive(Debug)]
+pub struct SetError {
+    /// The path that could not be written.
+    pub path: PathBuf,
+    /// Why.
+    pub error: io::Error,
+    /// Targets already in place when it failed.
+    pub written: usize,
+}
+
+/// Writes every `(path, bytes)` atomically and as a set: each goes to its
+/// temporary file and is synced first, and only when all are on disk are
+/// they renamed over their targets, in order. A failure before that point
+/// (a full disk, an unwritable folder) leaves every target as it was.
+pub fn write_set(files: &[(&Path, &[u8])]) -> Result<(), SetError> {
+    fn failed(path: &Path, written: usize) -> impl FnOnce(io::Error) -> SetError + '_ {
+        move |error| SetError {
+            path: path.to_path_buf(),
+            error,
+            written,
+        }
+    }
+    let mut ready = Vec::with_capacity(files.len());
+    for &(path, bytes) in files {
+        let mut file = AtomicFile::create(path).map_err(failed(path, 0))?;
+        file.write_all(bytes).map_err(failed(path, 0))?;
+        file.flush().map_err(failed(path, 0))?;
+        if let Some(Sink::Temporary(w)) = &file.writer {
+            w.get_ref().as_file().sync_all().map_err(failed(path, 0))?;
+        }
+        ready.push((path, file));
+    }
+    for (written, (path, file)) in ready.into_iter().enumerate() {
+        file.commit().map_err(failed(path, written))?;
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_set_with_one_unwritable_path_writes_none() {
+        let dir = tempfile::tempdir().unwrap();
+        let first = dir.path().join("a.urdf");
+        std::fs::write(&first, "old").unwrap();
+        let missing = dir.path().join("no/such/folder/map.json");
+        let err = write_set(&[(&first, b"new"), (&missing, b"{}")]).unwrap_err();
+        assert_eq!(err.path, missing);
+        assert_eq!(err.written, 0);
+        assert_eq!(std::fs::read_to_string(&first).unwrap(), "old");
+        assert_eq!(only_file(dir.path()), ["a.urdf"]);
+        write_set(&[(&first, b"new"), (&dir.path().join("m.json"), b"{}")]).unwrap();
+        assert_eq!(std::fs::read_to_string(&first).unwrap(), "new");
+    }
 
     fn only_file(dir: &Path) -> Vec<String> {
         let mut names: Vec<String> = std::fs::read_dir(dir)

@@ -639,6 +639,36 @@ fn located_xacro_errors_exit_2_with_their_chain() {
     assert_eq!(out.status.code(), Some(2));
 }
 
+/// The URDF and its source map are one output: when the map cannot be
+/// written, neither is (nor is the URDF printed), and the run exits 2.
+#[test]
+fn the_urdf_and_its_source_map_are_written_together_or_not_at_all() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_urdf = dir.path().join("demo.urdf");
+    let map = dir.path().join("no-such-folder/demo.map.json");
+    for to_file in [true, false] {
+        let mut c = tool();
+        c.current_dir(constructs()).args([
+            "xacro",
+            "demo_pkg/urdf/demo.urdf.xacro",
+            "count:=1",
+            "--package-path",
+            "demo_pkg",
+            "--source-map",
+        ]);
+        c.arg(&map);
+        if to_file {
+            c.arg("-o").arg(&out_urdf);
+        }
+        let out = c.output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains("cannot write"), "{stderr}");
+        assert!(out.stdout.is_empty(), "no URDF printed");
+        assert!(!out_urdf.exists(), "no URDF written");
+    }
+}
+
 #[test]
 fn the_xacro_command_writes_the_urdf_and_its_source_map() {
     let dir = tempfile::tempdir().unwrap();

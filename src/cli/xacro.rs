@@ -76,22 +76,42 @@ pub fn run(args: XacroArgs) -> Result<Exit, Failure> {
             eprintln!("{w}");
         }
     }
-    match args.output.as_deref() {
-        Some(out) if out != std::path::Path::new("-") => {
-            // As xacro does, a missing output folder is made.
-            if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-                std::fs::create_dir_all(dir)
-                    .map_err(|e| anyhow!("cannot make the folder {}: {e}", dir.display()))?;
-            }
-            urdf_tool::atomic::write(out, urdf.text().as_bytes())
-                .map_err(|e| anyhow!("cannot write {}: {e}", out.display()))?
+    // The URDF and its source map are written as a set: a source map that
+    // cannot be written leaves no URDF behind (and prints none).
+    let json = match &args.source_map {
+        Some(_) => Some(serde_json::to_string_pretty(&expansion.to_json(&urdf))?),
+        None => None,
+    };
+    let mut files: Vec<(&std::path::Path, &[u8])> = Vec::new();
+    let to_file = args
+        .output
+        .as_deref()
+        .filter(|out| *out != std::path::Path::new("-"));
+    if let Some(out) = to_file {
+        // As xacro does, a missing output folder is made.
+        if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)
+                .map_err(|e| anyhow!("cannot make the folder {}: {e}", dir.display()))?;
         }
-        _ => super::common::write_stdout(urdf.text().as_bytes()),
+        files.push((out, urdf.text().as_bytes()));
     }
-    if let Some(map) = &args.source_map {
-        let json = serde_json::to_string_pretty(&expansion.to_json(&urdf))?;
-        urdf_tool::atomic::write(map, json.as_bytes())
-            .map_err(|e| anyhow!("cannot write {}: {e}", map.display()))?;
+    if let (Some(map), Some(json)) = (&args.source_map, &json) {
+        files.push((map, json.as_bytes()));
+    }
+    urdf_tool::atomic::write_set(&files).map_err(|e| {
+        anyhow!(
+            "cannot write {}: {}{}",
+            e.path.display(),
+            e.error,
+            match e.written {
+                0 if files.len() > 1 => " (nothing was written)",
+                0 => "",
+                _ => " (the files before it were written)",
+            }
+        )
+    })?;
+    if to_file.is_none() {
+        super::common::write_stdout(urdf.text().as_bytes());
     }
     Ok(Exit::Clean)
 }
