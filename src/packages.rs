@@ -442,7 +442,10 @@ impl FileResolver<'_> {
     pub fn resolve(&self, uri: &str) -> MeshResolution {
         let path = if let Some((name, rel)) = split_package_uri(uri) {
             match self.package(name) {
-                Ok(root) => root.join(rel),
+                // `package://NAME//abs/path` is NAME's root + "//abs/path"
+                // for ROS 2's resource retriever, a path inside the package:
+                // never the absolute path a join would make of it.
+                Ok(root) => root.join(rel.trim_start_matches('/')),
                 Err(searched) => {
                     return MeshResolution::UnresolvedPackage {
                         name: name.to_string(),
@@ -518,6 +521,18 @@ mod tests {
             f.resolve("package://other/a.stl"),
             MeshResolution::UnresolvedPackage { name, .. } if name == "other"
         ));
+        // A doubled slash stays in the package, as ROS 2 reads it.
+        assert_eq!(
+            f.resolve("package://my_pkg//meshes/a.stl"),
+            MeshResolution::Found(pkg.join("meshes/a.stl"))
+        );
+        assert_eq!(
+            f.resolve(&format!(
+                "package://my_pkg/{}",
+                pkg.join("meshes/a.stl").display()
+            )),
+            MeshResolution::NotFound(pkg.join(pkg.join("meshes/a.stl").strip_prefix("/").unwrap()))
+        );
         let f = r.for_file(&pkg.join("robot.urdf"));
         assert_eq!(
             f.resolve("meshes/a.stl"),
