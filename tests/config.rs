@@ -523,6 +523,50 @@ fn completions_for_every_shell() {
     assert_eq!(out.status.code(), Some(2));
 }
 
+/// Bash completes each subcommand's flags and their values (clap's script
+/// alone never did for a hyphenated binary name, clap-rs/clap#6421): the
+/// completion function called as bash calls it, with COMP_WORDS set.
+#[test]
+fn bash_completes_subcommand_flags_and_values() {
+    if std::process::Command::new("bash")
+        .arg("--version")
+        .output()
+        .is_err()
+    {
+        eprintln!("skipped: no bash on this machine");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let script = dir.path().join("urdf-tool.bash");
+    let out = tool().args(["completions", "bash"]).output().unwrap();
+    std::fs::write(&script, out.stdout).unwrap();
+    let complete = |words: &[&str]| {
+        let quoted: Vec<String> = words.iter().map(|w| format!("'{w}'")).collect();
+        let n = words.len();
+        let call = format!(
+            "source '{}'; COMP_WORDS=({}); COMP_CWORD={}; \
+             _urdf__tool urdf-tool '{}' '{}'; printf '%s\\n' \"${{COMPREPLY[@]}}\"",
+            script.display(),
+            quoted.join(" "),
+            n - 1,
+            words[n - 1],
+            words[n - 2]
+        );
+        let out = std::process::Command::new("bash")
+            .args(["-c", &call])
+            .output()
+            .unwrap();
+        String::from_utf8(out.stdout).unwrap()
+    };
+    assert_eq!(complete(&["urdf-tool", "validate", "--fo"]), "--format\n");
+    assert_eq!(
+        complete(&["urdf-tool", "validate", "--format", ""]),
+        "text\nconcise\njson\nsarif\ngithub\n"
+    );
+    assert!(complete(&["urdf-tool", "report", "--temp"]).contains("--template"));
+    assert_eq!(complete(&["urdf-tool", "val"]), "validate\n");
+}
+
 #[test]
 fn man_pages_on_stdout_and_in_a_folder() {
     let out = tool().arg("man").output().unwrap();

@@ -31,8 +31,22 @@ pub fn completions(args: CompletionsArgs) -> Result<Exit, Failure> {
     // closed pipe (`| head`) is not worth one.
     let mut bytes = Vec::new();
     clap_complete::generate(args.shell, &mut cmd, "urdf-tool", &mut bytes);
+    if args.shell == Shell::Bash {
+        bytes = bash_states_fixed(&bytes);
+    }
     write_stdout(&bytes);
     Ok(Exit::Clean)
+}
+
+/// clap's bash script names the subcommand states of a hyphenated binary
+/// two ways (`cmd="urdf__tool__subcmd__validate"` where it walks the words,
+/// `urdf__subcmd__tool__subcmd__validate)` where it completes), so no
+/// subcommand's flags ever complete (clap-rs/clap#6421). The walk's
+/// spelling is made the only one.
+fn bash_states_fixed(script: &[u8]) -> Vec<u8> {
+    String::from_utf8_lossy(script)
+        .replace("urdf__subcmd__tool", "urdf__tool")
+        .into_bytes()
 }
 
 pub fn man(args: ManArgs) -> Result<Exit, Failure> {
