@@ -749,3 +749,28 @@ fn shared_robots_match_their_hull_reference_and_converge() {
         );
     }
 }
+
+#[test]
+fn json_to_stdout_is_all_that_goes_there() {
+    let out = tool()
+        .arg("workspace")
+        .arg(common::fixture("arm_6r.urdf"))
+        .args(["--samples", "2000", "--json", "-"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("only JSON on stdout");
+    assert!(json["hull"]["volume_m3"].as_f64().unwrap() > 0.0);
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("hull:"),
+        "the summary moves to stderr"
+    );
+    let out = tool()
+        .arg("workspace")
+        .arg(common::fixture("arm_6r.urdf"))
+        .args(["--json", "-", "--stl", "-"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("only one output can go to stdout"));
+}

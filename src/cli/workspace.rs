@@ -9,7 +9,7 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 
-use super::common::{ChainArgs, Exit, Failure, RobotArgs, print};
+use super::common::{ChainArgs, Exit, Failure, RobotArgs, is_stdout, print};
 use urdf_tool::workspace::export::{self, PointsCsv};
 use urdf_tool::workspace::summary::{self, Inputs};
 use urdf_tool::workspace::{self, Observer, Options, Point, Workspace};
@@ -114,6 +114,21 @@ fn progress_bar(total: u64) -> indicatif::ProgressBar {
 }
 
 pub fn run(args: WorkspaceArgs) -> Result<Exit, Failure> {
+    let to_stdout: Vec<&str> = [
+        ("--json", &args.json),
+        ("--stl", &args.stl),
+        ("--points", &args.points),
+    ]
+    .into_iter()
+    .filter(|(_, p)| p.as_deref().is_some_and(is_stdout))
+    .map(|(flag, _)| flag)
+    .collect();
+    if to_stdout.len() > 1 {
+        anyhow::bail!(
+            "only one output can go to stdout (`-`), not {}",
+            to_stdout.join(" and ")
+        );
+    }
     let started = Instant::now();
     let (file, model) = args.robot.load(args.quiet)?;
     let chain = args.chain.select(&model, args.quiet)?;
@@ -170,8 +185,18 @@ pub fn run(args: WorkspaceArgs) -> Result<Exit, Failure> {
         urdf_tool::atomic::write(path, json.as_bytes())
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
+    // A file written to stdout (`--json -`, `--stl -`, `--points -`) is all
+    // that goes there: the summary moves to stderr, or is that JSON.
+    let taken = |p: &Option<PathBuf>| p.as_deref().is_some_and(is_stdout);
+    let stdout_taken = taken(&args.json) || taken(&args.stl) || taken(&args.points);
     match args.format {
+        OutputFormat::Json if stdout_taken => {}
         OutputFormat::Json => print(&json),
+        OutputFormat::Text if stdout_taken => {
+            if !args.quiet {
+                eprint!("{}", render_text(&ws, &inputs));
+            }
+        }
         OutputFormat::Text => print(&render_text(&ws, &inputs)),
     }
     if !args.quiet {
