@@ -498,6 +498,20 @@ fn config_command_prints_each_setting_with_its_origin() {
 }
 
 #[test]
+fn config_of_a_missing_file_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = tool()
+        .current_dir(dir.path())
+        .args(["config", "robts/arm.urdf"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("robts/arm.urdf: No such file"), "{stderr}");
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
 fn completions_for_every_shell() {
     for (shell, marker) in [
         ("bash", "complete -F"),

@@ -28,6 +28,11 @@ pub struct ConfigArgs {
 }
 
 pub fn run(args: ConfigArgs) -> Result<Exit, Failure> {
+    // The settings of a file that is not there would describe nothing: a
+    // typo must not read as "defaults apply".
+    if let Err(e) = std::fs::metadata(&args.path) {
+        return Err(anyhow!("{}: {e}", args.path.display()));
+    }
     let settings = settings_for(&args.path, args.settings.choice(), &args.settings.flags()?)
         .map_err(|e| match e {
             // Printed as a located diagnostic, without an `error:` prefix.
