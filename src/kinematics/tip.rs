@@ -69,7 +69,7 @@ const TOOL_FRAME_NAMES: &[&str] = &[
     "flange",
 ];
 
-/// Where `name` ranks among tool frame names ([`TOOL_FRAME_NAMES`], 0 the
+/// Where `name` ranks among tool frame names (`TOOL_FRAME_NAMES`, 0 the
 /// most specific), alone or after a prefix ending in `_`, `/` or `-`
 /// (`fr3_hand_tcp`, `vx300s/ee_gripper_link`, `left_tool0`); None when it
 /// names none.

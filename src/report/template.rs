@@ -390,7 +390,7 @@ impl Default for Acceptance {
     }
 }
 
-/// A criterion's limits: see [`crate::report::Direction`] for which way they
+/// A criterion's limits: see [`crate::report::model::Direction`] for which way they
 /// read.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
