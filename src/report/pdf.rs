@@ -205,6 +205,27 @@ fn subset_tag(seed: &str, face: Face) -> String {
         .collect()
 }
 
+/// A point `x` pt from the left and `y_top` pt from the top of the page.
+fn line_point(x: f32, y_top: f32) -> LinePoint {
+    LinePoint {
+        p: Point {
+            x: Pt(x),
+            y: Pt(PAGE_H - y_top),
+        },
+        bezier: false,
+    }
+}
+
+/// The corners of a `w` x `h` pt box with its top-left corner at `x`,
+/// `y_top` pt from the page top, clockwise from there.
+fn box_corners(x: f32, y_top: f32, w: f32, h: f32) -> Vec<LinePoint> {
+    vec![
+        line_point(x, y_top),
+        line_point(x + w, y_top),
+        line_point(x + w, y_top + h),
+        line_point(x, y_top + h),
+    ]
+}
 impl Writer {
     /// An empty document with the three faces parsed.
     pub fn new() -> Result<Self, PdfError> {
@@ -462,24 +483,12 @@ impl Writer {
     }
 
     fn rect(&mut self, x: f32, y_top: f32, w: f32, h: f32, c: Rgb8) {
-        let p = |x: f32, y: f32| LinePoint {
-            p: Point {
-                x: Pt(x),
-                y: Pt(PAGE_H - y),
-            },
-            bezier: false,
-        };
         let ops = self.ops();
         ops.push(Op::SetFillColor { col: colour(c) });
         ops.push(Op::DrawPolygon {
             polygon: Polygon {
                 rings: vec![PolygonRing {
-                    points: vec![
-                        p(x, y_top),
-                        p(x + w, y_top),
-                        p(x + w, y_top + h),
-                        p(x, y_top + h),
-                    ],
+                    points: box_corners(x, y_top, w, h),
                 }],
                 mode: PaintMode::Fill,
                 winding_order: WindingOrder::NonZero,
@@ -490,24 +499,12 @@ impl Writer {
     /// The outline of a `w` x `h` pt box with its top-left corner at `x`,
     /// `y_top` pt from the page top (a box to tick).
     pub fn outline(&mut self, x: f32, y_top: f32, w: f32, h: f32, c: Rgb8) {
-        let p = |x: f32, y: f32| LinePoint {
-            p: Point {
-                x: Pt(x),
-                y: Pt(PAGE_H - y),
-            },
-            bezier: false,
-        };
         let ops = self.ops();
         ops.push(Op::SetOutlineColor { col: colour(c) });
         ops.push(Op::SetOutlineThickness { pt: Pt(0.8) });
         ops.push(Op::DrawLine {
             line: Line {
-                points: vec![
-                    p(x, y_top),
-                    p(x + w, y_top),
-                    p(x + w, y_top + h),
-                    p(x, y_top + h),
-                ],
+                points: box_corners(x, y_top, w, h),
                 is_closed: true,
             },
         });
@@ -520,19 +517,12 @@ impl Writer {
 
     /// A horizontal line from `x0` to `x1` at `y` pt from the page top.
     pub fn hline(&mut self, x0: f32, x1: f32, y: f32, c: Rgb8) {
-        let p = |x: f32| LinePoint {
-            p: Point {
-                x: Pt(x),
-                y: Pt(PAGE_H - y),
-            },
-            bezier: false,
-        };
         let ops = self.ops();
         ops.push(Op::SetOutlineColor { col: colour(c) });
         ops.push(Op::SetOutlineThickness { pt: Pt(0.5) });
         ops.push(Op::DrawLine {
             line: Line {
-                points: vec![p(x0), p(x1)],
+                points: vec![line_point(x0, y), line_point(x1, y)],
                 is_closed: false,
             },
         });
