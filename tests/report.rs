@@ -166,6 +166,7 @@ fn constructed_plan(chain: &Chain) -> (Summary, Trajectory) {
 }
 
 struct Run {
+    code: Option<i32>,
     pdf: Vec<u8>,
     json: serde_json::Value,
 }
@@ -189,6 +190,7 @@ fn report(dir: &Path, extra: &[&str]) -> Run {
         String::from_utf8_lossy(&out.stderr)
     );
     Run {
+        code: out.status.code(),
         pdf: std::fs::read(&pdf).unwrap(),
         json: serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap(),
     }
@@ -985,27 +987,13 @@ fn ap_and_rp_are_judged_as_measurements_of_30_cycles_by_a_fine_enough_instrument
          [acceptance]\ncriteria = [\"pose_accuracy\", \"pose_repeatability\"]\n",
     );
     let three = write_cycles(dir.path(), "3.csv", &poses, 3, &iso, offset);
-    let acceptance = |csv: &Path| {
-        let out = tool()
-            .arg("report")
-            .arg(common::fixture("arm_6r.urdf"))
-            .arg("-o")
-            .arg(dir.path().join("n.pdf"))
-            .arg("--json")
-            .arg(dir.path().join("n.json"))
-            .args(["--samples", "20000", "--quiet", "--template", &narrow])
-            .arg("--measurements")
-            .arg(csv)
-            .output()
-            .unwrap();
-        let json: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(dir.path().join("n.json")).unwrap())
-                .unwrap();
-        (out.status.code(), json)
+    let acceptance = |csv: &str| {
+        let run = report(dir.path(), &["--template", &narrow, "--measurements", csv]);
+        (run.code, run.json)
     };
-    let (code, json) = acceptance(Path::new(thirty));
+    let (code, json) = acceptance(thirty);
     assert_eq!((code, json["overall"].as_str()), (Some(0), Some("pass")));
-    let (code, json) = acceptance(&three);
+    let (code, json) = acceptance(three.to_str().unwrap());
     assert_eq!(code, Some(1));
     assert_eq!(json["overall"], "incomplete");
     for key in ["pose_accuracy", "pose_repeatability"] {
