@@ -97,6 +97,16 @@ pub fn adjacent_pairs(model: &Model, cm: &CollisionModel) -> Vec<(usize, usize)>
         .collect()
 }
 
+/// Random configuration `i` of the stream `seed`: each coordinate uniform in
+/// its sampling range, the same at any thread count.
+fn sample_configuration(model: &Model, seed: u64, i: usize, q: &mut [f64]) {
+    let mut rng = Rng::stream(seed, i as u64);
+    for (k, &j) in model.coordinates.iter().enumerate() {
+        let (lo, hi) = model.joints[j].sampling_range();
+        q[k] = rng.uniform(lo, hi);
+    }
+}
+
 /// Samples `samples` random configurations (uniform in each coordinate's
 /// sampling range) and disables adjacent pairs, then pairs in collision in
 /// all samples or in none. With `samples == 0` only adjacent pairs.
@@ -115,11 +125,7 @@ pub fn compute(model: &Model, cm: &CollisionModel, samples: usize, seed: u64) ->
                 )
             },
             |(mut data, mut hit, mut counts, mut q), i| {
-                let mut rng = Rng::stream(seed, i as u64);
-                for (k, &j) in model.coordinates.iter().enumerate() {
-                    let (lo, hi) = model.joints[j].sampling_range();
-                    q[k] = rng.uniform(lo, hi);
-                }
+                sample_configuration(model, seed, i, &mut q);
                 cm.update(model, &mut data, &q);
                 cm.colliding_link_pairs(&data, &mut hit);
                 for (c, h) in counts.iter_mut().zip(&hit) {
@@ -182,11 +188,10 @@ pub fn structural_gaps(
     seed: u64,
 ) -> Vec<Option<f64>> {
     let pairs = wanted.len();
-    let widest = |mut a: Vec<f64>, b: Vec<f64>| {
-        for (x, y) in a.iter_mut().zip(b) {
-            *x = x.max(y);
+    let widen = |gaps: &mut [f64], here: &[f64]| {
+        for (g, h) in gaps.iter_mut().zip(here) {
+            *g = g.max(*h);
         }
-        a
     };
     let gaps = (0..samples)
         .into_par_iter()
@@ -200,22 +205,22 @@ pub fn structural_gaps(
                 )
             },
             |(mut data, mut here, mut gaps, mut q), i| {
-                let mut rng = Rng::stream(seed, i as u64);
-                for (k, &j) in model.coordinates.iter().enumerate() {
-                    let (lo, hi) = model.joints[j].sampling_range();
-                    q[k] = rng.uniform(lo, hi);
-                }
+                sample_configuration(model, seed, i, &mut q);
                 cm.update(model, &mut data, &q);
                 here.fill(f64::INFINITY);
                 cm.lower_link_pair_distances(&data, wanted, &mut here);
-                for (g, h) in gaps.iter_mut().zip(&here) {
-                    *g = g.max(*h);
-                }
+                widen(&mut gaps, &here);
                 (data, here, gaps, q)
             },
         )
         .map(|(_, _, gaps, _)| gaps)
-        .reduce(|| vec![f64::NEG_INFINITY; pairs], widest);
+        .reduce(
+            || vec![f64::NEG_INFINITY; pairs],
+            |mut a, b| {
+                widen(&mut a, &b);
+                a
+            },
+        );
     gaps.into_iter()
         .zip(wanted)
         .map(|(g, &w)| (w && g.is_finite()).then_some(g))

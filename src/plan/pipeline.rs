@@ -151,11 +151,11 @@ fn parameterise(
     })
 }
 
-/// Why a pair is excluded, in words.
 /// Random configurations the structural gaps are sampled over at least
 /// (those of the disabled-pair matrix when it has more).
 const STRUCTURAL_SAMPLES: usize = 2000;
 
+/// Why a pair is excluded, in words.
 fn reason_text(reason: crate::collision::acm::Reason, samples: usize) -> String {
     use crate::collision::acm::Reason;
     match reason {
@@ -246,6 +246,7 @@ pub fn run(
     let mut notes = Vec::new();
     let t = Instant::now();
     let q_rest = rest_configuration(model);
+    let margin = waypoints.file.safety_margin_m;
     let mut excluded: Vec<super::ExcludedPair> = Vec::new();
     let link = |l: usize| model.links[l].name.clone();
     let mut wanted: Vec<bool> = Vec::new();
@@ -296,7 +297,6 @@ pub fn run(
             structural = acm::structural_gaps(model, &cm, &wanted, samples, seed);
             // A pair never farther apart than the safety margin cannot keep
             // it: it is judged against its structural gap alone.
-            let margin = waypoints.file.safety_margin_m;
             let tight: Vec<(usize, usize)> = cm
                 .link_pairs()
                 .into_iter()
@@ -369,7 +369,6 @@ pub fn run(
         None => check::Clearance::unchecked(plan.trajectory.samples.len()),
     };
     let mut proximity = clearance_of(&mut plan);
-    let margin = waypoints.file.safety_margin_m;
     let mut repaired = false;
     if let Some(cm_ref) = cm.as_ref().filter(|_| proximity.closer_than(margin)) {
         if chain.dof() > 6 {
