@@ -1504,3 +1504,14 @@ fn the_ur5e_acceptance_runs_every_criterion_on_its_tcp() {
     assert_eq!(j["conditions"]["test_load_kg"], 5.0);
     assert_eq!(j["conditions"]["tool_mass_kg"], 2.0);
 }
+
+#[test]
+fn a_long_provenance_line_is_cut_with_a_mark() {
+    let long = "x".repeat(250);
+    let p = measure::provenance(&csv_source(&format!(
+        "# Simulated run\n# {long}\npose,cycle,x_m,y_m,z_m\n"
+    )));
+    assert!(p.synthetic);
+    assert_eq!(p.lines[0], "Simulated run");
+    assert_eq!(p.lines[1], format!("{}…", "x".repeat(200)));
+}

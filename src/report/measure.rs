@@ -87,6 +87,9 @@ pub struct Provenance {
     pub synthetic: bool,
 }
 
+/// Characters of a provenance line printed (the rest is cut, marked "…").
+const PROVENANCE_LINE_CHARS: usize = 200;
+
 /// The provenance `source` states.
 pub fn provenance(source: &Source) -> Provenance {
     let lines: Vec<String> = source
@@ -95,7 +98,15 @@ pub fn provenance(source: &Source) -> Provenance {
         .map(str::trim)
         .take_while(|l| l.is_empty() || l.starts_with('#'))
         .filter_map(|l| l.strip_prefix('#'))
-        .map(|l| l.trim().chars().take(200).collect::<String>())
+        .map(|l| {
+            // A longer line is cut where the page says so, never mid-sentence
+            // without a mark.
+            let l = l.trim();
+            match l.char_indices().nth(PROVENANCE_LINE_CHARS) {
+                Some((end, _)) => format!("{}…", &l[..end]),
+                None => l.to_string(),
+            }
+        })
         .filter(|l| !l.is_empty())
         .take(20)
         .collect();
